@@ -1,0 +1,96 @@
+cmake_minimum_required(VERSION 3.16)
+project(terrain_speed_arbiter)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_updater
+  geometry_msgs
+  grid_map_msgs
+  message_generation
+  nav_msgs
+  octomap_msgs
+  pcl_conversions
+  roscpp
+  sensor_msgs
+  std_msgs
+  tf2
+  tf2_geometry_msgs
+  tf2_ros
+  visualization_msgs
+)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common io)
+find_package(octomap REQUIRED)
+
+add_message_files(FILES RoadAssessment.msg SpeedLimit.msg SpeedLimits.msg)
+add_service_files(FILES SetMode.srv)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS
+    diagnostic_updater geometry_msgs grid_map_msgs message_runtime nav_msgs octomap_msgs
+    pcl_conversions roscpp sensor_msgs std_msgs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
+  DEPENDS EIGEN3 YAML_CPP
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+
+# Core tests are catkin gtests here (plain gtests in cmake/standalone for the sanitizer run).
+function(tsa_add_test_executable name source)
+  catkin_add_gtest(${name} ${source})
+  target_link_libraries(${name} GTest::gtest_main)
+endfunction()
+set(TSA_ROOT ${PROJECT_SOURCE_DIR})
+set(TSA_BUILD_TESTS ${CATKIN_ENABLE_TESTING})
+include(cmake/core.cmake)
+
+# Adapters: map messages and files (PCL, OctoMap, grid_map_msgs) to core types.
+file(GLOB TSA_ADAPTER_SOURCES CONFIGURE_DEPENDS src/adapters/*.cpp)
+add_library(${PROJECT_NAME}_adapters ${TSA_ADAPTER_SOURCES})
+target_link_libraries(${PROJECT_NAME}_adapters
+  ${PROJECT_NAME}_core ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_adapters ${catkin_EXPORTED_TARGETS})
+
+# The command-line tool: src/tools/*.cpp, one file per subcommand group.
+file(GLOB TSA_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
+add_executable(tsa ${TSA_TOOL_SOURCES})
+target_link_libraries(tsa ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core)
+
+# Benchmarks (Google Benchmark): bench/*_bench.cpp, one executable per stage, run by `make bench`.
+find_package(benchmark REQUIRED)
+file(GLOB TSA_BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
+foreach(bench_source ${TSA_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core benchmark::benchmark)
+  target_compile_definitions(${bench_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+
+install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # ROS-layer tests that need no roscore (message md5sums, conversions).
+  file(GLOB TSA_ROS_GTEST_SOURCES CONFIGURE_DEPENDS test/ros/*_test.cpp)
+  foreach(test_source ${TSA_ROS_GTEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    tsa_add_test_executable(ros_${test_name} ${test_source})
+    target_link_libraries(ros_${test_name} ${PROJECT_NAME}_adapters ${catkin_LIBRARIES})
+    target_compile_definitions(ros_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(ros_${test_name} ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+  endforeach()
+endif()

@@ -1,0 +1,35 @@
+# terrain_speed_arbiter: the README's commands. Everything runs from a fresh clone: missing Debian
+# packages are installed, the catkin workspace is made under .build/ (git-ignored), then built.
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+BUILD_DIR ?= $(CURDIR)/.build
+export TSA_BUILD_DIR := $(BUILD_DIR)
+
+.PHONY: all deps build test test-asan lint bench clean
+
+all: build
+
+deps:
+	@bash scripts/install_deps.sh
+
+build: deps
+	@bash scripts/build.sh
+
+# Build, lint (catkin_lint), then every gtest and rostest; ends with "N passed, N failed, N skipped".
+test: build
+	@bash scripts/lint.sh
+	@bash scripts/run_tests.sh
+
+# Core unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (plain CMake, no ROS).
+test-asan: deps
+	@bash scripts/run_asan_tests.sh
+
+lint: build
+	@bash scripts/lint.sh
+
+# Google Benchmark figures for every stage (see README).
+bench: build
+	@bash scripts/run_benchmarks.sh
+
+clean:
+	rm -rf $(BUILD_DIR)

@@ -1,0 +1,53 @@
+// Left and right wheel-track height profiles sampled uniformly in arc length, and their CSV form
+// (shared/DESIGN.md, Conventions: header, first column `s` [m] increasing with a uniform step, then
+// `z` or `z_left,z_right` [m]).
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+
+namespace tsa {
+
+/// Height profiles of the two wheel tracks, sample i at arc length s_start_m + i * ds_m.
+/// Heights are in the map frame's z [m]; NaN marks an unknown sample.
+struct TrackProfiles {
+  double s_start_m = 0.0;          ///< arc length of sample 0 [m]
+  double ds_m = 0.0;               ///< sample spacing [m], > 0 when non-empty
+  std::vector<double> z_left_m;    ///< dim n: left track heights [m], NaN = unknown
+  std::vector<double> z_right_m;   ///< dim n: right track heights [m], NaN = unknown
+  bool single_track = false;       ///< true when read from an `s,z` file: z_right_m == z_left_m
+
+  /// Number of samples n.
+  std::size_t size() const { return z_left_m.size(); }
+  /// Arc length of sample i [m].
+  double s_m(std::size_t i) const { return s_start_m + static_cast<double>(i) * ds_m; }
+  /// Length covered by the samples, (n - 1) * ds [m]; 0 when fewer than two samples.
+  double length_m() const { return size() < 2 ? 0.0 : static_cast<double>(size() - 1) * ds_m; }
+  /// Fraction of samples known on both tracks, in [0, 1]; 0 when empty.
+  double valid_fraction() const;
+  /// Empty string when the struct is consistent (equal sizes, ds > 0, finite s_start), else why not.
+  std::string Inconsistency() const;
+};
+
+/// Result of reading a profile file.
+struct ProfileReadResult {
+  Status status;           ///< failure with the reason (line number, column) on any malformed input
+  TrackProfiles profiles;  ///< valid only when status.ok
+};
+
+/// Reads a profile CSV: header `s,z` or `s,z_left,z_right`; s increasing with a uniform step
+/// (relative tolerance 1e-4 of ds, so printed values round-trip); heights finite or `nan` (unknown).
+/// Never throws on malformed content: the status says what is wrong and where.
+ProfileReadResult ReadProfileCsv(const std::string& path);
+
+/// Parses CSV text in the same format (the file reader uses it; tests and fuzzers call it directly).
+ProfileReadResult ParseProfileCsv(const std::string& text);
+
+/// Writes `s,z_left,z_right` (or `s,z` when single_track) with 9 significant digits.
+/// Throws std::invalid_argument on an inconsistent struct, std::runtime_error when the file cannot be written.
+void WriteProfileCsv(const std::string& path, const TrackProfiles& profiles);
+
+}  // namespace tsa

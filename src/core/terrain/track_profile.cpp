@@ -1,0 +1,180 @@
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace tsa {
+namespace {
+
+std::string Trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+// Parses a whole cell as a double; "nan" (any case) is accepted as unknown.
+bool ParseCell(const std::string& cell, double* value) {
+  if (cell.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double parsed = std::strtod(cell.c_str(), &end);
+  if (end != cell.c_str() + cell.size() || errno == ERANGE) return false;
+  *value = parsed;
+  return true;
+}
+
+std::string Where(std::size_t line_number) { return "line " + std::to_string(line_number) + ": "; }
+
+}  // namespace
+
+double TrackProfiles::valid_fraction() const {
+  if (size() == 0) return 0.0;
+  std::size_t known = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (std::isfinite(z_left_m[i]) && std::isfinite(z_right_m[i])) ++known;
+  }
+  return static_cast<double>(known) / static_cast<double>(size());
+}
+
+std::string TrackProfiles::Inconsistency() const {
+  if (z_left_m.size() != z_right_m.size()) {
+    return "left and right tracks differ in length (" + std::to_string(z_left_m.size()) + " vs " +
+           std::to_string(z_right_m.size()) + " samples)";
+  }
+  if (!std::isfinite(s_start_m)) return "s_start_m is not finite";
+  if (size() > 0 && !(std::isfinite(ds_m) && ds_m > 0.0)) return "ds_m must be finite and > 0";
+  return {};
+}
+
+ProfileReadResult ParseProfileCsv(const std::string& text) {
+  ProfileReadResult result;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_number = 0;
+  std::size_t columns = 0;
+  std::vector<double> s_values;
+  TrackProfiles& profiles = result.profiles;
+
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    const std::vector<std::string> cells = SplitComma(trimmed);
+    if (columns == 0) {
+      if (cells.size() == 2 && cells[0] == "s" && cells[1] == "z") {
+        columns = 2;
+      } else if (cells.size() == 3 && cells[0] == "s" && cells[1] == "z_left" && cells[2] == "z_right") {
+        columns = 3;
+      } else {
+        result.status = Status::Failure(Where(line_number) + "expected header 's,z' or 's,z_left,z_right', got '" +
+                                        trimmed + "'");
+        return result;
+      }
+      continue;
+    }
+    if (cells.size() != columns) {
+      result.status = Status::Failure(Where(line_number) + "expected " + std::to_string(columns) +
+                                      " columns, got " + std::to_string(cells.size()));
+      return result;
+    }
+    double values[3] = {0.0, 0.0, 0.0};
+    for (std::size_t c = 0; c < columns; ++c) {
+      if (!ParseCell(cells[c], &values[c])) {
+        result.status = Status::Failure(Where(line_number) + "column " + std::to_string(c + 1) +
+                                        " is not a number: '" + cells[c] + "'");
+        return result;
+      }
+      if (std::isinf(values[c]) || (c == 0 && std::isnan(values[c]))) {
+        result.status = Status::Failure(Where(line_number) + "column " + std::to_string(c + 1) +
+                                        " must be finite (heights may be nan for unknown), got '" + cells[c] + "'");
+        return result;
+      }
+    }
+    s_values.push_back(values[0]);
+    profiles.z_left_m.push_back(values[1]);
+    profiles.z_right_m.push_back(columns == 3 ? values[2] : values[1]);
+  }
+
+  if (columns == 0) {
+    result.status = Status::Failure("no header: expected 's,z' or 's,z_left,z_right'");
+    return result;
+  }
+  if (s_values.size() < 2) {
+    result.status = Status::Failure("expected at least 2 samples, got " + std::to_string(s_values.size()));
+    return result;
+  }
+  const double ds = (s_values.back() - s_values.front()) / static_cast<double>(s_values.size() - 1);
+  if (!(ds > 0.0)) {
+    result.status = Status::Failure("s must increase, got s from " + std::to_string(s_values.front()) + " to " +
+                                    std::to_string(s_values.back()));
+    return result;
+  }
+  const double tolerance = 1e-4 * ds;
+  for (std::size_t i = 1; i < s_values.size(); ++i) {
+    const double step = s_values[i] - s_values[i - 1];
+    if (std::abs(step - ds) > tolerance) {
+      result.status = Status::Failure("s must be uniform with step " + std::to_string(ds) + " m, got step " +
+                                      std::to_string(step) + " m before sample " + std::to_string(i));
+      return result;
+    }
+    if (std::abs(s_values[i] - (s_values.front() + static_cast<double>(i) * ds)) > tolerance) {
+      result.status = Status::Failure("s drifts from a uniform grid at sample " + std::to_string(i));
+      return result;
+    }
+  }
+  profiles.s_start_m = s_values.front();
+  profiles.ds_m = ds;
+  profiles.single_track = (columns == 2);
+  result.status = Status::Ok();
+  return result;
+}
+
+ProfileReadResult ReadProfileCsv(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    ProfileReadResult result;
+    result.status = Status::Failure("cannot open profile file '" + path + "'");
+    return result;
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  ProfileReadResult result = ParseProfileCsv(text.str());
+  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
+  return result;
+}
+
+void WriteProfileCsv(const std::string& path, const TrackProfiles& profiles) {
+  const std::string problem = profiles.Inconsistency();
+  if (!problem.empty()) throw std::invalid_argument("WriteProfileCsv: " + problem);
+  std::ofstream file(path);
+  if (!file) throw std::runtime_error("cannot write profile file '" + path + "'");
+  file << (profiles.single_track ? "s,z\n" : "s,z_left,z_right\n");
+  char buffer[96];
+  for (std::size_t i = 0; i < profiles.size(); ++i) {
+    if (profiles.single_track) {
+      std::snprintf(buffer, sizeof buffer, "%.9g,%.9g\n", profiles.s_m(i), profiles.z_left_m[i]);
+    } else {
+      std::snprintf(buffer, sizeof buffer, "%.9g,%.9g,%.9g\n", profiles.s_m(i), profiles.z_left_m[i],
+                    profiles.z_right_m[i]);
+    }
+    file << buffer;
+  }
+  if (!file) throw std::runtime_error("error while writing profile file '" + path + "'");
+}
+
+}  // namespace tsa

@@ -1,0 +1,20 @@
+// The `tsa` subcommands. Each issue adds its own: declare it here and list it in kCommands
+// (tsa_main.cpp). A subcommand returns the process exit code: 0 ok, 1 failed result, 2 usage error.
+#pragma once
+
+#include "cli.h"
+
+namespace tsa {
+namespace cli {
+
+/// One subcommand: its name, a one-line summary, its --help text and its entry point.
+struct Command {
+  const char* name;
+  const char* summary;
+  const char* usage;
+  int (*run)(const CommandLine& args);
+  const char* flags;  ///< space-separated names of the options that take no value (besides --help)
+};
+
+}  // namespace cli
+}  // namespace tsa

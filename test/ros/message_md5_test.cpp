@@ -1,0 +1,66 @@
+// The compat copies of grid_map_msgs and octomap_msgs (or the system's own) must carry the md5sums
+// of the upstream ROS 1 messages, or elevation_mapping and octomap_server cannot talk to the node.
+#include <gtest/gtest.h>
+#include <ros/message_traits.h>
+
+#include <grid_map_msgs/GridMap.h>
+#include <grid_map_msgs/GridMapInfo.h>
+#include <octomap_msgs/Octomap.h>
+#include <octomap_msgs/OctomapWithPose.h>
+
+#include <terrain_speed_arbiter/RoadAssessment.h>
+#include <terrain_speed_arbiter/SetMode.h>
+#include <terrain_speed_arbiter/SpeedLimit.h>
+#include <terrain_speed_arbiter/SpeedLimits.h>
+
+template <typename Message>
+std::string Md5Of() {
+  return ros::message_traits::MD5Sum<Message>::value();
+}
+
+TEST(MessageMd5, GridMapMessagesMatchUpstream) {
+  EXPECT_EQ(Md5Of<grid_map_msgs::GridMap>(), "95681e052b1f73bf87b7eb984382b401");
+  EXPECT_EQ(Md5Of<grid_map_msgs::GridMapInfo>(), "43ee5430e1c253682111cb6bedac0ef9");
+}
+
+TEST(MessageMd5, OctomapMessagesMatchUpstream) {
+  EXPECT_EQ(Md5Of<octomap_msgs::Octomap>(), "9a45536b45c5e409cd49f04bb2d9999f");
+  EXPECT_EQ(Md5Of<octomap_msgs::OctomapWithPose>(), "20b380aca6a508a657e95526cddaf618");
+}
+
+TEST(MessageMd5, MapMessageTypesAreNamedAsUpstream) {
+  EXPECT_STREQ(ros::message_traits::DataType<grid_map_msgs::GridMap>::value(), "grid_map_msgs/GridMap");
+  EXPECT_STREQ(ros::message_traits::DataType<octomap_msgs::Octomap>::value(), "octomap_msgs/Octomap");
+}
+
+TEST(Messages, SpeedLimitsCarriesStatusAndSourceConstants) {
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimits::STATUS_OK, 0);
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimits::STATUS_DEGRADED, 1);
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimits::STATUS_FAILSAFE, 2);
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimit::SOURCE_DATABASE, 0);
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimit::SOURCE_SIMULATION, 1);
+  EXPECT_EQ(terrain_speed_arbiter::SpeedLimit::SOURCE_FALLBACK, 2);
+  terrain_speed_arbiter::SpeedLimits limits;
+  limits.limits.resize(4);
+  limits.profile_s = {0.0, 1.0};
+  limits.profile_speed = {3.0, 2.5};
+  // Round trip through the wire format keeps every field.
+  const uint32_t size = ros::serialization::serializationLength(limits);
+  std::vector<uint8_t> buffer(size);
+  ros::serialization::OStream out(buffer.data(), size);
+  ros::serialization::serialize(out, limits);
+  terrain_speed_arbiter::SpeedLimits decoded;
+  ros::serialization::IStream in(buffer.data(), size);
+  ros::serialization::deserialize(in, decoded);
+  EXPECT_EQ(decoded.limits.size(), 4u);
+  EXPECT_EQ(decoded.profile_speed, limits.profile_speed);
+}
+
+TEST(Messages, SetModeServiceHasRequestAndResponse) {
+  terrain_speed_arbiter::SetMode service;
+  service.request.mode = "patrol";
+  service.response.success = false;
+  service.response.message = "unknown";
+  EXPECT_EQ(service.request.mode, "patrol");
+  EXPECT_FALSE(ros::service_traits::md5sum<terrain_speed_arbiter::SetMode>() == std::string());
+}
