@@ -1,0 +1,157 @@
+// The acceleration database of the paper (PAPER.md, Fig. 6): the maximum vertical chassis
+// acceleration a_max [m/s^2] (gravity excluded) expected on a random road of roughness S(Omega0) at a
+// speed, from many simulated road pairs per roughness level. This header holds the data, its file
+// form (YAML, human-readable) and the lookup; database_builder.h fills it by simulation.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+
+namespace tsa {
+
+/// Which statistic of the per-road a_max a lookup returns.
+enum class AccelStatistic {
+  kMean,            ///< mean over the roads of a cell (the paper's choice)
+  kMeanPlusKSigma,  ///< mean + k * standard deviation (k from AccelLookupOptions)
+  kP90,             ///< 90th percentile over the roads
+  kMax,             ///< largest a_max over the roads
+};
+
+/// "mean", "mean+ksigma", "p90", "max".
+std::string ToString(AccelStatistic statistic);
+/// Parses the names of ToString; false on anything else.
+bool ParseAccelStatistic(const std::string& name, AccelStatistic* statistic);
+
+/// One (roughness level, speed) cell: statistics of a_max over the level's road pairs at that speed.
+struct AccelCell {
+  std::vector<double> a_max_per_road_mps2;  ///< dim roads: a_max of each road [m/s^2], NaN where the run failed
+  double mean_mps2 = std::numeric_limits<double>::quiet_NaN();    ///< mean over successful runs [m/s^2]
+  double stddev_mps2 = std::numeric_limits<double>::quiet_NaN();  ///< sample standard deviation [m/s^2]
+  double max_mps2 = std::numeric_limits<double>::quiet_NaN();     ///< largest a_max [m/s^2]
+  double p90_mps2 = std::numeric_limits<double>::quiet_NaN();     ///< 90th percentile (linear interpolation) [m/s^2]
+  int failed_runs = 0;                       ///< runs whose simulation failed (never averaged in)
+  std::vector<std::string> failure_reasons;  ///< one per failed run, in road order
+
+  /// Number of roads simulated (successful + failed).
+  int runs() const { return static_cast<int>(a_max_per_road_mps2.size()); }
+  /// Fills mean/stddev/max/p90/failed_runs from a_max_per_road_mps2.
+  void ComputeStatistics();
+};
+
+/// Straight line a(V) = intercept + slope * V fitted to a level's cell means by the minimax
+/// (Chebyshev) criterion, the paper's "min-max fitting": the line with the smallest largest residual.
+struct LevelFit {
+  double intercept_mps2 = std::numeric_limits<double>::quiet_NaN();          ///< [m/s^2]
+  double slope_mps2_per_mps = std::numeric_limits<double>::quiet_NaN();      ///< [(m/s^2) / (m/s)]
+  double max_abs_residual_mps2 = std::numeric_limits<double>::quiet_NaN();   ///< [m/s^2]
+};
+
+/// Minimax straight-line fit through (x_i, y_i); needs >= 2 points with distinct x (throws otherwise).
+LevelFit FitMinimaxLine(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Where the database came from: enough to rebuild any cell and to refuse it for another vehicle.
+struct AccelDatabaseProvenance {
+  int format_version = 1;            ///< file format version this code reads and writes
+  std::string vehicle_name;          ///< name field of the vehicle file
+  std::string vehicle_sha256;        ///< CanonicalYamlSha256 of the vehicle file (64 hex digits)
+  std::string tool_version;          ///< package version of the tool that built it
+  std::string build_date_utc;        ///< ISO 8601 UTC time of the build
+  std::uint64_t base_seed = 0;       ///< every road's seed derives from (base_seed, level index, road index)
+  int roads_per_level = 0;           ///< road pairs per roughness level, the same at every speed
+  YAML::Node generator;              ///< road generator settings (map), written verbatim
+  YAML::Node simulator;              ///< simulator settings (map), written verbatim
+  std::string shard = "all";         ///< "all" for a full build, "i/N" for one slice of a sharded build
+};
+
+/// Options of a lookup.
+struct AccelLookupOptions {
+  AccelStatistic statistic = AccelStatistic::kMean;  ///< which statistic to interpolate
+  double k_sigma = 1.0;                               ///< k of kMeanPlusKSigma, >= 0
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Result of Lookup.
+struct AccelLookupResult {
+  Status status;                                            ///< failure outside the grid or on a failed cell
+  double a_mps2 = std::numeric_limits<double>::quiet_NaN();  ///< interpolated statistic [m/s^2]
+};
+
+/// Result of MaxSpeedWithin.
+struct SpeedForLimitResult {
+  Status status;            ///< failure when the roughness is outside the grid or a needed cell failed
+  double speed_mps = 0.0;   ///< highest speed with a(v) <= limit for every v up to it [m/s]; 0 when none
+  bool at_grid_top = false;  ///< true when the limit is not reached below the top grid speed
+};
+
+/// The database: levels of S(Omega0) [1e-6 m^3] x speeds [m/s], cells level-major.
+class AccelDatabase {
+ public:
+  AccelDatabase() = default;
+  /// Validates everything (increasing positive grids, one cell per level and speed, every cell with
+  /// the same number of roads, finite statistics on complete cells); throws std::invalid_argument.
+  AccelDatabase(AccelDatabaseProvenance provenance, std::vector<double> levels_s0, std::vector<double> speeds_mps,
+                std::vector<AccelCell> cells);
+
+  const AccelDatabaseProvenance& provenance() const { return provenance_; }
+  const std::vector<double>& levels_s0() const { return levels_s0_; }
+  const std::vector<double>& speeds_mps() const { return speeds_mps_; }
+  const AccelCell& cell(std::size_t level, std::size_t speed) const { return cells_[level * speeds_mps_.size() + speed]; }
+  const std::vector<AccelCell>& cells() const { return cells_; }
+  /// Minimax line fit of the cell means of one level in speed.
+  const LevelFit& level_fit(std::size_t level) const { return fits_[level]; }
+  bool empty() const { return cells_.empty(); }
+
+  /// a(V, S0): linear in speed, linear in log S0. Below the smallest S0 the smallest level is used;
+  /// below the lowest speed the lowest speed's cell is used (a_max grows with speed: conservative).
+  /// Above the largest S0 or the top speed, a NaN/negative input, or a needed cell with failed runs:
+  /// a failed status (the caller must treat the speed as unsafe); never an extrapolated number.
+  AccelLookupResult Lookup(double speed_mps, double s0, const AccelLookupOptions& options = {}) const;
+
+  /// Highest speed V such that a(v, S0) <= accel_limit_mps2 for every grid-interpolated v <= V
+  /// (the first crossing from below). Used for the decision's first guess.
+  SpeedForLimitResult MaxSpeedWithin(double accel_limit_mps2, double s0, const AccelLookupOptions& options = {}) const;
+
+  /// Cells where the mean decreases with speed or with roughness ("level i speed j: ..."), for reports.
+  std::vector<std::string> MonotonicityViolations() const;
+
+ private:
+  double Statistic(const AccelCell& cell, const AccelLookupOptions& options) const;
+
+  AccelDatabaseProvenance provenance_;
+  std::vector<double> levels_s0_;
+  std::vector<double> speeds_mps_;
+  std::vector<AccelCell> cells_;
+  std::vector<LevelFit> fits_;
+};
+
+/// What loading checks beyond the file's own consistency.
+struct AccelDatabaseLoadOptions {
+  std::string expected_vehicle_sha256;  ///< empty: accept any vehicle; else must match
+  bool allow_other_vehicle = false;     ///< true: a mismatching vehicle is accepted with a note in the status
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Result of loading a database.
+struct AccelDatabaseLoadResult {
+  Status status;           ///< failure with the reason (field, value) on anything malformed
+  AccelDatabase database;  ///< valid only when status.ok
+};
+
+/// Parses database YAML text; never throws on malformed content.
+AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const AccelDatabaseLoadOptions& options = {});
+/// Reads and parses a database file.
+AccelDatabaseLoadResult LoadAccelDatabase(const std::string& path, const AccelDatabaseLoadOptions& options = {});
+/// Renders the database as YAML text (numbers with 17 significant digits: a round trip is exact).
+std::string AccelDatabaseToYaml(const AccelDatabase& database);
+/// Writes AccelDatabaseToYaml to a file; throws std::runtime_error when it cannot be written.
+void SaveAccelDatabase(const std::string& path, const AccelDatabase& database);
+
+}  // namespace tsa
