@@ -1,0 +1,63 @@
+// Builds the acceleration database by simulation (PAPER.md, section 3.1): for every roughness level,
+// N random road pairs, each driven at every grid speed; a_max per road recorded, cells summarised.
+// The road generator and the simulator are injected, so the builder is tested on its own and any
+// vehicle model can fill it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/database/accel_database.h"
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+namespace tsa {
+
+/// The grid and the work split of a build.
+struct DatabaseGridOptions {
+  std::vector<double> levels_s0;                            ///< S(Omega0) levels [1e-6 m^3], strictly increasing, > 0
+  std::vector<double> speeds_mps = {1, 2, 3, 4, 5, 6, 7, 8, 9};  ///< speeds [m/s], strictly increasing, > 0
+  int roads_per_level = 10;                                 ///< road pairs per level, >= 1, the same at every speed
+  std::uint64_t base_seed = 20090101;                       ///< with (level S0, road index) gives every road's seed
+  int jobs = 1;                                             ///< worker threads, >= 1 (the result does not depend on it)
+  int shard_index = 0;                                      ///< this slice, 0 <= shard_index < shard_count
+  int shard_count = 1;                                      ///< number of slices; level l belongs to slice l % shard_count
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Outcome of driving one road at one speed.
+struct RoadRun {
+  Status status;                                              ///< failed runs are recorded with this reason
+  double a_max_mps2 = std::numeric_limits<double>::quiet_NaN();  ///< max |vertical CoM acceleration| [m/s^2]
+};
+
+/// Makes the road pair of a level for a seed. Called from several threads at once: must be pure.
+using RoadGenerator = std::function<TrackProfiles(double s0, std::uint64_t seed)>;
+/// Drives a road at a speed. Each worker thread gets its own from a RoadRunnerFactory, so it may keep
+/// scratch space between calls.
+using RoadRunner = std::function<RoadRun(const TrackProfiles& road, double speed_mps)>;
+using RoadRunnerFactory = std::function<RoadRunner()>;
+
+/// Seed of road `road_index` of the level with roughness `level_s0`: a SplitMix64 mix of the base seed,
+/// the bits of level_s0 and the road index, so a cell can be rebuilt alone, whatever the grid, the
+/// number of threads or the shard.
+std::uint64_t RoadSeed(std::uint64_t base_seed, double level_s0, int road_index);
+
+/// Level indices of one shard (l with l % shard_count == shard_index), in increasing order.
+std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count);
+
+/// Builds the shard's levels. `provenance` supplies vehicle, tool, generator and simulator fields; the
+/// builder sets base_seed, roads_per_level and shard. Throws std::invalid_argument on invalid options.
+/// A simulation that fails or throws is recorded as a failed run with its reason, never dropped.
+AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,
+                                 const RoadGenerator& generator, const RoadRunnerFactory& runner_factory);
+
+/// Joins the slices of a sharded build into one database. Throws std::invalid_argument unless the shards
+/// agree on everything but their levels (vehicle, seed, roads, speeds, generator, simulator, tool) and
+/// together hold every slice i/N exactly once.
+AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards);
+
+}  // namespace tsa
