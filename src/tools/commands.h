@@ -16,5 +16,9 @@ struct Command {
   const char* flags;  ///< space-separated names of the options that take no value (besides --help)
 };
 
+// database_commands.cpp
+int RunDbQuery(const CommandLine& args);
+int RunDbMerge(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa

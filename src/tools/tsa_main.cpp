@@ -21,6 +21,11 @@ const Command kCommands[] = {
        return 0;
      },
      ""},
+    {"db-query", "look up a_max in an acceleration database (and the highest speed within a limit)",
+     "tsa db-query --db FILE --s0 X [--speed V] [--limit A_MPS2] [--stat mean|mean+ksigma|p90|max] [--k-sigma K]",
+     RunDbQuery, ""},
+    {"db-merge", "join the shards of a sharded database build into one file",
+     "tsa db-merge --out FILE SHARD.yaml...", RunDbMerge, ""},
 };
 
 void PrintOverview(std::ostream& out) {
