@@ -1,0 +1,20 @@
+# Operation modes of terrain_speed_arbiter (PAPER.md, Table 3). Modes are data: add an entry to add a
+# mode. accel_limit_g is the limit on the chassis' vertical acceleration (gravity excluded) in units of
+# g = 9.80665 m/s^2; speed_cap_mps caps the mode's speed (the vehicle's speed_limit caps every mode).
+modes:
+  - name: patrol
+    description: slow
+    accel_limit_g: 0.8
+    speed_cap_mps: 3.0
+  - name: driving
+    description: middle
+    accel_limit_g: 1.4
+    speed_cap_mps: 6.0
+  - name: attack
+    description: high
+    accel_limit_g: 2.0
+    speed_cap_mps: 9.0
+  - name: retreat
+    description: very high
+    accel_limit_g: 2.5
+    speed_cap_mps: 9.0
