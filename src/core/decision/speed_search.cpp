@@ -1,0 +1,142 @@
+#include "terrain_speed_arbiter/core/decision/speed_search.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+
+bool SpeedSearchOptions::IsValid(std::string* why) const {
+  if (!(std::isfinite(min_speed_mps) && min_speed_mps > 0.0)) return Invalid(why, "min_speed_mps must be finite and > 0");
+  if (!(std::isfinite(tolerance_mps2) && tolerance_mps2 > 0.0)) return Invalid(why, "tolerance_mps2 must be finite and > 0");
+  if (!(std::isfinite(speed_resolution_mps) && speed_resolution_mps > 0.0)) {
+    return Invalid(why, "speed_resolution_mps must be finite and > 0");
+  }
+  if (max_evaluations < 2) return Invalid(why, "max_evaluations must be >= 2, got " + std::to_string(max_evaluations));
+  if (!(time_budget_s > 0.0)) return Invalid(why, "time_budget_s must be > 0");
+  return true;
+}
+
+SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_cap_mps, const AccelAtSpeed& accel,
+                              const SpeedSearchOptions& options, const std::function<double()>& now_s) {
+  RequireValid(options, "SearchSpeed options");
+  RequirePositive(a_lim_mps2, "SearchSpeed a_lim_mps2");
+  RequirePositive(v_cap_mps, "SearchSpeed v_cap_mps");
+  Require(v_cap_mps >= options.min_speed_mps, "SearchSpeed v_cap_mps", ">= min_speed_mps " + DescribeValue(options.min_speed_mps), v_cap_mps);
+  Require(static_cast<bool>(accel), "SearchSpeed accel", "an a_max evaluator", "an empty function");
+
+  const auto steady_now = [] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  };
+  const std::function<double()> clock = now_s ? now_s : std::function<double()>(steady_now);
+  const double start_s = clock();
+  double longest_evaluation_s = 0.0;
+
+  SpeedSearchResult result;
+  result.a_lim_mps2 = a_lim_mps2;
+  const double v_min = options.min_speed_mps;
+  // Bracket: highest evaluated speed within the limit, lowest evaluated speed above it.
+  double safe_v = std::numeric_limits<double>::quiet_NaN(), safe_a = safe_v;
+  double unsafe_v = std::numeric_limits<double>::quiet_NaN();
+
+  auto evaluate = [&](double v) -> bool {
+    const double before_s = clock();
+    const AccelSample sample = accel(v);
+    longest_evaluation_s = std::max(longest_evaluation_s, clock() - before_s);
+    ++result.evaluations;
+    result.speeds_mps.push_back(v);
+    result.accels_mps2.push_back(sample.a_max_mps2);
+    if (result.evaluations == 1) {
+      result.v1_mps = v;
+      result.a1_mps2 = sample.a_max_mps2;
+    } else if (result.evaluations == 2) {
+      result.v2_mps = v;
+      result.a2_mps2 = sample.a_max_mps2;
+    }
+    if (!sample.status.ok || !std::isfinite(sample.a_max_mps2)) {
+      result.status = Status::Failure("a_max at " + DescribeValue(v) + " m/s: " +
+                                      (sample.status.ok ? std::string("not finite") : sample.status.reason));
+      return false;
+    }
+    if (sample.a_max_mps2 <= a_lim_mps2) {
+      if (!(v <= safe_v)) {
+        safe_v = v;
+        safe_a = sample.a_max_mps2;
+      }
+    } else if (!(v >= unsafe_v)) {
+      unsafe_v = v;
+    }
+    return true;
+  };
+  auto finish = [&](bool converged, const std::string& note) {
+    result.converged = converged;
+    if (std::isnan(safe_v)) {
+      result.v_det_mps = 0.0;
+      result.a_max_mps2 = std::numeric_limits<double>::quiet_NaN();
+    } else {
+      result.v_det_mps = safe_v;
+      result.a_max_mps2 = safe_a;
+    }
+    result.status = Status::Ok(note);
+    return result;
+  };
+
+  if (!evaluate(std::clamp(std::isfinite(v1_guess_mps) ? v1_guess_mps : v_min, v_min, v_cap_mps))) return result;
+  while (true) {
+    const double v_last = result.speeds_mps.back(), a_last = result.accels_mps2.back();
+    if (a_last <= a_lim_mps2 && a_last >= a_lim_mps2 - options.tolerance_mps2 && v_last == safe_v) {
+      return finish(true, "within tolerance of the limit");
+    }
+    if (safe_v == v_cap_mps) return finish(true, "within the limit at the speed cap");
+    if (unsafe_v == v_min) return finish(true, "limit exceeded at the lowest speed: cannot traverse");
+    const double low = std::isnan(safe_v) ? v_min : safe_v;
+    const double high = std::isnan(unsafe_v) ? v_cap_mps : unsafe_v;
+    if (!std::isnan(safe_v) && !std::isnan(unsafe_v) && unsafe_v - safe_v < options.speed_resolution_mps) {
+      return finish(true, "bracket narrower than the speed resolution");
+    }
+    if (result.evaluations >= options.max_evaluations) {
+      return finish(false, "evaluation budget spent; highest safe speed found is used");
+    }
+    if (clock() - start_s + longest_evaluation_s > options.time_budget_s) {
+      result.deadline_hit = true;
+      if (std::isnan(safe_v)) {
+        result.status = Status::Failure("time budget spent before any speed within the limit was found");
+        result.v_det_mps = 0.0;
+        return result;
+      }
+      return finish(false, "time budget spent; highest safe speed found is used");
+    }
+
+    // Next speed: the secant through the last two points (the paper's interpolation), or for the
+    // second point the proportional guess a ~ V; clamped to [v_min, v_cap]. It must fall strictly inside
+    // the bracket, else bisect (both ends known) or try the open end (v_min or v_cap).
+    double next = std::numeric_limits<double>::quiet_NaN();
+    const std::size_t n = result.speeds_mps.size();
+    if (n >= 2) {
+      const double v_a = result.speeds_mps[n - 2], a_a = result.accels_mps2[n - 2];
+      if (a_last != a_a) next = v_last + (a_lim_mps2 - a_last) * (v_last - v_a) / (a_last - a_a);
+    } else if (a_last > 0.0) {
+      next = v_last * a_lim_mps2 / a_last;
+    } else {
+      next = v_cap_mps;
+    }
+    if (std::isfinite(next)) next = std::clamp(next, v_min, v_cap_mps);
+    const bool low_open = std::isnan(safe_v), high_open = std::isnan(unsafe_v);
+    const bool inside = std::isfinite(next) && (low_open ? next >= low : next > low) && (high_open ? next <= high : next < high);
+    const bool already_tried = std::find(result.speeds_mps.begin(), result.speeds_mps.end(), next) != result.speeds_mps.end();
+    if (!inside || already_tried) {
+      if (!low_open && !high_open) {
+        next = 0.5 * (low + high);
+      } else if (low_open) {
+        next = v_min;
+      } else {
+        next = v_cap_mps;
+      }
+    }
+    if (!evaluate(next)) return result;
+  }
+}
+
+}  // namespace tsa
