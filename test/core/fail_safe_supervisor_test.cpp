@@ -1,0 +1,154 @@
+#include "terrain_speed_arbiter/core/decision/fail_safe_supervisor.h"
+
+#include <gtest/gtest.h>
+
+namespace tsa {
+namespace {
+
+FailSafeOptions Options() {
+  FailSafeOptions options;
+  options.map_timeout_s = 1.0;
+  options.path_timeout_s = 2.0;
+  options.decision_timeout_s = 2.0;
+  options.fallback_speed_mps = 0.0;
+  options.governor.hold_time_s = 0.0;
+  options.governor.rise_rate_mps2 = 100.0;
+  return options;
+}
+
+bool Says(const SupervisorOutput& out, const std::string& part) { return out.reason.find(part) != std::string::npos; }
+
+// A supervisor with fresh inputs at t = 10 s and a decision of 6 m/s.
+FailSafeSupervisor Running() {
+  FailSafeSupervisor supervisor(Options());
+  EXPECT_TRUE(supervisor.MapReceived(10.0, 10.0).ok);
+  EXPECT_TRUE(supervisor.PathReceived(10.0, 10.0).ok);
+  supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 10.0);
+  supervisor.Step(10.0, Status::Ok(), Status::Ok());
+  return supervisor;
+}
+
+TEST(FailSafeSupervisor, BeforeAnyInputItCommandsTheFallback) {
+  FailSafeSupervisor supervisor(Options());
+  const auto out = supervisor.Step(1.0, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(out.commanded_speed_mps, 0.0);
+  EXPECT_TRUE(Says(out, "map: no valid data"));
+}
+
+TEST(FailSafeSupervisor, FreshInputsCommandTheDecision) {
+  FailSafeSupervisor supervisor = Running();
+  const auto out = supervisor.Step(10.5, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kOk);
+  EXPECT_DOUBLE_EQ(out.commanded_speed_mps, 6.0);
+  EXPECT_TRUE(out.reason.empty());
+}
+
+TEST(FailSafeSupervisor, EachFaultFallsBackAtOnceWithItsReason) {
+  struct Fault {
+    const char* name;
+    double now_s;
+    Status database;
+    Status tf;
+    const char* reason;
+  };
+  const Fault faults[] = {
+      {"stale map", 11.5, Status::Ok(), Status::Ok(), "map: last received"},
+      {"database", 10.5, Status::Failure("cannot open database file"), Status::Ok(), "database: cannot open"},
+      {"tf", 10.5, Status::Ok(), Status::Failure("no transform map -> base_link"), "tf: no transform"},
+  };
+  for (const Fault& fault : faults) {
+    FailSafeSupervisor supervisor = Running();
+    const auto out = supervisor.Step(fault.now_s, fault.database, fault.tf);
+    EXPECT_EQ(out.status, ArbiterStatus::kFailsafe) << fault.name;
+    EXPECT_DOUBLE_EQ(out.commanded_speed_mps, 0.0) << fault.name;
+    EXPECT_TRUE(Says(out, fault.reason)) << fault.name << ": " << out.reason;
+  }
+}
+
+TEST(FailSafeSupervisor, StalePathAloneFallsBack) {
+  FailSafeSupervisor supervisor = Running();
+  ASSERT_TRUE(supervisor.MapReceived(12.4, 12.4).ok);
+  const auto out = supervisor.Step(12.5, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_TRUE(Says(out, "path: last received")) << out.reason;
+}
+
+TEST(FailSafeSupervisor, AFutureStampedMapIsNotFresh) {
+  FailSafeSupervisor supervisor(Options());
+  EXPECT_FALSE(supervisor.MapReceived(50.0, 10.0).ok);
+  EXPECT_TRUE(supervisor.PathReceived(10.0, 10.0).ok);
+  supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 10.0);
+  EXPECT_EQ(supervisor.Step(10.1, Status::Ok(), Status::Ok()).status, ArbiterStatus::kFailsafe);
+}
+
+TEST(FailSafeSupervisor, FailedOrLateDecisionsFallBack) {
+  FailSafeSupervisor failed = Running();
+  failed.DecisionMade(Status::Failure("simulation diverged"), 6.0, false, "", 10.2);
+  const auto out = failed.Step(10.3, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_TRUE(Says(out, "simulation diverged"));
+
+  FailSafeSupervisor late = Running();
+  for (double t = 10.5; t <= 12.6; t += 0.5) {  // inputs stay fresh, no new decision
+    ASSERT_TRUE(late.MapReceived(t, t).ok);
+    ASSERT_TRUE(late.PathReceived(t, t).ok);
+  }
+  const auto late_out = late.Step(12.6, Status::Ok(), Status::Ok());
+  EXPECT_EQ(late_out.status, ArbiterStatus::kFailsafe);
+  EXPECT_TRUE(Says(late_out, "last decision")) << late_out.reason;
+}
+
+TEST(FailSafeSupervisor, DegradedDecisionStandsWithItsNote) {
+  FailSafeSupervisor supervisor = Running();
+  supervisor.DecisionMade(Status::Ok(), 4.0, true, "verification over budget: database answer with margin", 10.2);
+  const auto out = supervisor.Step(10.3, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kDegraded);
+  EXPECT_DOUBLE_EQ(out.commanded_speed_mps, 4.0);
+  EXPECT_TRUE(Says(out, "verification over budget"));
+}
+
+TEST(FailSafeSupervisor, BadInputNeverRaisesTheSpeedEvenWithAHigherFallback) {
+  FailSafeOptions options = Options();
+  options.fallback_speed_mps = 2.0;
+  FailSafeSupervisor supervisor(options);
+  ASSERT_TRUE(supervisor.MapReceived(10.0, 10.0).ok);
+  ASSERT_TRUE(supervisor.PathReceived(10.0, 10.0).ok);
+  supervisor.DecisionMade(Status::Ok(), 0.5, false, "", 10.0);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.1, Status::Ok(), Status::Ok()).commanded_speed_mps, 0.5);
+  const auto stale = supervisor.Step(11.5, Status::Ok(), Status::Ok());
+  EXPECT_EQ(stale.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(stale.commanded_speed_mps, 0.5);  // not the 2 m/s fallback
+  EXPECT_DOUBLE_EQ(supervisor.Step(20.0, Status::Ok(), Status::Ok()).commanded_speed_mps, 0.5);
+}
+
+TEST(FailSafeSupervisor, RecoveryRisesOnlyAfterTheHold) {
+  FailSafeOptions options = Options();
+  options.governor.hold_time_s = 1.0;
+  options.governor.rise_rate_mps2 = 2.0;
+  FailSafeSupervisor supervisor(options);
+  double speed = 0.0;
+  for (double t = 10.0; t <= 14.01; t += 0.1) {
+    ASSERT_TRUE(supervisor.MapReceived(t, t).ok);
+    ASSERT_TRUE(supervisor.PathReceived(t, t).ok);
+    supervisor.DecisionMade(Status::Ok(), 6.0, false, "", t);
+    const double commanded = supervisor.Step(t, Status::Ok(), Status::Ok()).commanded_speed_mps;
+    EXPECT_GE(commanded, speed - 1e-12);            // monotone rise
+    EXPECT_LE(commanded - speed, 2.0 * 0.1 + 1e-9);  // at most the rise rate
+    if (t < 11.0 - 1e-9) EXPECT_DOUBLE_EQ(commanded, 0.0);  // held for a second
+    speed = commanded;
+  }
+  EXPECT_NEAR(speed, 6.0, 1e-9);
+}
+
+TEST(FailSafeSupervisor, RejectsInvalidOptions) {
+  FailSafeOptions options = Options();
+  options.map_timeout_s = 0.0;
+  EXPECT_THROW(FailSafeSupervisor{options}, std::invalid_argument);
+  options = Options();
+  options.fallback_speed_mps = -1.0;
+  EXPECT_THROW(FailSafeSupervisor{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tsa
