@@ -1,0 +1,316 @@
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A polyline with its cumulative arc length, evaluated at any s in [0, length].
+class Polyline {
+ public:
+  explicit Polyline(std::vector<Eigen::Vector2d> points) : points_(std::move(points)), s_m_(points_.size(), 0.0) {
+    for (std::size_t i = 1; i < points_.size(); ++i) s_m_[i] = s_m_[i - 1] + (points_[i] - points_[i - 1]).norm();
+  }
+  double length_m() const { return s_m_.back(); }
+
+  // Segment index i such that s lies in [s_i, s_{i+1}].
+  std::size_t SegmentAt(double s) const {
+    const auto upper = std::upper_bound(s_m_.begin(), s_m_.end(), s);
+    const std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(upper - s_m_.begin(), 1)) - 1;
+    return std::min(i, points_.size() - 2);
+  }
+  Eigen::Vector2d PointAt(double s) const {
+    s = std::clamp(s, 0.0, length_m());
+    const std::size_t i = SegmentAt(s);
+    const double length = s_m_[i + 1] - s_m_[i];
+    const double t = length > 0.0 ? (s - s_m_[i]) / length : 0.0;
+    return points_[i] + t * (points_[i + 1] - points_[i]);
+  }
+  Eigen::Vector2d SegmentDirection(double s) const {
+    const std::size_t i = SegmentAt(std::clamp(s, 0.0, length_m()));
+    return (points_[i + 1] - points_[i]).normalized();
+  }
+  // Arc length of the point of the polyline nearest `p`.
+  double NearestS(const Eigen::Vector2d& p) const {
+    double best_distance2 = std::numeric_limits<double>::infinity();
+    double best_s = 0.0;
+    for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
+      const Eigen::Vector2d d = points_[i + 1] - points_[i];
+      const double t = std::clamp((p - points_[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      const double distance2 = (points_[i] + t * d - p).squaredNorm();
+      if (distance2 < best_distance2) {
+        best_distance2 = distance2;
+        best_s = s_m_[i] + t * (s_m_[i + 1] - s_m_[i]);
+      }
+    }
+    return best_s;
+  }
+
+ private:
+  std::vector<Eigen::Vector2d> points_;
+  std::vector<double> s_m_;
+};
+
+// Fills unknown runs bracketed by known samples whose span is at most max_gap; records the others.
+void FillGaps(std::vector<double>* z, Track track, const TrackProfiles& profiles, double max_gap_m,
+              TrackExtractionResult* result) {
+  const std::size_t n = z->size();
+  std::size_t i = 0;
+  while (i < n) {
+    if (std::isfinite((*z)[i])) {
+      ++i;
+      continue;
+    }
+    const std::size_t first = i;
+    while (i < n && !std::isfinite((*z)[i])) ++i;
+    const std::size_t last = i - 1;
+    const bool bracketed = first > 0 && i < n;
+    const double span_m = static_cast<double>(last - first + 2) * profiles.ds_m;
+    if (bracketed && span_m <= max_gap_m * (1.0 + 1e-9)) {
+      const double z0 = (*z)[first - 1];
+      const double z1 = (*z)[i];
+      const double steps = static_cast<double>(last - first + 2);
+      for (std::size_t k = first; k <= last; ++k) {
+        (*z)[k] = z0 + (z1 - z0) * static_cast<double>(k - first + 1) / steps;
+      }
+      result->filled_samples += last - first + 1;
+    } else {
+      result->unknown_stretches.push_back({track, profiles.s_m(first), profiles.s_m(last), last - first + 1});
+    }
+  }
+}
+
+std::string Trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
+}
+
+}  // namespace
+
+bool TrackExtractionOptions::IsValid(std::string* why) const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!positive(track_width_m)) return Invalid(why, "track_width_m must be finite and > 0, got " + DescribeValue(track_width_m));
+  if (!non_negative(ds_m)) return Invalid(why, "ds_m must be finite and >= 0 (0 = automatic), got " + DescribeValue(ds_m));
+  if (!positive(min_auto_ds_m)) return Invalid(why, "min_auto_ds_m must be finite and > 0, got " + DescribeValue(min_auto_ds_m));
+  if (!positive(preview_length_m)) {
+    return Invalid(why, "preview_length_m must be finite and > 0, got " + DescribeValue(preview_length_m));
+  }
+  if (!non_negative(max_gap_m)) return Invalid(why, "max_gap_m must be finite and >= 0, got " + DescribeValue(max_gap_m));
+  if (!positive(heading_half_window_m)) {
+    return Invalid(why, "heading_half_window_m must be finite and > 0, got " + DescribeValue(heading_half_window_m));
+  }
+  if (!non_negative(duplicate_tolerance_m)) {
+    return Invalid(why, "duplicate_tolerance_m must be finite and >= 0, got " + DescribeValue(duplicate_tolerance_m));
+  }
+  const auto footprint = [](double v) { return std::isfinite(v) && v >= 0.0 && v <= HeightGrid::kMaxFootprintHalfSize_m; };
+  if (!footprint(footprint_half_length_m) || !footprint(footprint_half_width_m)) {
+    return Invalid(why, "footprint half sizes must be in [0, " + DescribeValue(HeightGrid::kMaxFootprintHalfSize_m) +
+                            "] m, got " + DescribeValue(footprint_half_length_m) + " x " +
+                            DescribeValue(footprint_half_width_m));
+  }
+  if (ds_m > 0.0 && ds_m > preview_length_m) {
+    return Invalid(why, "ds_m (" + DescribeValue(ds_m) + ") must not exceed preview_length_m (" +
+                            DescribeValue(preview_length_m) + ")");
+  }
+  return true;
+}
+
+TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::vector<Eigen::Vector2d>& path_xy_m,
+                                           const TrackExtractionOptions& options,
+                                           const Eigen::Vector2d* vehicle_xy_m) {
+  RequireValid(options, "TrackExtractionOptions");
+  TrackExtractionResult result;
+  if (grid.empty()) {
+    result.status = Status::Failure("the height grid is empty");
+    return result;
+  }
+  if (path_xy_m.empty()) {
+    result.status = Status::Failure("the path is empty");
+    return result;
+  }
+  if (vehicle_xy_m != nullptr && !vehicle_xy_m->allFinite()) {
+    result.status = Status::Failure("the vehicle position is not finite");
+    return result;
+  }
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(path_xy_m.size());
+  for (std::size_t i = 0; i < path_xy_m.size(); ++i) {
+    const Eigen::Vector2d& p = path_xy_m[i];
+    if (!p.allFinite()) {
+      result.status = Status::Failure("path point " + std::to_string(i) + " is not finite (" + DescribeValue(p.x()) +
+                                      ", " + DescribeValue(p.y()) + ")");
+      return result;
+    }
+    if (!points.empty() && (p - points.back()).norm() <= options.duplicate_tolerance_m) {
+      ++result.merged_duplicates;
+      continue;
+    }
+    points.push_back(p);
+  }
+  if (points.size() < 2) {
+    result.status = Status::Failure(
+        path_xy_m.size() == 1 ? std::string("the path has a single pose; at least two distinct points are needed")
+                              : "the path's " + std::to_string(path_xy_m.size()) +
+                                    " poses are all at one point; at least two distinct points are needed");
+    return result;
+  }
+  const Polyline line(std::move(points));
+  result.path_length_m = line.length_m();
+  result.s_vehicle_m = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
+
+  const double ds = options.ds_m > 0.0 ? options.ds_m : std::max(0.5 * grid.resolution_m(), options.min_auto_ds_m);
+  const double ahead_m = line.length_m() - result.s_vehicle_m;
+  const double covered_m = std::min(options.preview_length_m, ahead_m);
+  const double steps = std::floor(covered_m / ds + 1e-9);
+  if (steps < 1.0) {
+    result.status = Status::Failure("only " + DescribeValue(ahead_m) + " m of path lies ahead of the vehicle, less than ds = " +
+                                    DescribeValue(ds) + " m");
+    return result;
+  }
+  const std::size_t n = static_cast<std::size_t>(steps) + 1;
+  TrackProfiles& profiles = result.profiles;
+  profiles.s_start_m = result.s_vehicle_m;
+  profiles.ds_m = ds;
+  profiles.z_left_m.assign(n, kNaN);
+  profiles.z_right_m.assign(n, kNaN);
+
+  const double half_track = 0.5 * options.track_width_m;
+  const double h = options.heading_half_window_m;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = profiles.s_m(k);
+    const Eigen::Vector2d p = line.PointAt(s);
+    // The chord stays centred on s (shrinking near the path ends) so that it stays parallel to the
+    // tangent; at the very ends, or where a hairpin brings both chord ends together, the local
+    // segment's direction is the heading.
+    const double half_window = std::min({h, s, line.length_m() - s});
+    Eigen::Vector2d tangent = line.PointAt(s + half_window) - line.PointAt(s - half_window);
+    tangent = tangent.norm() > 1e-6 ? tangent.normalized() : line.SegmentDirection(s);
+    const Eigen::Vector2d left_normal(-tangent.y(), tangent.x());
+    const Eigen::Vector2d left = p + half_track * left_normal;
+    const Eigen::Vector2d right = p - half_track * left_normal;
+    if (options.sampling == TrackSampling::kBilinear) {
+      profiles.z_left_m[k] = grid.Sample(left.x(), left.y());
+      profiles.z_right_m[k] = grid.Sample(right.x(), right.y());
+    } else {
+      const double yaw = std::atan2(tangent.y(), tangent.x());
+      profiles.z_left_m[k] = grid.Footprint(left.x(), left.y(), yaw, options.footprint_half_length_m,
+                                            options.footprint_half_width_m).max_m;
+      profiles.z_right_m[k] = grid.Footprint(right.x(), right.y(), yaw, options.footprint_half_length_m,
+                                             options.footprint_half_width_m).max_m;
+    }
+  }
+
+  FillGaps(&profiles.z_left_m, Track::kLeft, profiles, options.max_gap_m, &result);
+  FillGaps(&profiles.z_right_m, Track::kRight, profiles, options.max_gap_m, &result);
+  result.valid_fraction = profiles.valid_fraction();
+
+  const bool any_known =
+      std::any_of(profiles.z_left_m.begin(), profiles.z_left_m.end(), [](double z) { return std::isfinite(z); }) ||
+      std::any_of(profiles.z_right_m.begin(), profiles.z_right_m.end(), [](double z) { return std::isfinite(z); });
+  if (!any_known) {
+    result.status = Status::Failure("no known height along the tracks: the path lies outside the map (grid x " +
+                                    DescribeValue(grid.origin_x_m()) + " .. " +
+                                    DescribeValue(grid.origin_x_m() + grid.size_x() * grid.resolution_m()) + ", y " +
+                                    DescribeValue(grid.origin_y_m()) + " .. " +
+                                    DescribeValue(grid.origin_y_m() + grid.size_y() * grid.resolution_m()) +
+                                    " m) or over unknown cells only");
+    return result;
+  }
+  std::string note;
+  if (result.merged_duplicates > 0) note += "merged " + std::to_string(result.merged_duplicates) + " duplicate path points; ";
+  if (ahead_m < options.preview_length_m) {
+    note += "the path ends " + DescribeValue(ahead_m) + " m ahead, before the preview length " +
+            DescribeValue(options.preview_length_m) + " m; ";
+  }
+  if (!result.unknown_stretches.empty()) {
+    note += std::to_string(result.unknown_stretches.size()) + " unknown stretches; ";
+  }
+  if (!note.empty()) note.resize(note.size() - 2);
+  result.status = Status::Ok(note);
+  return result;
+}
+
+PathReadResult ParsePathCsv(const std::string& text) {
+  PathReadResult result;
+  std::istringstream in(text);
+  std::string line;
+  std::size_t line_number = 0;
+  bool header_seen = false;
+  while (std::getline(in, line)) {
+    ++line_number;
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::istringstream row(trimmed);
+    std::string cell;
+    while (std::getline(row, cell, ',')) cells.push_back(Trim(cell));
+    const std::string where = "line " + std::to_string(line_number) + ": ";
+    if (!header_seen) {
+      if (cells.size() < 2 || cells[0] != "x" || cells[1] != "y") {
+        result.status = Status::Failure(where + "expected header 'x,y', got '" + trimmed + "'");
+        return result;
+      }
+      header_seen = true;
+      continue;
+    }
+    if (cells.size() < 2) {
+      result.status = Status::Failure(where + "expected at least 2 columns (x,y), got " + std::to_string(cells.size()));
+      return result;
+    }
+    double xy[2];
+    for (int c = 0; c < 2; ++c) {
+      errno = 0;
+      char* end = nullptr;
+      xy[c] = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || end != cells[c].c_str() + cells[c].size() || errno == ERANGE) {
+        result.status = Status::Failure(where + "column " + std::to_string(c + 1) + " is not a number: '" + cells[c] + "'");
+        return result;
+      }
+      if (!std::isfinite(xy[c])) {
+        result.status = Status::Failure(where + "column " + std::to_string(c + 1) + " must be finite, got '" + cells[c] + "'");
+        return result;
+      }
+    }
+    result.path_xy_m.emplace_back(xy[0], xy[1]);
+  }
+  if (!header_seen) {
+    result.status = Status::Failure("no header: expected 'x,y'");
+    return result;
+  }
+  if (result.path_xy_m.empty()) {
+    result.status = Status::Failure("the path file has a header but no points");
+    return result;
+  }
+  result.status = Status::Ok();
+  return result;
+}
+
+PathReadResult ReadPathCsv(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) {
+    PathReadResult result;
+    result.status = Status::Failure("cannot open path file '" + path + "'");
+    return result;
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  PathReadResult result = ParsePathCsv(text.str());
+  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
+  return result;
+}
+
+}  // namespace tsa

@@ -1,0 +1,317 @@
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+namespace tsa {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// z = a + b x + c y on a 0.1 m grid over [-10, 40] x [-20, 20].
+HeightGrid PlaneGrid(double a, double b, double c, double resolution_m = 0.1) {
+  const int nx = static_cast<int>(std::lround(50.0 / resolution_m));
+  const int ny = static_cast<int>(std::lround(40.0 / resolution_m));
+  HeightGrid grid("map", -10.0, -20.0, resolution_m, nx, ny);
+  for (int iy = 0; iy < ny; ++iy) {
+    for (int ix = 0; ix < nx; ++ix) {
+      grid.set_height(ix, iy, static_cast<float>(a + b * grid.CellCenterX(ix) + c * grid.CellCenterY(iy)));
+    }
+  }
+  return grid;
+}
+
+std::vector<Eigen::Vector2d> StraightPath(double length_m, double step_m, double y_m = 0.0) {
+  std::vector<Eigen::Vector2d> path;
+  for (double x = 0.0; x <= length_m + 1e-9; x += step_m) path.emplace_back(x, y_m);
+  return path;
+}
+
+// Arc of radius r centred at (0, r): starts at the origin heading +x and turns left.
+std::vector<Eigen::Vector2d> ArcPath(double radius_m, double length_m, double step_m) {
+  std::vector<Eigen::Vector2d> path;
+  for (double s = 0.0; s <= length_m + 1e-9; s += step_m) {
+    path.emplace_back(radius_m * std::sin(s / radius_m), radius_m - radius_m * std::cos(s / radius_m));
+  }
+  return path;
+}
+
+TEST(ExtractTrackProfiles, LeftTrackIsOnTheLeftOfTheHeading) {
+  // z = y: heading +x, the left track (y = +0.8) is higher.
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 1.0);
+  const auto result = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), TrackExtractionOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  ASSERT_GT(result.profiles.size(), 10u);
+  EXPECT_NEAR(result.profiles.z_left_m[5], 0.8, 1e-5);
+  EXPECT_NEAR(result.profiles.z_right_m[5], -0.8, 1e-5);
+  EXPECT_DOUBLE_EQ(result.valid_fraction, 1.0);
+  EXPECT_TRUE(result.unknown_stretches.empty());
+  // Reversed path: heading -x, the left track is now at y = -0.8.
+  auto reversed = StraightPath(20.0, 1.0);
+  std::reverse(reversed.begin(), reversed.end());
+  const auto back = ExtractTrackProfiles(grid, reversed, TrackExtractionOptions{});
+  ASSERT_TRUE(back.status.ok);
+  EXPECT_NEAR(back.profiles.z_left_m[5], -0.8, 1e-5);
+}
+
+TEST(ExtractTrackProfiles, ResamplesByArcLengthOverThePreview) {
+  const HeightGrid grid = PlaneGrid(0.2, 0.03, 0.0);
+  TrackExtractionOptions options;
+  // Poses at uneven spacing; ds is automatic: half of 0.1 m.
+  std::vector<Eigen::Vector2d> path = {{0.0, 0.0}, {0.3, 0.0}, {7.0, 0.0}, {7.05, 0.0}, {39.0, 0.0}};
+  const auto result = ExtractTrackProfiles(grid, path, options);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_DOUBLE_EQ(result.profiles.ds_m, 0.05);
+  ASSERT_EQ(result.profiles.size(), 601u);  // 30 m / 0.05 m + 1
+  EXPECT_NEAR(result.profiles.length_m(), 30.0, 1e-9);
+  for (std::size_t k = 0; k < result.profiles.size(); k += 37) {
+    EXPECT_NEAR(result.profiles.z_left_m[k], 0.2 + 0.03 * result.profiles.s_m(k), 1e-5) << k;
+  }
+  // The automatic spacing never falls below 0.02 m.
+  const auto fine = ExtractTrackProfiles(PlaneGrid(0.0, 0.0, 0.0, 0.025), path, options);
+  EXPECT_DOUBLE_EQ(fine.profiles.ds_m, 0.02);
+  // A shorter path ends the profile early and says so.
+  const auto short_path = ExtractTrackProfiles(grid, StraightPath(12.0, 0.5), options);
+  ASSERT_TRUE(short_path.status.ok);
+  EXPECT_EQ(short_path.profiles.size(), 241u);
+  EXPECT_NE(short_path.status.reason.find("before the preview length"), std::string::npos) << short_path.status.reason;
+}
+
+TEST(ExtractTrackProfiles, StartsAtThePathPointNearestTheVehicle) {
+  const HeightGrid grid = PlaneGrid(0.0, 0.01, 0.0);
+  const Eigen::Vector2d vehicle(5.23, 0.4);  // beside the path
+  TrackExtractionOptions options;
+  options.preview_length_m = 10.0;
+  const auto result = ExtractTrackProfiles(grid, StraightPath(30.0, 1.0), options, &vehicle);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_NEAR(result.s_vehicle_m, 5.23, 1e-12);
+  EXPECT_NEAR(result.profiles.s_start_m, 5.23, 1e-12);
+  EXPECT_NEAR(result.profiles.z_left_m[0], 0.0523, 1e-6);
+  EXPECT_EQ(result.profiles.size(), 201u);
+}
+
+TEST(ExtractTrackProfiles, FollowsACurvedPathOnASlope) {
+  // On a plane the track heights are exact functions of the track positions, which on an arc of
+  // radius R lie on arcs of radius R -+ w/2.
+  const double b = 0.04;
+  const double c = -0.07;
+  const HeightGrid grid = PlaneGrid(0.1, b, c);
+  const double radius = 12.0;
+  const double length = 24.0;
+  const auto result = ExtractTrackProfiles(grid, ArcPath(radius, length, 0.2), TrackExtractionOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  double max_error = 0.0;
+  double max_error_interior = 0.0;
+  for (std::size_t k = 0; k < result.profiles.size(); ++k) {
+    const double s = result.profiles.s_m(k);
+    const double angle = s / radius;
+    for (int side : {+1, -1}) {
+      const double r = radius - side * 0.8;
+      const double x = r * std::sin(angle);
+      const double y = radius - r * std::cos(angle);
+      const double z = side > 0 ? result.profiles.z_left_m[k] : result.profiles.z_right_m[k];
+      const double error = std::abs(z - (0.1 + b * x + c * y));
+      max_error = std::max(max_error, error);
+      if (s >= 0.5 && s <= length - 0.5) max_error_interior = std::max(max_error_interior, error);
+    }
+  }
+  // Chords of 0.2 m on R = 12 m deviate from the arc by 0.4 mm and the centred heading chord is the
+  // tangent; within h of the ends the heading falls back to the end segment (0.1 m / R off).
+  EXPECT_LT(max_error_interior, 1e-4);
+  EXPECT_LT(max_error, 5e-4);
+}
+
+TEST(ExtractTrackProfiles, FillsShortGapsAndReportsLongOnes) {
+  HeightGrid grid = PlaneGrid(0.0, 0.1, 0.0);
+  // Under the left track (y = 0.8, cell row iy = 208): a 0.3 m hole at x in [5, 5.3) and a 2 m hole at x in [10, 12).
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(5.0, 0.8, &ix, &iy));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int k = 0; k < 3; ++k) grid.set_height(ix + k, iy + dy, std::numeric_limits<float>::quiet_NaN());
+  }
+  ASSERT_TRUE(grid.CellAt(10.0, 0.8, &ix, &iy));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int k = 0; k < 20; ++k) grid.set_height(ix + k, iy + dy, std::numeric_limits<float>::quiet_NaN());
+  }
+  const auto result = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), TrackExtractionOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  const TrackProfiles& p = result.profiles;
+  // The short gap is filled along the plane (linear fill of a linear profile is exact).
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double s = p.s_m(k);
+    if (s > 4.8 && s < 5.6) EXPECT_NEAR(p.z_left_m[k], 0.1 * s, 1e-5) << s;
+  }
+  EXPECT_GT(result.filled_samples, 0u);
+  // The long one stays unknown and is reported on the left track with its extent.
+  ASSERT_EQ(result.unknown_stretches.size(), 1u);
+  const UnknownStretch& stretch = result.unknown_stretches.front();
+  EXPECT_EQ(stretch.track, Track::kLeft);
+  // Bilinear stencils reach half a cell into the hole from either side: known up to s = 9.95 and from 12.05.
+  EXPECT_GE(stretch.s_begin_m, 9.95 - 1e-9);
+  EXPECT_LE(stretch.s_begin_m, 10.0 + 1e-9);
+  EXPECT_NEAR(stretch.s_end_m, 12.0, 1e-9);
+  EXPECT_NEAR(result.valid_fraction, 1.0 - static_cast<double>(stretch.samples) / p.size(), 1e-12);
+  EXPECT_LT(result.valid_fraction, 0.92);
+  // With max_gap 0 nothing is filled.
+  TrackExtractionOptions no_fill;
+  no_fill.max_gap_m = 0.0;
+  const auto unfilled = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), no_fill);
+  EXPECT_EQ(unfilled.filled_samples, 0u);
+  EXPECT_EQ(unfilled.unknown_stretches.size(), 2u);
+}
+
+TEST(ExtractTrackProfiles, KeepsUnknownEndsUnfilled) {
+  // The path runs off the map (x > 40): the tail is unknown on both tracks, never extrapolated.
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  std::vector<Eigen::Vector2d> path = {{25.0, 0.0}, {60.0, 0.0}};
+  const auto result = ExtractTrackProfiles(grid, path, TrackExtractionOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  ASSERT_EQ(result.unknown_stretches.size(), 2u);
+  EXPECT_NEAR(result.unknown_stretches[0].s_begin_m, 15.0, 0.06);
+  EXPECT_NEAR(result.unknown_stretches[0].s_end_m, 30.0, 1e-9);
+  EXPECT_EQ(result.unknown_stretches[1].track, Track::kRight);
+  EXPECT_NEAR(result.valid_fraction, 0.5, 0.01);
+  EXPECT_TRUE(std::isnan(result.profiles.z_left_m.back()));
+}
+
+TEST(ExtractTrackProfiles, FootprintSamplingSeesANarrowBump) {
+  HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(8.02, 0.93, &ix, &iy));  // 0.13 m to the left of the left track
+  grid.set_height(ix, iy, 0.2f);
+  TrackExtractionOptions options;
+  options.ds_m = 0.1;
+  options.footprint_half_width_m = 0.18;
+  const auto bilinear = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), options);
+  options.sampling = TrackSampling::kFootprintMax;
+  const auto footprint = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), options);
+  ASSERT_TRUE(bilinear.status.ok && footprint.status.ok);
+  double bilinear_max = 0.0;
+  double footprint_max = 0.0;
+  for (std::size_t k = 0; k < bilinear.profiles.size(); ++k) {
+    bilinear_max = std::max(bilinear_max, bilinear.profiles.z_left_m[k]);
+    footprint_max = std::max(footprint_max, footprint.profiles.z_left_m[k]);
+  }
+  EXPECT_NEAR(bilinear_max, 0.0, 1e-9);
+  EXPECT_NEAR(footprint_max, 0.2, 1e-6);
+}
+
+TEST(ExtractTrackProfiles, RejectsBadPathsWithAReason) {
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  const TrackExtractionOptions options;
+  struct Case {
+    std::vector<Eigen::Vector2d> path;
+    const char* reason_part;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Case cases[] = {
+      {{}, "path is empty"},
+      {{{1.0, 2.0}}, "single pose"},
+      {{{0.0, 0.0}, {nan, 1.0}, {2.0, 0.0}}, "path point 1 is not finite"},
+      {{{0.0, 0.0}, {1.0, std::numeric_limits<double>::infinity()}}, "path point 1 is not finite"},
+      {{{3.0, 3.0}, {3.0, 3.0}, {3.0, 3.0}}, "all at one point"},
+      {{{100.0, 100.0}, {130.0, 100.0}}, "outside the map"},
+      {{{0.0, 0.0}, {0.01, 0.0}}, "less than ds"},
+  };
+  for (const Case& c : cases) {
+    const auto result = ExtractTrackProfiles(grid, c.path, options);
+    EXPECT_FALSE(result.status.ok) << c.reason_part;
+    EXPECT_NE(result.status.reason.find(c.reason_part), std::string::npos)
+        << "expected '" << c.reason_part << "', got: " << result.status.reason;
+  }
+  EXPECT_FALSE(ExtractTrackProfiles(HeightGrid(), StraightPath(5.0, 1.0), options).status.ok);
+  const Eigen::Vector2d bad_vehicle(nan, 0.0);
+  EXPECT_NE(ExtractTrackProfiles(grid, StraightPath(5.0, 1.0), options, &bad_vehicle).status.reason.find("vehicle"),
+            std::string::npos);
+}
+
+TEST(ExtractTrackProfiles, MergesDuplicatePosesAndSaysSo) {
+  const HeightGrid grid = PlaneGrid(0.0, 0.02, 0.05);
+  const auto clean = StraightPath(10.0, 0.5);
+  std::vector<Eigen::Vector2d> duplicated;
+  for (const auto& p : clean) {
+    duplicated.push_back(p);
+    duplicated.push_back(p);
+  }
+  const auto a = ExtractTrackProfiles(grid, clean, TrackExtractionOptions{});
+  const auto b = ExtractTrackProfiles(grid, duplicated, TrackExtractionOptions{});
+  ASSERT_TRUE(a.status.ok && b.status.ok) << b.status.reason;
+  EXPECT_EQ(b.merged_duplicates, clean.size());
+  EXPECT_NE(b.status.reason.find("merged 21 duplicate"), std::string::npos) << b.status.reason;
+  EXPECT_EQ(a.profiles.z_left_m, b.profiles.z_left_m);
+  EXPECT_EQ(a.profiles.z_right_m, b.profiles.z_right_m);
+}
+
+TEST(TrackExtractionOptions, RejectsInvalidValues) {
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  const auto path = StraightPath(5.0, 1.0);
+  const auto expect_invalid = [&](TrackExtractionOptions options, const char* field) {
+    std::string why;
+    EXPECT_FALSE(options.IsValid(&why)) << field;
+    EXPECT_NE(why.find(field), std::string::npos) << why;
+    EXPECT_THROW(ExtractTrackProfiles(grid, path, options), std::invalid_argument);
+  };
+  TrackExtractionOptions o;
+  o.track_width_m = 0.0;
+  expect_invalid(o, "track_width_m");
+  o = {};
+  o.ds_m = -0.1;
+  expect_invalid(o, "ds_m");
+  o = {};
+  o.preview_length_m = std::nan("");
+  expect_invalid(o, "preview_length_m");
+  o = {};
+  o.max_gap_m = -1.0;
+  expect_invalid(o, "max_gap_m");
+  o = {};
+  o.heading_half_window_m = 0.0;
+  expect_invalid(o, "heading_half_window_m");
+  o = {};
+  o.footprint_half_width_m = 50.0;
+  expect_invalid(o, "footprint");
+  EXPECT_TRUE(TrackExtractionOptions{}.IsValid(nullptr));
+}
+
+TEST(ParsePathCsv, ReadsPointsAndRejectsMalformedLines) {
+  const auto good = ParsePathCsv("# planner output\nx,y,yaw\n0,0,0\n\n1.5,-2,0.1\n");
+  ASSERT_TRUE(good.status.ok) << good.status.reason;
+  ASSERT_EQ(good.path_xy_m.size(), 2u);
+  EXPECT_DOUBLE_EQ(good.path_xy_m[1].y(), -2.0);
+  struct Case {
+    const char* text;
+    const char* reason_part;
+  };
+  const Case cases[] = {
+      {"", "no header"},
+      {"s,z\n0,1\n", "expected header 'x,y'"},
+      {"x,y\n", "no points"},
+      {"x,y\n0\n", "at least 2 columns"},
+      {"x,y\n0,abc\n", "line 2: column 2 is not a number"},
+      {"x,y\n0,1\nnan,1\n", "line 3: column 1 must be finite"},
+  };
+  for (const Case& c : cases) {
+    const auto result = ParsePathCsv(c.text);
+    EXPECT_FALSE(result.status.ok) << c.text;
+    EXPECT_NE(result.status.reason.find(c.reason_part), std::string::npos) << result.status.reason;
+  }
+  const std::string file = (std::filesystem::temp_directory_path() / ("tsa_path_" + std::to_string(::getpid()) + ".csv")).string();
+  std::ofstream(file) << "x,y\n1,2\n3,4\n";
+  const auto read = ReadPathCsv(file);
+  std::filesystem::remove(file);
+  ASSERT_TRUE(read.status.ok);
+  EXPECT_EQ(read.path_xy_m.size(), 2u);
+  EXPECT_FALSE(ReadPathCsv("/nonexistent/path.csv").status.ok);
+}
+
+}  // namespace
+}  // namespace tsa
