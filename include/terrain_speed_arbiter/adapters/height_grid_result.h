@@ -1,0 +1,23 @@
+// The result every map adapter returns (shared/DESIGN.md, habit 4: run-time outcomes in a result
+// struct whose status starts as failure). The ROS node calls an adapter per message and checks status.
+#pragma once
+
+#include <cstddef>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/terrain/height_grid.h"
+
+namespace tsa {
+
+/// Upper bound on the cells an adapter builds by default (16 M cells: 410 m x 410 m at 0.1 m).
+constexpr std::size_t kDefaultAdapterMaxCells = std::size_t{1} << 24;
+
+/// A height grid made from a map message or file.
+struct HeightGridResult {
+  Status status;       ///< failure with the reason on any malformed or unusable input
+  HeightGrid grid;     ///< valid only when status.ok; frame id without a leading '/'
+  std::size_t used = 0;     ///< inputs that went into the grid: points, cells or occupied voxels
+  std::size_t skipped = 0;  ///< inputs left out: non-finite points/cells, voxels outside the z band
+};
+
+}  // namespace tsa

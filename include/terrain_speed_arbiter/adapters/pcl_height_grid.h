@@ -1,0 +1,40 @@
+// sensor_msgs/PointCloud2 (and PCL's PCLPointCloud2, and .pcd files) to a HeightGrid.
+//
+// The raw point buffer is read directly (x, y, z found by name, FLOAT32 or FLOAT64), after every size
+// has been checked in 64-bit arithmetic: a malformed message is rejected with a reason, never read
+// out of bounds. Organized (height > 1, row_step with padding) and unorganized clouds are accepted;
+// NaN/Inf points are skipped. The grid is aligned on multiples of the resolution and covers the
+// finite points.
+#pragma once
+
+#include <cstddef>
+#include <string>
+
+#include <pcl/PCLPointCloud2.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include "terrain_speed_arbiter/adapters/height_grid_result.h"
+#include "terrain_speed_arbiter/core/terrain/height_grid.h"
+
+namespace tsa {
+
+/// Options of the point-cloud adapters.
+struct CloudGridOptions {
+  double resolution_m = 0.1;                        ///< cell side [m], finite > 0
+  CellStatistic statistic = CellStatistic::kMean;   ///< cell height from its points
+  std::size_t max_cells = kDefaultAdapterMaxCells;  ///< refuse clouds whose extent needs more cells, >= 1
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Bins a PointCloud2 into a height grid. Throws std::invalid_argument on invalid options only.
+/// `used` counts the finite points binned, `skipped` the NaN/Inf ones.
+HeightGridResult CloudToHeightGrid(const sensor_msgs::PointCloud2& cloud, const CloudGridOptions& options);
+
+/// The same for PCL's PCLPointCloud2 (what pcl::io and pcl_conversions::toPCL produce).
+HeightGridResult CloudToHeightGrid(const pcl::PCLPointCloud2& cloud, const CloudGridOptions& options);
+
+/// Loads a .pcd file (pcl::io) and bins it; a file that cannot be read is a failed status.
+HeightGridResult LoadPcdHeightGrid(const std::string& path, const CloudGridOptions& options);
+
+}  // namespace tsa

@@ -1,0 +1,129 @@
+#include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
+
+#include <climits>
+#include <cmath>
+#include <cstdint>
+
+#include "terrain_speed_arbiter/adapters/frame_id.h"
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+HeightGridResult Fail(const std::string& why) {
+  HeightGridResult result;
+  result.status = Status::Failure("GridMap: " + why);
+  return result;
+}
+
+}  // namespace
+
+bool GridMapOptions::IsValid(std::string* why) const {
+  if (layer.empty()) return Invalid(why, "layer must name a layer, got an empty string");
+  if (max_cells == 0) return Invalid(why, "max_cells must be >= 1");
+  return true;
+}
+
+HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const GridMapOptions& options) {
+  RequireValid(options, "GridMapOptions");
+  const auto& info = map.info;
+  if (!(std::isfinite(info.resolution) && info.resolution > 0.0)) {
+    return Fail("resolution must be finite and > 0, got " + DescribeValue(info.resolution));
+  }
+  if (!(std::isfinite(info.length_x) && info.length_x > 0.0 && std::isfinite(info.length_y) && info.length_y > 0.0)) {
+    return Fail("length_x and length_y must be finite and > 0, got " + DescribeValue(info.length_x) + " x " +
+                DescribeValue(info.length_y));
+  }
+  if (!std::isfinite(info.pose.position.x) || !std::isfinite(info.pose.position.y)) {
+    return Fail("the map position is not finite");
+  }
+  // Sizes as grid_map computes them (GridMap::setGeometry rounds length / resolution).
+  const double rows_d = std::round(info.length_x / info.resolution);
+  const double cols_d = std::round(info.length_y / info.resolution);
+  if (rows_d < 1.0 || cols_d < 1.0) {
+    return Fail("the map is smaller than one cell (" + DescribeValue(info.length_x) + " x " +
+                DescribeValue(info.length_y) + " m at " + DescribeValue(info.resolution) + " m)");
+  }
+  if (rows_d * cols_d > static_cast<double>(options.max_cells) || rows_d > INT_MAX || cols_d > INT_MAX) {
+    return Fail(DescribeValue(rows_d) + " x " + DescribeValue(cols_d) + " cells, more than max_cells " +
+                std::to_string(options.max_cells));
+  }
+  const std::uint64_t rows = static_cast<std::uint64_t>(rows_d);
+  const std::uint64_t cols = static_cast<std::uint64_t>(cols_d);
+  if (map.layers.size() != map.data.size()) {
+    return Fail(std::to_string(map.layers.size()) + " layers but " + std::to_string(map.data.size()) + " data arrays");
+  }
+  std::size_t layer_index = map.layers.size();
+  for (std::size_t i = 0; i < map.layers.size(); ++i) {
+    if (map.layers[i] != options.layer) continue;
+    if (layer_index != map.layers.size()) return Fail("layer '" + options.layer + "' appears more than once");
+    layer_index = i;
+  }
+  if (layer_index == map.layers.size()) {
+    std::string names;
+    for (const auto& name : map.layers) names += (names.empty() ? "" : ", ") + name;
+    return Fail("no layer '" + options.layer + "' (layers: " + (names.empty() ? "none" : names) + ")");
+  }
+  const auto& array = map.data[layer_index];
+  const auto& dims = array.layout.dim;
+  if (dims.size() != 2) return Fail("layer '" + options.layer + "' has " + std::to_string(dims.size()) + " dimensions, expected 2");
+  if (dims[0].label == "row_index") {
+    return Fail("layer '" + options.layer + "' is row-major (dim[0] is 'row_index'); grid_map publishes column-major");
+  }
+  if (dims[0].label != "column_index" || dims[1].label != "row_index") {
+    return Fail("layer '" + options.layer + "' has layout labels '" + dims[0].label + "', '" + dims[1].label +
+                "'; expected 'column_index', 'row_index'");
+  }
+  if (dims[0].size != cols || dims[1].size != rows) {
+    return Fail("layer '" + options.layer + "' is " + std::to_string(dims[1].size) + " rows x " +
+                std::to_string(dims[0].size) + " columns but the geometry gives " + std::to_string(rows) + " x " +
+                std::to_string(cols));
+  }
+  if (dims[0].stride != rows * cols || dims[1].stride != rows) {
+    return Fail("layer '" + options.layer + "' has strides " + std::to_string(dims[0].stride) + ", " +
+                std::to_string(dims[1].stride) + "; expected " + std::to_string(rows * cols) + ", " + std::to_string(rows));
+  }
+  if (array.layout.data_offset != 0) {
+    return Fail("layer '" + options.layer + "' has data_offset " + std::to_string(array.layout.data_offset) + "; expected 0");
+  }
+  if (array.data.size() != rows * cols) {
+    return Fail("layer '" + options.layer + "' has " + std::to_string(array.data.size()) + " values, expected " +
+                std::to_string(rows * cols));
+  }
+  if (map.outer_start_index >= rows || map.inner_start_index >= cols) {
+    return Fail("start indices (" + std::to_string(map.outer_start_index) + ", " + std::to_string(map.inner_start_index) +
+                ") out of range for " + std::to_string(rows) + " x " + std::to_string(cols) + " cells");
+  }
+
+  HeightGridResult result;
+  const double r = info.resolution;
+  result.grid = HeightGrid(NormalizeFrameId(info.header.frame_id), info.pose.position.x - 0.5 * rows * r,
+                           info.pose.position.y - 0.5 * cols * r, r, static_cast<int>(rows), static_cast<int>(cols),
+                           options.max_cells);
+  const std::uint64_t outer = map.outer_start_index;
+  const std::uint64_t inner = map.inner_start_index;
+  for (std::uint64_t c_buffer = 0; c_buffer < cols; ++c_buffer) {
+    // Unwrapped column c lies at y index cols - 1 - c (columns grow toward -y).
+    const std::uint64_t c = (c_buffer + cols - inner) % cols;
+    const int iy = static_cast<int>(cols - 1 - c);
+    const float* column = array.data.data() + c_buffer * rows;
+    for (std::uint64_t r_buffer = 0; r_buffer < rows; ++r_buffer) {
+      const std::uint64_t row = (r_buffer + rows - outer) % rows;
+      const float value = column[r_buffer];
+      if (std::isfinite(value)) {
+        result.grid.set_height(static_cast<int>(rows - 1 - row), iy, value);
+        ++result.used;
+      } else {
+        ++result.skipped;
+      }
+    }
+  }
+  if (result.used == 0) {
+    result.status = Status::Failure("GridMap: layer '" + options.layer + "' has no finite cell");
+    return result;
+  }
+  result.status = Status::Ok();
+  return result;
+}
+
+}  // namespace tsa
