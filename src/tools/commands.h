@@ -16,5 +16,8 @@ struct Command {
   const char* flags;  ///< space-separated names of the options that take no value (besides --help)
 };
 
+/// `tsa profile`: left/right wheel-track profiles of a path over a map file (profile_commands.cpp).
+int RunProfile(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa
