@@ -175,7 +175,14 @@ HeightGridResult TreeToGrid(const Tree& tree, const OctomapGridOptions& options,
       return Fail(DescribeValue(geometry.CellCount()) + " cells at " + DescribeValue(out_res) +
                   " m, more than max_cells " + std::to_string(options.max_cells));
     }
-    HeightAccumulator accumulator(geometry, options.statistic, options.max_cells);
+    float low = std::numeric_limits<float>::infinity();
+    float high = -low;
+    for (const float top : tops) {
+      if (!std::isfinite(top)) continue;
+      low = std::min(low, top);
+      high = std::max(high, top);
+    }
+    HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(low) + double(high)));
     for (std::size_t ky = 0; ky < ny; ++ky) {
       for (std::size_t kx = 0; kx < nx; ++kx) {
         const float top = tops[ky * nx + kx];

@@ -168,12 +168,16 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
   T max_x = std::numeric_limits<T>::lowest();
   T min_y = min_x;
   T max_y = max_x;
+  T min_z = min_x;
+  T max_z = max_x;
   std::uint64_t finite = 0;
-  const std::uint64_t skipped = ForEachFinitePoint<T>(view, layout, [&](T x, T y, T) {
+  const std::uint64_t skipped = ForEachFinitePoint<T>(view, layout, [&](T x, T y, T z) {
     min_x = std::min(min_x, x);
     max_x = std::max(max_x, x);
     min_y = std::min(min_y, y);
     max_y = std::max(max_y, y);
+    min_z = std::min(min_z, z);
+    max_z = std::max(max_z, z);
     ++finite;
   });
   if (finite == 0) {
@@ -188,7 +192,8 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
                                     std::to_string(options.max_cells));
     return result;
   }
-  HeightAccumulator accumulator(geometry, options.statistic, options.max_cells);
+  // Heights are accumulated relative to the middle of their range (float cells stay exact).
+  HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(min_z) + double(max_z)));
   switch (options.statistic) {
     case CellStatistic::kMean: Accumulate<T, CellStatistic::kMean>(view, layout, &accumulator); break;
     case CellStatistic::kMax: Accumulate<T, CellStatistic::kMax>(view, layout, &accumulator); break;

@@ -209,6 +209,22 @@ TEST(HeightAccumulator, MeanIsUnbiasedOnANoisyPlaneWhileMaxIsBiasedUp) {
   EXPECT_GT(sum_max_excess / cells, 0.04);  // about 2.5 sigma for 1000 points per cell
 }
 
+TEST(HeightAccumulator, StaysExactAtAnAltitudeWithAReferenceHeight) {
+  // A map frame at 2 km altitude: float cells relative to the reference keep the mean within 0.1 mm.
+  const GridGeometry g = AlignedGeometry(0.0, 0.099, 0.0, 0.099, 0.1);
+  HeightAccumulator accumulator(g, CellStatistic::kMean, HeightGrid::kDefaultMaxCells, 2000.0);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> z(2000.0, 2000.5);
+  double sum = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const float value = static_cast<float>(z(rng));
+    sum += value;
+    accumulator.Add(0.05, 0.05, value);
+  }
+  EXPECT_NEAR(accumulator.Finish("map").height(0, 0), sum / 10000.0, 1e-4);
+  EXPECT_THROW(HeightAccumulator(g, CellStatistic::kMean, 100, std::nan("")), std::invalid_argument);
+}
+
 TEST(CellStatistic, ParsesItsNames) {
   EXPECT_EQ(ParseCellStatistic("mean"), CellStatistic::kMean);
   EXPECT_EQ(ParseCellStatistic("max"), CellStatistic::kMax);

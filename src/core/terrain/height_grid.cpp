@@ -171,7 +171,8 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
   return geometry;
 }
 
-HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic statistic, std::size_t max_cells)
+HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic statistic, std::size_t max_cells,
+                                     double z_reference_m)
     : geometry_(geometry),
       statistic_(statistic),
       origin_x_m_(geometry.origin_x_m),
@@ -179,13 +180,19 @@ HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic
       inv_resolution_(1.0 / geometry.resolution_m),
       size_x_d_(static_cast<double>(geometry.size_x)),
       size_y_d_(static_cast<double>(geometry.size_y)),
+      z_reference_f_(static_cast<float>(z_reference_m)),
       size_x_(static_cast<std::size_t>(std::max<std::int64_t>(geometry.size_x, 0))),
       max_cells_(max_cells) {
   Require(std::isfinite(geometry.origin_x_m) && std::isfinite(geometry.origin_y_m), "accumulator origin",
           "finite x and y", DescribeValue(geometry.origin_x_m) + ", " + DescribeValue(geometry.origin_y_m));
   RequirePositive(geometry.resolution_m, "accumulator resolution_m");
+  Require(std::isfinite(z_reference_m) && std::abs(z_reference_m) < 1e30, "accumulator z_reference_m",
+          "a finite height", z_reference_m);
   RequireGridSize(size_x_d_, size_y_d_, max_cells, "accumulator");
-  cells_.resize(static_cast<std::size_t>(geometry.size_x) * static_cast<std::size_t>(geometry.size_y));
+  Cell empty;
+  if (statistic == CellStatistic::kMax) empty.value = -std::numeric_limits<float>::infinity();
+  if (statistic == CellStatistic::kMin) empty.value = std::numeric_limits<float>::infinity();
+  cells_.assign(static_cast<std::size_t>(geometry.size_x) * static_cast<std::size_t>(geometry.size_y), empty);
 }
 
 void HeightAccumulator::Add(double x_m, double y_m, float z_m) {
@@ -203,7 +210,8 @@ HeightGrid HeightAccumulator::Finish(std::string frame_id) const {
   for (std::size_t k = 0; k < cells_.size(); ++k) {
     const Cell& cell = cells_[k];
     if (cell.count == 0) continue;
-    heights[k] = static_cast<float>(statistic_ == CellStatistic::kMean ? cell.value / cell.count : cell.value);
+    const double offset = statistic_ == CellStatistic::kMean ? static_cast<double>(cell.value) / cell.count : cell.value;
+    heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + offset);
   }
   return grid;
 }

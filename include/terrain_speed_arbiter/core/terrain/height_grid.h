@@ -6,6 +6,7 @@
 // (index iy * size_x + ix) as float, NaN = unknown.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -122,9 +123,12 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
 /// Built once for a geometry; Add is inline and does not allocate (the hot loop of every adapter).
 class HeightAccumulator {
  public:
-  /// Throws std::invalid_argument on a bad geometry or more than max_cells cells.
+  /// Throws std::invalid_argument on a bad geometry, more than max_cells cells or a non-finite
+  /// z_reference_m. Cells hold float sums of z - z_reference_m (8-byte cells keep the hot loop in cache);
+  /// a reference near the points' heights [m] keeps them exact to well below a millimetre even for
+  /// map frames at an altitude of kilometres.
   HeightAccumulator(const GridGeometry& geometry, CellStatistic statistic,
-                    std::size_t max_cells = HeightGrid::kDefaultMaxCells);
+                    std::size_t max_cells = HeightGrid::kDefaultMaxCells, double z_reference_m = 0.0);
 
   CellStatistic statistic() const { return statistic_; }
 
@@ -132,19 +136,22 @@ class HeightAccumulator {
   /// The caller skips non-finite points.
   template <CellStatistic kStatistic>
   void AddAs(double x_m, double y_m, float z_m) {
-    const double fx = std::floor((x_m - origin_x_m_) * inv_resolution_);
-    const double fy = std::floor((y_m - origin_y_m_) * inv_resolution_);
+    // In range the index is non-negative, so truncation is floor (and cheaper than a libm call).
+    const double fx = (x_m - origin_x_m_) * inv_resolution_;
+    const double fy = (y_m - origin_y_m_) * inv_resolution_;
     if (!(fx >= 0.0 && fx < size_x_d_ && fy >= 0.0 && fy < size_y_d_)) {
       ++outside_count_;
       return;
     }
     Cell& cell = cells_[static_cast<std::size_t>(fy) * size_x_ + static_cast<std::size_t>(fx)];
+    // Cells start at 0 (mean), -inf (max) or +inf (min), so the update has no branch to mispredict.
+    const float dz = z_m - z_reference_f_;
     if (kStatistic == CellStatistic::kMean) {
-      cell.value += z_m;
+      cell.value += dz;
     } else if (kStatistic == CellStatistic::kMax) {
-      if (cell.count == 0 || z_m > cell.value) cell.value = z_m;
+      cell.value = std::max(cell.value, dz);
     } else {
-      if (cell.count == 0 || z_m < cell.value) cell.value = z_m;
+      cell.value = std::min(cell.value, dz);
     }
     ++cell.count;
   }
@@ -158,7 +165,7 @@ class HeightAccumulator {
 
  private:
   struct Cell {
-    double value = 0.0;      // sum for kMean, extreme for kMax/kMin
+    float value = 0.0f;      // of z - z_reference: sum for kMean, extreme for kMax/kMin (set by the constructor)
     std::uint32_t count = 0;
   };
   GridGeometry geometry_;
@@ -168,6 +175,7 @@ class HeightAccumulator {
   double inv_resolution_;
   double size_x_d_;
   double size_y_d_;
+  float z_reference_f_;
   std::size_t size_x_;
   std::size_t max_cells_;
   std::size_t outside_count_ = 0;
