@@ -54,6 +54,12 @@ TEST(ExtractTrackProfiles, LeftTrackIsOnTheLeftOfTheHeading) {
   EXPECT_NEAR(result.profiles.z_right_m[5], -0.8, 1e-5);
   EXPECT_DOUBLE_EQ(result.valid_fraction, 1.0);
   EXPECT_TRUE(result.unknown_stretches.empty());
+  // The sample positions (for the node's markers) lie 0.8 m either side of the path.
+  ASSERT_EQ(result.left_xy_m.size(), result.profiles.size());
+  ASSERT_EQ(result.right_xy_m.size(), result.profiles.size());
+  EXPECT_NEAR(result.left_xy_m[5].y(), 0.8, 1e-9);
+  EXPECT_NEAR(result.right_xy_m[5].y(), -0.8, 1e-9);
+  EXPECT_NEAR(result.left_xy_m[5].x(), result.profiles.s_m(5), 1e-9);
   // Reversed path: heading -x, the left track is now at y = -0.8.
   auto reversed = StraightPath(20.0, 1.0);
   std::reverse(reversed.begin(), reversed.end());

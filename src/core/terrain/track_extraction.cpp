@@ -187,6 +187,8 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   profiles.ds_m = ds;
   profiles.z_left_m.assign(n, kNaN);
   profiles.z_right_m.assign(n, kNaN);
+  result.left_xy_m.resize(n);
+  result.right_xy_m.resize(n);
 
   const double half_track = 0.5 * options.track_width_m;
   const double h = options.heading_half_window_m;
@@ -202,6 +204,8 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
     const Eigen::Vector2d left_normal(-tangent.y(), tangent.x());
     const Eigen::Vector2d left = p + half_track * left_normal;
     const Eigen::Vector2d right = p - half_track * left_normal;
+    result.left_xy_m[k] = left;
+    result.right_xy_m[k] = right;
     if (options.sampling == TrackSampling::kBilinear) {
       profiles.z_left_m[k] = grid.Sample(left.x(), left.y());
       profiles.z_right_m[k] = grid.Sample(right.x(), right.y());

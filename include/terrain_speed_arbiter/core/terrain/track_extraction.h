@@ -60,6 +60,8 @@ struct TrackExtractionResult {
   /// ok otherwise, with a note when poses were merged or the path ends before the preview length.
   Status status;
   TrackProfiles profiles;  ///< s from the path start; NaN where unknown after gap filling
+  std::vector<Eigen::Vector2d> left_xy_m;   ///< dim n: where each left-track sample lies in the grid frame [m]
+  std::vector<Eigen::Vector2d> right_xy_m;  ///< dim n: where each right-track sample lies [m]
   double valid_fraction = 0.0;  ///< fraction of samples known on both tracks after gap filling, [0, 1]
   std::vector<UnknownStretch> unknown_stretches;  ///< every stretch left unknown, left track first
   std::size_t filled_samples = 0;     ///< samples filled by linear interpolation across short gaps (both tracks)
