@@ -1,0 +1,112 @@
+// Newmark integration of the vehicle's equations of motion, M(q) du/dt + h(q, u) = Q_applied(q, u, t), with
+// Newton iterations on the residual for the new accelerations. The chassis attitude is advanced on the
+// rotation group (R_{n+1} = R_n exp(dtheta), dtheta the Newmark increment of the chassis-frame angular
+// velocity) and the centre of mass with world-frame Newmark, so both stay second order for
+// beta = 1/4, gamma = 1/2. The Newton matrix dr/da is an arrowhead matrix (each arm-wheel pair couples only
+// to the chassis): it is built by finite differences, factorized once by the Schur complement and reused
+// across steps until convergence slows.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+
+namespace tsa {
+
+/// Newmark and Newton settings.
+struct NewmarkOptions {
+  double beta = 0.25;            ///< Newmark beta, in (0, 0.5]
+  double gamma = 0.5;            ///< Newmark gamma, in [0.5, 1]
+  double time_step_s = 1e-3;     ///< dt [s] > 0
+  int max_iterations = 30;       ///< Newton iterations per step before the run fails, >= 1
+  /// A step has converged when the last Newton correction of every acceleration is at most
+  /// tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
+  double tolerance = 1e-7;
+  /// Rebuild the Newton matrix when a step needs more than this many iterations, >= 1.
+  int refresh_after_iterations = 3;
+  double max_speed = 1e3;        ///< any |u_j| above this [m/s or rad/s] is divergence, > 0
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Mutable state of one simulated vehicle.
+struct VehicleState {
+  double time_s = 0.0;
+  Vector18d q = Vector18d::Zero();  ///< dim 18, the convention of vehicle_model.h
+  Vector18d u = Vector18d::Zero();  ///< dim 18, the convention of vehicle_model.h
+  Vector18d a = Vector18d::Zero();  ///< dim 18: du/dt
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< R, consistent with q[3..5]
+  std::array<double, kNumWheels> drive_integral_rad{};     ///< integral of each wheel's spin-rate error [rad]
+  std::array<double, kNumWheels> drive_torque_nm{};        ///< drive torque applied at this state [N m]
+
+  /// Sets q (and R from its angles), u, zero accelerations and zero drive state.
+  void Set(const Vector18d& q_in, const Vector18d& u_in);
+  /// World-vertical acceleration of the chassis centre of mass [m/s^2], gravity excluded.
+  double VerticalAccelerationW() const;
+  /// World velocity of the chassis centre of mass [m/s].
+  Eigen::Vector3d VelocityW() const { return rotation * u.head<3>(); }
+};
+
+/// What acts on the vehicle during the integration.
+struct IntegratorEnvironment {
+  const TrackGround* ground = nullptr;  ///< nullptr: free flight, no tyre forces
+  bool suspension_damping = true;       ///< false: springs only
+  bool drive = true;                    ///< false: no drive torques
+  double wheel_rate_target_radps = 0.0;  ///< PI set point of every wheel's rate relative to its arm [rad/s]
+};
+
+/// Integrates one vehicle; holds the Newton matrix and scratch space, no allocation per step.
+class NewmarkIntegrator {
+ public:
+  /// Throws std::invalid_argument when `options` is invalid. `model` must outlive the integrator.
+  NewmarkIntegrator(const VehicleModel& model, const NewmarkOptions& options);
+
+  void SetEnvironment(const IntegratorEnvironment& environment) { environment_ = environment; }
+  const NewmarkOptions& options() const { return options_; }
+
+  /// Solves the accelerations of `state` from the equations of motion (updating state->a and the drive
+  /// torques) and builds the Newton matrix. Fails when M is singular or the state is not finite.
+  Status Initialize(VehicleState* state);
+
+  /// Advances `state` by one time step. On failure (non-finite values, divergence, Newton not converging)
+  /// the state is left at the last good step and the status says why.
+  Status Step(VehicleState* state);
+
+  /// Residual r = M a + h - Q of the equations at `state` (with its own a): zero at a solution.
+  void EquationResidual(const VehicleState& state, Vector18d* residual,
+                        std::array<WheelContact, kNumWheels>* contacts = nullptr) const;
+
+  /// Tyre states at the state of the last accepted step (or of Initialize).
+  const std::array<WheelContact, kNumWheels>& contacts() const { return contacts_; }
+  /// Newton iterations of the last step.
+  int last_iterations() const { return last_iterations_; }
+  /// Newton iterations and Newton-matrix rebuilds since construction.
+  long total_iterations() const { return total_iterations_; }
+  long matrix_updates() const { return matrix_updates_; }
+
+ private:
+  // The state after one step with new accelerations `a` (positions, velocities, drive state).
+  void Advance(const VehicleState& from, const Vector18d& a, VehicleState* to) const;
+  // r = M a + h - Q at `state` (its a), with the drive torques already in the state.
+  void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts) const;
+  bool UpdateNewtonMatrix(const VehicleState& from, const Vector18d& a);
+
+  const VehicleModel& model_;
+  NewmarkOptions options_;
+  IntegratorEnvironment environment_;
+  ArrowheadSolver newton_;
+  bool newton_ready_ = false;
+  VehicleState trial_;
+  std::array<WheelContact, kNumWheels> contacts_{};
+  mutable VehicleKinematics kin_;
+  mutable ArrowheadMatrix mass_;
+  int last_iterations_ = 0;
+  long total_iterations_ = 0;
+  long matrix_updates_ = 0;
+};
+
+}  // namespace tsa

@@ -1,0 +1,95 @@
+// Drives the vehicle at a commanded speed over a left/right profile pair and reports its response
+// (shared/DESIGN.md, Conventions: vertical acceleration). Built once from the const VehicleModel, run many
+// times with a reusable SimulationWorkspace (the database builder and the online verification do both).
+//
+// Course along world x = arc length s: a flat run-in at each track's first height, the profile, then a flat
+// run-out at each track's last height long enough for the rear wheels to cross the whole profile. The
+// vehicle starts in static equilibrium (solved by Newton, not settled by simulation) rolling at the
+// commanded speed with its front wheels run_in_length_m before the profile; the three wheels of a side meet
+// the profile at their own x. The run ends when the rear wheels have left the profile.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/dynamics/newmark.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+namespace tsa {
+
+/// Simulator settings.
+struct SimulatorOptions {
+  NewmarkOptions newmark;             ///< integration (default dt = 1 ms, beta = 1/4, gamma = 1/2)
+  double run_in_length_m = 5.0;       ///< flat ground the front wheels drive before the profile [m] > wheel radius
+  double max_tilt_rad = 1.0471975511965976;  ///< |roll| or |pitch| beyond this ends the run as overturned [rad] in (0, 1.5]
+  bool record_trace = false;          ///< keep the time history (SimulationResult::trace)
+  int trace_every = 1;                ///< record every n-th step, >= 1
+
+  bool IsValid(std::string* why) const;
+};
+
+/// One recorded instant of a run.
+struct TraceSample {
+  double time_s = 0.0;                ///< [s]
+  double x_m = 0.0, z_m = 0.0;        ///< chassis centre of mass in the world [m]
+  double roll_rad = 0.0, pitch_rad = 0.0;  ///< [rad]
+  double speed_mps = 0.0;             ///< world forward velocity of the chassis centre of mass [m/s]
+  double vertical_accel_mps2 = 0.0;   ///< world-vertical acceleration of the chassis centre of mass, gravity excluded
+  std::array<double, kNumWheels> normal_force_n{};  ///< tyre normal forces [N]
+};
+
+/// Outcome of one run. Every figure is over the measured part (front wheels reaching the profile until the
+/// rear wheels leave it) and valid only when status.ok.
+struct SimulationResult {
+  Status status;                      ///< failure with the reason (bad input, NaN, divergence, overturn, Newton)
+  double a_max_mps2 = 0.0;            ///< max |world-vertical acceleration of the chassis centre of mass| [m/s^2]
+  double a_rms_mps2 = 0.0;            ///< its root mean square [m/s^2]
+  double mean_speed_mps = 0.0;        ///< mean world forward speed of the chassis centre of mass [m/s]
+  double max_pitch_rad = 0.0;         ///< max |pitch| [rad]
+  double max_roll_rad = 0.0;          ///< max |roll| [rad]
+  double contact_loss_fraction = 0.0;  ///< fraction of wheel-steps without tyre contact, in [0, 1]
+  double sim_time_s = 0.0;            ///< simulated time of the whole run, run-in included [s]
+  double wall_time_s = 0.0;           ///< wall-clock time of the run (equilibrium and integration) [s]
+  double real_time_factor = 0.0;      ///< sim_time_s / wall_time_s
+  long steps = 0;                     ///< time steps taken
+  long newton_iterations = 0;         ///< Newton iterations over the run
+  long newton_matrix_updates = 0;     ///< Newton matrix rebuilds over the run
+  std::vector<TraceSample> trace;     ///< when SimulatorOptions::record_trace
+};
+
+/// Scratch space of the simulator: reuse it across runs so that runs after the first do not allocate
+/// (except for the trace).
+struct SimulationWorkspace {
+  std::vector<double> z_left_m, z_right_m;  ///< the course (run-in, profile, run-out) heights
+  TrackGround ground;
+  VehicleState state;
+};
+
+/// Static equilibrium of the vehicle rolling at `speed_mps` on `ground` with its chassis centre of mass at
+/// world x = `x_m` (y = 0, yaw = 0): solves height, roll, pitch and the six arm angles so that the
+/// generalized forces vanish, with wheel rates matching the speed. `state` receives q, u and a.
+Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& ground, double x_m, double speed_mps,
+                              VehicleState* state);
+
+/// The simulator: const after construction.
+class Simulator {
+ public:
+  /// Throws std::invalid_argument when `options` is invalid. `model` must outlive the simulator.
+  Simulator(const VehicleModel& model, const SimulatorOptions& options);
+
+  const SimulatorOptions& options() const { return options_; }
+  const VehicleModel& model() const { return model_; }
+
+  /// Drives the profiles at `speed_mps`. Throws std::invalid_argument when the speed is not in
+  /// (0, speed_limit]; a profile that is inconsistent, shorter than the run-in or has unknown (NaN) heights
+  /// gives a failed status.
+  SimulationResult Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* workspace) const;
+
+ private:
+  const VehicleModel& model_;
+  SimulatorOptions options_;
+};
+
+}  // namespace tsa

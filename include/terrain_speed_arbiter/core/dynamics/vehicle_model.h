@@ -1,0 +1,178 @@
+// The 18-degree-of-freedom multibody model of the 6x6 vehicle (Cho et al. 2009, section 2): chassis,
+// six trailing arms on revolute joints about +y of the chassis, six wheels on revolute joints at the
+// arms' ends. Equations of motion by the velocity transformation in chassis coordinates:
+//     M(q) du/dt + h(q, u) = Q_applied(q, u, t)
+// with h the velocity (Coriolis, centrifugal, gyroscopic) terms and gravity, and Q_applied the
+// suspension, tyre and drive forces.
+//
+// q (dim 18): [x y z of the chassis centre of mass in the world [m], roll pitch yaw [rad] with
+//              R = Rz(yaw) Ry(pitch) Rx(roll) (chassis to world), 6 arm angles from nominal [rad],
+//              6 wheel spin angles relative to their arms [rad]]
+// u (dim 18): [chassis centre-of-mass velocity in C [m/s], chassis angular velocity in C [rad/s],
+//              6 arm rates [rad/s], 6 wheel rates relative to their arms [rad/s]]
+// Arms and wheels in the order of kWheelNames. Each arm-wheel pair couples only to the chassis, so
+// M and the Newton matrices are arrowhead matrices (ArrowheadMatrix), which the fast path exploits.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+
+namespace tsa {
+
+constexpr int kNumDof = 18;
+using Vector18d = Eigen::Matrix<double, kNumDof, 1>;
+using Matrix18d = Eigen::Matrix<double, kNumDof, kNumDof>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Matrix62d = Eigen::Matrix<double, 6, 2>;
+using Matrix26d = Eigen::Matrix<double, 2, 6>;
+
+/// Index of arm i's coordinate in q and u.
+constexpr int ArmDof(int wheel) { return 6 + wheel; }
+/// Index of wheel i's spin coordinate in q and u.
+constexpr int WheelDof(int wheel) { return 12 + wheel; }
+
+/// R = Rz(yaw) Ry(pitch) Rx(roll): chassis frame to world.
+Eigen::Matrix3d ChassisRotation(double roll_rad, double pitch_rad, double yaw_rad);
+/// Inverse of ChassisRotation: [roll, pitch, yaw] [rad], pitch in [-pi/2, pi/2].
+Eigen::Vector3d RollPitchYaw(const Eigen::Matrix3d& rotation);
+
+/// An 18x18 matrix whose only non-zero blocks couple the chassis (rows/columns 0..5) with itself and
+/// with each arm-wheel pair i (rows/columns ArmDof(i), WheelDof(i)), and each pair with itself.
+struct ArrowheadMatrix {
+  Matrix6d cc;                          ///< chassis x chassis
+  std::array<Matrix62d, kNumWheels> cp;  ///< chassis rows x pair i columns (arm, wheel)
+  std::array<Matrix26d, kNumWheels> pc;  ///< pair i rows x chassis columns
+  std::array<Eigen::Matrix2d, kNumWheels> pp;  ///< pair i x pair i
+
+  /// y = A x without forming the dense matrix.
+  void Multiply(const Vector18d& x, Vector18d* y) const;
+  /// The dense matrix (zeros outside the blocks).
+  Matrix18d ToDense() const;
+  /// The arrowhead blocks of a dense matrix (entries outside them are dropped).
+  static ArrowheadMatrix FromDense(const Matrix18d& dense);
+};
+
+/// Solves A x = b for an arrowhead A by the Schur complement on the chassis block: each 2x2 pair block is
+/// inverted, the 6x6 reduced chassis system is factorized once, and every solve is back substitution.
+class ArrowheadSolver {
+ public:
+  /// Factorizes `a`; false when a pair block or the reduced chassis block is singular.
+  bool Factorize(const ArrowheadMatrix& a);
+  /// x = A^-1 b; `x` may alias `b`.
+  void Solve(const Vector18d& b, Vector18d* x) const;
+
+ private:
+  std::array<Eigen::Matrix2d, kNumWheels> pair_inverse_;
+  std::array<Matrix26d, kNumWheels> pair_inverse_times_pc_;
+  std::array<Matrix62d, kNumWheels> cp_;
+  Matrix6d schur_inverse_;
+};
+
+/// Chassis-frame kinematics of one configuration, computed once and shared by the mass matrix, the
+/// velocity terms and the applied forces.
+struct VehicleKinematics {
+  Eigen::Matrix3d rotation;                       ///< R, chassis to world
+  Eigen::Vector3d position_W_m;                   ///< chassis centre of mass in the world [m]
+  Eigen::Vector3d gravity_C_mps2;                 ///< gravity in C [m/s^2]
+  std::array<Eigen::Vector3d, kNumWheels> arm_com_from_pivot_C_m;    ///< [m]
+  std::array<Eigen::Vector3d, kNumWheels> axle_from_pivot_C_m;       ///< [m]
+  std::array<Eigen::Vector3d, kNumWheels> mount_from_pivot_C_m;      ///< arm spring mount [m]
+  std::array<Eigen::Vector3d, kNumWheels> arm_com_C_m;    ///< from the chassis centre of mass [m]
+  std::array<Eigen::Vector3d, kNumWheels> axle_C_m;       ///< wheel centre from the chassis centre of mass [m]
+  std::array<Eigen::Matrix3d, kNumWheels> arm_inertia_C;    ///< arm inertia in C axes [kg m^2]
+  std::array<Eigen::Matrix3d, kNumWheels> wheel_inertia_C;  ///< wheel inertia in C axes [kg m^2]
+};
+
+/// Ground under the two wheel tracks: heights along world x, uniformly sampled, left and right.
+/// Owned by the caller; the model reads it through this view.
+struct TrackGround {
+  double x_start_m = 0.0;         ///< world x of sample 0 [m]
+  double dx_m = 0.0;              ///< sample spacing [m] > 0
+  const double* z_left_m = nullptr;   ///< dim count: left track heights [m], finite
+  const double* z_right_m = nullptr;  ///< dim count: right track heights [m], finite
+  int count = 0;                  ///< number of samples >= 2
+};
+
+/// Tyre state of one wheel at one instant.
+struct WheelContact {
+  bool in_contact = false;         ///< the disc overlaps the profile and the normal force is positive
+  double deflection_m = 0.0;       ///< radius minus the centre-to-ground distance (> 0 when overlapping) [m]
+  double normal_force_n = 0.0;     ///< >= 0 [N]
+  double longitudinal_force_n = 0.0;  ///< along the wheel heading in the contact plane [N]
+  double lateral_force_n = 0.0;    ///< along the wheel axis in the contact plane [N]
+  double slip_ratio = 0.0;         ///< in [-1, 1]
+  double slip_angle_rad = 0.0;     ///< [rad]
+  Eigen::Vector3d point_W_m = Eigen::Vector3d::Zero();  ///< contact point in the world [m]
+};
+
+/// What acts on the vehicle besides inertia and gravity, for one evaluation.
+struct AppliedForceInputs {
+  const TrackGround* ground = nullptr;  ///< nullptr: no tyre forces (free flight)
+  bool suspension_damping = true;       ///< false: springs without dampers
+  std::array<double, kNumWheels> drive_torque_nm{};  ///< torque of each wheel's motor, wheel on arm [N m]
+};
+
+/// Options of the model that the YAML does not carry.
+struct VehicleModelOptions {
+  double slip_speed_floor_mps = 0.1;  ///< eps of the slip ratio and slip angle denominators [m/s] > 0
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The fixed model, built once from VehicleParams; every method is const and thread-safe.
+class VehicleModel {
+ public:
+  /// Throws std::invalid_argument when `params` or `options` is invalid (the message names the field).
+  explicit VehicleModel(const VehicleParams& params, const VehicleModelOptions& options = {});
+
+  const VehicleParams& params() const { return params_; }
+  const VehicleModelOptions& options() const { return options_; }
+  /// Total mass of the 13 bodies [kg].
+  double total_mass_kg() const { return total_mass_kg_; }
+
+  /// Chassis-frame kinematics at q with the rotation R already known (R must match q's angles).
+  void ComputeKinematics(const Vector18d& q, const Eigen::Matrix3d& rotation, VehicleKinematics* kin) const;
+  /// Same, computing R from q.
+  void ComputeKinematics(const Vector18d& q, VehicleKinematics* kin) const;
+
+  /// Fast path: the mass matrix blocks M(q) and h(q, u) (velocity terms and gravity) from the
+  /// kinematics, with fixed-size blocks and no allocation.
+  void MassAndBias(const VehicleKinematics& kin, const Vector18d& u, ArrowheadMatrix* mass, Vector18d* bias) const;
+
+  /// Reference path, written plainly for testing the fast path: Cartesian velocities of the 13 bodies in
+  /// the world, Ydot = B(q) u, then M = B^T Mc B and h = B^T (Mc Bdot u + gyroscopic - gravity) with full
+  /// dynamic-size matrices. Allocates; not for the integration loop.
+  void ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, Matrix18d* mass, Vector18d* bias) const;
+
+  /// Q_applied: suspension springs and dampers, tyres on `inputs.ground`, drive torques. `contacts` may be
+  /// nullptr. Ground heights are read around each wheel only.
+  void AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                     Vector18d* generalized_force, std::array<WheelContact, kNumWheels>* contacts) const;
+
+  /// World velocity of the chassis centre of mass [m/s] and of wheel i's centre.
+  Eigen::Vector3d WheelCentreVelocityW(const VehicleKinematics& kin, const Vector18d& u, int wheel) const;
+
+  /// Suspension spring length [m] of arm i.
+  double SpringLength(const VehicleKinematics& kin, int wheel) const;
+  /// Spring force of arm i, positive in tension (k (l - l0) + c dl/dt) [N].
+  double SpringForce(const VehicleKinematics& kin, const Vector18d& u, int wheel, bool damping) const;
+
+  /// Kinetic energy 1/2 u^T M u [J].
+  double KineticEnergy(const Vector18d& q, const Vector18d& u) const;
+  /// Gravitational (zero at world z = 0) plus spring potential energy [J].
+  double PotentialEnergy(const Vector18d& q) const;
+
+ private:
+  VehicleParams params_;
+  VehicleModelOptions options_;
+  double total_mass_kg_ = 0.0;
+  std::array<Eigen::Vector3d, kNumWheels> axle_nominal_from_pivot_{};  // pivot to axle at the design angle
+  bool wheel_inertia_axisymmetric_ = false;  // invariant under rotation about y: skip the spin angle
+};
+
+}  // namespace tsa

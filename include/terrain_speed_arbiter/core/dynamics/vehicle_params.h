@@ -1,0 +1,73 @@
+// Physical parameters of the 6x6 vehicle (shared/reference/vehicle_666.yaml describes every field),
+// read from YAML and validated field by field.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace tsa {
+
+/// Number of arms (and wheels) of the vehicle.
+constexpr int kNumWheels = 6;
+
+/// Names of the arms and wheels in the project's order: front_left, middle_left, rear_left,
+/// front_right, middle_right, rear_right (indices 0..5; 0..2 run on the left track).
+extern const std::array<const char*, kNumWheels> kWheelNames;
+
+/// True for the wheels that run on the left track (indices 0, 1, 2).
+constexpr bool IsLeftWheel(int wheel) { return wheel < 3; }
+
+/// Parameters of the reference vehicle. Positions are in the chassis frame C (origin at the chassis
+/// centre of mass, x forward, y left, z up) at the design configuration; inertias are about each body's
+/// own centre of mass with axes parallel to C at the design configuration.
+struct VehicleParams {
+  std::string name = "vehicle";           ///< model name (informative)
+  double gravity_mps2 = 9.80665;          ///< [m/s^2] along -z of the world, >= 0
+
+  double chassis_mass_kg = 0.0;           ///< [kg] > 0
+  Eigen::Matrix3d chassis_inertia_kgm2 = Eigen::Matrix3d::Zero();  ///< [kg m^2] positive definite
+
+  double arm_mass_kg = 0.0;               ///< [kg] > 0, each arm
+  Eigen::Matrix3d arm_inertia_kgm2 = Eigen::Matrix3d::Zero();      ///< [kg m^2] positive definite
+  double arm_length_m = 0.0;              ///< [m] > 0, pivot to wheel axle
+  double arm_com_fraction = 0.5;          ///< in [0, 1]: arm centre of mass on the pivot-axle line from the pivot
+  double arm_nominal_angle_rad = 0.0;     ///< [rad] in (-pi/2, pi/2): design angle below the chassis x-y plane
+  std::array<Eigen::Vector3d, kNumWheels> pivot_m{};  ///< [m] in C, arm pivots in wheel order
+
+  double wheel_mass_kg = 0.0;             ///< [kg] > 0, each wheel
+  Eigen::Matrix3d wheel_inertia_kgm2 = Eigen::Matrix3d::Zero();    ///< [kg m^2] positive definite
+  double wheel_radius_m = 0.0;            ///< [m] > 0, unloaded
+  double wheel_width_m = 0.0;             ///< [m] > 0
+
+  double spring_stiffness_npm = 0.0;      ///< [N/m] > 0
+  double spring_damping_nspm = 0.0;       ///< [N s/m] >= 0
+  Eigen::Vector3d chassis_mount_from_pivot_m = Eigen::Vector3d::Zero();  ///< [m] in C, added to the pivot
+  double arm_mount_fraction = 0.5;        ///< in (0, 1]: arm mount on the pivot-axle line from the pivot
+  double spring_free_length_m = 0.0;      ///< [m] > 0
+
+  double tyre_vertical_stiffness_npm = 0.0;     ///< [N/m] > 0, radial
+  double tyre_vertical_damping_nspm = 0.0;      ///< [N s/m] >= 0
+  double tyre_friction = 0.0;                   ///< mu > 0: sliding friction; the peak is 1.05 mu
+  double tyre_cornering_stiffness_nprad = 0.0;  ///< C_alpha [N/rad] > 0
+
+  double drive_kp_nms = 0.0;              ///< [N m s/rad] >= 0, PI gain on the wheel spin-rate error
+  double drive_ki_nm = 0.0;               ///< [N m/rad] >= 0, PI gain on the integrated error
+  double drive_torque_limit_nm = 0.0;     ///< [N m] > 0, per wheel
+
+  double speed_limit_mps = 0.0;           ///< [m/s] > 0, the vehicle's top speed
+
+  /// Empty `why` and true when every field is in range; otherwise false and `why` names the field
+  /// (as its YAML path, e.g. "arm.inertia"), what was expected and what was got.
+  bool IsValid(std::string* why) const;
+};
+
+/// Parses YAML text in the layout of config/vehicle_666.yaml. Throws std::invalid_argument naming the
+/// missing or invalid field (YAML path, expected, got) on malformed or out-of-range input.
+VehicleParams ParseVehicleParams(const std::string& yaml_text);
+
+/// Reads and parses a vehicle YAML file; throws std::invalid_argument when it cannot be read or is invalid.
+VehicleParams LoadVehicleParams(const std::string& path);
+
+}  // namespace tsa

@@ -1,0 +1,236 @@
+#include "terrain_speed_arbiter/core/dynamics/newmark.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Matrix3d ExpSo3(const Vector3d& v) {
+  const double angle2 = v.squaredNorm();
+  Matrix3d k;
+  k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  double a, b;
+  if (angle2 < 1e-12) {
+    a = 1.0 - angle2 / 6.0;
+    b = 0.5 - angle2 / 24.0;
+  } else {
+    const double angle = std::sqrt(angle2);
+    a = std::sin(angle) / angle;
+    b = (1.0 - std::cos(angle)) / angle2;
+  }
+  return Matrix3d::Identity() + a * k + b * (k * k);
+}
+
+std::string AtTime(double t) {
+  std::ostringstream out;
+  out << " at t = " << t << " s";
+  return out.str();
+}
+
+}  // namespace
+
+bool NewmarkOptions::IsValid(std::string* why) const {
+  if (!(beta > 0.0 && beta <= 0.5)) return Invalid(why, "beta: expected a value in (0, 0.5], got " + DescribeValue(beta));
+  if (!(gamma >= 0.5 && gamma <= 1.0)) {
+    return Invalid(why, "gamma: expected a value in [0.5, 1], got " + DescribeValue(gamma));
+  }
+  if (!(std::isfinite(time_step_s) && time_step_s > 0.0)) {
+    return Invalid(why, "time_step_s: expected a finite value > 0, got " + DescribeValue(time_step_s));
+  }
+  if (max_iterations < 1) return Invalid(why, "max_iterations: expected >= 1, got " + DescribeValue(max_iterations));
+  if (!(std::isfinite(tolerance) && tolerance > 0.0)) {
+    return Invalid(why, "tolerance: expected a finite value > 0, got " + DescribeValue(tolerance));
+  }
+  if (refresh_after_iterations < 1) {
+    return Invalid(why, "refresh_after_iterations: expected >= 1, got " + DescribeValue(refresh_after_iterations));
+  }
+  if (!(std::isfinite(max_speed) && max_speed > 0.0)) {
+    return Invalid(why, "max_speed: expected a finite value > 0, got " + DescribeValue(max_speed));
+  }
+  return true;
+}
+
+void VehicleState::Set(const Vector18d& q_in, const Vector18d& u_in) {
+  q = q_in;
+  u = u_in;
+  a.setZero();
+  rotation = ChassisRotation(q[3], q[4], q[5]);
+  drive_integral_rad.fill(0.0);
+  drive_torque_nm.fill(0.0);
+}
+
+double VehicleState::VerticalAccelerationW() const {
+  const Vector3d accel_c = a.head<3>() + u.segment<3>(3).cross(u.head<3>());
+  return rotation.row(2).dot(accel_c);
+}
+
+NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOptions& options)
+    : model_(model), options_(options) {
+  RequireValid(options, "NewmarkOptions");
+}
+
+void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r,
+                                 std::array<WheelContact, kNumWheels>* contacts) const {
+  model_.ComputeKinematics(s.q, s.rotation, &kin_);
+  Vector18d bias, applied;
+  model_.MassAndBias(kin_, s.u, &mass_, &bias);
+  AppliedForceInputs inputs;
+  inputs.ground = environment_.ground;
+  inputs.suspension_damping = environment_.suspension_damping;
+  inputs.drive_torque_nm = s.drive_torque_nm;
+  model_.AppliedForces(kin_, s.u, inputs, &applied, contacts);
+  mass_.Multiply(s.a, r);
+  *r += bias - applied;
+}
+
+void NewmarkIntegrator::EquationResidual(const VehicleState& state, Vector18d* residual,
+                                         std::array<WheelContact, kNumWheels>* contacts) const {
+  Residual(state, residual, contacts);
+}
+
+void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, VehicleState* s1) const {
+  const double dt = options_.time_step_s, beta = options_.beta, gamma = options_.gamma;
+  const double c_q0 = dt * dt * (0.5 - beta), c_q1 = dt * dt * beta;
+  const double c_u0 = dt * (1.0 - gamma), c_u1 = dt * gamma;
+  s1->time_s = s0.time_s + dt;
+  s1->a = a;
+  // Arms and wheels: plain Newmark.
+  s1->q.tail<12>() = s0.q.tail<12>() + dt * s0.u.tail<12>() + c_q0 * s0.a.tail<12>() + c_q1 * a.tail<12>();
+  s1->u.tail<12>() = s0.u.tail<12>() + c_u0 * s0.a.tail<12>() + c_u1 * a.tail<12>();
+  // Chassis attitude on the rotation group, with the chassis-frame angular velocity.
+  const Vector3d w0 = s0.u.segment<3>(3);
+  const Vector3d w1 = w0 + c_u0 * s0.a.segment<3>(3) + c_u1 * a.segment<3>(3);
+  const Vector3d dtheta = dt * w0 + c_q0 * s0.a.segment<3>(3) + c_q1 * a.segment<3>(3);
+  s1->rotation.noalias() = s0.rotation * ExpSo3(dtheta);
+  s1->q.segment<3>(3) = s0.q.segment<3>(3);  // stale until the step is accepted; the model reads the rotation
+  s1->u.segment<3>(3) = w1;
+  // Centre of mass: Newmark on the world velocity V = R v. The new world acceleration
+  // A1 = R1 dv/dt + Omega1 x V1 depends on V1, so V1 solves (I - dt gamma [Omega1]x) V1 = b in closed form.
+  const Vector3d v0_w = s0.rotation * s0.u.head<3>();
+  const Vector3d a0_w = s0.rotation * (s0.a.head<3>() + w0.cross(s0.u.head<3>()));
+  const Vector3d r1_a = s1->rotation * a.head<3>();
+  const Vector3d omega1 = s1->rotation * w1;
+  const Vector3d b = v0_w + c_u0 * a0_w + c_u1 * r1_a;
+  const double s = c_u1;
+  const Vector3d v1_w = (b + s * omega1.cross(b) + (s * s * omega1.dot(b)) * omega1) / (1.0 + s * s * omega1.squaredNorm());
+  const Vector3d a1_w = r1_a + omega1.cross(v1_w);
+  s1->q.head<3>() = s0.q.head<3>() + dt * v0_w + c_q0 * a0_w + c_q1 * a1_w;
+  s1->u.head<3>() = s1->rotation.transpose() * v1_w;
+  // Drive: PI on each wheel's rate, trapezoidal integral clamped to the torque limit (anti-windup).
+  const VehicleParams& p = model_.params();
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!environment_.drive) {
+      s1->drive_integral_rad[i] = 0.0;
+      s1->drive_torque_nm[i] = 0.0;
+      continue;
+    }
+    const double e0 = environment_.wheel_rate_target_radps - s0.u[WheelDof(i)];
+    const double e1 = environment_.wheel_rate_target_radps - s1->u[WheelDof(i)];
+    double integral = s0.drive_integral_rad[i] + 0.5 * dt * (e0 + e1);
+    if (p.drive_ki_nm > 0.0) {
+      const double bound = p.drive_torque_limit_nm / p.drive_ki_nm;
+      integral = std::min(bound, std::max(-bound, integral));
+    }
+    s1->drive_integral_rad[i] = integral;
+    const double torque = p.drive_kp_nms * e1 + p.drive_ki_nm * integral;
+    s1->drive_torque_nm[i] = std::min(p.drive_torque_limit_nm, std::max(-p.drive_torque_limit_nm, torque));
+  }
+}
+
+bool NewmarkIntegrator::UpdateNewtonMatrix(const VehicleState& s0, const Vector18d& a) {
+  Vector18d r0, r1;
+  Advance(s0, a, &trial_);
+  Residual(trial_, &r0, nullptr);
+  Matrix18d jacobian;
+  Vector18d a_perturbed = a;
+  for (int j = 0; j < kNumDof; ++j) {
+    const double step = 1e-4 * (1.0 + std::abs(a[j]));
+    a_perturbed[j] = a[j] + step;
+    Advance(s0, a_perturbed, &trial_);
+    Residual(trial_, &r1, nullptr);
+    jacobian.col(j) = (r1 - r0) / step;
+    a_perturbed[j] = a[j];
+  }
+  ++matrix_updates_;
+  newton_ready_ = jacobian.allFinite() && newton_.Factorize(ArrowheadMatrix::FromDense(jacobian));
+  return newton_ready_;
+}
+
+Status NewmarkIntegrator::Initialize(VehicleState* state) {
+  if (!state->q.allFinite() || !state->u.allFinite()) return Status::Failure("initial state is not finite");
+  state->rotation = ChassisRotation(state->q[3], state->q[4], state->q[5]);
+  const VehicleParams& p = model_.params();
+  for (int i = 0; i < kNumWheels; ++i) {
+    double torque = 0.0;
+    if (environment_.drive) {
+      const double e = environment_.wheel_rate_target_radps - state->u[WheelDof(i)];
+      torque = p.drive_kp_nms * e + p.drive_ki_nm * state->drive_integral_rad[i];
+      torque = std::min(p.drive_torque_limit_nm, std::max(-p.drive_torque_limit_nm, torque));
+    }
+    state->drive_torque_nm[i] = torque;
+  }
+  // a = M^-1 (Q - h): the residual at a = 0 is h - Q.
+  state->a.setZero();
+  Vector18d r;
+  Residual(*state, &r, &contacts_);
+  ArrowheadSolver mass_solver;
+  if (!mass_solver.Factorize(mass_)) return Status::Failure("mass matrix is singular at the initial state");
+  Vector18d a;
+  mass_solver.Solve(-r, &a);
+  if (!a.allFinite()) return Status::Failure("initial accelerations are not finite");
+  state->a = a;
+  // Build the Newton matrix for the first step (accelerations extrapolated as constant).
+  if (!UpdateNewtonMatrix(*state, state->a)) return Status::Failure("Newton matrix is singular at the initial state");
+  return Status::Ok();
+}
+
+Status NewmarkIntegrator::Step(VehicleState* state) {
+  const VehicleState& s0 = *state;
+  Vector18d a = s0.a;
+  Vector18d r, da;
+  bool refreshed = false;
+  if (!newton_ready_ && !UpdateNewtonMatrix(s0, a)) {
+    return Status::Failure("Newton matrix is singular" + AtTime(s0.time_s));
+  }
+  for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
+    Advance(s0, a, &trial_);
+    Residual(trial_, &r, &contacts_);
+    if (!r.allFinite()) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
+    newton_.Solve(r, &da);
+    a -= da;
+    ++total_iterations_;
+    const double scale = 1.0 + a.cwiseAbs().maxCoeff();
+    if (!a.allFinite()) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
+    if (da.cwiseAbs().maxCoeff() <= options_.tolerance * scale) {
+      Advance(s0, a, &trial_);
+      last_iterations_ = iteration;
+      if (!trial_.q.allFinite() || !trial_.u.allFinite()) {
+        return Status::Failure("non-finite state (NaN/Inf)" + AtTime(trial_.time_s));
+      }
+      if (trial_.u.cwiseAbs().maxCoeff() > options_.max_speed) {
+        return Status::Failure("diverged: a velocity exceeds " + DescribeValue(options_.max_speed) + AtTime(trial_.time_s));
+      }
+      trial_.q.segment<3>(3) = RollPitchYaw(trial_.rotation);
+      *state = trial_;
+      return Status::Ok();
+    }
+    if (iteration >= options_.refresh_after_iterations && !refreshed) {
+      refreshed = true;
+      if (!UpdateNewtonMatrix(s0, a)) return Status::Failure("Newton matrix is singular" + AtTime(trial_.time_s));
+    }
+  }
+  last_iterations_ = options_.max_iterations;
+  return Status::Failure("Newton iterations did not converge in " + DescribeValue(options_.max_iterations) +
+                         " iterations" + AtTime(s0.time_s + options_.time_step_s));
+}
+
+}  // namespace tsa

@@ -1,0 +1,288 @@
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Vector9d = Eigen::Matrix<double, 9, 1>;
+using Matrix9d = Eigen::Matrix<double, 9, 9>;
+
+// Ground height of a track at world x (linear interpolation, clamped to the ends).
+double GroundHeight(const TrackGround& g, const double* z, double x) {
+  const double f = (x - g.x_start_m) / g.dx_m;
+  if (f <= 0.0) return z[0];
+  const int k = static_cast<int>(f);
+  if (k >= g.count - 1) return z[g.count - 1];
+  const double t = f - k;
+  return (1.0 - t) * z[k] + t * z[k + 1];
+}
+
+struct EquilibriumProblem {
+  const VehicleModel& model;
+  const TrackGround& ground;
+  double x_m;
+  double speed_mps;
+
+  void State(const Vector9d& x, Vector18d* q, Vector18d* u) const {
+    q->setZero();
+    (*q)[0] = x_m;
+    (*q)[2] = x[0];
+    (*q)[3] = x[1];
+    (*q)[4] = x[2];
+    for (int i = 0; i < kNumWheels; ++i) (*q)[ArmDof(i)] = x[3 + i];
+    const Matrix3d r = ChassisRotation(x[1], x[2], 0.0);
+    u->setZero();
+    u->head<3>() = r.transpose() * Vector3d(speed_mps, 0.0, 0.0);
+    for (int i = 0; i < kNumWheels; ++i) (*u)[WheelDof(i)] = speed_mps / model.params().wheel_radius_m;
+  }
+
+  // h - Q at rest in the chassis (no acceleration): world vertical force, world roll and pitch moments
+  // about the centre of mass, and the six arm moments.
+  Vector9d Residual(const Vector9d& x, Vector18d* full) const {
+    Vector18d q, u, h, applied;
+    State(x, &q, &u);
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    ArrowheadMatrix mass;
+    model.MassAndBias(kin, u, &mass, &h);
+    AppliedForceInputs inputs;
+    inputs.ground = &ground;
+    model.AppliedForces(kin, u, inputs, &applied, nullptr);
+    const Vector18d g = h - applied;
+    if (full != nullptr) *full = g;
+    const Vector3d force_w = kin.rotation * g.head<3>();
+    const Vector3d moment_w = kin.rotation * g.segment<3>(3);
+    Vector9d r;
+    r << force_w.z(), moment_w.x(), moment_w.y(), g.segment<6>(6);
+    return r;
+  }
+};
+
+}  // namespace
+
+Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& ground, double x_m, double speed_mps,
+                              VehicleState* state) {
+  const VehicleParams& p = model.params();
+  const EquilibriumProblem problem{model, ground, x_m, speed_mps};
+  // Start from the design configuration at the height where every tyre carries an equal share of the weight.
+  double ground_mean = 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double wheel_x = x_m + p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
+    ground_mean += GroundHeight(ground, IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m, wheel_x) / kNumWheels;
+  }
+  const double axle_z = p.pivot_m[0].z() - p.arm_length_m * std::sin(p.arm_nominal_angle_rad);
+  const double deflection = model.total_mass_kg() * p.gravity_mps2 / (kNumWheels * p.tyre_vertical_stiffness_npm);
+  Vector9d x = Vector9d::Zero();
+  x[0] = ground_mean + p.wheel_radius_m - deflection - axle_z;
+
+  const double force_scale = model.total_mass_kg() * std::max(p.gravity_mps2, 1.0);
+  bool converged = false;
+  for (int iteration = 0; iteration < 60 && !converged; ++iteration) {
+    const Vector9d r = problem.Residual(x, nullptr);
+    if (!r.allFinite()) return Status::Failure("static equilibrium: non-finite forces");
+    Matrix9d jacobian;
+    for (int j = 0; j < 9; ++j) {
+      const double h = 1e-7;
+      Vector9d xp = x, xm = x;
+      xp[j] += h;
+      xm[j] -= h;
+      jacobian.col(j) = (problem.Residual(xp, nullptr) - problem.Residual(xm, nullptr)) / (2.0 * h);
+    }
+    const Eigen::FullPivLU<Matrix9d> lu(jacobian);
+    if (!lu.isInvertible()) return Status::Failure("static equilibrium: singular Jacobian (a wheel off the ground?)");
+    Vector9d dx = lu.solve(r);
+    // Limit the step: at most 2 cm of height and 0.05 rad of any angle per iteration.
+    const double limit = std::max(std::abs(dx[0]) / 0.02, dx.tail<8>().cwiseAbs().maxCoeff() / 0.05);
+    if (limit > 1.0) dx /= limit;
+    x -= dx;
+    converged = dx.cwiseAbs().maxCoeff() < 1e-12 || r.cwiseAbs().maxCoeff() < 1e-9 * force_scale;
+  }
+  Vector18d full;
+  const Vector9d r = problem.Residual(x, &full);
+  if (!converged || !(r.cwiseAbs().maxCoeff() < 1e-6 * force_scale)) {
+    return Status::Failure("static equilibrium: Newton did not converge (residual " +
+                           DescribeValue(r.cwiseAbs().maxCoeff()) + " N)");
+  }
+  Vector18d q, u;
+  problem.State(x, &q, &u);
+  state->Set(q, u);
+  return Status::Ok();
+}
+
+bool SimulatorOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!newmark.IsValid(&inner)) return Invalid(why, "newmark." + inner);
+  if (!(std::isfinite(run_in_length_m) && run_in_length_m > 0.0)) {
+    return Invalid(why, "run_in_length_m: expected a finite value > 0, got " + DescribeValue(run_in_length_m));
+  }
+  if (!(max_tilt_rad > 0.0 && max_tilt_rad <= 1.5)) {
+    return Invalid(why, "max_tilt_rad: expected a value in (0, 1.5], got " + DescribeValue(max_tilt_rad));
+  }
+  if (trace_every < 1) return Invalid(why, "trace_every: expected >= 1, got " + DescribeValue(trace_every));
+  return true;
+}
+
+Simulator::Simulator(const VehicleModel& model, const SimulatorOptions& options) : model_(model), options_(options) {
+  RequireValid(options, "SimulatorOptions");
+  Require(options.run_in_length_m > model.params().wheel_radius_m, "SimulatorOptions.run_in_length_m",
+          "more than the wheel radius " + DescribeValue(model.params().wheel_radius_m) + " m", options.run_in_length_m);
+}
+
+SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws) const {
+  const VehicleParams& p = model_.params();
+  Require(std::isfinite(speed_mps) && speed_mps > 0.0 && speed_mps <= p.speed_limit_mps, "speed",
+          "a value in (0, " + DescribeValue(p.speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_mps);
+  SimulationResult result;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  const std::string inconsistency = profiles.Inconsistency();
+  if (!inconsistency.empty()) {
+    result.status = Status::Failure("profile: " + inconsistency);
+    return result;
+  }
+  if (profiles.size() < 2) {
+    result.status = Status::Failure("profile: expected at least 2 samples, got " + DescribeValue(profiles.size()));
+    return result;
+  }
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    if (!std::isfinite(profiles.z_left_m[k]) || !std::isfinite(profiles.z_right_m[k])) {
+      result.status = Status::Failure("profile: unknown (NaN) or non-finite height at s = " +
+                                      DescribeValue(profiles.s_m(k)) + " m");
+      return result;
+    }
+  }
+  if (profiles.length_m() < options_.run_in_length_m) {
+    result.status = Status::Failure("profile: " + DescribeValue(profiles.length_m()) +
+                                    " m long, shorter than the run-in of " +
+                                    DescribeValue(options_.run_in_length_m) + " m");
+    return result;
+  }
+
+  // Course geometry from the design positions of the wheel centres.
+  double front = -1e9, rear = 1e9;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double x = p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
+    front = std::max(front, x);
+    rear = std::min(rear, x);
+  }
+  const double r = p.wheel_radius_m;
+  const double s0 = profiles.s_start_m;
+  const double s1 = profiles.s_m(profiles.size() - 1);
+  const double x_start = s0 - options_.run_in_length_m - front;
+  const double x_measure = s0 - r - front;
+  const double x_end = s1 + r - rear;
+  const double ds = profiles.ds_m;
+  const double margin = 2.0 * r + 1.0;
+  const int before = static_cast<int>(std::ceil((s0 - (x_start + rear - margin)) / ds));
+  const int after = static_cast<int>(std::ceil(((x_end + front + margin) - s1) / ds));
+  const int n = static_cast<int>(profiles.size());
+  const int total = before + n + after;
+  ws->z_left_m.resize(total);
+  ws->z_right_m.resize(total);
+  for (int k = 0; k < total; ++k) {
+    const int j = std::min(std::max(k - before, 0), n - 1);
+    ws->z_left_m[k] = profiles.z_left_m[j];
+    ws->z_right_m[k] = profiles.z_right_m[j];
+  }
+  ws->ground.x_start_m = s0 - before * ds;
+  ws->ground.dx_m = ds;
+  ws->ground.z_left_m = ws->z_left_m.data();
+  ws->ground.z_right_m = ws->z_right_m.data();
+  ws->ground.count = total;
+
+  VehicleState& state = ws->state;
+  Status equilibrium = SolveStaticEquilibrium(model_, ws->ground, x_start, speed_mps, &state);
+  if (!equilibrium.ok) {
+    result.status = equilibrium;
+    return result;
+  }
+  NewmarkIntegrator integrator(model_, options_.newmark);
+  IntegratorEnvironment environment;
+  environment.ground = &ws->ground;
+  environment.wheel_rate_target_radps = speed_mps / r;
+  integrator.SetEnvironment(environment);
+  Status init = integrator.Initialize(&state);
+  if (!init.ok) {
+    result.status = init;
+    return result;
+  }
+
+  const double dt = options_.newmark.time_step_s;
+  const double expected_steps = (x_end - x_start) / speed_mps / dt;
+  const long max_steps = static_cast<long>(3.0 * expected_steps) + 1000;
+  if (options_.record_trace) result.trace.reserve(static_cast<std::size_t>(expected_steps * 1.2 / options_.trace_every) + 16);
+  double sum_a2 = 0.0, sum_speed = 0.0;
+  long measured = 0, lost = 0;
+  bool failed = false;
+  while (state.q[0] < x_end) {
+    if (result.steps >= max_steps) {
+      result.status = Status::Failure("vehicle did not hold its speed: end of the profile not reached after " +
+                                      DescribeValue(result.steps * dt) + " s");
+      failed = true;
+      break;
+    }
+    const Status step = integrator.Step(&state);
+    ++result.steps;
+    if (!step.ok) {
+      result.status = step;
+      failed = true;
+      break;
+    }
+    const double roll = state.q[3], pitch = state.q[4];
+    if (std::abs(roll) > options_.max_tilt_rad || std::abs(pitch) > options_.max_tilt_rad) {
+      result.status = Status::Failure("vehicle overturned: roll " + DescribeValue(roll) + " rad, pitch " +
+                                      DescribeValue(pitch) + " rad at t = " + DescribeValue(state.time_s) + " s");
+      failed = true;
+      break;
+    }
+    const double accel = state.VerticalAccelerationW();
+    const double speed = state.VelocityW().x();
+    if (state.q[0] >= x_measure) {
+      ++measured;
+      result.a_max_mps2 = std::max(result.a_max_mps2, std::abs(accel));
+      sum_a2 += accel * accel;
+      sum_speed += speed;
+      result.max_pitch_rad = std::max(result.max_pitch_rad, std::abs(pitch));
+      result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
+      for (const WheelContact& c : integrator.contacts()) lost += c.in_contact ? 0 : 1;
+    }
+    if (options_.record_trace && result.steps % options_.trace_every == 0) {
+      TraceSample sample;
+      sample.time_s = state.time_s;
+      sample.x_m = state.q[0];
+      sample.z_m = state.q[2];
+      sample.roll_rad = roll;
+      sample.pitch_rad = pitch;
+      sample.speed_mps = speed;
+      sample.vertical_accel_mps2 = accel;
+      for (int i = 0; i < kNumWheels; ++i) sample.normal_force_n[i] = integrator.contacts()[i].normal_force_n;
+      result.trace.push_back(sample);
+    }
+  }
+  result.sim_time_s = state.time_s;
+  result.newton_iterations = integrator.total_iterations();
+  result.newton_matrix_updates = integrator.matrix_updates();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.real_time_factor = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
+  if (failed) return result;
+  if (measured == 0) {
+    result.status = Status::Failure("no step was measured on the profile");
+    return result;
+  }
+  result.a_rms_mps2 = std::sqrt(sum_a2 / measured);
+  result.mean_speed_mps = sum_speed / measured;
+  result.contact_loss_fraction = static_cast<double>(lost) / (kNumWheels * measured);
+  result.status = Status::Ok();
+  return result;
+}
+
+}  // namespace tsa

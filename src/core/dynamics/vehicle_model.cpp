@@ -1,0 +1,500 @@
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/dynamics/dads_tyre.h"
+
+namespace tsa {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+Matrix3d Skew(const Vector3d& v) {
+  Matrix3d s;
+  s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return s;
+}
+
+// y x w, y = +y of C: the velocity of a point at w from an axis along y per unit rate.
+inline Vector3d YCross(const Vector3d& w) { return Vector3d(w.z(), 0.0, -w.x()); }
+
+inline Vector3d RotateY(double c, double s, const Vector3d& v) {
+  return Vector3d(c * v.x() + s * v.z(), v.y(), -s * v.x() + c * v.z());
+}
+
+Matrix3d RotationY(double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  Matrix3d r;
+  r << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+  return r;
+}
+
+// Nearest point of a polyline z(x) (uniform samples) to (cx, cz), among segments within `reach` in x.
+// Returns the squared distance and the point; infinity when no segment is in reach.
+double NearestProfilePoint(const TrackGround& g, const double* z, double cx, double cz, double reach, double* px,
+                           double* pz) {
+  const double inv_dx = 1.0 / g.dx_m;
+  int k0 = static_cast<int>(std::floor((cx - reach - g.x_start_m) * inv_dx));
+  int k1 = static_cast<int>(std::ceil((cx + reach - g.x_start_m) * inv_dx));
+  k0 = std::max(k0, 0);
+  k1 = std::min(k1, g.count - 1);
+  double best = std::numeric_limits<double>::infinity();
+  const double dx = g.dx_m;
+  for (int k = k0; k < k1; ++k) {
+    const double x0 = g.x_start_m + k * dx;
+    const double z0 = z[k];
+    const double dz = z[k + 1] - z0;
+    const double rx = cx - x0, rz = cz - z0;
+    double t = (rx * dx + rz * dz) / (dx * dx + dz * dz);
+    t = std::min(1.0, std::max(0.0, t));
+    const double ex = rx - t * dx, ez = rz - t * dz;
+    const double d2 = ex * ex + ez * ez;
+    if (d2 < best) {
+      best = d2;
+      *px = x0 + t * dx;
+      *pz = z0 + t * dz;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+Matrix3d ChassisRotation(double roll_rad, double pitch_rad, double yaw_rad) {
+  const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
+  const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
+  const double cy = std::cos(yaw_rad), sy = std::sin(yaw_rad);
+  Matrix3d r;
+  r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
+  return r;
+}
+
+Vector3d RollPitchYaw(const Matrix3d& r) {
+  const double sp = std::min(1.0, std::max(-1.0, -r(2, 0)));
+  return Vector3d(std::atan2(r(2, 1), r(2, 2)), std::asin(sp), std::atan2(r(1, 0), r(0, 0)));
+}
+
+void ArrowheadMatrix::Multiply(const Vector18d& x, Vector18d* y) const {
+  const Vector6d xc = x.head<6>();
+  Vector6d yc = cc * xc;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Eigen::Vector2d xp(x[ArmDof(i)], x[WheelDof(i)]);
+    yc.noalias() += cp[i] * xp;
+    const Eigen::Vector2d yp = pc[i] * xc + pp[i] * xp;
+    (*y)[ArmDof(i)] = yp[0];
+    (*y)[WheelDof(i)] = yp[1];
+  }
+  y->head<6>() = yc;
+}
+
+Matrix18d ArrowheadMatrix::ToDense() const {
+  Matrix18d d = Matrix18d::Zero();
+  d.topLeftCorner<6, 6>() = cc;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const int idx[2] = {ArmDof(i), WheelDof(i)};
+    for (int a = 0; a < 2; ++a) {
+      d.block<6, 1>(0, idx[a]) = cp[i].col(a);
+      d.block<1, 6>(idx[a], 0) = pc[i].row(a);
+      for (int b = 0; b < 2; ++b) d(idx[a], idx[b]) = pp[i](a, b);
+    }
+  }
+  return d;
+}
+
+ArrowheadMatrix ArrowheadMatrix::FromDense(const Matrix18d& d) {
+  ArrowheadMatrix m;
+  m.cc = d.topLeftCorner<6, 6>();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const int idx[2] = {ArmDof(i), WheelDof(i)};
+    for (int a = 0; a < 2; ++a) {
+      m.cp[i].col(a) = d.block<6, 1>(0, idx[a]);
+      m.pc[i].row(a) = d.block<1, 6>(idx[a], 0);
+      for (int b = 0; b < 2; ++b) m.pp[i](a, b) = d(idx[a], idx[b]);
+    }
+  }
+  return m;
+}
+
+bool ArrowheadSolver::Factorize(const ArrowheadMatrix& a) {
+  Matrix6d schur = a.cc;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Eigen::Matrix2d& p = a.pp[i];
+    const double det = p(0, 0) * p(1, 1) - p(0, 1) * p(1, 0);
+    const double scale = p.cwiseAbs().maxCoeff();
+    if (!(std::abs(det) > 1e-14 * scale * scale)) return false;
+    Eigen::Matrix2d inv;
+    inv << p(1, 1), -p(0, 1), -p(1, 0), p(0, 0);
+    pair_inverse_[i] = inv / det;
+    pair_inverse_times_pc_[i].noalias() = pair_inverse_[i] * a.pc[i];
+    cp_[i] = a.cp[i];
+    schur.noalias() -= a.cp[i] * pair_inverse_times_pc_[i];
+  }
+  const Eigen::PartialPivLU<Matrix6d> lu(schur);
+  if (!(lu.rcond() > 1e-14)) return false;
+  schur_inverse_ = lu.inverse();
+  return schur_inverse_.allFinite();
+}
+
+void ArrowheadSolver::Solve(const Vector18d& b, Vector18d* x) const {
+  Vector6d rc = b.head<6>();
+  std::array<Eigen::Vector2d, kNumWheels> y;
+  for (int i = 0; i < kNumWheels; ++i) {
+    y[i] = pair_inverse_[i] * Eigen::Vector2d(b[ArmDof(i)], b[WheelDof(i)]);
+    rc.noalias() -= cp_[i] * y[i];
+  }
+  const Vector6d xc = schur_inverse_ * rc;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Eigen::Vector2d xp = y[i] - pair_inverse_times_pc_[i] * xc;
+    (*x)[ArmDof(i)] = xp[0];
+    (*x)[WheelDof(i)] = xp[1];
+  }
+  x->head<6>() = xc;
+}
+
+bool VehicleModelOptions::IsValid(std::string* why) const {
+  if (!(std::isfinite(slip_speed_floor_mps) && slip_speed_floor_mps > 0.0)) {
+    return Invalid(why, "slip_speed_floor_mps: expected a finite value > 0, got " +
+                            DescribeValue(slip_speed_floor_mps));
+  }
+  return true;
+}
+
+VehicleModel::VehicleModel(const VehicleParams& params, const VehicleModelOptions& options)
+    : params_(params), options_(options) {
+  RequireValid(params, "VehicleParams");
+  RequireValid(options, "VehicleModelOptions");
+  total_mass_kg_ = params.chassis_mass_kg + kNumWheels * (params.arm_mass_kg + params.wheel_mass_kg);
+  const double a = params.arm_nominal_angle_rad;
+  for (int i = 0; i < kNumWheels; ++i) {
+    axle_nominal_from_pivot_[i] = Vector3d(-params.arm_length_m * std::cos(a), 0.0, -params.arm_length_m * std::sin(a));
+  }
+  const Matrix3d& iw = params.wheel_inertia_kgm2;
+  wheel_inertia_axisymmetric_ = iw(0, 1) == 0.0 && iw(1, 2) == 0.0 && iw(0, 2) == 0.0 && iw(0, 0) == iw(2, 2);
+}
+
+void VehicleModel::ComputeKinematics(const Vector18d& q, VehicleKinematics* kin) const {
+  ComputeKinematics(q, ChassisRotation(q[3], q[4], q[5]), kin);
+}
+
+void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotation, VehicleKinematics* kin) const {
+  kin->rotation = rotation;
+  kin->position_W_m = q.head<3>();
+  kin->gravity_C_mps2 = rotation.row(2).transpose() * (-params_.gravity_mps2);
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double th = q[ArmDof(i)];
+    const double c = std::cos(th), s = std::sin(th);
+    const Vector3d axle = RotateY(c, s, axle_nominal_from_pivot_[i]);
+    kin->axle_from_pivot_C_m[i] = axle;
+    kin->arm_com_from_pivot_C_m[i] = params_.arm_com_fraction * axle;
+    kin->mount_from_pivot_C_m[i] = params_.arm_mount_fraction * axle;
+    kin->arm_com_C_m[i] = params_.pivot_m[i] + kin->arm_com_from_pivot_C_m[i];
+    kin->axle_C_m[i] = params_.pivot_m[i] + axle;
+    Matrix3d ry;
+    ry << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
+    kin->arm_inertia_C[i].noalias() = ry * params_.arm_inertia_kgm2 * ry.transpose();
+    if (wheel_inertia_axisymmetric_) {
+      kin->wheel_inertia_C[i] = params_.wheel_inertia_kgm2;
+    } else {
+      const Matrix3d rw = RotationY(th + q[WheelDof(i)]);
+      kin->wheel_inertia_C[i].noalias() = rw * params_.wheel_inertia_kgm2 * rw.transpose();
+    }
+  }
+}
+
+void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u, ArrowheadMatrix* mass,
+                               Vector18d* bias) const {
+  const Vector3d v = u.segment<3>(0);
+  const Vector3d w = u.segment<3>(3);
+  const Vector3d& g = kin.gravity_C_mps2;
+  const Vector3d w_cross_y(-w.z(), 0.0, w.x());  // w x (0, 1, 0)
+  const double ma = params_.arm_mass_kg, mw = params_.wheel_mass_kg;
+
+  Vector3d first_moment = Vector3d::Zero();
+  Matrix3d rotational = params_.chassis_inertia_kgm2;
+  const Vector3d ic_w = params_.chassis_inertia_kgm2 * w;
+  Vector3d force_sum = params_.chassis_mass_kg * (w.cross(v) - g);
+  Vector3d moment_sum = w.cross(ic_w);
+
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double th_rate = u[ArmDof(i)];
+    const double spin_rate = th_rate + u[WheelDof(i)];
+    Matrix62d& cp = mass->cp[i];
+    Eigen::Matrix2d& pp = mass->pp[i];
+    double h_arm = 0.0, h_wheel = 0.0;
+
+    // The arm and the wheel are handled alike: a body at rho from the chassis centre of mass, at e from the
+    // pivot, rotating about y at `omega_rel` relative to the chassis.
+    struct Body {
+      double m;
+      const Vector3d* rho;
+      const Vector3d* e;
+      const Matrix3d* inertia;
+      double omega_rel;
+    };
+    const Body bodies[2] = {{ma, &kin.arm_com_C_m[i], &kin.arm_com_from_pivot_C_m[i], &kin.arm_inertia_C[i], th_rate},
+                            {mw, &kin.axle_C_m[i], &kin.axle_from_pivot_C_m[i], &kin.wheel_inertia_C[i], spin_rate}};
+    cp.setZero();
+    pp.setZero();
+    for (int b = 0; b < 2; ++b) {
+      const Body& body = bodies[b];
+      const Vector3d& rho = *body.rho;
+      const Matrix3d& inertia = *body.inertia;
+      const Vector3d gv = YCross(*body.e);
+      const Vector3d iy = inertia.col(1);
+      // Mass matrix: chassis block (accumulated), coupling column of the arm (and of the wheel spin).
+      first_moment += body.m * rho;
+      rotational += inertia;
+      rotational.noalias() += body.m * (rho.squaredNorm() * Matrix3d::Identity() - rho * rho.transpose());
+      cp.block<3, 1>(0, 0) += body.m * gv;
+      cp.block<3, 1>(3, 0) += body.m * rho.cross(gv) + iy;
+      pp(0, 0) += body.m * gv.squaredNorm() + inertia(1, 1);
+      if (b == 1) {
+        cp.block<3, 1>(3, 1) = iy;
+        pp(0, 1) = pp(1, 0) = pp(1, 1) = inertia(1, 1);
+      }
+      // Velocity terms and gravity.
+      const Vector3d vb = v + w.cross(rho) + th_rate * gv;
+      const Vector3d accel = w.cross(th_rate * gv) + th_rate * th_rate * YCross(gv) + w.cross(vb);
+      const Vector3d f = body.m * (accel - g);
+      const Vector3d wb(w.x(), w.y() + body.omega_rel, w.z());
+      const Vector3d tau = inertia * (body.omega_rel * w_cross_y) + wb.cross(inertia * wb);
+      force_sum += f;
+      moment_sum += rho.cross(f) + tau;
+      h_arm += gv.dot(f) + tau.y();
+      if (b == 1) h_wheel = tau.y();
+    }
+    mass->pc[i] = cp.transpose();
+    (*bias)[ArmDof(i)] = h_arm;
+    (*bias)[WheelDof(i)] = h_wheel;
+  }
+  Matrix6d& cc = mass->cc;
+  cc.topLeftCorner<3, 3>() = total_mass_kg_ * Matrix3d::Identity();
+  cc.topRightCorner<3, 3>() = -Skew(first_moment);
+  cc.bottomLeftCorner<3, 3>() = Skew(first_moment);
+  cc.bottomRightCorner<3, 3>() = rotational;
+  bias->segment<3>(0) = force_sum;
+  bias->segment<3>(3) = moment_sum;
+}
+
+void VehicleModel::ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, Matrix18d* mass_out,
+                                        Vector18d* bias_out) const {
+  constexpr int kBodies = 1 + 2 * kNumWheels;
+  const Matrix3d r = ChassisRotation(q[3], q[4], q[5]);
+  const Vector3d pos = q.head<3>();
+  const Vector3d omega_w = r * u.segment<3>(3);
+  const Matrix3d w_skew = Skew(u.segment<3>(3));
+  const Vector3d axis_w = r.col(1);  // every joint axis: +y of C
+
+  // Per body: mass, world inertia, world centre of mass, parent joint (pivot point in the world and the
+  // columns of its arm and wheel coordinates).
+  std::vector<double> mass(kBodies);
+  std::vector<Matrix3d> inertia_w(kBodies);
+  std::vector<Vector3d> com_w(kBodies), pivot_w(kBodies), axle_w(kBodies);
+  std::vector<int> arm_col(kBodies, -1), wheel_col(kBodies, -1);
+  mass[0] = params_.chassis_mass_kg;
+  inertia_w[0] = r * params_.chassis_inertia_kgm2 * r.transpose();
+  com_w[0] = pos;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double th = q[ArmDof(i)];
+    const Vector3d axle_c = params_.pivot_m[i] + RotationY(th) * axle_nominal_from_pivot_[i];
+    const Vector3d arm_com_c = params_.pivot_m[i] + params_.arm_com_fraction * RotationY(th) * axle_nominal_from_pivot_[i];
+    const Matrix3d ra = r * RotationY(th);
+    const Matrix3d rw = r * RotationY(th + q[WheelDof(i)]);
+    const int a = 1 + i, w = 1 + kNumWheels + i;
+    mass[a] = params_.arm_mass_kg;
+    mass[w] = params_.wheel_mass_kg;
+    inertia_w[a] = ra * params_.arm_inertia_kgm2 * ra.transpose();
+    inertia_w[w] = rw * params_.wheel_inertia_kgm2 * rw.transpose();
+    com_w[a] = pos + r * arm_com_c;
+    com_w[w] = pos + r * axle_c;
+    pivot_w[a] = pivot_w[w] = pos + r * params_.pivot_m[i];
+    axle_w[w] = com_w[w];
+    arm_col[a] = arm_col[w] = ArmDof(i);
+    wheel_col[w] = WheelDof(i);
+  }
+
+  // B: rows 6b..6b+2 the world velocity of body b's centre of mass, rows 6b+3..6b+5 its world angular velocity.
+  Eigen::MatrixXd b_mat = Eigen::MatrixXd::Zero(6 * kBodies, kNumDof);
+  for (int b = 0; b < kBodies; ++b) {
+    b_mat.block<3, 3>(6 * b, 0) = r;
+    b_mat.block<3, 3>(6 * b, 3) = -Skew(com_w[b] - pos) * r;
+    b_mat.block<3, 3>(6 * b + 3, 3) = r;
+    if (arm_col[b] >= 0) {
+      b_mat.block<3, 1>(6 * b, arm_col[b]) = axis_w.cross(com_w[b] - pivot_w[b]);
+      b_mat.block<3, 1>(6 * b + 3, arm_col[b]) = axis_w;
+    }
+    if (wheel_col[b] >= 0) b_mat.block<3, 1>(6 * b + 3, wheel_col[b]) = axis_w;
+  }
+  const Eigen::VectorXd y_dot = b_mat * u;
+  const Vector3d v_chassis = y_dot.segment<3>(0);
+
+  // Bdot, column by column, from the time derivatives of R, of the relative positions and of the axis.
+  Eigen::MatrixXd b_dot = Eigen::MatrixXd::Zero(6 * kBodies, kNumDof);
+  const Matrix3d r_dot = r * w_skew;
+  const Vector3d axis_dot = omega_w.cross(axis_w);
+  for (int b = 0; b < kBodies; ++b) {
+    const Vector3d rel = com_w[b] - pos;
+    const Vector3d rel_dot = y_dot.segment<3>(6 * b) - v_chassis;
+    b_dot.block<3, 3>(6 * b, 0) = r_dot;
+    b_dot.block<3, 3>(6 * b, 3) = -Skew(rel_dot) * r - Skew(rel) * r_dot;
+    b_dot.block<3, 3>(6 * b + 3, 3) = r_dot;
+    if (arm_col[b] >= 0) {
+      const Vector3d pivot_dot = v_chassis + omega_w.cross(pivot_w[b] - pos);
+      const Vector3d arm = com_w[b] - pivot_w[b];
+      const Vector3d arm_dot = y_dot.segment<3>(6 * b) - pivot_dot;
+      b_dot.block<3, 1>(6 * b, arm_col[b]) = axis_dot.cross(arm) + axis_w.cross(arm_dot);
+      b_dot.block<3, 1>(6 * b + 3, arm_col[b]) = axis_dot;
+    }
+    if (wheel_col[b] >= 0) b_dot.block<3, 1>(6 * b + 3, wheel_col[b]) = axis_dot;
+  }
+
+  // Cartesian mass matrix, gyroscopic terms and gravity.
+  Eigen::MatrixXd m_cart = Eigen::MatrixXd::Zero(6 * kBodies, 6 * kBodies);
+  Eigen::VectorXd gyro_minus_gravity = Eigen::VectorXd::Zero(6 * kBodies);
+  for (int b = 0; b < kBodies; ++b) {
+    m_cart.block<3, 3>(6 * b, 6 * b) = mass[b] * Matrix3d::Identity();
+    m_cart.block<3, 3>(6 * b + 3, 6 * b + 3) = inertia_w[b];
+    const Vector3d omega_b = y_dot.segment<3>(6 * b + 3);
+    gyro_minus_gravity.segment<3>(6 * b) = -mass[b] * Vector3d(0.0, 0.0, -params_.gravity_mps2);
+    gyro_minus_gravity.segment<3>(6 * b + 3) = omega_b.cross(inertia_w[b] * omega_b);
+  }
+  *mass_out = b_mat.transpose() * m_cart * b_mat;
+  *bias_out = b_mat.transpose() * (m_cart * (b_dot * u) + gyro_minus_gravity);
+}
+
+Vector3d VehicleModel::WheelCentreVelocityW(const VehicleKinematics& kin, const Vector18d& u, int i) const {
+  const Vector3d v_c = u.segment<3>(0) + u.segment<3>(3).cross(kin.axle_C_m[i]) +
+                       u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+  return kin.rotation * v_c;
+}
+
+double VehicleModel::SpringLength(const VehicleKinematics& kin, int i) const {
+  return (kin.mount_from_pivot_C_m[i] - params_.chassis_mount_from_pivot_m).norm();
+}
+
+double VehicleModel::SpringForce(const VehicleKinematics& kin, const Vector18d& u, int i, bool damping) const {
+  const Vector3d spring = kin.mount_from_pivot_C_m[i] - params_.chassis_mount_from_pivot_m;
+  const double length = spring.norm();
+  double force = params_.spring_stiffness_npm * (length - params_.spring_free_length_m);
+  if (damping) {
+    const double rate = spring.dot(YCross(kin.mount_from_pivot_C_m[i])) / length * u[ArmDof(i)];
+    force += params_.spring_damping_nspm * rate;
+  }
+  return force;
+}
+
+void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+  Vector18d& gen = *q_out;
+  gen.setZero();
+  const double k_s = params_.spring_stiffness_npm;
+  const double c_s = inputs.suspension_damping ? params_.spring_damping_nspm : 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d& mount = kin.mount_from_pivot_C_m[i];
+    const Vector3d spring = mount - params_.chassis_mount_from_pivot_m;
+    const double length = spring.norm();
+    const double lever = spring.dot(YCross(mount)) / length;  // d(length)/d(arm angle)
+    const double force = k_s * (length - params_.spring_free_length_m) + c_s * lever * u[ArmDof(i)];
+    gen[ArmDof(i)] = -force * lever;
+    gen[WheelDof(i)] = inputs.drive_torque_nm[i];
+  }
+  if (contacts != nullptr) {
+    for (WheelContact& c : *contacts) c = WheelContact{};
+  }
+  if (inputs.ground == nullptr) return;
+
+  const TrackGround& ground = *inputs.ground;
+  const Matrix3d& r = kin.rotation;
+  const Vector3d v = u.segment<3>(0);
+  const Vector3d w = u.segment<3>(3);
+  const double radius = params_.wheel_radius_m;
+  const double eps = options_.slip_speed_floor_mps;
+  const Vector3d axis_w = r.col(1);
+  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d centre = kin.position_W_m + r * kin.axle_C_m[i];
+    const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
+    double px = 0.0, pz = 0.0;
+    const double d2 = NearestProfilePoint(ground, z, centre.x(), centre.z(), radius, &px, &pz);
+    if (!(d2 < radius * radius)) continue;
+    const double dist = std::sqrt(d2);
+    Vector3d normal(0.0, 0.0, 1.0);
+    if (dist > 1e-9) normal = Vector3d((centre.x() - px) / dist, 0.0, (centre.z() - pz) / dist);
+    const Vector3d v_centre_c = v + w.cross(kin.axle_C_m[i]) + u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+    const Vector3d v_centre = r * v_centre_c;
+    const double deflection = radius - dist;
+    const double deflection_rate = -normal.dot(v_centre);
+    const double fn = params_.tyre_vertical_stiffness_npm * deflection + params_.tyre_vertical_damping_nspm * deflection_rate;
+    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
+    if (contact != nullptr) contact->deflection_m = deflection;
+    if (fn <= 0.0) continue;
+
+    Vector3d heading = axis_w.cross(normal);
+    const double heading_norm = heading.norm();
+    heading = heading_norm > 1e-9 ? Vector3d(heading / heading_norm) : Vector3d(1.0, 0.0, 0.0);
+    const Vector3d lateral = normal.cross(heading);
+    const double vx = heading.dot(v_centre);
+    const double vy = lateral.dot(v_centre);
+    const double spin = w.y() + u[ArmDof(i)] + u[WheelDof(i)];
+    const double slip = SlipRatio(spin * radius, vx, eps);
+    const double f_long = DadsLongitudinalFriction(slip, params_.tyre_friction) * fn;
+    const double alpha = std::atan2(vy, std::max(std::abs(vx), eps));
+    const double f_lat = -DadsLateralForce(alpha, fn, params_.tyre_cornering_stiffness_nprad, params_.tyre_friction);
+
+    const Vector3d f_world = fn * normal + f_long * heading + f_lat * lateral;
+    const Vector3d f_c = r.transpose() * f_world;
+    const Vector3d from_centre_c = -dist * (r.transpose() * normal);  // contact point from the wheel centre
+    const Vector3d point_c = kin.axle_C_m[i] + from_centre_c;
+    force_c += f_c;
+    moment_c += point_c.cross(f_c);
+    const Vector3d from_pivot = point_c - params_.pivot_m[i];
+    gen[ArmDof(i)] += from_pivot.z() * f_c.x() - from_pivot.x() * f_c.z();
+    gen[WheelDof(i)] += from_centre_c.z() * f_c.x() - from_centre_c.x() * f_c.z();
+    if (contact != nullptr) {
+      contact->in_contact = true;
+      contact->normal_force_n = fn;
+      contact->longitudinal_force_n = f_long;
+      contact->lateral_force_n = f_lat;
+      contact->slip_ratio = slip;
+      contact->slip_angle_rad = alpha;
+      contact->point_W_m = Vector3d(px, centre.y(), pz);
+    }
+  }
+  gen.segment<3>(0) = force_c;
+  gen.segment<3>(3) = moment_c;
+}
+
+double VehicleModel::KineticEnergy(const Vector18d& q, const Vector18d& u) const {
+  VehicleKinematics kin;
+  ComputeKinematics(q, &kin);
+  ArrowheadMatrix m;
+  Vector18d h, mu;
+  MassAndBias(kin, u, &m, &h);
+  m.Multiply(u, &mu);
+  return 0.5 * u.dot(mu);
+}
+
+double VehicleModel::PotentialEnergy(const Vector18d& q) const {
+  VehicleKinematics kin;
+  ComputeKinematics(q, &kin);
+  const Matrix3d& r = kin.rotation;
+  const double g = params_.gravity_mps2;
+  double energy = g * params_.chassis_mass_kg * q[2];
+  for (int i = 0; i < kNumWheels; ++i) {
+    energy += g * params_.arm_mass_kg * (q[2] + r.row(2).dot(kin.arm_com_C_m[i]));
+    energy += g * params_.wheel_mass_kg * (q[2] + r.row(2).dot(kin.axle_C_m[i]));
+    const double stretch = SpringLength(kin, i) - params_.spring_free_length_m;
+    energy += 0.5 * params_.spring_stiffness_npm * stretch * stretch;
+  }
+  return energy;
+}
+
+}  // namespace tsa

@@ -1,0 +1,215 @@
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Eigenvalues>
+#include <yaml-cpp/yaml.h>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/units.h"
+
+namespace tsa {
+
+const std::array<const char*, kNumWheels> kWheelNames = {"front_left",  "middle_left",  "rear_left",
+                                                         "front_right", "middle_right", "rear_right"};
+
+namespace {
+
+YAML::Node Child(const YAML::Node& parent, const std::string& key, const std::string& path) {
+  if (!parent.IsMap()) throw std::invalid_argument(path + ": expected a mapping");
+  const YAML::Node node = parent[key];
+  if (!node) throw std::invalid_argument((path.empty() ? key : path + "." + key) + ": missing field");
+  return node;
+}
+
+std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+double Number(const YAML::Node& parent, const std::string& key, const std::string& path) {
+  const YAML::Node node = Child(parent, key, path);
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(Join(path, key) + ": expected a number, got '" +
+                                (node.IsScalar() ? node.Scalar() : std::string("a non-scalar")) + "'");
+  }
+}
+
+Eigen::Vector3d Vector3(const YAML::Node& parent, const std::string& key, const std::string& path) {
+  const YAML::Node node = Child(parent, key, path);
+  if (!node.IsSequence() || node.size() != 3) {
+    throw std::invalid_argument(Join(path, key) + ": expected a list of 3 numbers");
+  }
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      v[i] = node[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument(Join(path, key) + "[" + std::to_string(i) + "]: expected a number");
+    }
+  }
+  return v;
+}
+
+Eigen::Matrix3d Inertia(const YAML::Node& parent, const std::string& path) {
+  const YAML::Node node = Child(parent, "inertia", path);
+  const std::string p = Join(path, "inertia");
+  const double ixx = Number(node, "ixx", p), iyy = Number(node, "iyy", p), izz = Number(node, "izz", p);
+  const double ixy = Number(node, "ixy", p), ixz = Number(node, "ixz", p), iyz = Number(node, "iyz", p);
+  Eigen::Matrix3d inertia;
+  inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
+  return inertia;
+}
+
+// A rigid body's inertia about its centre of mass: symmetric, positive definite, and its principal
+// moments satisfy the triangle inequality (otherwise no mass distribution has it).
+bool InertiaInvalid(const Eigen::Matrix3d& inertia, const std::string& field, std::string* why) {
+  if (!inertia.allFinite()) return !Invalid(why, field + ": expected finite entries, got a non-finite one");
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertia);
+  const Eigen::Vector3d moments = eigen.eigenvalues();
+  if (moments.minCoeff() <= 0.0) {
+    return !Invalid(why, field + ": expected a positive-definite tensor, got smallest principal moment " +
+                             DescribeValue(moments.minCoeff()));
+  }
+  const double tolerance = 1e-12 * moments.maxCoeff();
+  if (moments[0] + moments[1] < moments[2] - tolerance) {
+    return !Invalid(why, field + ": expected principal moments satisfying the triangle inequality, got " +
+                             DescribeValue(moments.transpose()));
+  }
+  return false;
+}
+
+bool CheckPositive(double value, const std::string& field, std::string* why) {
+  if (std::isfinite(value) && value > 0.0) return true;
+  return Invalid(why, field + ": expected a finite value > 0, got " + DescribeValue(value));
+}
+
+bool CheckNonNegative(double value, const std::string& field, std::string* why) {
+  if (std::isfinite(value) && value >= 0.0) return true;
+  return Invalid(why, field + ": expected a finite value >= 0, got " + DescribeValue(value));
+}
+
+bool CheckRange(double value, double low, double high, const std::string& field, std::string* why) {
+  if (std::isfinite(value) && value >= low && value <= high) return true;
+  return Invalid(why, field + ": expected a value in [" + DescribeValue(low) + ", " + DescribeValue(high) +
+                          "], got " + DescribeValue(value));
+}
+
+}  // namespace
+
+bool VehicleParams::IsValid(std::string* why) const {
+  if (!CheckNonNegative(gravity_mps2, "gravity", why)) return false;
+  if (!CheckPositive(chassis_mass_kg, "chassis.mass", why)) return false;
+  if (InertiaInvalid(chassis_inertia_kgm2, "chassis.inertia", why)) return false;
+  if (!CheckPositive(arm_mass_kg, "arm.mass", why)) return false;
+  if (InertiaInvalid(arm_inertia_kgm2, "arm.inertia", why)) return false;
+  if (!CheckPositive(arm_length_m, "arm.length", why)) return false;
+  if (!CheckRange(arm_com_fraction, 0.0, 1.0, "arm.com_fraction", why)) return false;
+  if (!CheckRange(arm_nominal_angle_rad, -DegToRad(89.0), DegToRad(89.0), "arm.nominal_angle_deg (in rad)", why)) {
+    return false;
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!pivot_m[i].allFinite()) {
+      return Invalid(why, std::string("arm.pivots.") + kWheelNames[i] + ": expected finite coordinates");
+    }
+  }
+  if (!CheckPositive(wheel_mass_kg, "wheel.mass", why)) return false;
+  if (InertiaInvalid(wheel_inertia_kgm2, "wheel.inertia", why)) return false;
+  if (!CheckPositive(wheel_radius_m, "wheel.radius", why)) return false;
+  if (!CheckPositive(wheel_width_m, "wheel.width", why)) return false;
+  if (!CheckPositive(spring_stiffness_npm, "suspension.stiffness", why)) return false;
+  if (!CheckNonNegative(spring_damping_nspm, "suspension.damping", why)) return false;
+  if (!chassis_mount_from_pivot_m.allFinite()) {
+    return Invalid(why, "suspension.chassis_mount_from_pivot: expected finite coordinates");
+  }
+  if (!CheckRange(arm_mount_fraction, 1e-3, 1.0, "suspension.arm_mount_fraction", why)) return false;
+  if (!CheckPositive(spring_free_length_m, "suspension.free_length", why)) return false;
+  if (!CheckPositive(tyre_vertical_stiffness_npm, "tyre.vertical_stiffness", why)) return false;
+  if (!CheckNonNegative(tyre_vertical_damping_nspm, "tyre.vertical_damping", why)) return false;
+  if (!CheckPositive(tyre_friction, "tyre.friction", why)) return false;
+  if (!CheckPositive(tyre_cornering_stiffness_nprad, "tyre.cornering_stiffness", why)) return false;
+  if (!CheckNonNegative(drive_kp_nms, "drive.kp", why)) return false;
+  if (!CheckNonNegative(drive_ki_nm, "drive.ki", why)) return false;
+  if (!CheckPositive(drive_torque_limit_nm, "drive.torque_limit", why)) return false;
+  if (!CheckPositive(speed_limit_mps, "speed_limit", why)) return false;
+  // The spring must not start at zero length at the design configuration (its direction is undefined there).
+  const Eigen::Vector3d axle(-arm_length_m * std::cos(arm_nominal_angle_rad), 0.0,
+                             -arm_length_m * std::sin(arm_nominal_angle_rad));
+  if ((arm_mount_fraction * axle - chassis_mount_from_pivot_m).norm() < 1e-6) {
+    return Invalid(why, "suspension.chassis_mount_from_pivot: expected a mount apart from the arm mount, got "
+                        "coincident mounts");
+  }
+  if (why != nullptr) why->clear();
+  return true;
+}
+
+VehicleParams ParseVehicleParams(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument(std::string("vehicle YAML: expected valid YAML, got a parse error: ") + error.what());
+  }
+  if (!root.IsMap()) throw std::invalid_argument("vehicle YAML: expected a mapping at the top level");
+  VehicleParams p;
+  if (root["name"] && root["name"].IsScalar()) p.name = root["name"].Scalar();
+  p.gravity_mps2 = Number(root, "gravity", "");
+
+  const YAML::Node chassis = Child(root, "chassis", "");
+  p.chassis_mass_kg = Number(chassis, "mass", "chassis");
+  p.chassis_inertia_kgm2 = Inertia(chassis, "chassis");
+
+  const YAML::Node arm = Child(root, "arm", "");
+  p.arm_mass_kg = Number(arm, "mass", "arm");
+  p.arm_inertia_kgm2 = Inertia(arm, "arm");
+  p.arm_length_m = Number(arm, "length", "arm");
+  p.arm_com_fraction = Number(arm, "com_fraction", "arm");
+  p.arm_nominal_angle_rad = DegToRad(Number(arm, "nominal_angle_deg", "arm"));
+  const YAML::Node pivots = Child(arm, "pivots", "arm");
+  for (int i = 0; i < kNumWheels; ++i) p.pivot_m[i] = Vector3(pivots, kWheelNames[i], "arm.pivots");
+
+  const YAML::Node wheel = Child(root, "wheel", "");
+  p.wheel_mass_kg = Number(wheel, "mass", "wheel");
+  p.wheel_inertia_kgm2 = Inertia(wheel, "wheel");
+  p.wheel_radius_m = Number(wheel, "radius", "wheel");
+  p.wheel_width_m = Number(wheel, "width", "wheel");
+
+  const YAML::Node suspension = Child(root, "suspension", "");
+  p.spring_stiffness_npm = Number(suspension, "stiffness", "suspension");
+  p.spring_damping_nspm = Number(suspension, "damping", "suspension");
+  p.chassis_mount_from_pivot_m = Vector3(suspension, "chassis_mount_from_pivot", "suspension");
+  p.arm_mount_fraction = Number(suspension, "arm_mount_fraction", "suspension");
+  p.spring_free_length_m = Number(suspension, "free_length", "suspension");
+
+  const YAML::Node tyre = Child(root, "tyre", "");
+  p.tyre_vertical_stiffness_npm = Number(tyre, "vertical_stiffness", "tyre");
+  p.tyre_vertical_damping_nspm = Number(tyre, "vertical_damping", "tyre");
+  p.tyre_friction = Number(tyre, "friction", "tyre");
+  p.tyre_cornering_stiffness_nprad = Number(tyre, "cornering_stiffness", "tyre");
+
+  const YAML::Node drive = Child(root, "drive", "");
+  p.drive_kp_nms = Number(drive, "kp", "drive");
+  p.drive_ki_nm = Number(drive, "ki", "drive");
+  p.drive_torque_limit_nm = Number(drive, "torque_limit", "drive");
+
+  p.speed_limit_mps = Number(root, "speed_limit", "");
+  RequireValid(p, "vehicle YAML");
+  return p;
+}
+
+VehicleParams LoadVehicleParams(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("vehicle file '" + path + "': expected a readable file, got none");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return ParseVehicleParams(text.str());
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("vehicle file '" + path + "': " + error.what());
+  }
+}
+
+}  // namespace tsa

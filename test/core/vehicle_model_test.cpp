@@ -1,0 +1,156 @@
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "terrain_speed_arbiter/core/common/units.h"
+
+namespace tsa {
+namespace {
+
+VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"); }
+
+void RandomState(std::mt19937_64* rng, Vector18d* q, Vector18d* u) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int j = 0; j < 3; ++j) (*q)[j] = 5.0 * unit(*rng);
+  (*q)[3] = 0.6 * unit(*rng);
+  (*q)[4] = 0.6 * unit(*rng);
+  (*q)[5] = kPi * unit(*rng);
+  for (int i = 0; i < kNumWheels; ++i) {
+    (*q)[ArmDof(i)] = 0.4 * unit(*rng);
+    (*q)[WheelDof(i)] = kPi * unit(*rng);
+  }
+  for (int j = 0; j < 3; ++j) (*u)[j] = 5.0 * unit(*rng);
+  for (int j = 3; j < 6; ++j) (*u)[j] = 1.5 * unit(*rng);
+  for (int i = 0; i < kNumWheels; ++i) {
+    (*u)[ArmDof(i)] = 3.0 * unit(*rng);
+    (*u)[WheelDof(i)] = 25.0 * unit(*rng);
+  }
+}
+
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / b.norm(); }
+
+TEST(ChassisRotation, RollPitchYawRoundTrips) {
+  const Eigen::Matrix3d r = ChassisRotation(0.3, -0.4, 2.5);
+  EXPECT_NEAR((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-15);
+  const Eigen::Vector3d rpy = RollPitchYaw(r);
+  EXPECT_NEAR(rpy[0], 0.3, 1e-14);
+  EXPECT_NEAR(rpy[1], -0.4, 1e-14);
+  EXPECT_NEAR(rpy[2], 2.5, 1e-14);
+  // R = Rz Ry Rx: a pure pitch turns +x towards -z (nose down for positive pitch about +y).
+  EXPECT_NEAR((ChassisRotation(0.0, 0.5, 0.0) * Eigen::Vector3d::UnitX()).z(), -std::sin(0.5), 1e-15);
+}
+
+TEST(VehicleModel, FastMassAndBiasMatchTheReferenceEvaluation) {
+  const VehicleModel model(Reference());
+  std::mt19937_64 rng(20240905);
+  for (int trial = 0; trial < 50; ++trial) {
+    Vector18d q, u;
+    RandomState(&rng, &q, &u);
+    Matrix18d m_ref;
+    Vector18d h_ref;
+    model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    ArrowheadMatrix m_fast;
+    Vector18d h_fast;
+    model.MassAndBias(kin, u, &m_fast, &h_fast);
+    EXPECT_LT(RelativeError(m_fast.ToDense(), m_ref), 1e-13) << "trial " << trial;
+    EXPECT_LT(RelativeError(h_fast, h_ref), 1e-13) << "trial " << trial;
+  }
+}
+
+TEST(VehicleModel, FastPathHandlesANonAxisymmetricWheel) {
+  VehicleParams p = Reference();
+  p.wheel_inertia_kgm2 << 1.7, 0.05, 0.1, 0.05, 3.2, -0.02, 0.1, -0.02, 2.1;
+  const VehicleModel model(p);
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 10; ++trial) {
+    Vector18d q, u;
+    RandomState(&rng, &q, &u);
+    Matrix18d m_ref;
+    Vector18d h_ref;
+    model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    ArrowheadMatrix m_fast;
+    Vector18d h_fast;
+    model.MassAndBias(kin, u, &m_fast, &h_fast);
+    EXPECT_LT(RelativeError(m_fast.ToDense(), m_ref), 1e-13);
+    EXPECT_LT(RelativeError(h_fast, h_ref), 1e-13);
+  }
+}
+
+TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {
+  const VehicleModel model(Reference());
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector18d q, u;
+    RandomState(&rng, &q, &u);
+    Matrix18d m;
+    Vector18d h;
+    model.ReferenceMassAndBias(q, u, &m, &h);
+    EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
+    const Eigen::SelfAdjointEigenSolver<Matrix18d> eigen(m);
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), 1e-3);
+    // Pairs couple only through the chassis: the entries between different pairs are zero.
+    EXPECT_LT((ArrowheadMatrix::FromDense(m).ToDense() - m).norm(), 1e-12 * m.norm());
+    // Total mass on the translational diagonal.
+    EXPECT_NEAR(m(0, 0), model.total_mass_kg(), 1e-9);
+  }
+}
+
+TEST(VehicleModel, BiasIsGravityAloneAtRest) {
+  const VehicleModel model(Reference());
+  Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
+  Matrix18d m;
+  Vector18d h;
+  model.ReferenceMassAndBias(q, u, &m, &h);
+  EXPECT_NEAR(h[2], model.total_mass_kg() * model.params().gravity_mps2, 1e-9);
+  EXPECT_NEAR(h[0], 0.0, 1e-9);
+  EXPECT_NEAR(h[1], 0.0, 1e-9);
+}
+
+TEST(VehicleModel, KineticEnergyOfPureTranslationIsHalfMassSpeedSquared) {
+  const VehicleModel model(Reference());
+  Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
+  q[4] = 0.2;
+  u[0] = 3.0;
+  EXPECT_NEAR(model.KineticEnergy(q, u), 0.5 * model.total_mass_kg() * 9.0, 1e-9);
+}
+
+TEST(ArrowheadSolver, SolvesLikeADenseSolver) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Matrix18d dense = Matrix18d::Zero();
+  for (int r = 0; r < kNumDof; ++r) {
+    for (int c = 0; c < kNumDof; ++c) dense(r, c) = normal(rng);
+  }
+  ArrowheadMatrix a = ArrowheadMatrix::FromDense(dense);
+  for (int i = 0; i < 6; ++i) a.cc(i, i) += 20.0;
+  for (int i = 0; i < kNumWheels; ++i) a.pp[i] += 5.0 * Eigen::Matrix2d::Identity();
+  const Matrix18d full = a.ToDense();
+  Vector18d b;
+  for (int j = 0; j < kNumDof; ++j) b[j] = normal(rng);
+  ArrowheadSolver solver;
+  ASSERT_TRUE(solver.Factorize(a));
+  Vector18d x;
+  solver.Solve(b, &x);
+  EXPECT_LT((full * x - b).norm(), 1e-12 * b.norm());
+  Vector18d y;
+  a.Multiply(x, &y);
+  EXPECT_LT((y - full * x).norm(), 1e-12 * y.norm());
+}
+
+TEST(VehicleModel, RejectsInvalidOptions) {
+  VehicleModelOptions options;
+  options.slip_speed_floor_mps = 0.0;
+  EXPECT_THROW(VehicleModel(Reference(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tsa
