@@ -50,6 +50,9 @@ bool NewmarkOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(tolerance) && tolerance > 0.0)) {
     return Invalid(why, "tolerance: expected a finite value > 0, got " + DescribeValue(tolerance));
   }
+  if (!(refresh_rate > 0.0 && refresh_rate < 1.0)) {
+    return Invalid(why, "refresh_rate: expected a value in (0, 1), got " + DescribeValue(refresh_rate));
+  }
   if (refresh_after_iterations < 1) {
     return Invalid(why, "refresh_after_iterations: expected >= 1, got " + DescribeValue(refresh_after_iterations));
   }
@@ -60,6 +63,7 @@ bool NewmarkOptions::IsValid(std::string* why) const {
 }
 
 void VehicleState::Set(const Vector18d& q_in, const Vector18d& u_in) {
+  time_s = 0.0;
   q = q_in;
   u = u_in;
   a.setZero();
@@ -78,8 +82,8 @@ NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOpt
   RequireValid(options, "NewmarkOptions");
 }
 
-void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r,
-                                 std::array<WheelContact, kNumWheels>* contacts) const {
+void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
+                                 bool fixed) const {
   model_.ComputeKinematics(s.q, s.rotation, &kin_);
   Vector18d bias, applied;
   model_.MassAndBias(kin_, s.u, &mass_, &bias);
@@ -87,6 +91,7 @@ void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r,
   inputs.ground = environment_.ground;
   inputs.suspension_damping = environment_.suspension_damping;
   inputs.drive_torque_nm = s.drive_torque_nm;
+  if (fixed) inputs.fixed_segments = &segments_;
   model_.AppliedForces(kin_, s.u, inputs, &applied, contacts);
   mass_.Multiply(s.a, r);
   *r += bias - applied;
@@ -94,7 +99,7 @@ void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r,
 
 void NewmarkIntegrator::EquationResidual(const VehicleState& state, Vector18d* residual,
                                          std::array<WheelContact, kNumWheels>* contacts) const {
-  Residual(state, residual, contacts);
+  Residual(state, residual, contacts, false);
 }
 
 void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, VehicleState* s1) const {
@@ -149,14 +154,14 @@ void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, Vehi
 bool NewmarkIntegrator::UpdateNewtonMatrix(const VehicleState& s0, const Vector18d& a) {
   Vector18d r0, r1;
   Advance(s0, a, &trial_);
-  Residual(trial_, &r0, nullptr);
+  Residual(trial_, &r0, nullptr, true);
   Matrix18d jacobian;
   Vector18d a_perturbed = a;
   for (int j = 0; j < kNumDof; ++j) {
     const double step = 1e-4 * (1.0 + std::abs(a[j]));
     a_perturbed[j] = a[j] + step;
     Advance(s0, a_perturbed, &trial_);
-    Residual(trial_, &r1, nullptr);
+    Residual(trial_, &r1, nullptr, true);
     jacobian.col(j) = (r1 - r0) / step;
     a_perturbed[j] = a[j];
   }
@@ -181,13 +186,15 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   // a = M^-1 (Q - h): the residual at a = 0 is h - Q.
   state->a.setZero();
   Vector18d r;
-  Residual(*state, &r, &contacts_);
+  Residual(*state, &r, &contacts_, false);
+  for (int i = 0; i < kNumWheels; ++i) segments_[i] = contacts_[i].segment;
   ArrowheadSolver mass_solver;
   if (!mass_solver.Factorize(mass_)) return Status::Failure("mass matrix is singular at the initial state");
   Vector18d a;
   mass_solver.Solve(-r, &a);
   if (!a.allFinite()) return Status::Failure("initial accelerations are not finite");
   state->a = a;
+  have_previous_a_ = false;
   // Build the Newton matrix for the first step (accelerations extrapolated as constant).
   if (!UpdateNewtonMatrix(*state, state->a)) return Status::Failure("Newton matrix is singular at the initial state");
   return Status::Ok();
@@ -195,22 +202,33 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
 
 Status NewmarkIntegrator::Step(VehicleState* state) {
   const VehicleState& s0 = *state;
-  Vector18d a = s0.a;
+  // Predictor: accelerations extrapolated linearly from the last two steps.
+  Vector18d a = have_previous_a_ ? Vector18d(2.0 * s0.a - previous_a_) : s0.a;
   Vector18d r, da;
   bool refreshed = false;
-  if (!newton_ready_ && !UpdateNewtonMatrix(s0, a)) {
+  if (!newton_ready_ && !UpdateNewtonMatrix(s0, a)) {  // uses the segments of the last step
     return Status::Failure("Newton matrix is singular" + AtTime(s0.time_s));
   }
+  double last_correction = 0.0;
   for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
     Advance(s0, a, &trial_);
-    Residual(trial_, &r, &contacts_);
+    // Contact detection at the first iteration; the later ones keep the segments found (smooth residual).
+    Residual(trial_, &r, &contacts_, iteration > 1);
+    if (iteration == 1) {
+      for (int i = 0; i < kNumWheels; ++i) segments_[i] = contacts_[i].segment;
+    }
     if (!r.allFinite()) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
     newton_.Solve(r, &da);
     a -= da;
     ++total_iterations_;
-    const double scale = 1.0 + a.cwiseAbs().maxCoeff();
     if (!a.allFinite()) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
-    if (da.cwiseAbs().maxCoeff() <= options_.tolerance * scale) {
+    const double correction = da.cwiseAbs().maxCoeff();
+    const double allowed = options_.tolerance * (1.0 + a.cwiseAbs().maxCoeff());
+    const double rate = iteration > 1 && last_correction > 0.0 ? correction / last_correction : 0.0;
+    last_correction = correction;
+    const bool converged =
+        correction <= allowed || (iteration > 1 && rate < 1.0 && rate / (1.0 - rate) * correction <= allowed);
+    if (converged) {
       Advance(s0, a, &trial_);
       last_iterations_ = iteration;
       if (!trial_.q.allFinite() || !trial_.u.allFinite()) {
@@ -220,11 +238,15 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
         return Status::Failure("diverged: a velocity exceeds " + DescribeValue(options_.max_speed) + AtTime(trial_.time_s));
       }
       trial_.q.segment<3>(3) = RollPitchYaw(trial_.rotation);
+      previous_a_ = s0.a;
+      have_previous_a_ = true;
       *state = trial_;
       return Status::Ok();
     }
-    if (iteration >= options_.refresh_after_iterations && !refreshed) {
+    const bool slow = rate > options_.refresh_rate || iteration >= options_.refresh_after_iterations;
+    if (slow && !refreshed) {  // rebuilt with this step's contact segments
       refreshed = true;
+      last_correction = 0.0;
       if (!UpdateNewtonMatrix(s0, a)) return Status::Failure("Newton matrix is singular" + AtTime(trial_.time_s));
     }
   }

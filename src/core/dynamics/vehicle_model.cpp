@@ -37,13 +37,19 @@ Matrix3d RotationY(double angle) {
 
 // Nearest point of a polyline z(x) (uniform samples) to (cx, cz), among segments within `reach` in x.
 // Returns the squared distance and the point; infinity when no segment is in reach.
-double NearestProfilePoint(const TrackGround& g, const double* z, double cx, double cz, double reach, double* px,
-                           double* pz) {
-  const double inv_dx = 1.0 / g.dx_m;
-  int k0 = static_cast<int>(std::floor((cx - reach - g.x_start_m) * inv_dx));
-  int k1 = static_cast<int>(std::ceil((cx + reach - g.x_start_m) * inv_dx));
-  k0 = std::max(k0, 0);
-  k1 = std::min(k1, g.count - 1);
+// `fixed` >= 0 restricts the search to that segment.
+double NearestProfilePoint(const TrackGround& g, const double* z, double cx, double cz, double reach, int fixed,
+                           double* px, double* pz, int* segment) {
+  int k0, k1;
+  if (fixed >= 0 && fixed < g.count - 1) {
+    k0 = fixed;
+    k1 = fixed + 1;
+  } else {
+    const double inv_dx = 1.0 / g.dx_m;
+    k0 = std::max(static_cast<int>(std::floor((cx - reach - g.x_start_m) * inv_dx)), 0);
+    k1 = std::min(static_cast<int>(std::ceil((cx + reach - g.x_start_m) * inv_dx)), g.count - 1);
+  }
+  *segment = -1;
   double best = std::numeric_limits<double>::infinity();
   const double dx = g.dx_m;
   for (int k = k0; k < k1; ++k) {
@@ -59,6 +65,7 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
       best = d2;
       *px = x0 + t * dx;
       *pz = z0 + t * dz;
+      *segment = k;
     }
   }
   return best;
@@ -163,6 +170,9 @@ bool VehicleModelOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(slip_speed_floor_mps) && slip_speed_floor_mps > 0.0)) {
     return Invalid(why, "slip_speed_floor_mps: expected a finite value > 0, got " +
                             DescribeValue(slip_speed_floor_mps));
+  }
+  if (!(std::isfinite(tyre_damping_ramp_m) && tyre_damping_ramp_m >= 0.0)) {
+    return Invalid(why, "tyre_damping_ramp_m: expected a finite value >= 0, got " + DescribeValue(tyre_damping_ramp_m));
   }
   return true;
 }
@@ -423,7 +433,11 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const Vector3d centre = kin.position_W_m + r * kin.axle_C_m[i];
     const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
     double px = 0.0, pz = 0.0;
-    const double d2 = NearestProfilePoint(ground, z, centre.x(), centre.z(), radius, &px, &pz);
+    int segment = -1;
+    const int fixed = inputs.fixed_segments != nullptr ? (*inputs.fixed_segments)[i] : -1;
+    const double d2 = NearestProfilePoint(ground, z, centre.x(), centre.z(), radius, fixed, &px, &pz, &segment);
+    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
+    if (contact != nullptr) contact->segment = d2 < radius * radius ? segment : -1;
     if (!(d2 < radius * radius)) continue;
     const double dist = std::sqrt(d2);
     Vector3d normal(0.0, 0.0, 1.0);
@@ -432,8 +446,9 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const Vector3d v_centre = r * v_centre_c;
     const double deflection = radius - dist;
     const double deflection_rate = -normal.dot(v_centre);
-    const double fn = params_.tyre_vertical_stiffness_npm * deflection + params_.tyre_vertical_damping_nspm * deflection_rate;
-    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
+    const double ramp = deflection < options_.tyre_damping_ramp_m ? deflection / options_.tyre_damping_ramp_m : 1.0;
+    const double fn = params_.tyre_vertical_stiffness_npm * deflection +
+                      ramp * params_.tyre_vertical_damping_nspm * deflection_rate;
     if (contact != nullptr) contact->deflection_m = deflection;
     if (fn <= 0.0) continue;
 

@@ -23,11 +23,14 @@ struct NewmarkOptions {
   double gamma = 0.5;            ///< Newmark gamma, in [0.5, 1]
   double time_step_s = 1e-3;     ///< dt [s] > 0
   int max_iterations = 30;       ///< Newton iterations per step before the run fails, >= 1
-  /// A step has converged when the last Newton correction of every acceleration is at most
+  /// A step has converged when the estimated remaining error of every acceleration, from the last
+  /// correction and the observed contraction rate theta (theta / (1 - theta) * |correction|), is at most
   /// tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
   double tolerance = 1e-7;
-  /// Rebuild the Newton matrix when a step needs more than this many iterations, >= 1.
-  int refresh_after_iterations = 3;
+  /// Rebuild the Newton matrix when the contraction rate of the iterations exceeds this, in (0, 1).
+  double refresh_rate = 0.3;
+  /// Rebuild it also when a step needs more than this many iterations, >= 1.
+  int refresh_after_iterations = 6;
   double max_speed = 1e3;        ///< any |u_j| above this [m/s or rad/s] is divergence, > 0
 
   bool IsValid(std::string* why) const;
@@ -92,7 +95,9 @@ class NewmarkIntegrator {
   // The state after one step with new accelerations `a` (positions, velocities, drive state).
   void Advance(const VehicleState& from, const Vector18d& a, VehicleState* to) const;
   // r = M a + h - Q at `state` (its a), with the drive torques already in the state.
-  void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts) const;
+  // `fixed`: keep each wheel's contact segment (see AppliedForceInputs::fixed_segments).
+  void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
+                bool fixed) const;
   bool UpdateNewtonMatrix(const VehicleState& from, const Vector18d& a);
 
   const VehicleModel& model_;
@@ -102,6 +107,9 @@ class NewmarkIntegrator {
   bool newton_ready_ = false;
   VehicleState trial_;
   std::array<WheelContact, kNumWheels> contacts_{};
+  std::array<int, kNumWheels> segments_{};
+  Vector18d previous_a_ = Vector18d::Zero();  // accelerations one step back, for the predictor
+  bool have_previous_a_ = false;
   mutable VehicleKinematics kin_;
   mutable ArrowheadMatrix mass_;
   int last_iterations_ = 0;

@@ -107,6 +107,7 @@ struct WheelContact {
   double lateral_force_n = 0.0;    ///< along the wheel axis in the contact plane [N]
   double slip_ratio = 0.0;         ///< in [-1, 1]
   double slip_angle_rad = 0.0;     ///< [rad]
+  int segment = -1;                ///< profile segment of the nearest point (samples segment, segment+1); -1: none in reach
   Eigen::Vector3d point_W_m = Eigen::Vector3d::Zero();  ///< contact point in the world [m]
 };
 
@@ -115,11 +116,19 @@ struct AppliedForceInputs {
   const TrackGround* ground = nullptr;  ///< nullptr: no tyre forces (free flight)
   bool suspension_damping = true;       ///< false: springs without dampers
   std::array<double, kNumWheels> drive_torque_nm{};  ///< torque of each wheel's motor, wheel on arm [N m]
+  /// When given, wheel i's contact is sought on segment (*fixed_segments)[i] only (when >= 0) instead of
+  /// the whole window: the Newton iterations of one step keep the segment found at their first iteration,
+  /// so the residual stays smooth while the nearest point would jump between the two sides of a hollow.
+  const std::array<int, kNumWheels>* fixed_segments = nullptr;
 };
 
 /// Options of the model that the YAML does not carry.
 struct VehicleModelOptions {
   double slip_speed_floor_mps = 0.1;  ///< eps of the slip ratio and slip angle denominators [m/s] > 0
+  /// The tyre's damping force grows linearly from zero over this first part of the deflection [m] >= 0, so
+  /// the normal force k d + c dd/dt does not jump from 0 to c dd/dt at touch-down (a jump the Newton
+  /// iterations cannot converge across). 0: no ramp.
+  double tyre_damping_ramp_m = 1e-3;
 
   bool IsValid(std::string* why) const;
 };
