@@ -67,12 +67,17 @@ target_link_libraries(tsa ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core)
 
 # Benchmarks (Google Benchmark): bench/*_bench.cpp, one executable per stage, run by `make bench`.
 find_package(benchmark REQUIRED)
+# The dynamics benchmark also steps MuJoCo (Debian's libmujoco-dev) on the same vehicle for comparison.
+find_library(TSA_MUJOCO_BENCH_LIBRARY NAMES mujoco REQUIRED)
 file(GLOB TSA_BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
 foreach(bench_source ${TSA_BENCH_SOURCES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
   add_executable(${bench_name} ${bench_source})
   target_link_libraries(${bench_name} ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(bench_name STREQUAL "dynamics_bench")
+    target_link_libraries(${bench_name} ${TSA_MUJOCO_BENCH_LIBRARY})
+  endif()
 endforeach()
 
 install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core

@@ -16,5 +16,10 @@ struct Command {
   const char* flags;  ///< space-separated names of the options that take no value (besides --help)
 };
 
+/// `tsa eom --vehicle FILE --state STATE.json`: M(q) and h(q, u) as JSON.
+int RunEomCommand(const CommandLine& args);
+/// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--trace OUT.csv] [--json]`.
+int RunSimulateCommand(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa

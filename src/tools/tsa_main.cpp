@@ -21,6 +21,14 @@ const Command kCommands[] = {
        return 0;
      },
      ""},
+    {"eom", "mass matrix M(q) and bias h(q, u) of the 18-DOF vehicle as JSON",
+     "tsa eom --vehicle FILE.yaml --state STATE.json   (STATE.json: {\"q\": [18], \"u\": [18]}; h = velocity "
+     "terms and gravity, M du/dt + h = Q_applied)",
+     RunEomCommand, ""},
+    {"simulate", "drive the vehicle over a profile pair at a speed; a_max, a_rms, timing",
+     "tsa simulate --vehicle FILE.yaml --profile FILE.csv --speed V [--dt S (default 0.001)] [--trace OUT.csv] "
+     "[--json]",
+     RunSimulateCommand, "json"},
 };
 
 void PrintOverview(std::ostream& out) {

@@ -1,0 +1,167 @@
+// Dynamics stage: the 18-DOF simulation of 100 m of F-grade road (S(Omega0) = 4096e-6 m^3) at 5 m/s and
+// dt = 1 ms (about 20 s simulated, plus the run-in and run-out), against MuJoCo stepping the same 18-DOF
+// vehicle (same bodies and inertias, suspension tendons, velocity-servo drive, cylinder wheels on a height
+// field of the same road) for the same simulated time at the same dt, in the same benchmark run.
+#include <mujoco/mujoco.h>
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+#include "../test/core/harmonic_road.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_mjcf.h"
+
+namespace tsa {
+namespace {
+
+constexpr double kSpeed_mps = 5.0;
+constexpr double kTimeStep_s = 1e-3;
+
+const VehicleParams& Params() {
+  static const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  return params;
+}
+
+const TrackProfiles& Road() {
+  static const TrackProfiles road = testing_roads::HarmonicRoad(4096.0, 100.0, 0.05, 1);
+  return road;
+}
+
+// Our simulator: one full run; returns wall seconds and fills the simulated time.
+double RunOurs(const Simulator& simulator, SimulationWorkspace* workspace, double* sim_time_s, long* steps) {
+  const auto start = std::chrono::steady_clock::now();
+  const SimulationResult result = simulator.Run(Road(), kSpeed_mps, workspace);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!result.status.ok) throw std::runtime_error("simulation failed: " + result.status.reason);
+  *sim_time_s = result.sim_time_s;
+  *steps = result.steps;
+  return wall;
+}
+
+class MujocoVehicle {
+ public:
+  MujocoVehicle() {
+    const TrackProfiles& road = Road();
+    double z_min = 1e9, z_max = -1e9;
+    for (std::size_t k = 0; k < road.size(); ++k) {
+      z_min = std::min({z_min, road.z_left_m[k], road.z_right_m[k]});
+      z_max = std::max({z_max, road.z_left_m[k], road.z_right_m[k]});
+    }
+    // The road with 10 m of flat ground before it (the vehicle starts there).
+    const int lead = static_cast<int>(10.0 / road.ds_m);
+    const int columns = lead + static_cast<int>(road.size());
+    MjcfOptions options;
+    options.time_step_s = kTimeStep_s;
+    options.suspension = true;
+    options.wheel_geoms = true;
+    options.drive = true;
+    options.ground_columns = columns;
+    options.ground_length_m = (columns - 1) * road.ds_m;
+    options.ground_centre_x_m = -10.0 + 0.5 * options.ground_length_m;
+    options.ground_max_height_m = std::max(z_max - z_min, 1e-3);
+    const std::string path = "/tmp/tsa_dynamics_bench_" + std::to_string(::getpid()) + ".xml";
+    std::ofstream(path) << VehicleMjcf(Params(), options);
+    char error[1000] = "";
+    model_ = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+    std::remove(path.c_str());
+    if (model_ == nullptr) throw std::runtime_error(std::string("MuJoCo: ") + error);
+    // Height field rows: row 0 at y = -half width (right track), row 1 at +half width (left track).
+    for (int c = 0; c < columns; ++c) {
+      const int k = std::max(0, c - lead);
+      model_->hfield_data[c] = static_cast<float>((road.z_right_m[k] - z_min) / options.ground_max_height_m);
+      model_->hfield_data[columns + c] = static_cast<float>((road.z_left_m[k] - z_min) / options.ground_max_height_m);
+    }
+    model_->geom_pos[2] = z_min;  // the ground geom is the first one
+    data_ = mj_makeData(model_);
+  }
+  ~MujocoVehicle() {
+    mj_deleteData(data_);
+    mj_deleteModel(model_);
+  }
+
+  // Resets to rolling at the benchmark speed on the flat lead-in and steps `steps` times; returns wall seconds.
+  double Run(long steps) {
+    mj_resetData(model_, data_);
+    data_->qpos[0] = -5.0;
+    data_->qpos[2] = 0.80;
+    data_->qvel[0] = kSpeed_mps;
+    const double wheel_rate = kSpeed_mps / Params().wheel_radius_m;
+    for (int i = 0; i < kNumWheels; ++i) {
+      data_->qvel[7 + 2 * i] = wheel_rate;
+      data_->ctrl[i] = wheel_rate;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) mj_step(model_, data_);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    final_x_ = data_->qpos[0];
+    return wall;
+  }
+  double final_x() const { return final_x_; }
+
+ private:
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  double final_x_ = 0.0;
+};
+
+SimulatorOptions Options() {
+  SimulatorOptions options;
+  options.newmark.time_step_s = kTimeStep_s;
+  return options;
+}
+
+void BM_Simulate100mFRoadAt5mps(benchmark::State& state) {
+  const VehicleModel model(Params());
+  const Simulator simulator(model, Options());
+  SimulationWorkspace workspace;
+  double sim_time = 0.0, wall = 0.0;
+  long steps = 0;
+  for (auto _ : state) wall += RunOurs(simulator, &workspace, &sim_time, &steps);
+  const double per_run = wall / state.iterations();
+  state.counters["sim_time_s"] = sim_time;
+  state.counters["real_time_factor"] = sim_time / per_run;
+  state.counters["us_per_step"] = 1e6 * per_run / steps;
+}
+BENCHMARK(BM_Simulate100mFRoadAt5mps)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_MujocoSameVehicleSameRoad(benchmark::State& state) {
+  MujocoVehicle mujoco;
+  const long steps = 21000;  // about the simulated time of BM_Simulate100mFRoadAt5mps
+  double wall = 0.0;
+  for (auto _ : state) wall += mujoco.Run(steps);
+  const double per_run = wall / state.iterations();
+  state.counters["sim_time_s"] = steps * kTimeStep_s;
+  state.counters["real_time_factor"] = steps * kTimeStep_s / per_run;
+  state.counters["us_per_step"] = 1e6 * per_run / steps;
+  state.counters["final_x_m"] = mujoco.final_x();
+}
+BENCHMARK(BM_MujocoSameVehicleSameRoad)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Both engines in each iteration, same simulated time: the ratio of their real-time factors (> 1: ours faster).
+void BM_SpeedRatioOursOverMujoco(benchmark::State& state) {
+  const VehicleModel model(Params());
+  const Simulator simulator(model, Options());
+  SimulationWorkspace workspace;
+  MujocoVehicle mujoco;
+  double ours = 0.0, theirs = 0.0, sim_time = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    ours += RunOurs(simulator, &workspace, &sim_time, &steps) / sim_time;
+    theirs += mujoco.Run(steps) / (steps * kTimeStep_s);
+  }
+  state.counters["ratio"] = theirs / ours;
+}
+BENCHMARK(BM_SpeedRatioOursOverMujoco)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace tsa
+
+BENCHMARK_MAIN();

@@ -1,0 +1,145 @@
+// `tsa eom` and `tsa simulate`: the 18-DOF vehicle model from the command line.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "commands.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+namespace tsa {
+namespace cli {
+namespace {
+
+Vector18d ReadVector18(const YAML::Node& root, const std::string& key, const std::string& path) {
+  const YAML::Node node = root[key];
+  if (!node || !node.IsSequence() || node.size() != static_cast<std::size_t>(kNumDof)) {
+    throw std::invalid_argument("--state " + path + ": expected \"" + key + "\": an array of 18 numbers");
+  }
+  Vector18d v;
+  for (int j = 0; j < kNumDof; ++j) {
+    try {
+      v[j] = node[j].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("--state " + path + ": " + key + "[" + std::to_string(j) + "] is not a number");
+    }
+    if (!std::isfinite(v[j])) {
+      throw std::invalid_argument("--state " + path + ": " + key + "[" + std::to_string(j) + "] is not finite");
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+int RunEomCommand(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "state"});
+  const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
+  const std::string state_path = args.String("state");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(state_path);  // JSON is read as YAML
+  } catch (const YAML::BadFile&) {
+    throw std::invalid_argument("--state " + state_path + ": expected a readable file");
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument("--state " + state_path + ": expected JSON {\"q\": [18], \"u\": [18]}, got a parse error: " +
+                                error.what());
+  }
+  if (!root.IsMap()) throw std::invalid_argument("--state " + state_path + ": expected a JSON object");
+  const Vector18d q = ReadVector18(root, "q", state_path);
+  const Vector18d u = ReadVector18(root, "u", state_path);
+  VehicleKinematics kin;
+  model.ComputeKinematics(q, &kin);
+  ArrowheadMatrix mass;
+  Vector18d bias;
+  model.MassAndBias(kin, u, &mass, &bias);
+  const Matrix18d dense = mass.ToDense();
+  JsonWriter json(std::cout);
+  json.BeginObject().Key("M").BeginArray();
+  for (int r = 0; r < kNumDof; ++r) {
+    json.BeginArray();
+    for (int c = 0; c < kNumDof; ++c) json.Value(dense(r, c));
+    json.EndArray();
+  }
+  json.EndArray().Key("h").BeginArray();
+  for (int j = 0; j < kNumDof; ++j) json.Value(bias[j]);
+  json.EndArray().EndObject();
+  std::cout << "\n";
+  return 0;
+}
+
+int RunSimulateCommand(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "profile", "speed", "dt", "trace", "json"});
+  const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
+  const ProfileReadResult read = ReadProfileCsv(args.String("profile"));
+  if (!read.status.ok) throw std::invalid_argument("--profile " + args.String("profile") + ": " + read.status.reason);
+  SimulatorOptions options;
+  options.newmark.time_step_s = args.Number("dt", options.newmark.time_step_s);
+  options.record_trace = args.Has("trace");
+  const Simulator simulator(model, options);
+  SimulationWorkspace workspace;
+  const SimulationResult result = simulator.Run(read.profiles, args.Number("speed"), &workspace);
+
+  if (args.Has("trace")) {
+    const std::string path = args.String("trace");
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error("cannot write --trace " + path);
+    out << "time_s,x_m,z_m,roll_rad,pitch_rad,speed_mps,vertical_accel_mps2";
+    for (const char* name : kWheelNames) out << ",fn_" << name << "_n";
+    out << "\n";
+    char line[64];
+    for (const TraceSample& s : result.trace) {
+      std::snprintf(line, sizeof line, "%.6f", s.time_s);
+      out << line;
+      for (double v : {s.x_m, s.z_m, s.roll_rad, s.pitch_rad, s.speed_mps, s.vertical_accel_mps2}) {
+        std::snprintf(line, sizeof line, ",%.9g", v);
+        out << line;
+      }
+      for (double f : s.normal_force_n) {
+        std::snprintf(line, sizeof line, ",%.6g", f);
+        out << line;
+      }
+      out << "\n";
+    }
+  }
+  if (args.Has("json")) {
+    JsonWriter json(std::cout);
+    json.BeginObject()
+        .Field("status", result.status.ok ? "ok" : "failed")
+        .Field("reason", result.status.reason)
+        .Field("a_max_mps2", result.a_max_mps2)
+        .Field("a_rms_mps2", result.a_rms_mps2)
+        .Field("mean_speed_mps", result.mean_speed_mps)
+        .Field("max_pitch_rad", result.max_pitch_rad)
+        .Field("max_roll_rad", result.max_roll_rad)
+        .Field("contact_loss_fraction", result.contact_loss_fraction)
+        .Field("sim_time_s", result.sim_time_s)
+        .Field("wall_time_s", result.wall_time_s)
+        .Field("real_time_factor", result.real_time_factor)
+        .Field("steps", static_cast<long long>(result.steps))
+        .Field("newton_iterations", static_cast<long long>(result.newton_iterations))
+        .EndObject();
+    std::cout << "\n";
+  } else {
+    std::printf("status: %s%s%s\n", result.status.ok ? "ok" : "failed", result.status.reason.empty() ? "" : ": ",
+                result.status.reason.c_str());
+    if (result.status.ok) {
+      std::printf("a_max %.4f m/s^2, a_rms %.4f m/s^2, mean speed %.4f m/s, max pitch %.4f rad, max roll %.4f rad, "
+                  "contact loss %.4f\n",
+                  result.a_max_mps2, result.a_rms_mps2, result.mean_speed_mps, result.max_pitch_rad,
+                  result.max_roll_rad, result.contact_loss_fraction);
+    }
+    std::printf("simulated %.3f s in %.4f s wall (%.0fx real time), %ld steps, %ld Newton iterations\n",
+                result.sim_time_s, result.wall_time_s, result.real_time_factor, result.steps, result.newton_iterations);
+  }
+  return result.status.ok ? 0 : 1;
+}
+
+}  // namespace cli
+}  // namespace tsa
