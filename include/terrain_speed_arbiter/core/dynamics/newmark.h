@@ -26,7 +26,7 @@ struct NewmarkOptions {
   /// A step has converged when the estimated remaining error of every acceleration, from the last
   /// correction and the observed contraction rate theta (theta / (1 - theta) * |correction|), is at most
   /// tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
-  double tolerance = 1e-7;
+  double tolerance = 1e-5;
   /// Rebuild the Newton matrix when the contraction rate of the iterations exceeds this, in (0, 1).
   double refresh_rate = 0.3;
   /// Rebuild it also when a step needs more than this many iterations, >= 1.
