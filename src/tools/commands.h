@@ -21,6 +21,10 @@ int RunProfile(const CommandLine& args);
 // database_commands.cpp
 int RunDbQuery(const CommandLine& args);
 int RunDbMerge(const CommandLine& args);
+/// `tsa eom --vehicle FILE --state STATE.json`: M(q) and h(q, u) as JSON.
+int RunEomCommand(const CommandLine& args);
+/// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--trace OUT.csv] [--json]`.
+int RunSimulateCommand(const CommandLine& args);
 
 }  // namespace cli
 }  // namespace tsa
