@@ -16,5 +16,12 @@ struct Command {
   const char* flags;  ///< space-separated names of the options that take no value (besides --help)
 };
 
+/// `tsa roughness --profile FILE.csv [--json]`: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes.
+int RunRoughness(const CommandLine& args);
+/// `tsa generate-road (--s0 X | --class F [--sub-level N] | --iso8608-gd X) --length L --ds S --seed N --out FILE`.
+int RunGenerateRoad(const CommandLine& args);
+/// `tsa generate-bump --shape cosine|halfround|step|ramp --height H --length L [--tracks ...] --out FILE`.
+int RunGenerateBump(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa

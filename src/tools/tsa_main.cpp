@@ -21,6 +21,18 @@ const Command kCommands[] = {
        return 0;
      },
      ""},
+    {"roughness", "road roughness of a profile CSV: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes",
+     "tsa roughness --profile FILE.csv [--json] [--segment-length M] [--max-frequency CPM] [--wheel-diameter M] "
+     "[--track-width M]",
+     RunRoughness, "json"},
+    {"generate-road", "random left/right road pair from a PSD, written as s,z_left,z_right",
+     "tsa generate-road (--s0 X | --class A..H [--sub-level 1..6] | --iso8608-gd X) --length L --ds S --seed N "
+     "--out FILE.csv [--coherence ammon|isotropic|independent|identical] [--track-width M] [--min-frequency CPM]",
+     RunGenerateRoad, ""},
+    {"generate-bump", "single-obstacle road (flat run-in, obstacle, run-out), written as s,z_left,z_right",
+     "tsa generate-bump --shape cosine|halfround|step|ramp --height H --length L [--tracks both|left|right] "
+     "--out FILE.csv [--ds S] [--run-in M] [--run-out M]",
+     RunGenerateBump, ""},
 };
 
 void PrintOverview(std::ostream& out) {

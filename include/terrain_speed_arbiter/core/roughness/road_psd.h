@@ -1,0 +1,225 @@
+// Roughness of the previewed wheel tracks: Welch PSD, the paper's S(Omega0) with its class and
+// sub-level, ISO 8608:2016 Gd(n0) beside it, a 95% confidence interval, and left/right coherence.
+//
+// Two conventions, named apart everywhere and never mixed (shared/reference/PAPER.md):
+//  - paper: PSD(n) = S(Omega0) (n/Omega0)^-N1 for n <= Omega0, S(Omega0) (n/Omega0)^-N2 above,
+//    n in cycle/m, Omega0 = 1/(2 pi) cycle/m, N1 = 2, N2 = 1.5; classes A-H of S(Omega0).
+//  - ISO 8608:2016: Gd(n) = Gd(n0) (n/n0)^-w, n0 = 0.1 cycle/m, w = 2; classes A-H of Gd(n0).
+// Both are one-sided PSDs of height in m^2 per cycle/m (m^3); reported in units of 1e-6 m^3
+// (fields named *_micro_m3, see kMicroCubicMetre_m3).
+#pragma once
+
+#include <array>
+#include <complex>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/common/units.h"
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+namespace tsa {
+namespace internal {
+class Fft;
+}  // namespace internal
+
+/// Paper's reference spatial frequency Omega0 = 1/(2 pi) cycle/m.
+constexpr double kPaperOmega0_cpm = 1.0 / (2.0 * kPi);
+/// Paper's PSD exponent below Omega0.
+constexpr double kPaperN1 = 2.0;
+/// Paper's PSD exponent above Omega0.
+constexpr double kPaperN2 = 1.5;
+/// ISO 8608:2016 reference spatial frequency n0 [cycle/m].
+constexpr double kIso8608N0_cpm = 0.1;
+/// ISO 8608:2016 exponent (waviness) w used for its classes.
+constexpr double kIso8608Waviness = 2.0;
+/// Number of detail levels inside every class (the paper splits class F into six).
+constexpr int kSubLevelsPerClass = 6;
+
+/// The paper's two-slope PSD for S(Omega0) = 1: (n/Omega0)^-N1 for n <= Omega0, (n/Omega0)^-N2 above.
+/// n_cpm > 0 [cycle/m].
+double PaperPsdShape(double n_cpm);
+
+/// ISO 8608:2016 single-slope PSD for Gd(n0) = 1: (n/n0)^-w, n_cpm > 0 [cycle/m].
+double Iso8608PsdShape(double n_cpm, double waviness = kIso8608Waviness);
+
+/// One roughness class of either convention: nominal bounds and average, in 1e-6 m^3.
+/// Classes are a factor 4 wide. The open ends get nominal bounds a factor 4 away (paper A: [2, 8),
+/// paper H: [32768, 131072); ISO A: [8, 32), ISO H: [131072, 524288)) so every class has the same
+/// six log-spaced sub-levels; values outside the nominal bounds still classify as A or H.
+struct RoughnessClassRange {
+  char road_class = '\0';       ///< 'A'..'H'
+  double lower_micro_m3 = 0.0;  ///< nominal lower bound (inclusive) [1e-6 m^3]
+  double upper_micro_m3 = 0.0;  ///< nominal upper bound (exclusive) [1e-6 m^3]
+  double average_micro_m3 = 0.0;  ///< geometric centre sqrt(lower * upper): the paper's "average" (A 4 ... G 16384)
+};
+
+/// A class and a detail level inside it.
+struct RoughnessLevel {
+  char road_class = '\0';  ///< 'A'..'H'; '\0' when not classified
+  int sub_level = 0;       ///< 1 (smoothest) .. kSubLevelsPerClass; 0 when not classified
+};
+
+/// The paper's class of that letter ('A'..'H'); throws std::invalid_argument for any other.
+RoughnessClassRange PaperClass(char road_class);
+
+/// Paper class and sub-level of S(Omega0) [1e-6 m^3] (finite, >= 0; throws otherwise).
+/// Class k covers [lower, 4 lower); sub-level i in 1..6 covers [lower 4^((i-1)/6), lower 4^(i/6)):
+/// log-spaced, each a factor 4^(1/6) = 1.26 wide. Below 2 is A level 1, from 131072 up H level 6.
+RoughnessLevel ClassifyPaperS0(double s0_micro_m3);
+
+/// Bounds of the six sub-levels of a paper class, dim 7 ascending [1e-6 m^3]: level i spans
+/// [bounds[i-1], bounds[i]). For F: 2048, 2580, 3251, 4096, 5161, 6502, 8192.
+std::array<double, kSubLevelsPerClass + 1> PaperSubLevelBounds(char road_class);
+
+/// Representative S(Omega0) [1e-6 m^3] of a sub-level (1..6): the geometric centre of its bounds,
+/// lower 4^((i-0.5)/6). For F: 2299, 2896, 3649, 4598, 5793, 7298. Throws on a bad class or level.
+/// This is the value the acceleration database generates its roads with.
+double PaperSubLevelS0(char road_class, int sub_level);
+
+/// The six representative values of a paper class, dim 6 ascending [1e-6 m^3].
+std::array<double, kSubLevelsPerClass> PaperSubLevelValues(char road_class);
+
+/// ISO 8608:2016 class of that letter: A [8, 32) (below 32 in the standard), each next class a
+/// factor 4 higher. Throws std::invalid_argument for any other letter.
+RoughnessClassRange Iso8608Class(char road_class);
+
+/// ISO 8608:2016 class of Gd(n0) [1e-6 m^3] (finite, >= 0; throws otherwise).
+char ClassifyIso8608(double gd_n0_micro_m3);
+
+/// Quantile of the chi-square distribution: x with P(X <= x) = probability, X ~ chi2(dof).
+/// probability in (0, 1), dof > 0 (need not be an integer). Throws std::invalid_argument otherwise.
+double ChiSquareQuantile(double probability, double dof);
+
+/// Settings of the Welch estimate and the fit.
+struct RoadPsdOptions {
+  /// Welch segment length [m]; the number of samples is the power of two nearest to
+  /// segment_length_m / ds (at least 16). Default 6.4 m = 128 samples at ds = 0.05 m.
+  double segment_length_m = 6.4;
+  /// Least overlap of successive segments, fraction of a segment in [0, 0.75]. Segments are spread
+  /// evenly over each known stretch so that every sample is used; the actual overlaps enter the CI.
+  double overlap_fraction = 0.5;
+  /// Upper end of the fitted band [cycle/m], > 0. The band starts at bin 2 (1/(segment length)
+  /// is mostly removed by the linear detrend) and is also capped at half the Nyquist frequency.
+  double max_frequency_cpm = 2.0;
+  /// coherence_low averages the coherence over the fitted bins at or below this frequency [cycle/m].
+  double coherence_low_max_cpm = 0.5;
+  /// coherence_high averages the coherence over the fitted bins at or above this frequency [cycle/m].
+  double coherence_high_min_cpm = 1.0;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// Result of one estimate. status.ok is false with the reason ("insufficient data: ...") when the
+/// known samples do not fill two Welch segments; every number is then left at its default.
+struct RoadPsdEstimate {
+  Status status;
+
+  // Paper convention.
+  double s0_micro_m3 = 0.0;           ///< S(Omega0) [1e-6 m^3], unbiased for model-following profiles
+  double s0_ci95_low_micro_m3 = 0.0;  ///< 95% confidence interval of S(Omega0), lower end [1e-6 m^3]
+  double s0_ci95_high_micro_m3 = 0.0;  ///< upper end [1e-6 m^3]
+  RoughnessLevel level;               ///< paper class 'A'..'H' and sub-level 1..6 of s0_micro_m3
+
+  // ISO 8608:2016 convention (fitted with its own single-slope shape, not converted from s0).
+  double iso8608_gd_n0_micro_m3 = 0.0;           ///< Gd(n0) at n0 = 0.1 cycle/m, w = 2 [1e-6 m^3]
+  double iso8608_gd_n0_ci95_low_micro_m3 = 0.0;   ///< 95% interval, lower end [1e-6 m^3]
+  double iso8608_gd_n0_ci95_high_micro_m3 = 0.0;  ///< upper end [1e-6 m^3]
+  char iso8608_class = '\0';                      ///< ISO class 'A'..'H' of iso8608_gd_n0_micro_m3
+
+  // Statistics of the estimate.
+  double independent_averages = 0.0;  ///< K_eff: the estimate is distributed as S chi2(2 K_eff) / (2 K_eff)
+  double degrees_of_freedom = 0.0;    ///< 2 K_eff, used for both confidence intervals
+  int segments = 0;                   ///< Welch segments used (over all known stretches)
+  int segment_samples = 0;            ///< samples per segment (a power of two)
+  int fit_bins = 0;                   ///< number of frequency bins in the fitted band
+  double fit_min_cpm = 0.0;           ///< lowest fitted frequency [cycle/m]
+  double fit_max_cpm = 0.0;           ///< highest fitted frequency [cycle/m]
+  bool two_tracks = false;            ///< false for a single-track profile (coherence not defined)
+
+  // The profile.
+  double length_m = 0.0;        ///< preview length (n - 1) ds [m]
+  double used_length_m = 0.0;   ///< summed length of the known stretches that held a segment [m]
+  double ds_m = 0.0;            ///< sample spacing [m]
+  double valid_fraction = 0.0;  ///< fraction of samples known on both tracks, [0, 1]
+  double mean_grade_rad = 0.0;  ///< grade removed by the detrend: least-squares slope of the centre line [rad]
+
+  // Left/right coherence (magnitude squared, [0, 1]; NaN for a single track). Estimated from the
+  // segment averages, so with K segments it reads about 1/K too high where the tracks are independent.
+  double coherence_low = 0.0;   ///< mean over fitted bins <= coherence_low_max_cpm
+  double coherence_high = 0.0;  ///< mean over fitted bins >= coherence_high_min_cpm
+
+  // Spectra, dim segment_samples / 2 + 1, bin k at k / (segment_samples ds) cycle/m.
+  std::vector<double> frequency_cpm;  ///< [cycle/m]
+  std::vector<double> psd_m3;         ///< one-sided Welch PSD, mean of the two tracks [m^2/(cycle/m)]
+  std::vector<double> coherence;      ///< magnitude-squared coherence per bin (NaN for one track)
+};
+
+/// The Welch estimator for one sample spacing. Built once (it precomputes the window, the expected
+/// Welch response of both PSD shapes at every fitted bin and the segment correlation table), then
+/// Estimate() allocates nothing once the result's vectors have their size. Not thread-safe: one
+/// estimator per thread (the FFT buffer is scratch inside it).
+///
+/// Method: the known samples (both tracks finite) are split into stretches; each stretch holds
+/// segments of segment_samples, each linearly detrended (mean and grade removed), multiplied by a
+/// periodic Hann window and transformed; periodograms (one-sided, m^2 per cycle/m) and the cross
+/// spectrum are averaged over segments. The fit is the ratio of means: for each fitted bin k the
+/// expectation of the Welch value under the model is S(Omega0) m_k, where m_k integrates the model
+/// shape against the exact response of bin k (window leakage and detrend included). The estimate is
+/// mean_k(P_k / m_k), unbiased for any profile that follows the model (it is the weighted least
+/// squares fit in linear PSD with weights 1/m_k^2). Its variance comes from the correlation of the
+/// terms: adjacent bins and overlapping segments through the window, left and right tracks through
+/// their coherence (bias-corrected). That gives K_eff and the chi-square interval with 2 K_eff
+/// degrees of freedom.
+class RoadPsdEstimator {
+ public:
+  /// Throws std::invalid_argument on invalid options, ds_m not finite and > 0, or a band that holds
+  /// no bin at this ds (segment too short for max_frequency_cpm).
+  RoadPsdEstimator(const RoadPsdOptions& options, double ds_m);
+
+  /// Estimates the roughness of `profiles` into `result` (every field overwritten).
+  /// Throws std::invalid_argument when the profiles are inconsistent (TrackProfiles::Inconsistency)
+  /// or their ds differs from this estimator's by more than 1e-6 relative. Unknown samples (NaN or
+  /// infinite on either track) split the profile into stretches; too little known data gives a
+  /// failed status "insufficient data: ...".
+  void Estimate(const TrackProfiles& profiles, RoadPsdEstimate* result);
+
+  double ds_m() const { return ds_m_; }
+  int segment_samples() const { return static_cast<int>(n_); }
+  int first_fit_bin() const { return static_cast<int>(k_first_); }
+  int last_fit_bin() const { return static_cast<int>(k_last_); }
+  /// Expected Welch value at fitted bin first_fit_bin() + j for a profile following the paper's
+  /// model with S(Omega0) = 1 m^3 [m^3]; dim fit bins.
+  const std::vector<double>& paper_model_response() const { return m_paper_; }
+  /// The same for the ISO shape with Gd(n0) = 1 m^3.
+  const std::vector<double>& iso8608_model_response() const { return m_iso_; }
+
+ private:
+  double Rho2(std::size_t shift, std::size_t dk) const { return rho2_[shift * (kMaxDk + 1) + dk]; }
+  static constexpr std::size_t kMaxDk = 4;  // bins further apart than this are treated as uncorrelated
+
+  RoadPsdOptions options_;
+  double ds_m_ = 0.0;
+  std::size_t n_ = 0;        // segment samples
+  std::size_t k_first_ = 0;  // first fitted bin
+  std::size_t k_last_ = 0;   // last fitted bin (inclusive)
+  std::vector<double> window_;
+  double window_power_ = 0.0;  // sum of w^2
+  std::vector<double> m_paper_;
+  std::vector<double> m_iso_;
+  std::vector<double> rho2_;  // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
+  std::shared_ptr<const internal::Fft> fft_;
+  // Scratch, sized once in the constructor or on the first call.
+  std::vector<std::complex<double>> buffer_;
+  std::vector<double> power_left_, power_right_, cross_re_, cross_im_;
+  std::vector<std::size_t> segment_start_, segment_piece_;
+  std::vector<double> pair_factor_;
+};
+
+/// Convenience: builds a RoadPsdEstimator for the profiles' ds and runs it (the precomputation costs
+/// about a millisecond; keep an estimator when estimating repeatedly). Throws like the two of them.
+RoadPsdEstimate EstimateRoadPsd(const TrackProfiles& profiles, const RoadPsdOptions& options = {});
+
+}  // namespace tsa

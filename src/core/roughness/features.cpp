@@ -1,0 +1,260 @@
+#include "terrain_speed_arbiter/core/roughness/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+// out[i] = max (or min) of in[j] for j in [i - h, i + h] clipped to [0, n): monotone deque, O(n).
+void SlidingExtreme(const double* in, std::size_t n, std::size_t h, bool maximum, double* out,
+                    std::vector<std::size_t>* deque_storage) {
+  std::size_t* dq = deque_storage->data();
+  std::size_t head = 0;
+  std::size_t tail = 0;
+  auto better = [maximum](double a, double b) { return maximum ? a >= b : a <= b; };
+  for (std::size_t j = 0; j < n + h; ++j) {
+    if (j < n) {
+      while (tail > head && better(in[j], in[dq[tail - 1]])) --tail;
+      dq[tail++] = j;
+    }
+    if (j >= h) {
+      const std::size_t i = j - h;
+      while (dq[head] + h < i) ++head;
+      out[i] = in[dq[head]];
+    }
+  }
+}
+
+// Prefix sums of z - reference and of t (z - reference), t the index in the stretch.
+void PrefixSums(const double* z, std::size_t n, double reference, double* p, double* q) {
+  p[0] = 0.0;
+  q[0] = 0.0;
+  for (std::size_t t = 0; t < n; ++t) {
+    const double v = z[t] - reference;
+    p[t + 1] = p[t] + v;
+    q[t + 1] = q[t] + static_cast<double>(t) * v;
+  }
+}
+
+struct Line {
+  double mean_t = 0.0;
+  double mean_z = 0.0;  // relative to the prefix reference
+  double slope = 0.0;   // per sample
+  double At(double t) const { return mean_z + slope * (t - mean_t); }
+};
+
+// Least-squares line through samples [first, last] (inclusive) from the prefix sums.
+Line FitLine(const double* p, const double* q, std::size_t first, std::size_t last) {
+  const double m = static_cast<double>(last - first + 1);
+  Line line;
+  line.mean_t = 0.5 * static_cast<double>(first + last);
+  const double sum_z = p[last + 1] - p[first];
+  const double sum_tz = q[last + 1] - q[first];
+  line.mean_z = sum_z / m;
+  const double stt = m * (m * m - 1.0) / 12.0;  // sum of (t - mean_t)^2
+  line.slope = stt > 0.0 ? (sum_tz - line.mean_t * sum_z) / stt : 0.0;
+  return line;
+}
+
+}  // namespace
+
+const char* RoadFeatureKindName(RoadFeatureKind kind) {
+  switch (kind) {
+    case RoadFeatureKind::kStepUp:
+      return "step_up";
+    case RoadFeatureKind::kStepDown:
+      return "step_down";
+    case RoadFeatureKind::kBump:
+      return "bump";
+    case RoadFeatureKind::kPothole:
+      return "pothole";
+  }
+  return "unknown";
+}
+
+bool RoadFeatureOptions::IsValid(std::string* why) const {
+  auto positive = [&](double value, const char* name, const char* unit) {
+    if (std::isfinite(value) && value > 0.0) return true;
+    return Invalid(why, std::string(name) + ": expected a finite value > 0 [" + unit + "], got " + DescribeValue(value));
+  };
+  if (!positive(wheel_diameter_m, "wheel_diameter_m", "m")) return false;
+  if (!positive(track_width_m, "track_width_m", "m")) return false;
+  if (!positive(slope_window_m, "slope_window_m", "m")) return false;
+  if (!positive(min_feature_height_m, "min_feature_height_m", "m")) return false;
+  if (!(std::isfinite(step_gap_m) && step_gap_m >= 0.0)) {
+    return Invalid(why, "step_gap_m: expected a finite value >= 0 [m], got " + DescribeValue(step_gap_m));
+  }
+  return true;
+}
+
+RoadFeatureExtractor::RoadFeatureExtractor(const RoadFeatureOptions& options) : options_(options) {
+  RequireValid(options, "RoadFeatureOptions");
+}
+
+void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* result) {
+  Require(result != nullptr, "RoadFeatureExtractor::Extract result", "a non-null pointer", "nullptr");
+  const std::string inconsistency = profiles.Inconsistency();
+  if (!inconsistency.empty()) throw std::invalid_argument("RoadFeatureExtractor::Extract profiles: " + inconsistency);
+  std::vector<RoadFeature> features = std::move(result->features);
+  *result = RoadFeatures{};
+  features.clear();
+  result->features = std::move(features);
+
+  const std::size_t n = profiles.size();
+  const double ds = profiles.ds_m;
+  const std::size_t needed =
+      n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 1;
+  const double* zl = profiles.z_left_m.data();
+  const double* zr = profiles.z_right_m.data();
+  auto known = [&](std::size_t i) { return std::isfinite(zl[i]) && std::isfinite(zr[i]); };
+  if (work_a_.size() < n + 1) {
+    for (auto* v : {&work_a_, &work_b_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_}) v->resize(n + 1);
+    deque_.resize(n + 1);
+  }
+  std::size_t longest = 0;
+  bool any = false;
+  for (std::size_t i = 0; i < n;) {
+    if (!known(i)) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < n && known(end)) ++end;
+    longest = std::max(longest, end - i);
+    if (end - i >= needed) {
+      ProcessStretch(profiles, i, end, result);
+      any = true;
+    }
+    i = end;
+  }
+  if (!any) {
+    *result = RoadFeatures{};
+    result->status = Status::Failure("insufficient data: longest known stretch " + std::to_string(longest) +
+                                     " samples; the feature detectors need " + std::to_string(needed) +
+                                     " (two wheel diameters)");
+    return;
+  }
+  std::sort(result->features.begin(), result->features.end(),
+            [](const RoadFeature& a, const RoadFeature& b) { return a.s_m < b.s_m; });
+  result->status = Status::Ok();
+}
+
+void RoadFeatureExtractor::ProcessStretch(const TrackProfiles& profiles, std::size_t begin, std::size_t end,
+                                          RoadFeatures* result) {
+  const std::size_t n = end - begin;
+  const double ds = profiles.ds_m;
+  TrackFeatures(profiles.z_left_m.data() + begin, n, begin, 0, profiles, result);
+  if (!profiles.single_track) TrackFeatures(profiles.z_right_m.data() + begin, n, begin, 1, profiles, result);
+
+  // Grade of the centre line and cross slope over slope_window_m (whole stretch when shorter).
+  const double* zl = profiles.z_left_m.data() + begin;
+  const double* zr = profiles.z_right_m.data() + begin;
+  for (std::size_t i = 0; i < n; ++i) work_a_[i] = 0.5 * (zl[i] + zr[i]);
+  PrefixSums(work_a_.data(), n, work_a_[0], prefix_z_.data(), prefix_iz_.data());
+  const std::size_t half = static_cast<std::size_t>(std::llround(0.5 * options_.slope_window_m / ds));
+  const bool whole = n < 2 * half + 1;
+  const std::size_t first_centre = whole ? n / 2 : half;
+  const std::size_t last_centre = whole ? n / 2 : n - 1 - half;
+  for (std::size_t i = first_centre; i <= last_centre; ++i) {
+    const std::size_t a = whole ? 0 : i - half;
+    const std::size_t b = whole ? n - 1 : i + half;
+    const double grade = std::fabs(std::atan(FitLine(prefix_z_.data(), prefix_iz_.data(), a, b).slope / ds));
+    if (grade > result->max_grade_rad) {
+      result->max_grade_rad = grade;
+      result->max_grade_s_m = profiles.s_m(begin + i);
+    }
+  }
+  if (profiles.single_track) return;
+  for (std::size_t i = 0; i < n; ++i) work_a_[i] = zl[i] - zr[i];
+  PrefixSums(work_a_.data(), n, 0.0, prefix_z_.data(), prefix_iz_.data());
+  for (std::size_t i = first_centre; i <= last_centre; ++i) {
+    const std::size_t a = whole ? 0 : i - half;
+    const std::size_t b = whole ? n - 1 : i + half;
+    const double mean = (prefix_z_[b + 1] - prefix_z_[a]) / static_cast<double>(b - a + 1);
+    const double cross = std::fabs(std::atan(mean / options_.track_width_m));
+    if (cross > result->max_cross_slope_rad) {
+      result->max_cross_slope_rad = cross;
+      result->max_cross_slope_s_m = profiles.s_m(begin + i);
+    }
+  }
+}
+
+void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::size_t begin, int track,
+                                         const TrackProfiles& profiles, RoadFeatures* result) {
+  const double ds = profiles.ds_m;
+  const std::size_t w = static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds));
+  const std::size_t h = std::max<std::size_t>(1, w / 2);
+  const std::size_t gap = static_cast<std::size_t>(std::llround(options_.step_gap_m / ds));
+  const double threshold = options_.min_feature_height_m;
+  auto add = [&](RoadFeatureKind kind, std::size_t i, double height) {
+    if (height >= threshold) result->features.push_back({kind, track, profiles.s_m(begin + i), height});
+  };
+  auto note_max = [&](double height, std::size_t i) {
+    if (height > result->max_step_m) {
+      result->max_step_m = height;
+      result->max_step_s_m = profiles.s_m(begin + i);
+    }
+  };
+
+  // Bumps: z - opening(z); potholes: closing(z) - z. Flat element of 2h + 1 samples (one diameter).
+  SlidingExtreme(z, n, h, false, work_a_.data(), &deque_);
+  SlidingExtreme(work_a_.data(), n, h, true, work_b_.data(), &deque_);
+  for (std::size_t i = 0; i < n; ++i) tophat_[i] = std::max(0.0, z[i] - work_b_[i]);
+  SlidingExtreme(z, n, h, true, work_a_.data(), &deque_);
+  SlidingExtreme(work_a_.data(), n, h, false, work_b_.data(), &deque_);
+  for (std::size_t i = 0; i < n; ++i) blackhat_[i] = std::max(0.0, work_b_[i] - z[i]);
+
+  // Local maxima within +-w of each detector are the features.
+  for (int pass = 0; pass < 2; ++pass) {
+    const double* value = pass == 0 ? tophat_.data() : blackhat_.data();
+    SlidingExtreme(value, n, w, true, work_a_.data(), &deque_);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (value[i] <= 0.0 || value[i] < work_a_[i] || (i > 0 && value[i - 1] >= value[i])) continue;
+      if (pass == 0) {
+        result->max_bump_m = std::max(result->max_bump_m, value[i]);
+        add(RoadFeatureKind::kBump, i, value[i]);
+      } else {
+        result->max_pothole_m = std::max(result->max_pothole_m, value[i]);
+        add(RoadFeatureKind::kPothole, i, value[i]);
+      }
+      note_max(value[i], i);
+    }
+  }
+
+  // Steps: line ahead minus line behind, both evaluated at the sample.
+  if (n < 2 * (gap + w) + 1) return;
+  PrefixSums(z, n, z[0], prefix_z_.data(), prefix_iz_.data());
+  std::fill(step_.begin(), step_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+  for (std::size_t i = gap + w; i + gap + w < n; ++i) {
+    const Line behind = FitLine(prefix_z_.data(), prefix_iz_.data(), i - gap - w, i - gap);
+    const Line ahead = FitLine(prefix_z_.data(), prefix_iz_.data(), i + gap, i + gap + w);
+    const double t = static_cast<double>(i);
+    step_[i] = ahead.At(t) - behind.At(t);
+  }
+  // The flank of a bump or pothole is not a step: compare with the largest of either nearby.
+  for (std::size_t i = 0; i < n; ++i) work_b_[i] = std::max(tophat_[i], blackhat_[i]);
+  SlidingExtreme(work_b_.data(), n, w + gap, true, blackhat_.data(), &deque_);
+  for (std::size_t i = 0; i < n; ++i) tophat_[i] = std::fabs(step_[i]);
+  SlidingExtreme(tophat_.data(), n, w, true, work_a_.data(), &deque_);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double magnitude = tophat_[i];
+    if (magnitude <= 0.0 || magnitude < work_a_[i] || (i > 0 && tophat_[i - 1] >= magnitude)) continue;
+    if (blackhat_[i] >= magnitude) continue;
+    result->max_level_step_m = std::max(result->max_level_step_m, magnitude);
+    add(step_[i] > 0.0 ? RoadFeatureKind::kStepUp : RoadFeatureKind::kStepDown, i, magnitude);
+    note_max(magnitude, i);
+  }
+}
+
+RoadFeatures ExtractRoadFeatures(const TrackProfiles& profiles, const RoadFeatureOptions& options) {
+  RoadFeatureExtractor extractor(options);
+  RoadFeatures result;
+  extractor.Extract(profiles, &result);
+  return result;
+}
+
+}  // namespace tsa
