@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "terrain_speed_arbiter/core/common/check.h"
@@ -29,14 +30,17 @@ void SlidingExtreme(const double* in, std::size_t n, std::size_t h, bool maximum
   }
 }
 
-// Prefix sums of z - reference and of t (z - reference), t the index in the stretch.
-void PrefixSums(const double* z, std::size_t n, double reference, double* p, double* q) {
+// Prefix sums of z - reference, of t (z - reference) and (optionally) of (z - reference)^2, t the
+// index in the stretch.
+void PrefixSums(const double* z, std::size_t n, double reference, double* p, double* q, double* r = nullptr) {
   p[0] = 0.0;
   q[0] = 0.0;
+  if (r != nullptr) r[0] = 0.0;
   for (std::size_t t = 0; t < n; ++t) {
     const double v = z[t] - reference;
     p[t + 1] = p[t] + v;
     q[t + 1] = q[t] + static_cast<double>(t) * v;
+    if (r != nullptr) r[t + 1] = r[t] + v * v;
   }
 }
 
@@ -44,11 +48,12 @@ struct Line {
   double mean_t = 0.0;
   double mean_z = 0.0;  // relative to the prefix reference
   double slope = 0.0;   // per sample
+  double rms = 0.0;     // root-mean-square residual [m], when the squares were given
   double At(double t) const { return mean_z + slope * (t - mean_t); }
 };
 
 // Least-squares line through samples [first, last] (inclusive) from the prefix sums.
-Line FitLine(const double* p, const double* q, std::size_t first, std::size_t last) {
+Line FitLine(const double* p, const double* q, std::size_t first, std::size_t last, const double* r = nullptr) {
   const double m = static_cast<double>(last - first + 1);
   Line line;
   line.mean_t = 0.5 * static_cast<double>(first + last);
@@ -56,7 +61,12 @@ Line FitLine(const double* p, const double* q, std::size_t first, std::size_t la
   const double sum_tz = q[last + 1] - q[first];
   line.mean_z = sum_z / m;
   const double stt = m * (m * m - 1.0) / 12.0;  // sum of (t - mean_t)^2
-  line.slope = stt > 0.0 ? (sum_tz - line.mean_t * sum_z) / stt : 0.0;
+  const double stz = sum_tz - line.mean_t * sum_z;
+  line.slope = stt > 0.0 ? stz / stt : 0.0;
+  if (r != nullptr) {
+    const double szz = (r[last + 1] - r[first]) - sum_z * line.mean_z;
+    line.rms = std::sqrt(std::max(0.0, szz - line.slope * stz) / m);
+  }
   return line;
 }
 
@@ -85,6 +95,9 @@ bool RoadFeatureOptions::IsValid(std::string* why) const {
   if (!positive(track_width_m, "track_width_m", "m")) return false;
   if (!positive(slope_window_m, "slope_window_m", "m")) return false;
   if (!positive(min_feature_height_m, "min_feature_height_m", "m")) return false;
+  if (!(std::isfinite(step_fit_tolerance) && step_fit_tolerance > 0.0)) {
+    return Invalid(why, "step_fit_tolerance: expected a finite value > 0, got " + DescribeValue(step_fit_tolerance));
+  }
   if (!(std::isfinite(step_gap_m) && step_gap_m >= 0.0)) {
     return Invalid(why, "step_gap_m: expected a finite value >= 0 [m], got " + DescribeValue(step_gap_m));
   }
@@ -111,9 +124,12 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
   const double* zl = profiles.z_left_m.data();
   const double* zr = profiles.z_right_m.data();
   auto known = [&](std::size_t i) { return std::isfinite(zl[i]) && std::isfinite(zr[i]); };
-  if (work_a_.size() < n + 1) {
-    for (auto* v : {&work_a_, &work_b_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_}) v->resize(n + 1);
-    deque_.resize(n + 1);
+  const std::size_t pad = n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 2;
+  if (work_a_.size() < n + pad) {
+    for (auto* v : {&work_a_, &work_b_, &padded_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_, &prefix_zz_}) {
+      v->resize(n + pad);
+    }
+    deque_.resize(n + pad);
   }
   std::size_t longest = 0;
   bool any = false;
@@ -201,12 +217,18 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   };
 
   // Bumps: z - opening(z); potholes: closing(z) - z. Flat element of 2h + 1 samples (one diameter).
-  SlidingExtreme(z, n, h, false, work_a_.data(), &deque_);
-  SlidingExtreme(work_a_.data(), n, h, true, work_b_.data(), &deque_);
-  for (std::size_t i = 0; i < n; ++i) tophat_[i] = std::max(0.0, z[i] - work_b_[i]);
-  SlidingExtreme(z, n, h, true, work_a_.data(), &deque_);
-  SlidingExtreme(work_a_.data(), n, h, false, work_b_.data(), &deque_);
-  for (std::size_t i = 0; i < n; ++i) blackhat_[i] = std::max(0.0, work_b_[i] - z[i]);
+  // The element may hang over the ends of the stretch (what lies beyond is unknown), so a monotone
+  // profile reads 0 up to its ends and an obstacle cut by an end reads as a level change.
+  const std::size_t padded = n + 2 * h;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < 2; ++pass) {
+    const bool bump = pass == 0;
+    for (std::size_t j = 0; j < padded; ++j) padded_[j] = (j >= h && j < n + h) ? z[j - h] : (bump ? kInf : -kInf);
+    SlidingExtreme(padded_.data(), padded, h, !bump, work_a_.data(), &deque_);
+    SlidingExtreme(work_a_.data(), padded, h, bump, work_b_.data(), &deque_);
+    double* out = bump ? tophat_.data() : blackhat_.data();
+    for (std::size_t i = 0; i < n; ++i) out[i] = std::max(0.0, bump ? z[i] - work_b_[i + h] : work_b_[i + h] - z[i]);
+  }
 
   // Local maxima within +-w of each detector are the features.
   for (int pass = 0; pass < 2; ++pass) {
@@ -227,13 +249,16 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
 
   // Steps: line ahead minus line behind, both evaluated at the sample.
   if (n < 2 * (gap + w) + 1) return;
-  PrefixSums(z, n, z[0], prefix_z_.data(), prefix_iz_.data());
+  PrefixSums(z, n, z[0], prefix_z_.data(), prefix_iz_.data(), prefix_zz_.data());
   std::fill(step_.begin(), step_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
   for (std::size_t i = gap + w; i + gap + w < n; ++i) {
-    const Line behind = FitLine(prefix_z_.data(), prefix_iz_.data(), i - gap - w, i - gap);
-    const Line ahead = FitLine(prefix_z_.data(), prefix_iz_.data(), i + gap, i + gap + w);
+    const Line behind = FitLine(prefix_z_.data(), prefix_iz_.data(), i - gap - w, i - gap, prefix_zz_.data());
+    const Line ahead = FitLine(prefix_z_.data(), prefix_iz_.data(), i + gap, i + gap + w, prefix_zz_.data());
     const double t = static_cast<double>(i);
-    step_[i] = ahead.At(t) - behind.At(t);
+    const double step = ahead.At(t) - behind.At(t);
+    // A level change needs a level on each side: sides that are not lines (a bump inside a window,
+    // rough ground) make the extrapolation meaningless.
+    if (std::max(behind.rms, ahead.rms) <= options_.step_fit_tolerance * std::fabs(step)) step_[i] = step;
   }
   // The flank of a bump or pothole is not a step: compare with the largest of either nearby.
   for (std::size_t i = 0; i < n; ++i) work_b_[i] = std::max(tophat_[i], blackhat_[i]);

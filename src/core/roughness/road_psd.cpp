@@ -336,6 +336,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   std::size_t known_samples = 0;
   std::size_t longest = 0;
   std::size_t piece = 0;
+  std::size_t usable = 0;
   const double step = static_cast<double>(n_) * (1.0 - options_.overlap_fraction);
   for (std::size_t i = 0; i < n;) {
     if (!known(i)) {
@@ -357,16 +358,18 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
         segment_piece_.push_back(piece);
       }
       r.used_length_m += static_cast<double>(length - 1) * profiles.ds_m;
+      usable += length;
       ++piece;
     }
     i = end;
   }
   const std::size_t segments = segment_start_.size();
-  if (segments < 2) {
+  if (usable < 2 * n_) {
     r.used_length_m = 0.0;
     r.status = Status::Failure(
         "insufficient data: " + std::to_string(known_samples) + " of " + std::to_string(n) +
-        " samples known, longest known stretch " + std::to_string(longest) + " samples; need two Welch segments of " +
+        " samples known, longest known stretch " + std::to_string(longest) +
+        " samples; the stretches of at least one segment must hold two Welch segments of " +
         std::to_string(n_) + " samples (" + DescribeValue(static_cast<double>(n_) * ds_m_) + " m)");
     return;
   }

@@ -5,13 +5,15 @@
 // Definitions (all over a window of one wheel diameter D, per track, on the known stretches):
 //  - bump:    white top-hat, z - opening(z) with a flat element of length D: the height above the
 //             ground a wheel-sized window sees around it. A bump shorter than D reads its full height;
-//             any monotone profile (grade, step, ramp) reads 0.
+//             any monotone profile (grade, step, ramp) reads 0. The element may hang over the ends
+//             of a known stretch, so an obstacle cut by an end reads as a level change there.
 //  - pothole: black top-hat, closing(z) - z: depth below that ground.
 //  - step:    a level change. At each sample a line is fitted to the D-long stretch behind it and
 //             another to the D-long stretch ahead of it (each ending step_gap_m away from the sample)
 //             and both are evaluated at the sample: the step is ahead minus behind. A uniform grade
-//             reads 0, a vertical step its height. Step candidates within D of a larger bump or
-//             pothole are that obstacle's flanks and are not listed.
+//             reads 0, a vertical step its height. It counts only where both sides are lines (RMS
+//             residual <= step_fit_tolerance x step), and candidates within D of a larger bump or
+//             pothole are that obstacle's flanks: neither is listed.
 //  - grade:   least-squares slope of the centre line (left + right) / 2 over slope_window_m centred
 //             at each sample (the fit is the smoothing); max_grade_rad = largest |atan(slope)|.
 //  - cross slope: atan(mean of (z_left - z_right) over the same window / track width).
@@ -32,6 +34,9 @@ struct RoadFeatureOptions {
   double track_width_m = 1.6;         ///< lateral distance of the two tracks [m], > 0
   double slope_window_m = 2.2;        ///< grade and cross-slope window [m] (front-to-rear axle distance), > 0
   double step_gap_m = 0.1;            ///< span left out on each side of a step candidate [m], >= 0
+  /// A step counts only where both side fits are lines: their RMS residual at most this fraction of
+  /// the step, > 0.
+  double step_fit_tolerance = 0.1;
   double min_feature_height_m = 0.05;  ///< features of at least this height are listed [m], > 0
 
   bool IsValid(std::string* why) const;
@@ -83,7 +88,7 @@ class RoadFeatureExtractor {
                      RoadFeatures* result);
 
   RoadFeatureOptions options_;
-  std::vector<double> work_a_, work_b_, tophat_, blackhat_, step_, prefix_z_, prefix_iz_;
+  std::vector<double> work_a_, work_b_, padded_, tophat_, blackhat_, step_, prefix_z_, prefix_iz_, prefix_zz_;
   std::vector<std::size_t> deque_;
 };
 

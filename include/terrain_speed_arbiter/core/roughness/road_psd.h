@@ -113,7 +113,8 @@ struct RoadPsdOptions {
 };
 
 /// Result of one estimate. status.ok is false with the reason ("insufficient data: ...") when the
-/// known samples do not fill two Welch segments; every number is then left at its default.
+/// known stretches at least one segment long hold fewer samples than two segments (2 x 128 samples,
+/// 12.8 m, at the defaults and ds = 0.05 m); every number is then left at its default.
 struct RoadPsdEstimate {
   Status status;
 
