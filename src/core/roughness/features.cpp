@@ -11,15 +11,14 @@ namespace tsa {
 namespace {
 
 // out[i] = max (or min) of in[j] for j in [i - h, i + h] clipped to [0, n): monotone deque, O(n).
-void SlidingExtreme(const double* in, std::size_t n, std::size_t h, bool maximum, double* out,
-                    std::vector<std::size_t>* deque_storage) {
-  std::size_t* dq = deque_storage->data();
+template <bool kMaximum>
+void SlidingExtremeT(const double* in, std::size_t n, std::size_t h, double* out, std::size_t* dq) {
   std::size_t head = 0;
   std::size_t tail = 0;
-  auto better = [maximum](double a, double b) { return maximum ? a >= b : a <= b; };
   for (std::size_t j = 0; j < n + h; ++j) {
     if (j < n) {
-      while (tail > head && better(in[j], in[dq[tail - 1]])) --tail;
+      const double v = in[j];
+      while (tail > head && (kMaximum ? v >= in[dq[tail - 1]] : v <= in[dq[tail - 1]])) --tail;
       dq[tail++] = j;
     }
     if (j >= h) {
@@ -27,6 +26,15 @@ void SlidingExtreme(const double* in, std::size_t n, std::size_t h, bool maximum
       while (dq[head] + h < i) ++head;
       out[i] = in[dq[head]];
     }
+  }
+}
+
+void SlidingExtreme(const double* in, std::size_t n, std::size_t h, bool maximum, double* out,
+                    std::vector<std::size_t>* deque_storage) {
+  if (maximum) {
+    SlidingExtremeT<true>(in, n, h, out, deque_storage->data());
+  } else {
+    SlidingExtremeT<false>(in, n, h, out, deque_storage->data());
   }
 }
 
@@ -48,12 +56,11 @@ struct Line {
   double mean_t = 0.0;
   double mean_z = 0.0;  // relative to the prefix reference
   double slope = 0.0;   // per sample
-  double rms = 0.0;     // root-mean-square residual [m], when the squares were given
   double At(double t) const { return mean_z + slope * (t - mean_t); }
 };
 
 // Least-squares line through samples [first, last] (inclusive) from the prefix sums.
-Line FitLine(const double* p, const double* q, std::size_t first, std::size_t last, const double* r = nullptr) {
+Line FitLine(const double* p, const double* q, std::size_t first, std::size_t last) {
   const double m = static_cast<double>(last - first + 1);
   Line line;
   line.mean_t = 0.5 * static_cast<double>(first + last);
@@ -63,11 +70,22 @@ Line FitLine(const double* p, const double* q, std::size_t first, std::size_t la
   const double stt = m * (m * m - 1.0) / 12.0;  // sum of (t - mean_t)^2
   const double stz = sum_tz - line.mean_t * sum_z;
   line.slope = stt > 0.0 ? stz / stt : 0.0;
-  if (r != nullptr) {
-    const double szz = (r[last + 1] - r[first]) - sum_z * line.mean_z;
-    line.rms = std::sqrt(std::max(0.0, szz - line.slope * stz) / m);
-  }
   return line;
+}
+
+// True when value[i] > 0 is the first largest value within +-w (clipped to [0, n)).
+bool IsLocalMaximum(const double* value, std::size_t n, std::size_t i, std::size_t w) {
+  const double v = value[i];
+  if (v <= 0.0) return false;
+  const std::size_t a = i > w ? i - w : 0;
+  const std::size_t b = std::min(n - 1, i + w);
+  for (std::size_t j = a; j < i; ++j) {
+    if (value[j] >= v) return false;
+  }
+  for (std::size_t j = i + 1; j <= b; ++j) {
+    if (value[j] > v) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -175,28 +193,32 @@ void RoadFeatureExtractor::ProcessStretch(const TrackProfiles& profiles, std::si
   const bool whole = n < 2 * half + 1;
   const std::size_t first_centre = whole ? n / 2 : half;
   const std::size_t last_centre = whole ? n / 2 : n - 1 - half;
+  // atan is monotone: track the largest |slope| and convert once.
+  double max_slope = std::tan(result->max_grade_rad);
   for (std::size_t i = first_centre; i <= last_centre; ++i) {
     const std::size_t a = whole ? 0 : i - half;
     const std::size_t b = whole ? n - 1 : i + half;
-    const double grade = std::fabs(std::atan(FitLine(prefix_z_.data(), prefix_iz_.data(), a, b).slope / ds));
-    if (grade > result->max_grade_rad) {
-      result->max_grade_rad = grade;
+    const double slope = std::fabs(FitLine(prefix_z_.data(), prefix_iz_.data(), a, b).slope / ds);
+    if (slope > max_slope) {
+      max_slope = slope;
       result->max_grade_s_m = profiles.s_m(begin + i);
     }
   }
+  result->max_grade_rad = std::atan(max_slope);
   if (profiles.single_track) return;
   for (std::size_t i = 0; i < n; ++i) work_a_[i] = zl[i] - zr[i];
   PrefixSums(work_a_.data(), n, 0.0, prefix_z_.data(), prefix_iz_.data());
+  double max_difference = std::tan(result->max_cross_slope_rad) * options_.track_width_m;
   for (std::size_t i = first_centre; i <= last_centre; ++i) {
     const std::size_t a = whole ? 0 : i - half;
     const std::size_t b = whole ? n - 1 : i + half;
-    const double mean = (prefix_z_[b + 1] - prefix_z_[a]) / static_cast<double>(b - a + 1);
-    const double cross = std::fabs(std::atan(mean / options_.track_width_m));
-    if (cross > result->max_cross_slope_rad) {
-      result->max_cross_slope_rad = cross;
+    const double difference = std::fabs(prefix_z_[b + 1] - prefix_z_[a]) / static_cast<double>(b - a + 1);
+    if (difference > max_difference) {
+      max_difference = difference;
       result->max_cross_slope_s_m = profiles.s_m(begin + i);
     }
   }
+  result->max_cross_slope_rad = std::atan(max_difference / options_.track_width_m);
 }
 
 void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::size_t begin, int track,
@@ -230,48 +252,69 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
     for (std::size_t i = 0; i < n; ++i) out[i] = std::max(0.0, bump ? z[i] - work_b_[i + h] : work_b_[i + h] - z[i]);
   }
 
-  // Local maxima within +-w of each detector are the features.
+  // Features are local maxima within +-w, checked only where a value could be listed (rare).
   for (int pass = 0; pass < 2; ++pass) {
     const double* value = pass == 0 ? tophat_.data() : blackhat_.data();
-    SlidingExtreme(value, n, w, true, work_a_.data(), &deque_);
+    double& largest = pass == 0 ? result->max_bump_m : result->max_pothole_m;
     for (std::size_t i = 0; i < n; ++i) {
-      if (value[i] <= 0.0 || value[i] < work_a_[i] || (i > 0 && value[i - 1] >= value[i])) continue;
-      if (pass == 0) {
-        result->max_bump_m = std::max(result->max_bump_m, value[i]);
-        add(RoadFeatureKind::kBump, i, value[i]);
-      } else {
-        result->max_pothole_m = std::max(result->max_pothole_m, value[i]);
-        add(RoadFeatureKind::kPothole, i, value[i]);
-      }
-      note_max(value[i], i);
+      const double v = value[i];
+      if (v > largest) largest = v;
+      note_max(v, i);
+      if (v >= threshold && IsLocalMaximum(value, n, i, w)) add(pass == 0 ? RoadFeatureKind::kBump : RoadFeatureKind::kPothole, i, v);
     }
   }
 
   // Steps: line ahead minus line behind, both evaluated at the sample.
   if (n < 2 * (gap + w) + 1) return;
   PrefixSums(z, n, z[0], prefix_z_.data(), prefix_iz_.data(), prefix_zz_.data());
+  std::fill(work_a_.begin(), work_a_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
   std::fill(step_.begin(), step_.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+  // Both side windows hold w + 1 samples: the least-squares constants are the same everywhere.
+  const double m = static_cast<double>(w + 1);
+  const double inv_m = 1.0 / m;
+  const double inv_stt = 12.0 / (m * (m * m - 1.0));
+  const double* p = prefix_z_.data();
+  const double* q = prefix_iz_.data();
+  const double* r = prefix_zz_.data();
+  const double tolerance2 = options_.step_fit_tolerance * options_.step_fit_tolerance;
+  auto side = [&](std::size_t first, double t, double* value, double* mean_square) {
+    const std::size_t last = first + w;
+    const double mean_t = 0.5 * static_cast<double>(first + last);
+    const double sum_z = p[last + 1] - p[first];
+    const double mean_z = sum_z * inv_m;
+    const double stz = (q[last + 1] - q[first]) - mean_t * sum_z;
+    const double slope = stz * inv_stt;
+    *value = mean_z + slope * (t - mean_t);
+    *mean_square = ((r[last + 1] - r[first]) - sum_z * mean_z - slope * stz) * inv_m;
+  };
   for (std::size_t i = gap + w; i + gap + w < n; ++i) {
-    const Line behind = FitLine(prefix_z_.data(), prefix_iz_.data(), i - gap - w, i - gap, prefix_zz_.data());
-    const Line ahead = FitLine(prefix_z_.data(), prefix_iz_.data(), i + gap, i + gap + w, prefix_zz_.data());
     const double t = static_cast<double>(i);
-    const double step = ahead.At(t) - behind.At(t);
+    double behind = 0.0, behind_ms = 0.0, ahead = 0.0, ahead_ms = 0.0;
+    side(i - gap - w, t, &behind, &behind_ms);
+    side(i + gap, t, &ahead, &ahead_ms);
+    const double step = ahead - behind;
     // A level change needs a level on each side: sides that are not lines (a bump inside a window,
     // rough ground) make the extrapolation meaningless.
-    if (std::max(behind.rms, ahead.rms) <= options_.step_fit_tolerance * std::fabs(step)) step_[i] = step;
+    if (std::max(behind_ms, ahead_ms) <= tolerance2 * step * step) {
+      step_[i] = step;
+      work_a_[i] = std::fabs(step);
+    }
   }
-  // The flank of a bump or pothole is not a step: compare with the largest of either nearby.
-  for (std::size_t i = 0; i < n; ++i) work_b_[i] = std::max(tophat_[i], blackhat_[i]);
-  SlidingExtreme(work_b_.data(), n, w + gap, true, blackhat_.data(), &deque_);
-  for (std::size_t i = 0; i < n; ++i) tophat_[i] = std::fabs(step_[i]);
-  SlidingExtreme(tophat_.data(), n, w, true, work_a_.data(), &deque_);
+  const double* magnitude = work_a_.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const double magnitude = tophat_[i];
-    if (magnitude <= 0.0 || magnitude < work_a_[i] || (i > 0 && tophat_[i - 1] >= magnitude)) continue;
-    if (blackhat_[i] >= magnitude) continue;
-    result->max_level_step_m = std::max(result->max_level_step_m, magnitude);
-    add(step_[i] > 0.0 ? RoadFeatureKind::kStepUp : RoadFeatureKind::kStepDown, i, magnitude);
-    note_max(magnitude, i);
+    const double m = magnitude[i];
+    if (m <= 0.0 || (m < threshold && m <= result->max_level_step_m)) continue;
+    // The flank of a bump or pothole is not a step: compare with the largest of either nearby.
+    const std::size_t a = i > w + gap ? i - w - gap : 0;
+    const std::size_t b = std::min(n - 1, i + w + gap);
+    bool flank = false;
+    for (std::size_t j = a; j <= b && !flank; ++j) flank = tophat_[j] >= m || blackhat_[j] >= m;
+    if (flank) continue;
+    result->max_level_step_m = std::max(result->max_level_step_m, m);
+    note_max(m, i);
+    if (m >= threshold && IsLocalMaximum(magnitude, n, i, w)) {
+      add(step_[i] > 0.0 ? RoadFeatureKind::kStepUp : RoadFeatureKind::kStepDown, i, m);
+    }
   }
 }
 
