@@ -9,10 +9,8 @@
 namespace tsa {
 namespace {
 
-#ifndef BENCH_S0
-#define BENCH_S0 4096.0
-#endif
-constexpr double kBenchS0 = BENCH_S0;
+// A class F preview (the paper's off-road grade): many bumps above the listing height, the slow case.
+constexpr double kBenchS0 = 4096.0;
 
 TrackProfiles Preview(double length_m) {
   RoadGeneratorOptions options;
