@@ -174,7 +174,8 @@ TEST(RoadPsdEstimator, AccurateOverSeedsAcrossClasses) {
 }
 
 TEST(RoadPsdEstimator, UnbiasedInTheMeanOverManySeeds) {
-  // The mean over seeds is the test of bias: averaging log periodograms would read about 25 % low.
+  // The mean over seeds is the test of bias (a mean of log periodogram values would read low:
+  // exp(E[ln(chi2(2)/2)]) = 0.56 for single periodogram values).
   RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
   RoadGeneratorOptions options;
   options.length_m = 30.0;
