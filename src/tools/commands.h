@@ -25,6 +25,12 @@ int RunDbMerge(const CommandLine& args);
 int RunEomCommand(const CommandLine& args);
 /// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--trace OUT.csv] [--json]`.
 int RunSimulateCommand(const CommandLine& args);
+/// `tsa roughness --profile FILE.csv [--json]`: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes.
+int RunRoughness(const CommandLine& args);
+/// `tsa generate-road (--s0 X | --class F [--sub-level N] | --iso8608-gd X) --length L --ds S --seed N --out FILE`.
+int RunGenerateRoad(const CommandLine& args);
+/// `tsa generate-bump --shape cosine|halfround|step|ramp --height H --length L [--tracks ...] --out FILE`.
+int RunGenerateBump(const CommandLine& args);
 
 }  // namespace cli
 }  // namespace tsa
