@@ -19,6 +19,7 @@ struct Command {
 /// `tsa profile`: left/right wheel-track profiles of a path over a map file (profile_commands.cpp).
 int RunProfile(const CommandLine& args);
 // database_commands.cpp
+int RunBuildDb(const CommandLine& args);
 int RunDbQuery(const CommandLine& args);
 int RunDbMerge(const CommandLine& args);
 /// `tsa eom --vehicle FILE --state STATE.json`: M(q) and h(q, u) as JSON.

@@ -1,12 +1,154 @@
-// tsa db-query and tsa db-merge (the acceleration database; tsa build-db fills it by simulation).
+// tsa build-db, tsa db-query and tsa db-merge: the acceleration database (PAPER.md, Fig. 6).
+#include <chrono>
+#include <cmath>
+#include <ctime>
 #include <iostream>
+#include <sstream>
+#include <thread>
 
 #include "commands.h"
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/sha256.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 #include "terrain_speed_arbiter/core/database/database_builder.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+#include "terrain_speed_arbiter/core/roughness/road_generator.h"
+#include "terrain_speed_arbiter/core/roughness/road_psd.h"
 
 namespace tsa {
 namespace cli {
+
+namespace {
+
+std::vector<double> ParseNumberList(const std::string& option, const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(value)) {
+      throw std::invalid_argument("--" + option + ": expected comma-separated numbers, got '" + text + "'");
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+// Default levels: every paper class A-H in its six detail levels (includes the paper's six F levels).
+std::vector<double> LevelsOfClasses(const std::string& classes) {
+  std::vector<double> levels;
+  for (const char road_class : classes) {
+    if (road_class == ',') continue;
+    if (road_class < 'A' || road_class > 'H') {
+      throw std::invalid_argument(std::string("--classes: expected letters A..H, got '") + road_class + "'");
+    }
+    for (const double s0 : PaperSubLevelValues(road_class)) levels.push_back(s0);
+  }
+  return levels;
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+}  // namespace
+
+int RunBuildDb(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "out", "jobs", "shard", "classes", "levels", "speeds", "roads", "length", "ds", "seed",
+                      "dt", "coherence", "fade"});
+  const std::string vehicle_path = args.String("vehicle");
+  const std::string out = args.String("out");
+  DatabaseGridOptions grid;
+  grid.levels_s0 = args.Has("levels") ? ParseNumberList("levels", args.String("levels"))
+                                      : LevelsOfClasses(args.String("classes", "ABCDEFGH"));
+  if (args.Has("speeds")) grid.speeds_mps = ParseNumberList("speeds", args.String("speeds"));
+  grid.roads_per_level = static_cast<int>(args.Integer("roads", 10));
+  grid.base_seed = static_cast<std::uint64_t>(args.Integer("seed", 20090101));
+  grid.jobs = static_cast<int>(args.Integer("jobs", std::max(1u, std::thread::hardware_concurrency())));
+  if (args.Has("shard")) {
+    const std::string shard = args.String("shard");
+    const auto slash = shard.find('/');
+    if (slash == std::string::npos) throw std::invalid_argument("--shard: expected i/N, got '" + shard + "'");
+    try {
+      grid.shard_index = std::stoi(shard.substr(0, slash));
+      grid.shard_count = std::stoi(shard.substr(slash + 1));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--shard: expected i/N, got '" + shard + "'");
+    }
+  }
+  RequireValid(grid, "build-db");
+
+  const VehicleParams params = LoadVehicleParams(vehicle_path);
+  const VehicleModel model(params);
+  SimulatorOptions simulator_options;
+  simulator_options.newmark.time_step_s = args.Number("dt", simulator_options.newmark.time_step_s);
+  const Simulator simulator(model, simulator_options);
+  for (const double v : grid.speeds_mps) {
+    Require(v <= params.speed_limit_mps, "--speeds", "speeds up to the vehicle's speed limit " + DescribeValue(params.speed_limit_mps), v);
+  }
+
+  RoadGeneratorOptions road;
+  road.length_m = args.Number("length", 100.0);
+  road.ds_m = args.Number("ds", 0.05);
+  road.track_width_m = std::abs(params.pivot_m[0].y() - params.pivot_m[3].y());
+  const std::string coherence = args.String("coherence", "ammon");
+  if (coherence == "ammon") {
+    road.coherence = CoherenceModel::kAmmon;
+  } else if (coherence == "isotropic") {
+    road.coherence = CoherenceModel::kIsotropic;
+  } else {
+    throw std::invalid_argument("--coherence: expected ammon or isotropic, got '" + coherence + "'");
+  }
+  RequireValid(road, "build-db road");
+
+  AccelDatabaseProvenance provenance;
+  provenance.vehicle_name = params.name;
+  provenance.vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(vehicle_path));
+  provenance.tool_version = TSA_VERSION;
+  provenance.build_date_utc = UtcNow();
+  provenance.generator["model"] = "paper two-slope PSD (N1 = 2, N2 = 1.5), spectral synthesis";
+  provenance.generator["coherence"] = coherence;
+  provenance.generator["length_m"] = road.length_m;
+  provenance.generator["ds_m"] = road.ds_m;
+  provenance.generator["min_frequency_cpm"] = road.min_frequency_cpm;
+  provenance.generator["track_width_m"] = road.track_width_m;
+  provenance.simulator["dt_s"] = simulator_options.newmark.time_step_s;
+  provenance.simulator["newmark_beta"] = simulator_options.newmark.beta;
+  provenance.simulator["newmark_gamma"] = simulator_options.newmark.gamma;
+  provenance.simulator["newton_tolerance"] = simulator_options.newmark.tolerance;
+  provenance.simulator["run_in_m"] = simulator_options.run_in_length_m;
+
+  const double fade_m = args.Number("fade", 5.0);
+  provenance.generator["fade_in_m"] = fade_m;
+  const auto generator = [&road, fade_m](double s0, std::uint64_t seed) {
+    TrackProfiles profile = GenerateRandomRoad(RoadPsdModel::Paper(s0), road, seed);
+    FadeInFromLevel(fade_m, &profile);
+    return profile;
+  };
+  const RoadRunnerFactory runners = [&simulator]() {
+    auto workspace = std::make_shared<SimulationWorkspace>();
+    return RoadRunner([&simulator, workspace](const TrackProfiles& profile, double speed_mps) {
+      const SimulationResult run = simulator.Run(profile, speed_mps, workspace.get());
+      return RoadRun{run.status, run.a_max_mps2};
+    });
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const AccelDatabase database = BuildAccelDatabase(grid, provenance, generator, runners);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  SaveAccelDatabase(out, database);
+  int failed = 0;
+  for (const AccelCell& cell : database.cells()) failed += cell.failed_runs;
+  std::cout << "built " << database.levels_s0().size() << " levels x " << database.speeds_mps().size() << " speeds x "
+            << grid.roads_per_level << " roads (" << failed << " failed runs) in " << seconds << " s with " << grid.jobs
+            << " jobs -> " << out << "\n";
+  for (const std::string& violation : database.MonotonicityViolations()) std::cout << "not monotone: " << violation << "\n";
+  return 0;
+}
 
 int RunDbQuery(const CommandLine& args) {
   args.RejectUnknown({"db", "s0", "speed", "stat", "k-sigma", "limit"});

@@ -38,6 +38,20 @@ const Command kCommands[] = {
      "Prints a JSON summary (grid, samples, valid fraction, unknown stretches); exit 1 when the map,\n"
      "the path or the extraction fails, with the reason on stderr.",
      RunProfile, ""},
+    {"build-db", "build the acceleration database by simulating random roads over roughness and speed",
+     "tsa build-db --vehicle FILE --out FILE [--jobs N] [--shard i/N] [--classes ABCDEFGH | --levels S0,S0,...]\n"
+     "       [--speeds 1,2,...,9] [--roads 10] [--length 100] [--ds 0.05] [--seed 20090101] [--dt 0.001]\n"
+     "       [--coherence ammon|isotropic] [--fade 5]\n\n"
+     "  --classes   paper classes whose six detail levels form the grid (default all, A..H)\n"
+     "  --levels    explicit S(Omega0) levels [1e-6 m^3] instead of --classes\n"
+     "  --speeds    speeds [m/s] (default 1..9 in 1 m/s steps)\n"
+     "  --roads     random road pairs per level, the same at every speed (default 10)\n"
+     "  --length    road length after the simulator's run-in [m] (default 100)\n"
+     "  --seed      base seed; every road's seed derives from it, the level and the road index\n"
+     "  --fade      both tracks start level: their first heights fade out over this length [m]\n"
+     "  --jobs      worker threads (default: all cores); the result does not depend on it\n"
+     "  --shard     build slice i of N (levels l with l % N == i); join slices with tsa db-merge",
+     RunBuildDb, ""},
     {"db-query", "look up a_max in an acceleration database (and the highest speed within a limit)",
      "tsa db-query --db FILE --s0 X [--speed V] [--limit A_MPS2] [--stat mean|mean+ksigma|p90|max] [--k-sigma K]",
      RunDbQuery, ""},

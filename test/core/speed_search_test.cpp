@@ -147,3 +147,30 @@ TEST(SearchSpeed, RejectsInvalidArguments) {
 
 }  // namespace
 }  // namespace tsa
+
+namespace tsa {
+namespace {
+
+TEST(SearchSpeed, PredictedCostKeepsEvenTheFirstEvaluationWithinTheBudget) {
+  int calls = 0;
+  SpeedSearchOptions options;
+  options.time_budget_s = 0.030;
+  options.predicted_evaluation_s = [](double speed_mps) { return 0.2 / speed_mps; };  // slower runs cost more
+  double fake_now = 0.0;
+  const AccelAtSpeed accel = [&](double v) {
+    ++calls;
+    fake_now += 0.2 / v;
+    return AccelSample{Status::Ok(), v};
+  };
+  const auto refused = SearchSpeed(2.0, 5.0, 9.0, accel, options, [&] { return fake_now; });  // 0.1 s > 30 ms
+  EXPECT_FALSE(refused.status.ok);
+  EXPECT_TRUE(refused.deadline_hit);
+  EXPECT_EQ(calls, 0);
+  const auto fits = SearchSpeed(8.0, 5.0, 9.0, accel, options, [&] { return fake_now; });  // 25 ms fits, then no more
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(fits.deadline_hit);
+  EXPECT_LE(fake_now, 0.025 + 1e-12);
+}
+
+}  // namespace
+}  // namespace tsa

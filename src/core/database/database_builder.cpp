@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <map>
@@ -58,6 +59,21 @@ bool DatabaseGridOptions::IsValid(std::string* why) const {
   return true;
 }
 
+void FadeInFromLevel(double fade_length_m, TrackProfiles* road) {
+  RequireNonNegative(fade_length_m, "FadeInFromLevel fade_length_m");
+  const std::string problem = road->Inconsistency();
+  Require(problem.empty(), "FadeInFromLevel road", "consistent profiles", problem);
+  if (road->size() == 0) return;
+  const double left0 = road->z_left_m[0], right0 = road->z_right_m[0];
+  for (std::size_t i = 0; i < road->size(); ++i) {
+    const double s = road->s_m(i) - road->s_start_m;
+    if (s >= fade_length_m) break;
+    const double weight = 0.5 * (1.0 + std::cos(3.14159265358979323846 * s / fade_length_m));
+    road->z_left_m[i] -= left0 * weight;
+    road->z_right_m[i] -= right0 * weight;
+  }
+}
+
 std::uint64_t RoadSeed(std::uint64_t base_seed, double level_s0, int road_index) {
   std::uint64_t level_bits = 0;
   static_assert(sizeof(level_bits) == sizeof(level_s0), "double must be 64 bits");
@@ -74,7 +90,7 @@ std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, i
 }
 
 AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,
-                                 const RoadGenerator& generator, const RoadRunnerFactory& runner_factory) {
+                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory) {
   RequireValid(options, "BuildAccelDatabase options");
   Require(static_cast<bool>(generator) && static_cast<bool>(runner_factory), "BuildAccelDatabase",
           "a road generator and a runner factory", "an empty function");

@@ -83,7 +83,19 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
     return result;
   };
 
-  if (!evaluate(std::clamp(std::isfinite(v1_guess_mps) ? v1_guess_mps : v_min, v_min, v_cap_mps))) return result;
+  // No evaluation starts that would end past the budget.
+  auto over_budget = [&](double v) {
+    double expected_s = longest_evaluation_s;
+    if (options.predicted_evaluation_s) expected_s = std::max(expected_s, options.predicted_evaluation_s(v));
+    return clock() - start_s + expected_s > options.time_budget_s;
+  };
+  const double v_first = std::clamp(std::isfinite(v1_guess_mps) ? v1_guess_mps : v_min, v_min, v_cap_mps);
+  if (options.predicted_evaluation_s && over_budget(v_first)) {
+    result.deadline_hit = true;
+    result.status = Status::Failure("time budget too small for one evaluation");
+    return result;
+  }
+  if (!evaluate(v_first)) return result;
   while (true) {
     const double v_last = result.speeds_mps.back(), a_last = result.accels_mps2.back();
     if (a_last <= a_lim_mps2 && a_last >= a_lim_mps2 - options.tolerance_mps2 && v_last == safe_v) {
@@ -99,16 +111,6 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
     if (result.evaluations >= options.max_evaluations) {
       return finish(false, "evaluation budget spent; highest safe speed found is used");
     }
-    if (clock() - start_s + longest_evaluation_s > options.time_budget_s) {
-      result.deadline_hit = true;
-      if (std::isnan(safe_v)) {
-        result.status = Status::Failure("time budget spent before any speed within the limit was found");
-        result.v_det_mps = 0.0;
-        return result;
-      }
-      return finish(false, "time budget spent; highest safe speed found is used");
-    }
-
     // Next speed: the secant through the last two points (the paper's interpolation), or for the
     // second point the proportional guess a ~ V; clamped to [v_min, v_cap]. It must fall strictly inside
     // the bracket, else bisect (both ends known) or try the open end (v_min or v_cap).
@@ -134,6 +136,15 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
       } else {
         next = v_cap_mps;
       }
+    }
+    if (over_budget(next)) {
+      result.deadline_hit = true;
+      if (std::isnan(safe_v)) {
+        result.status = Status::Failure("time budget spent before any speed within the limit was found");
+        result.v_det_mps = 0.0;
+        return result;
+      }
+      return finish(false, "time budget spent; highest safe speed found is used");
     }
     if (!evaluate(next)) return result;
   }

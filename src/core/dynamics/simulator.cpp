@@ -73,16 +73,26 @@ Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& grou
                               VehicleState* state) {
   const VehicleParams& p = model.params();
   const EquilibriumProblem problem{model, ground, x_m, speed_mps};
-  // Start from the design configuration at the height where every tyre carries an equal share of the weight.
-  double ground_mean = 0.0;
+  // Start from the design configuration on the plane through the ground under the wheels (mean height,
+  // left-right and front-rear slopes), at the height where every tyre carries an equal share of the
+  // weight: on a cross-sloped start a level guess leaves one side's wheels in the air.
+  double ground_mean = 0.0, left_minus_right = 0.0, front_minus_rear = 0.0;
   for (int i = 0; i < kNumWheels; ++i) {
     const double wheel_x = x_m + p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
-    ground_mean += GroundHeight(ground, IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m, wheel_x) / kNumWheels;
+    const double z = GroundHeight(ground, IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m, wheel_x);
+    ground_mean += z / kNumWheels;
+    left_minus_right += (IsLeftWheel(i) ? z : -z) / 3.0;
+    const int position = i % 3;  // 0 front, 1 middle, 2 rear
+    if (position != 1) front_minus_rear += (position == 0 ? z : -z) / 2.0;
   }
+  const double track_width_m = std::abs(p.pivot_m[0].y() - p.pivot_m[3].y());
+  const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x());
   const double axle_z = p.pivot_m[0].z() - p.arm_length_m * std::sin(p.arm_nominal_angle_rad);
   const double deflection = model.total_mass_kg() * p.gravity_mps2 / (kNumWheels * p.tyre_vertical_stiffness_npm);
   Vector9d x = Vector9d::Zero();
   x[0] = ground_mean + p.wheel_radius_m - deflection - axle_z;
+  if (track_width_m > 0.0) x[1] = std::atan2(left_minus_right, track_width_m);
+  if (wheelbase_m > 0.0) x[2] = -std::atan2(front_minus_rear, wheelbase_m);
 
   const double force_scale = model.total_mass_kg() * std::max(p.gravity_mps2, 1.0);
   bool converged = false;
@@ -98,8 +108,15 @@ Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& grou
       jacobian.col(j) = (problem.Residual(xp, nullptr) - problem.Residual(xm, nullptr)) / (2.0 * h);
     }
     const Eigen::FullPivLU<Matrix9d> lu(jacobian);
-    if (!lu.isInvertible()) return Status::Failure("static equilibrium: singular Jacobian (a wheel off the ground?)");
-    Vector9d dx = lu.solve(r);
+    Vector9d dx;
+    if (lu.isInvertible()) {
+      dx = lu.solve(r);
+    } else {
+      // A wheel in the air leaves a direction without stiffness: a damped least-squares step moves on.
+      const double damping = 1e-6 * jacobian.cwiseAbs().maxCoeff() + 1e-12;
+      dx = (jacobian.transpose() * jacobian + damping * damping * Matrix9d::Identity()).ldlt().solve(jacobian.transpose() * r);
+    }
+    if (!dx.allFinite()) return Status::Failure("static equilibrium: Newton step is not finite");
     // Limit the step: at most 2 cm of height and 0.05 rad of any angle per iteration.
     const double limit = std::max(std::abs(dx[0]) / 0.02, dx.tail<8>().cwiseAbs().maxCoeff() / 0.05);
     if (limit > 1.0) dx /= limit;

@@ -35,11 +35,17 @@ struct RoadRun {
 };
 
 /// Makes the road pair of a level for a seed. Called from several threads at once: must be pure.
-using RoadGenerator = std::function<TrackProfiles(double s0, std::uint64_t seed)>;
+using RoadForSeed = std::function<TrackProfiles(double s0, std::uint64_t seed)>;
 /// Drives a road at a speed. Each worker thread gets its own from a RoadRunnerFactory, so it may keep
 /// scratch space between calls.
 using RoadRunner = std::function<RoadRun(const TrackProfiles& road, double speed_mps)>;
 using RoadRunnerFactory = std::function<RoadRunner()>;
+
+/// Makes a random road pair start level: each track's first height is faded out over the first
+/// `fade_length_m` (z -= z_0 (1 + cos(pi s / L)) / 2 for s < L), so both tracks begin at height 0 and the
+/// vehicle starts on the flat run-in in its level equilibrium; beyond L the road is unchanged. Throws
+/// std::invalid_argument on inconsistent profiles or a fade length that is not finite and >= 0.
+void FadeInFromLevel(double fade_length_m, TrackProfiles* road);
 
 /// Seed of road `road_index` of the level with roughness `level_s0`: a SplitMix64 mix of the base seed,
 /// the bits of level_s0 and the road index, so a cell can be rebuilt alone, whatever the grid, the
@@ -53,7 +59,7 @@ std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, i
 /// builder sets base_seed, roads_per_level and shard. Throws std::invalid_argument on invalid options.
 /// A simulation that fails or throws is recorded as a failed run with its reason, never dropped.
 AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,
-                                 const RoadGenerator& generator, const RoadRunnerFactory& runner_factory);
+                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory);
 
 /// Joins the slices of a sharded build into one database. Throws std::invalid_argument unless the shards
 /// agree on everything but their levels (vehicle, seed, roads, speeds, generator, simulator, tool) and

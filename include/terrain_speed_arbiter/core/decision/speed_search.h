@@ -31,6 +31,10 @@ struct SpeedSearchOptions {
   double speed_resolution_mps = 0.02;  ///< stop when the bracket is narrower than this [m/s], > 0
   int max_evaluations = 8;            ///< a_max evaluations in all, >= 2
   double time_budget_s = std::numeric_limits<double>::infinity();  ///< wall time budget [s], > 0
+  /// Optional: how long an evaluation at a speed [m/s] will take [s]. With it, no evaluation starts that
+  /// would end past the budget, the first one included; without it, the longest evaluation so far is
+  /// the estimate (and the first one always runs).
+  std::function<double(double speed_mps)> predicted_evaluation_s;
 
   bool IsValid(std::string* why) const;
 };

@@ -1,0 +1,150 @@
+// The speed decision per operation mode (PAPER.md, section 3, Fig. 5; issue 7): from the previewed
+// wheel-track profiles, assess the road (roughness, steps, slope), then for each mode find the highest
+// speed whose predicted max vertical chassis acceleration stays within the mode's limit, from the
+// database on random roughness and from simulation of the actual preview when verification is on or
+// the preview holds a discrete bump or step. The preview is also cut into windows, each decided on its
+// own, and a braking envelope turns them into the speed profile along the path.
+//
+// Not thread-safe: it keeps scratch space (simulation workspace, estimators). One per worker thread.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/database/accel_database.h"
+#include "terrain_speed_arbiter/core/decision/operation_modes.h"
+#include "terrain_speed_arbiter/core/decision/speed_profile.h"
+#include "terrain_speed_arbiter/core/decision/speed_search.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/roughness/features.h"
+#include "terrain_speed_arbiter/core/roughness/road_psd.h"
+#include "terrain_speed_arbiter/core/terrain/track_profile.h"
+
+namespace tsa {
+
+/// Where a mode's predicted acceleration came from (values of SpeedLimit.msg SOURCE_*).
+enum class LimitSource { kDatabase = 0, kSimulation = 1, kFallback = 2 };
+/// "database", "simulation", "fallback".
+const char* LimitSourceName(LimitSource source);
+
+/// How the first guess V1 is made.
+enum class FirstGuess {
+  kDatabaseInverse,  ///< the database's highest speed within the limit at the assessed roughness
+  kFuzzy,            ///< the paper's fuzzy inference from obstacle height, roughness and slope
+};
+
+/// Options of the decision.
+struct SpeedDecisionOptions {
+  SpeedSearchOptions search;           ///< min speed, tolerance, evaluations (its time budget is ignored: see below)
+  AccelLookupOptions lookup;           ///< which database statistic
+  SpeedWindowOptions windows;          ///< windows of the speed profile (10 m every 5 m)
+  RoadPsdOptions psd;                  ///< roughness estimate of the whole preview
+  RoadFeatureOptions features;         ///< steps, bumps, slope detectors
+  FirstGuess first_guess = FirstGuess::kDatabaseInverse;
+  bool verify = false;                 ///< simulate the preview to verify every decision
+  double decision_budget_s = 0.03;     ///< wall time for one mode's simulation search [s], > 0
+  double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
+  /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
+  /// is at least feature_height_m high and stands out of the road's own roughness: at least
+  /// feature_sigma_factor times the height standard deviation the assessed S(Omega0) gives at
+  /// wavelengths up to a wheel diameter (random F roads hold many 5 cm bumps of their own).
+  double feature_height_m = 0.1;       ///< [m], > 0
+  double feature_sigma_factor = 5.0;   ///< >= 0
+  double min_valid_fraction = 0.98;    ///< preview or window with less known data gets the unknown-terrain speed, in (0, 1]
+  double unknown_terrain_speed_mps = 1.0;  ///< speed on previews or windows with unknown stretches [m/s], >= 0
+  double a_brake_mps2 = 2.0;           ///< braking deceleration of the envelope [m/s^2], > 0
+  double profile_ds_m = 0.5;           ///< spacing of the speed profile samples [m], > 0
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The assessed road (fields of RoadAssessment.msg).
+struct RoadAssessment {
+  Status status;                    ///< failure ("insufficient data: ...") when the roughness could not be estimated
+  double preview_length_m = 0.0;    ///< [m]
+  double valid_fraction = 0.0;      ///< [0, 1]
+  double roughness_s0 = 0.0;        ///< S(Omega0) [1e-6 m^3] (paper)
+  char road_class = '\0';           ///< 'A'..'H' (paper)
+  int sub_level = 0;                ///< 1..6 (0 = none)
+  double iso8608_gd_n0 = 0.0;       ///< Gd(n0) [1e-6 m^3] (ISO 8608:2016)
+  char iso8608_class = '\0';        ///< 'A'..'H' (ISO 8608:2016)
+  double max_step_height_m = 0.0;   ///< largest step, bump or pothole [m]
+  double max_grade_rad = 0.0;       ///< [rad]
+  double max_cross_slope_rad = 0.0;  ///< [rad]
+  RoadPsdEstimate psd;              ///< the full estimate
+  RoadFeatures features;            ///< the full feature list
+};
+
+/// The decision for one mode.
+struct ModeDecision {
+  Status status;                     ///< failure only on misuse; run-time trouble falls back with a reason
+  std::string mode;
+  double accel_limit_mps2 = 0.0;     ///< the mode's a_lim [m/s^2]
+  double speed_cap_mps = 0.0;        ///< min(mode cap, vehicle speed limit) [m/s]
+  double max_speed_mps = 0.0;        ///< commanded at the vehicle: the speed profile at s = 0 [m/s]
+  double predicted_accel_mps2 = std::numeric_limits<double>::quiet_NaN();  ///< a_max expected at max_speed [m/s^2]
+  LimitSource source = LimitSource::kFallback;
+  bool verified = false;             ///< the preview's speed was confirmed by simulation
+  bool degraded = false;             ///< stands with a caveat (see reason)
+  std::string reason;                ///< why fallback or degraded; notes otherwise
+  double solve_time_s = 0.0;         ///< wall time of this mode's decision [s]
+  SpeedSearchResult search;          ///< the whole-preview search (the paper's Table 2 columns)
+  WindowSpeeds windows;              ///< per-window speeds before the envelope
+  SpeedProfile profile;              ///< braking envelope along the preview (s from the preview start)
+};
+
+/// All modes on one preview.
+struct SpeedDecisions {
+  RoadAssessment road;
+  std::vector<ModeDecision> modes;  ///< in the order of the modes given
+};
+
+/// The decision maker.
+class SpeedDecider {
+ public:
+  /// `simulator` and `database` must outlive the decider. Throws std::invalid_argument on invalid
+  /// options or modes, or a database built with a different top speed than needed is accepted (the
+  /// cap is min(mode cap, vehicle limit, database top speed)).
+  SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
+               const SpeedDecisionOptions& options);
+
+  const std::vector<OperationMode>& modes() const { return modes_; }
+  const SpeedDecisionOptions& options() const { return options_; }
+
+  /// Roughness, steps and slopes of the preview.
+  RoadAssessment Assess(const TrackProfiles& preview);
+
+  /// One mode on a preview already assessed. Simulations of this preview are cached across calls
+  /// until the next Assess(), so modes share them.
+  ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road);
+
+  /// Assess, then every mode.
+  SpeedDecisions Decide(const TrackProfiles& preview);
+
+ private:
+  AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps);
+  double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0);
+  double DiscreteFeatureHeight(const RoadAssessment& road) const;
+  double PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const;
+  SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps) const;
+
+  const Simulator& simulator_;
+  const AccelDatabase& database_;
+  std::vector<OperationMode> modes_;
+  SpeedDecisionOptions options_;
+  SimulationWorkspace workspace_;
+  std::unique_ptr<RoadPsdEstimator> preview_estimator_;
+  std::unique_ptr<RoadPsdEstimator> window_estimator_;
+  RoadFeatureExtractor feature_extractor_;
+  std::vector<std::pair<double, AccelSample>> simulation_cache_;
+  double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget
+  TrackProfiles window_scratch_;
+  RoadPsdEstimate window_estimate_;
+};
+
+}  // namespace tsa

@@ -1,0 +1,335 @@
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/decision/fuzzy_first_guess.h"
+
+namespace tsa {
+namespace {
+
+double NowS() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+bool SameSpacing(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
+
+// Fraction of samples [first, first + count) known on both tracks.
+double KnownFraction(const TrackProfiles& profiles, std::size_t first, std::size_t count) {
+  if (count == 0) return 0.0;
+  std::size_t known = 0;
+  for (std::size_t i = first; i < first + count; ++i) {
+    if (std::isfinite(profiles.z_left_m[i]) && std::isfinite(profiles.z_right_m[i])) ++known;
+  }
+  return static_cast<double>(known) / static_cast<double>(count);
+}
+
+}  // namespace
+
+const char* LimitSourceName(LimitSource source) {
+  switch (source) {
+    case LimitSource::kDatabase: return "database";
+    case LimitSource::kSimulation: return "simulation";
+    case LimitSource::kFallback: return "fallback";
+  }
+  return "unknown";
+}
+
+bool SpeedDecisionOptions::IsValid(std::string* why) const {
+  std::string inner;
+  if (!search.IsValid(&inner)) return Invalid(why, "search: " + inner);
+  if (!lookup.IsValid(&inner)) return Invalid(why, "lookup: " + inner);
+  if (!windows.IsValid(&inner)) return Invalid(why, "windows: " + inner);
+  if (!psd.IsValid(&inner)) return Invalid(why, "psd: " + inner);
+  if (!features.IsValid(&inner)) return Invalid(why, "features: " + inner);
+  if (!(std::isfinite(decision_budget_s) && decision_budget_s > 0.0)) return Invalid(why, "decision_budget_s must be finite and > 0");
+  if (!(unverified_margin >= 0.0 && unverified_margin < 1.0)) return Invalid(why, "unverified_margin must be in [0, 1)");
+  if (!(std::isfinite(feature_height_m) && feature_height_m > 0.0)) return Invalid(why, "feature_height_m must be finite and > 0");
+  if (!(std::isfinite(feature_sigma_factor) && feature_sigma_factor >= 0.0)) {
+    return Invalid(why, "feature_sigma_factor must be finite and >= 0");
+  }
+  if (!(min_valid_fraction > 0.0 && min_valid_fraction <= 1.0)) return Invalid(why, "min_valid_fraction must be in (0, 1]");
+  if (!(std::isfinite(unknown_terrain_speed_mps) && unknown_terrain_speed_mps >= 0.0)) {
+    return Invalid(why, "unknown_terrain_speed_mps must be finite and >= 0");
+  }
+  if (!(std::isfinite(a_brake_mps2) && a_brake_mps2 > 0.0)) return Invalid(why, "a_brake_mps2 must be finite and > 0");
+  if (!(std::isfinite(profile_ds_m) && profile_ds_m > 0.0)) return Invalid(why, "profile_ds_m must be finite and > 0");
+  return true;
+}
+
+SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
+                           const SpeedDecisionOptions& options)
+    : simulator_(simulator),
+      database_(database),
+      modes_(std::move(modes)),
+      options_(options),
+      feature_extractor_((RequireValid(options, "SpeedDecider options"), options.features)) {
+  Require(!database_.empty(), "SpeedDecider database", "a loaded database", "an empty one");
+  // Calibrate the cost of simulation once (a short flat run), so the time budget can be kept from
+  // the first decision on.
+  TrackProfiles flat;
+  flat.ds_m = 0.05;
+  flat.z_left_m.assign(241, 0.0);
+  flat.z_right_m.assign(241, 0.0);
+  const SimulationResult calibration = simulator_.Run(flat, std::min(5.0, simulator_.model().params().speed_limit_mps), &workspace_);
+  wall_per_simulated_s_ = calibration.sim_time_s > 0.0 ? 2.0 * calibration.wall_time_s / calibration.sim_time_s : 0.01;
+  Require(!modes_.empty(), "SpeedDecider modes", "at least one operation mode", 0);
+  for (const OperationMode& mode : modes_) {
+    RequirePositive(mode.accel_limit_mps2, "SpeedDecider mode " + mode.name + " accel_limit_mps2");
+    RequirePositive(mode.speed_cap_mps, "SpeedDecider mode " + mode.name + " speed_cap_mps");
+  }
+}
+
+RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
+  simulation_cache_.clear();
+  RoadAssessment road;
+  const std::string problem = preview.Inconsistency();
+  if (!problem.empty()) {
+    road.status = Status::Failure("invalid preview: " + problem);
+    return road;
+  }
+  road.preview_length_m = preview.length_m();
+  road.valid_fraction = preview.valid_fraction();
+  if (preview.size() < 2) {
+    road.status = Status::Failure("insufficient data: the preview holds fewer than two samples");
+    return road;
+  }
+  if (!preview_estimator_ || !SameSpacing(preview_estimator_->ds_m(), preview.ds_m)) {
+    try {
+      preview_estimator_ = std::make_unique<RoadPsdEstimator>(options_.psd, preview.ds_m);
+    } catch (const std::invalid_argument& error) {
+      preview_estimator_.reset();
+      road.status = Status::Failure(std::string("insufficient data: ") + error.what());
+      return road;
+    }
+  }
+  preview_estimator_->Estimate(preview, &road.psd);
+  feature_extractor_.Extract(preview, &road.features);
+  road.max_step_height_m = road.features.max_step_m;
+  road.max_grade_rad = road.features.max_grade_rad;
+  road.max_cross_slope_rad = road.features.max_cross_slope_rad;
+  if (!road.psd.status.ok) {
+    road.status = road.psd.status;
+    return road;
+  }
+  road.roughness_s0 = road.psd.s0_micro_m3;
+  road.road_class = road.psd.level.road_class;
+  road.sub_level = road.psd.level.sub_level;
+  road.iso8608_gd_n0 = road.psd.iso8608_gd_n0_micro_m3;
+  road.iso8608_class = road.psd.iso8608_class;
+  road.status = road.features.status.ok ? Status::Ok() : road.features.status;
+  return road;
+}
+
+double SpeedDecider::DiscreteFeatureHeight(const RoadAssessment& road) const {
+  // Height variance of the paper's PSD above n_c = 1 / wheel diameter (where n > Omega0, slope N2 = 1.5):
+  // integral of S0 (n / n0)^-1.5 dn from n_c to infinity = 2 S0 n0^1.5 / sqrt(n_c).
+  const double s0_m3 = std::max(road.roughness_s0, 0.0) * 1e-6;
+  const double n0 = 1.0 / (2.0 * 3.14159265358979323846);
+  const double n_c = 1.0 / options_.features.wheel_diameter_m;
+  const double sigma_m = std::sqrt(2.0 * s0_m3 * std::pow(n0, 1.5) / std::sqrt(n_c));
+  return std::max(options_.feature_height_m, options_.feature_sigma_factor * sigma_m);
+}
+
+double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const {
+  for (const auto& cached : simulation_cache_) {
+    if (cached.first == speed_mps) return 0.0;
+  }
+  const VehicleParams& p = simulator_.model().params();
+  const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x()) + 2.0 * p.wheel_radius_m;
+  const double simulated_s = (simulator_.options().run_in_length_m + preview.length_m() + wheelbase_m) / speed_mps;
+  return simulated_s * wall_per_simulated_s_;
+}
+
+AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps) {
+  for (const auto& cached : simulation_cache_) {
+    if (cached.first == speed_mps) return cached.second;
+  }
+  AccelSample sample;
+  const SimulationResult run = simulator_.Run(preview, speed_mps, &workspace_);
+  if (run.sim_time_s > 0.0 && run.wall_time_s > 0.0) {
+    // Rough roads cost more Newton iterations: follow a slower cost at once, a faster one gradually.
+    const double measured = run.wall_time_s / run.sim_time_s;
+    wall_per_simulated_s_ = std::max(measured, 0.8 * wall_per_simulated_s_ + 0.2 * measured);
+  }
+  sample.status = run.status;
+  if (run.status.ok) sample.a_max_mps2 = run.a_max_mps2;
+  simulation_cache_.emplace_back(speed_mps, sample);
+  return sample;
+}
+
+SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps) const {
+  const AccelAtSpeed lookup = [this, s0](double speed_mps) {
+    const AccelLookupResult found = database_.Lookup(speed_mps, s0, options_.lookup);
+    return AccelSample{found.status, found.a_mps2};
+  };
+  SpeedSearchOptions search = options_.search;
+  search.time_budget_s = std::numeric_limits<double>::infinity();
+  return SearchSpeed(v1_guess_mps, a_lim_mps2, cap_mps, lookup, search);
+}
+
+double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0) {
+  if (!window_estimator_ || !SameSpacing(window_estimator_->ds_m(), preview.ds_m)) {
+    RoadPsdOptions psd = options_.psd;
+    psd.segment_length_m = options_.windows.window_length_m / 3.0;
+    try {
+      window_estimator_ = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
+    } catch (const std::invalid_argument&) {
+      window_estimator_.reset();
+      return fallback_s0;
+    }
+  }
+  window_scratch_.ds_m = preview.ds_m;
+  window_scratch_.s_start_m = preview.s_m(window.first_sample);
+  window_scratch_.single_track = preview.single_track;
+  window_scratch_.z_left_m.assign(preview.z_left_m.begin() + window.first_sample,
+                                  preview.z_left_m.begin() + window.first_sample + window.sample_count);
+  window_scratch_.z_right_m.assign(preview.z_right_m.begin() + window.first_sample,
+                                   preview.z_right_m.begin() + window.first_sample + window.sample_count);
+  window_estimator_->Estimate(window_scratch_, &window_estimate_);
+  return window_estimate_.status.ok ? window_estimate_.s0_micro_m3 : fallback_s0;
+}
+
+ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
+  const double start_s = NowS();
+  ModeDecision decision;
+  decision.mode = mode.name;
+  decision.accel_limit_mps2 = mode.accel_limit_mps2;
+  decision.speed_cap_mps = std::min({mode.speed_cap_mps, simulator_.model().params().speed_limit_mps});
+  const double a_lim = mode.accel_limit_mps2;
+  const double cap = decision.speed_cap_mps;
+  const double db_cap = std::min(cap, database_.speeds_mps().back());
+  const double unknown_speed = std::min(options_.unknown_terrain_speed_mps, cap);
+  auto finish = [&]() {
+    decision.solve_time_s = NowS() - start_s;
+    decision.status = Status::Ok();
+    return decision;
+  };
+  auto fall_back = [&](const std::string& why) {
+    decision.source = LimitSource::kFallback;
+    decision.max_speed_mps = unknown_speed;
+    decision.reason = why;
+    decision.degraded = true;
+    const SpeedProfile flat{{0.0, std::max(road.preview_length_m, 0.0)}, {unknown_speed, unknown_speed}};
+    decision.profile = flat;
+    return finish();
+  };
+  if (!road.status.ok) return fall_back("road not assessed: " + road.status.reason);
+  if (road.valid_fraction < options_.min_valid_fraction) {
+    return fall_back("preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")");
+  }
+  if (cap < options_.search.min_speed_mps) return fall_back("speed cap below the minimum speed of the search");
+
+  // First guess V1.
+  const double s0 = road.roughness_s0;
+  double v1 = std::numeric_limits<double>::quiet_NaN();
+  if (options_.first_guess == FirstGuess::kFuzzy) {
+    v1 = FuzzyFirstGuess({road.max_step_height_m, s0, std::max(road.max_grade_rad, road.max_cross_slope_rad)}, cap);
+  } else {
+    const SpeedForLimitResult inverse = database_.MaxSpeedWithin(a_lim, s0, options_.lookup);
+    if (inverse.status.ok) v1 = inverse.speed_mps;
+  }
+
+  // The whole preview by the database, then by simulation where it is needed.
+  const SpeedSearchResult by_database = db_cap >= options_.search.min_speed_mps
+                                            ? DatabaseSearch(a_lim, db_cap, s0, v1)
+                                            : SpeedSearchResult{Status::Failure("database top speed below the minimum speed")};
+  const double discrete_height_m = DiscreteFeatureHeight(road);
+  const bool has_feature = road.max_step_height_m >= discrete_height_m;
+  const bool simulate = options_.verify || has_feature;
+  double preview_speed = 0.0;
+  double preview_accel = std::numeric_limits<double>::quiet_NaN();
+  LimitSource preview_source = LimitSource::kDatabase;
+  if (simulate) {
+    SpeedSearchOptions search = options_.search;
+    search.time_budget_s = options_.decision_budget_s;
+    search.predicted_evaluation_s = [this, &preview](double speed_mps) { return PredictedSimulationS(preview, speed_mps); };
+    const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : v1;
+    const AccelAtSpeed simulated = [this, &preview](double speed_mps) { return SimulatedAccel(preview, speed_mps); };
+    decision.search = SearchSpeed(v1_sim, a_lim, cap, simulated, search);
+    if (decision.search.status.ok) {
+      preview_speed = decision.search.v_det_mps;
+      preview_accel = decision.search.a_max_mps2;
+      preview_source = LimitSource::kSimulation;
+      decision.verified = true;
+      if (decision.search.deadline_hit) decision.reason = "simulation search stopped at the time budget";
+    } else if (!has_feature) {
+      // Verification could not finish: the database answer for a reduced limit, marked unverified.
+      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1);
+      if (!margin.status.ok) return fall_back("verification failed (" + decision.search.status.reason + ") and database: " + margin.status.reason);
+      preview_speed = margin.v_det_mps;
+      preview_accel = margin.a_max_mps2;
+      decision.degraded = true;
+      decision.reason = "unverified (" + decision.search.status.reason + "): database answer with margin " +
+                        DescribeValue(options_.unverified_margin);
+    } else {
+      return fall_back("bump or step in the preview and its simulation failed: " + decision.search.status.reason);
+    }
+  } else {
+    decision.search = by_database;
+    if (!by_database.status.ok) return fall_back("database: " + by_database.status.reason);
+    preview_speed = by_database.v_det_mps;
+    preview_accel = by_database.a_max_mps2;
+  }
+
+  // Windows: each by the database at its own roughness, capped by the simulated answer where the
+  // preview was simulated (always where a window holds a feature); unknown stretches get the
+  // unknown-terrain speed.
+  const std::vector<SpeedWindow> windows = SplitIntoWindows(preview, options_.windows);
+  LimitSource first_window_source = preview_source;
+  double first_window_s0 = s0;
+  for (std::size_t j = 0; j < windows.size(); ++j) {
+    const SpeedWindow& window = windows[j];
+    double speed = preview_speed;
+    LimitSource source = preview_source;
+    double window_s0 = s0;
+    bool window_has_feature = false;
+    for (const RoadFeature& feature : road.features.features) {
+      if (feature.height_m >= discrete_height_m && feature.s_m >= window.s_start_m && feature.s_m <= window.s_end_m) {
+        window_has_feature = true;
+      }
+    }
+    if (KnownFraction(preview, window.first_sample, window.sample_count) < options_.min_valid_fraction) {
+      speed = std::min(unknown_speed, preview_speed);
+      source = LimitSource::kFallback;
+    } else if (!window_has_feature && !decision.degraded) {
+      window_s0 = WindowRoughness(preview, window, s0);
+      const SpeedSearchResult window_db = DatabaseSearch(a_lim, db_cap, window_s0, preview_speed);
+      if (window_db.status.ok) {
+        if (preview_source == LimitSource::kSimulation) {
+          speed = std::min(window_db.v_det_mps, preview_speed);
+        } else {
+          speed = window_db.v_det_mps;
+        }
+        source = speed < preview_speed || preview_source == LimitSource::kDatabase ? LimitSource::kDatabase : preview_source;
+      }
+    }
+    decision.windows.s_start_m.push_back(window.s_start_m);
+    decision.windows.s_end_m.push_back(window.s_end_m);
+    decision.windows.speed_mps.push_back(speed);
+    if (j == 0) {
+      first_window_source = source;
+      first_window_s0 = window_s0;
+    }
+  }
+  if (windows.empty()) return fall_back("preview too short for a window");
+  decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
+  decision.max_speed_mps = std::min(SpeedAt(decision.profile, 0.0), cap);
+  decision.source = first_window_source;
+  if (first_window_source == LimitSource::kDatabase) {
+    const AccelLookupResult at_speed = database_.Lookup(std::max(decision.max_speed_mps, database_.speeds_mps().front()),
+                                                        first_window_s0, options_.lookup);
+    decision.predicted_accel_mps2 = at_speed.status.ok ? at_speed.a_mps2 : preview_accel;
+  } else {
+    decision.predicted_accel_mps2 = preview_accel;
+  }
+  return finish();
+}
+
+SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview) {
+  SpeedDecisions decisions;
+  decisions.road = Assess(preview);
+  for (const OperationMode& mode : modes_) decisions.modes.push_back(DecideMode(mode, preview, decisions.road));
+  return decisions;
+}
+
+}  // namespace tsa

@@ -1,0 +1,210 @@
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "terrain_speed_arbiter/core/common/units.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+#include "terrain_speed_arbiter/core/roughness/road_generator.h"
+
+namespace tsa {
+namespace {
+
+// A database whose a_max grows as 0.25 V sqrt(S0 / 16): a stand-in with the real one's shape, so the
+// decision logic is tested on its own (the committed database is checked in accel_db_default_test).
+AccelDatabase SyntheticDatabase() {
+  AccelDatabaseProvenance provenance;
+  provenance.roads_per_level = 1;
+  std::vector<double> levels = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536};
+  std::vector<double> speeds = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<AccelCell> cells;
+  for (const double s0 : levels) {
+    for (const double v : speeds) {
+      AccelCell cell;
+      cell.a_max_per_road_mps2 = {0.25 * v * std::sqrt(s0 / 16.0)};
+      cells.push_back(cell);
+    }
+  }
+  return AccelDatabase(provenance, levels, speeds, cells);
+}
+
+std::vector<OperationMode> PaperModes() {
+  return {{"patrol", "slow", 0.8 * kStandardGravity_mps2, 3.0},
+          {"driving", "middle", 1.4 * kStandardGravity_mps2, 6.0},
+          {"attack", "high", 2.0 * kStandardGravity_mps2, 9.0},
+          {"retreat", "very high", 2.5 * kStandardGravity_mps2, 9.0}};
+}
+
+TrackProfiles RandomRoad(double s0, double length_m, std::uint64_t seed) {
+  RoadGeneratorOptions options;
+  options.length_m = length_m;
+  options.ds_m = 0.05;
+  return GenerateRandomRoad(RoadPsdModel::Paper(s0), options, seed);
+}
+
+class SpeedDeciderTest : public ::testing::Test {
+ protected:
+  SpeedDeciderTest()
+      : params_(LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml")),
+        model_(params_),
+        simulator_(model_, SimulatorOptions{}),
+        database_(SyntheticDatabase()) {}
+
+  SpeedDecider MakeDecider(const SpeedDecisionOptions& options = {}) {
+    return SpeedDecider(simulator_, database_, PaperModes(), options);
+  }
+
+  VehicleParams params_;
+  VehicleModel model_;
+  Simulator simulator_;
+  AccelDatabase database_;
+};
+
+TEST_F(SpeedDeciderTest, RandomRoadIsDecidedByTheDatabaseWithOrderedModes) {
+  SpeedDecider decider = MakeDecider();
+  const TrackProfiles preview = RandomRoad(256.0, 30.0, 11);
+  const SpeedDecisions decisions = decider.Decide(preview);
+  ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
+  EXPECT_GT(decisions.road.roughness_s0, 100.0);
+  EXPECT_LT(decisions.road.roughness_s0, 600.0);
+  ASSERT_EQ(decisions.modes.size(), 4u);
+  double previous = 0.0;
+  for (const ModeDecision& mode : decisions.modes) {
+    EXPECT_TRUE(mode.status.ok) << mode.mode;
+    EXPECT_EQ(mode.source, LimitSource::kDatabase) << mode.mode << ": " << mode.reason;
+    EXPECT_FALSE(mode.verified);
+    EXPECT_LE(mode.max_speed_mps, mode.speed_cap_mps + 1e-12);
+    EXPECT_LE(mode.predicted_accel_mps2, mode.accel_limit_mps2 + 1e-9) << mode.mode;
+    EXPECT_GE(mode.max_speed_mps, previous - 1e-9) << mode.mode;  // patrol <= driving <= attack <= retreat
+    previous = mode.max_speed_mps;
+  }
+}
+
+TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 10.0;  // the logic, not the speed (bench/decision_bench.cpp)
+  SpeedDecider decider = MakeDecider(options);
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 1.0;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const SpeedDecisions decisions = decider.Decide(preview);
+  ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
+  EXPECT_NEAR(decisions.road.max_step_height_m, 0.2, 0.03);
+  const ModeDecision& attack = decisions.modes[2];
+  EXPECT_TRUE(attack.verified) << attack.reason;
+  EXPECT_TRUE(attack.search.status.ok) << attack.search.status.reason;
+  EXPECT_LE(attack.search.a_max_mps2, attack.accel_limit_mps2);
+  EXPECT_GT(attack.search.evaluations, 0);
+  // The bump window is simulated; the windows before it may be faster, but the vehicle brakes in time.
+  EXPECT_GE(attack.max_speed_mps, attack.search.v_det_mps - 1e-9);
+}
+
+TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeed) {
+  SpeedDecisionOptions options;
+  options.unknown_terrain_speed_mps = 0.7;
+  SpeedDecider decider = MakeDecider(options);
+  TrackProfiles preview = RandomRoad(16.0, 30.0, 3);
+  for (std::size_t i = 200; i < 260; ++i) preview.z_left_m[i] = std::nan("");  // 3 m unknown
+  const SpeedDecisions decisions = decider.Decide(preview);
+  for (const ModeDecision& mode : decisions.modes) {
+    EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
+    EXPECT_DOUBLE_EQ(mode.max_speed_mps, 0.7) << mode.mode;
+    EXPECT_NE(mode.reason.find("unknown"), std::string::npos) << mode.reason;
+  }
+}
+
+TEST_F(SpeedDeciderTest, TooShortAPreviewFallsBack) {
+  SpeedDecider decider = MakeDecider();
+  const SpeedDecisions decisions = decider.Decide(RandomRoad(16.0, 5.0, 3));
+  EXPECT_FALSE(decisions.road.status.ok);
+  for (const ModeDecision& mode : decisions.modes) {
+    EXPECT_EQ(mode.source, LimitSource::kFallback);
+    EXPECT_LE(mode.max_speed_mps, 1.0);
+  }
+}
+
+TEST_F(SpeedDeciderTest, VerificationOverBudgetGivesTheDatabaseAnswerWithMargin) {
+  SpeedDecisionOptions options;
+  options.verify = true;
+  options.decision_budget_s = 1e-9;  // no simulation can finish
+  SpeedDecider decider = MakeDecider(options);
+  SpeedDecider plain = MakeDecider();
+  const TrackProfiles preview = RandomRoad(1024.0, 30.0, 5);
+  const SpeedDecisions verified = decider.Decide(preview);
+  const SpeedDecisions database_only = plain.Decide(preview);
+  for (std::size_t m = 0; m < verified.modes.size(); ++m) {
+    const ModeDecision& mode = verified.modes[m];
+    EXPECT_FALSE(mode.verified) << mode.mode;
+    EXPECT_TRUE(mode.degraded) << mode.mode;
+    EXPECT_NE(mode.reason.find("unverified"), std::string::npos) << mode.reason;
+    EXPECT_LE(mode.max_speed_mps, database_only.modes[m].max_speed_mps + 1e-9) << mode.mode;
+  }
+}
+
+TEST_F(SpeedDeciderTest, VerifiedDecisionIsWithinTheLimitBySimulation) {
+  SpeedDecisionOptions options;
+  options.verify = true;
+  options.decision_budget_s = 10.0;
+  SpeedDecider decider = MakeDecider(options);
+  const TrackProfiles preview = RandomRoad(4096.0, 30.0, 8);
+  const SpeedDecisions decisions = decider.Decide(preview);
+  ASSERT_TRUE(decisions.road.status.ok);
+  for (const ModeDecision& mode : decisions.modes) {
+    ASSERT_TRUE(mode.search.status.ok) << mode.mode << ": " << mode.search.status.reason;
+    EXPECT_TRUE(mode.verified) << mode.mode;
+    if (mode.search.v_det_mps > 0.0) {
+      // Independent re-run at the decided speed: within the limit.
+      SimulationWorkspace workspace;
+      const SimulationResult check = simulator_.Run(preview, mode.search.v_det_mps, &workspace);
+      ASSERT_TRUE(check.status.ok) << check.status.reason;
+      EXPECT_LE(check.a_max_mps2, mode.accel_limit_mps2) << mode.mode;
+    }
+    EXPECT_LE(mode.max_speed_mps, mode.search.v_det_mps + 1e-9) << mode.mode;  // verify caps every window
+  }
+}
+
+TEST_F(SpeedDeciderTest, BrakesBeforeARoughStretchAhead) {
+  SpeedDecisionOptions options;
+  options.feature_height_m = 10.0;  // the rough stretch's own bumps are not discrete features here
+  SpeedDecider decider = MakeDecider(options);
+  TrackProfiles preview = RandomRoad(4.0, 40.0, 21);
+  const TrackProfiles rough = RandomRoad(16384.0, 40.0, 22);
+  for (std::size_t i = 500; i < preview.size(); ++i) {  // rough from s = 25 m
+    preview.z_left_m[i] = rough.z_left_m[i] - rough.z_left_m[500] + preview.z_left_m[500];
+    preview.z_right_m[i] = rough.z_right_m[i] - rough.z_right_m[500] + preview.z_right_m[500];
+  }
+  const SpeedDecisions decisions = decider.Decide(preview);
+  const ModeDecision& driving = decisions.modes[1];
+  ASSERT_FALSE(driving.windows.speed_mps.empty()) << driving.reason;
+  const double v_last = driving.windows.speed_mps.back();
+  ASSERT_LT(v_last, driving.windows.speed_mps.front());
+  // Slow enough now that braking at a_brake reaches the rough stretch at its speed.
+  const double distance_m = driving.windows.s_start_m.back();
+  EXPECT_LE(driving.max_speed_mps, std::sqrt(v_last * v_last + 2.0 * 2.0 * distance_m) + 1e-9);
+  EXPECT_GE(driving.max_speed_mps, v_last);
+}
+
+TEST_F(SpeedDeciderTest, DecisionsNeverExceedTheModeCapOrTheVehicleLimit) {
+  SpeedDecider decider = MakeDecider();
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const SpeedDecisions decisions = decider.Decide(RandomRoad(1.0, 30.0, seed));  // glass-smooth
+    for (const ModeDecision& mode : decisions.modes) {
+      EXPECT_LE(mode.max_speed_mps, std::min(mode.speed_cap_mps, params_.speed_limit_mps) + 1e-12) << mode.mode;
+      for (const double v : mode.profile.speed_mps) EXPECT_LE(v, mode.speed_cap_mps + 1e-12);
+    }
+  }
+}
+
+TEST_F(SpeedDeciderTest, RejectsInvalidOptions) {
+  SpeedDecisionOptions options;
+  options.unverified_margin = 1.0;
+  EXPECT_THROW(MakeDecider(options), std::invalid_argument);
+  EXPECT_THROW(SpeedDecider(simulator_, database_, {}, SpeedDecisionOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tsa
