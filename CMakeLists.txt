@@ -65,6 +65,21 @@ file(GLOB TSA_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
 add_executable(tsa ${TSA_TOOL_SOURCES})
 target_link_libraries(tsa ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core)
 
+# The ROS layer (node, parameters, conversions) and the nodes: src/nodes/<name>_main.cpp -> <name>_node.
+file(GLOB TSA_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(${PROJECT_NAME}_ros ${TSA_ROS_SOURCES})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+file(GLOB TSA_NODE_SOURCES CONFIGURE_DEPENDS src/nodes/*_main.cpp)
+set(TSA_NODES)
+foreach(node_source ${TSA_NODE_SOURCES})
+  get_filename_component(node_file ${node_source} NAME_WE)
+  string(REGEX REPLACE "_main$" "_node" node_name ${node_file})
+  add_executable(${node_name} ${node_source})
+  target_link_libraries(${node_name} ${PROJECT_NAME}_ros)
+  list(APPEND TSA_NODES ${node_name})
+endforeach()
+
 # Benchmarks (Google Benchmark): bench/*_bench.cpp, one executable per stage, run by `make bench`.
 find_package(benchmark REQUIRED)
 # The dynamics benchmark also steps MuJoCo (Debian's libmujoco-dev) on the same vehicle for comparison.
@@ -80,13 +95,13 @@ foreach(bench_source ${TSA_BENCH_SOURCES})
   endif()
 endforeach()
 
-install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ${TSA_NODES} tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # ROS-layer tests that need no roscore (message md5sums, conversions).
@@ -94,7 +109,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(test_source ${TSA_ROS_GTEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)
     tsa_add_test_executable(ros_${test_name} ${test_source})
-    target_link_libraries(ros_${test_name} ${PROJECT_NAME}_adapters ${catkin_LIBRARIES})
+    target_link_libraries(ros_${test_name} ${PROJECT_NAME}_ros ${PROJECT_NAME}_adapters ${catkin_LIBRARIES})
     target_compile_definitions(ros_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(ros_${test_name} ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
@@ -103,4 +118,19 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(ros_profile_command_test PRIVATE TSA_TOOL="$<TARGET_FILE:tsa>")
     add_dependencies(ros_profile_command_test tsa)
   endif()
+
+  # rostests: test/ros/<name>.test; a gtest node test/ros/<name>_rostest.cpp goes with its .test file.
+  find_package(rostest REQUIRED)
+  file(GLOB TSA_ROSTEST_FILES CONFIGURE_DEPENDS test/ros/*.test)
+  foreach(test_file ${TSA_ROSTEST_FILES})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${test_name}_rostest.cpp)
+      add_rostest_gtest(rostest_${test_name} ${test_file} test/ros/${test_name}_rostest.cpp)
+      target_link_libraries(rostest_${test_name} ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+      target_compile_definitions(rostest_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_dependencies(rostest_${test_name} ${TSA_NODES} ${PROJECT_NAME}_generate_messages_cpp)
+    else()
+      add_rostest(${test_file} DEPENDENCIES ${TSA_NODES})
+    endif()
+  endforeach()
 endif()

@@ -1,0 +1,29 @@
+# Parameters of speed_arbiter_node (loaded into its private namespace by launch/speed_arbiter.launch).
+# The node validates them at start and refuses to start on an invalid value, naming it.
+
+map_type: grid_map          # grid_map (topic elevation_map) | cloud (terrain_cloud) | octomap (octomap_binary, octomap_full)
+map_layer: elevation        # GridMap layer holding the terrain height [m]
+# vehicle_file, database_file, modes_file: set by the launch file (paths into this package by default)
+initial_mode: driving       # active operation mode at start (a name from the modes file)
+rate: 10.0                  # [Hz] speed_limit and speed_limits are published at this rate, input or not
+preview_length: 30.0        # [m] path length ahead of the vehicle that is assessed
+track_width: 1.6            # [m] distance between the left and right wheel tracks
+profile_ds: 0.0             # [m] track sample spacing; 0 = half the map resolution (at least 0.02 m)
+max_gap: 0.5                # [m] unknown gaps up to this length are filled linearly
+grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap
+cell_statistic: mean        # cloud cell height: mean | max | min
+octomap_min_z: -100.0       # [m] octomap columns: occupied voxels below this are ignored
+octomap_max_z: 100.0        # [m] octomap columns: occupied voxels above this are ignored (overhangs, trees)
+verification: false         # simulate the previewed profiles to verify each decision
+time_budget: 0.03           # [s] wall time for one mode's simulation search; over it the database answer with margin stands
+map_timeout: 1.0            # [s] a map older than this (by receive time or header stamp) is stale: FAILSAFE
+path_timeout: 2.0           # [s] a path older than this is stale: FAILSAFE
+tf_timeout: 0.5             # [s] a path -> base_frame transform older than this is stale: FAILSAFE
+fallback_speed: 0.0         # [m/s] commanded in FAILSAFE (never above what already stands)
+unknown_terrain_speed: 1.0  # [m/s] over previewed stretches whose heights are unknown
+hold_time: 1.0              # [s] after the limit falls it stays down at least this long
+rise_rate: 1.0              # [m/s per s] then rises at most this fast
+a_brake: 2.0                # [m/s^2] braking deceleration of the speed profile's envelope
+base_frame: base_link       # the vehicle's frame; its origin is the vehicle's position on the path
+clamp_cmd_vel: false        # also subscribe cmd_vel_in and publish cmd_vel capped by the limit
+cmd_vel_timeout: 0.5        # [s] (with clamp_cmd_vel) a limit older than two periods gives zero velocity

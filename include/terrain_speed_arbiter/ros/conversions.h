@@ -1,0 +1,37 @@
+// Core results to the node's messages (shared/DESIGN.md: ros/conversions.h, msg <-> core).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ros/time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "terrain_speed_arbiter/RoadAssessment.h"
+#include "terrain_speed_arbiter/SpeedLimits.h"
+#include "terrain_speed_arbiter/core/decision/operation_modes.h"
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+
+namespace tsa {
+
+/// The road fields of the message.
+void FillRoadAssessment(const RoadAssessment& road, terrain_speed_arbiter::RoadAssessment* msg);
+
+/// Every mode's limit, the road and the active mode's speed profile (header, commanded speed, status and
+/// reason are the caller's).
+void FillSpeedLimits(const SpeedDecisions& decisions, const std::string& active_mode, terrain_speed_arbiter::SpeedLimits* msg);
+
+/// Every mode at the fallback speed with source SOURCE_FALLBACK (no decision stands).
+void FillFallbackLimits(const std::vector<OperationMode>& modes, double fallback_speed_mps,
+                        terrain_speed_arbiter::SpeedLimits* msg);
+
+/// The wheel tracks as line strips coloured by the active mode's speed profile (red slow, green at the
+/// cap), and a text of the active limit above the vehicle. Points in `frame_id`; heights NaN are drawn at 0.
+visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLimits& limits,
+                                            const std::vector<Eigen::Vector3d>& left_track,
+                                            const std::vector<Eigen::Vector3d>& right_track,
+                                            const std::vector<double>& track_s_m, const std::string& frame_id,
+                                            const ros::Time& stamp);
+
+}  // namespace tsa

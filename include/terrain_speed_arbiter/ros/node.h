@@ -1,0 +1,120 @@
+// The speed_arbiter node (shared/DESIGN.md, habit 10): callbacks store the latest input, a worker
+// thread converts and decides, a timer publishes at a fixed rate whatever happens. Fail-safe logic
+// lives in the core (FailSafeSupervisor); this class only wires ROS to it.
+#pragma once
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/Twist.h>
+#include <grid_map_msgs/GridMap.h>
+#include <nav_msgs/Path.h>
+#include <octomap_msgs/Octomap.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "terrain_speed_arbiter/SetMode.h"
+#include "terrain_speed_arbiter/SpeedLimits.h"
+#include "terrain_speed_arbiter/core/database/accel_database.h"
+#include "terrain_speed_arbiter/core/decision/fail_safe_supervisor.h"
+#include "terrain_speed_arbiter/core/decision/operation_modes.h"
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+#include "terrain_speed_arbiter/core/terrain/height_grid.h"
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/ros/params.h"
+
+namespace tsa {
+
+/// The node. Construction reads and validates the parameters and loads the vehicle, modes and database;
+/// it throws std::invalid_argument on invalid configuration (the main() reports it and exits).
+/// A database that fails to load is not fatal: the node runs and publishes FAILSAFE with the reason.
+class SpeedArbiterNode {
+ public:
+  SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  ~SpeedArbiterNode();
+  SpeedArbiterNode(const SpeedArbiterNode&) = delete;
+  SpeedArbiterNode& operator=(const SpeedArbiterNode&) = delete;
+
+ private:
+  // Callbacks: store and stamp, nothing heavy.
+  void OnGridMap(const grid_map_msgs::GridMap::ConstPtr& msg);
+  void OnCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
+  void OnOctomap(const octomap_msgs::Octomap::ConstPtr& msg);
+  void OnPath(const nav_msgs::Path::ConstPtr& msg);
+  void OnModeTopic(const std_msgs::String::ConstPtr& msg);
+  bool OnSetMode(terrain_speed_arbiter::SetMode::Request& request, terrain_speed_arbiter::SetMode::Response& response);
+  void OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
+  void OnTimer(const ros::TimerEvent& event);
+
+  // Worker: map conversion, track extraction and the decision, off the callback thread.
+  void WorkerLoop();
+  void DecideOnce();
+  bool SwitchMode(const std::string& mode, std::string* message);
+  void MapArrived(double stamp_s, const std::string& frame_id);
+  Status TfHealth(const std::string& path_frame);
+  void Publish(const SupervisorOutput& out, const ros::Time& now);
+  void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  NodeOptions options_;
+  std::vector<OperationMode> modes_;
+  VehicleParams vehicle_params_;
+  std::unique_ptr<VehicleModel> model_;
+  std::unique_ptr<Simulator> simulator_;
+  AccelDatabase database_;
+  Status database_status_;
+  std::unique_ptr<SpeedDecider> decider_;
+  TrackExtractionOptions extraction_options_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  ros::Subscriber map_subscriber_, map_full_subscriber_, path_subscriber_, mode_subscriber_, cmd_vel_subscriber_;
+  ros::Publisher speed_limit_publisher_, speed_limits_publisher_, markers_publisher_, cmd_vel_publisher_;
+  ros::ServiceServer set_mode_service_;
+  ros::Timer timer_;
+  diagnostic_updater::Updater diagnostics_;
+
+  // Shared between callbacks, timer and worker; guarded by mutex_.
+  std::mutex mutex_;
+  std::condition_variable wake_worker_;
+  bool stop_ = false;
+  FailSafeSupervisor supervisor_;
+  grid_map_msgs::GridMap::ConstPtr latest_grid_map_;
+  sensor_msgs::PointCloud2::ConstPtr latest_cloud_;
+  octomap_msgs::Octomap::ConstPtr latest_octomap_;
+  nav_msgs::Path::ConstPtr latest_path_;
+  std::uint64_t map_version_ = 0;
+  std::string active_mode_;
+  std::string map_reason_;   // last map conversion failure, for diagnostics
+  std::string path_reason_;  // last path / extraction failure
+  std::string tf_reason_;
+  SpeedDecisions latest_decisions_;
+  std::vector<Eigen::Vector3d> latest_left_track_, latest_right_track_;  // map frame, for the markers
+  std::vector<double> latest_track_s_;
+  std::string map_frame_;
+  bool has_decisions_ = false;
+  ros::Time latest_map_stamp_;
+  std::string path_frame_;
+  double last_solve_time_s_ = 0.0;
+  double last_commanded_mps_ = 0.0;
+  ros::Time last_publish_time_;
+  ArbiterStatus last_status_ = ArbiterStatus::kFailsafe;
+
+  // Worker-only state.
+  std::uint64_t converted_map_version_ = 0;
+  HeightGrid grid_;
+  bool grid_valid_ = false;
+  std::thread worker_;
+};
+
+}  // namespace tsa

@@ -1,0 +1,16 @@
+// speed_arbiter_node: the onboard speed arbiter (see README, "The node").
+#include <ros/ros.h>
+
+#include "terrain_speed_arbiter/ros/node.h"
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "speed_arbiter");
+  try {
+    tsa::SpeedArbiterNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    ros::spin();
+  } catch (const std::invalid_argument& error) {
+    ROS_FATAL_STREAM("speed_arbiter: refusing to start: " << error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,136 @@
+#include "terrain_speed_arbiter/ros/conversions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "terrain_speed_arbiter/core/decision/speed_profile.h"
+
+namespace tsa {
+namespace {
+
+std::string ClassName(char road_class) { return road_class == '\0' ? std::string() : std::string(1, road_class); }
+
+std_msgs::ColorRGBA SpeedColour(double speed_mps, double top_mps) {
+  const double t = top_mps > 0.0 ? std::clamp(speed_mps / top_mps, 0.0, 1.0) : 0.0;
+  std_msgs::ColorRGBA colour;
+  colour.r = static_cast<float>(1.0 - t);
+  colour.g = static_cast<float>(t);
+  colour.b = 0.1f;
+  colour.a = 1.0f;
+  return colour;
+}
+
+}  // namespace
+
+void FillRoadAssessment(const RoadAssessment& road, terrain_speed_arbiter::RoadAssessment* msg) {
+  msg->preview_length = road.preview_length_m;
+  msg->valid_fraction = road.valid_fraction;
+  msg->roughness = road.status.ok ? road.roughness_s0 : 0.0;
+  msg->road_class = road.status.ok ? ClassName(road.road_class) : std::string();
+  msg->sub_level = static_cast<std::uint8_t>(road.status.ok ? road.sub_level : 0);
+  msg->iso8608_gd_n0 = road.status.ok ? road.iso8608_gd_n0 : 0.0;
+  msg->iso8608_class = road.status.ok ? ClassName(road.iso8608_class) : std::string();
+  msg->max_step_height = road.max_step_height_m;
+  msg->max_grade = road.max_grade_rad;
+  msg->max_cross_slope = road.max_cross_slope_rad;
+}
+
+void FillSpeedLimits(const SpeedDecisions& decisions, const std::string& active_mode, terrain_speed_arbiter::SpeedLimits* msg) {
+  FillRoadAssessment(decisions.road, &msg->road);
+  msg->limits.clear();
+  for (const ModeDecision& decision : decisions.modes) {
+    terrain_speed_arbiter::SpeedLimit limit;
+    limit.mode = decision.mode;
+    limit.max_speed = decision.max_speed_mps;
+    limit.accel_limit = decision.accel_limit_mps2;
+    limit.predicted_accel = std::isfinite(decision.predicted_accel_mps2) ? decision.predicted_accel_mps2 : 0.0;
+    limit.source = static_cast<std::uint8_t>(decision.source);
+    limit.verified = decision.verified;
+    limit.solve_time = decision.solve_time_s;
+    msg->limits.push_back(limit);
+    if (decision.mode == active_mode) {
+      // Arc length from the vehicle's position (the preview's first sample).
+      msg->profile_s.clear();
+      const double s_vehicle = decision.profile.s_m.empty() ? 0.0 : decision.profile.s_m.front();
+      for (const double s : decision.profile.s_m) msg->profile_s.push_back(s - s_vehicle);
+      msg->profile_speed = decision.profile.speed_mps;
+    }
+  }
+}
+
+void FillFallbackLimits(const std::vector<OperationMode>& modes, double fallback_speed_mps,
+                        terrain_speed_arbiter::SpeedLimits* msg) {
+  msg->limits.clear();
+  for (const OperationMode& mode : modes) {
+    terrain_speed_arbiter::SpeedLimit limit;
+    limit.mode = mode.name;
+    limit.max_speed = std::min(fallback_speed_mps, mode.speed_cap_mps);
+    limit.accel_limit = mode.accel_limit_mps2;
+    limit.source = terrain_speed_arbiter::SpeedLimit::SOURCE_FALLBACK;
+    msg->limits.push_back(limit);
+  }
+  msg->profile_s.clear();
+  msg->profile_speed.clear();
+}
+
+visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLimits& limits,
+                                            const std::vector<Eigen::Vector3d>& left_track,
+                                            const std::vector<Eigen::Vector3d>& right_track,
+                                            const std::vector<double>& track_s_m, const std::string& frame_id,
+                                            const ros::Time& stamp) {
+  visualization_msgs::MarkerArray markers;
+  double top = 0.0;
+  for (const auto& limit : limits.limits) top = std::max(top, limit.max_speed);
+  for (const double v : limits.profile_speed) top = std::max(top, v);
+  SpeedProfile profile{limits.profile_s, limits.profile_speed};
+  const std::vector<Eigen::Vector3d>* tracks[2] = {&left_track, &right_track};
+  for (int t = 0; t < 2; ++t) {
+    visualization_msgs::Marker strip;
+    strip.header.frame_id = frame_id;
+    strip.header.stamp = stamp;
+    strip.ns = t == 0 ? "left_track" : "right_track";
+    strip.id = t;
+    strip.type = visualization_msgs::Marker::LINE_STRIP;
+    strip.action = tracks[t]->size() >= 2 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+    strip.pose.orientation.w = 1.0;
+    strip.scale.x = 0.08;
+    strip.color.a = 1.0f;
+    for (std::size_t i = 0; i < tracks[t]->size() && i < track_s_m.size(); ++i) {
+      geometry_msgs::Point point;
+      point.x = (*tracks[t])[i].x();
+      point.y = (*tracks[t])[i].y();
+      point.z = std::isfinite((*tracks[t])[i].z()) ? (*tracks[t])[i].z() : 0.0;
+      strip.points.push_back(point);
+      const double v = profile.s_m.empty() ? limits.commanded_speed : SpeedAt(profile, track_s_m[i] - track_s_m.front());
+      strip.colors.push_back(SpeedColour(v, top));
+    }
+    markers.markers.push_back(strip);
+  }
+  visualization_msgs::Marker text;
+  text.header.frame_id = frame_id;
+  text.header.stamp = stamp;
+  text.ns = "limit";
+  text.id = 2;
+  text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
+  text.action = left_track.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
+  if (!left_track.empty()) {
+    text.pose.position.x = 0.5 * (left_track.front().x() + right_track.front().x());
+    text.pose.position.y = 0.5 * (left_track.front().y() + right_track.front().y());
+    const double z = std::isfinite(left_track.front().z()) ? left_track.front().z() : 0.0;
+    text.pose.position.z = z + 2.0;
+  }
+  text.pose.orientation.w = 1.0;
+  text.scale.z = 0.6;
+  text.color.r = text.color.g = text.color.b = 1.0f;
+  text.color.a = 1.0f;
+  char line[160];
+  static const char* kStatus[] = {"OK", "DEGRADED", "FAILSAFE"};
+  std::snprintf(line, sizeof line, "%s: %.2f m/s (%s)", limits.active_mode.c_str(), limits.commanded_speed,
+                kStatus[std::min<int>(limits.status, 2)]);
+  text.text = line;
+  markers.markers.push_back(text);
+  return markers;
+}
+
+}  // namespace tsa

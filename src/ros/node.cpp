@@ -1,0 +1,438 @@
+#include "terrain_speed_arbiter/ros/node.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <std_msgs/Float64.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "terrain_speed_arbiter/adapters/frame_id.h"
+#include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
+#include "terrain_speed_arbiter/adapters/octomap_height_grid.h"
+#include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
+#include "terrain_speed_arbiter/core/common/sha256.h"
+#include "terrain_speed_arbiter/ros/conversions.h"
+
+namespace tsa {
+namespace {
+
+FailSafeOptions SupervisorOptions(const NodeOptions& options) {
+  FailSafeOptions supervisor;
+  supervisor.map_timeout_s = options.map_timeout_s;
+  supervisor.path_timeout_s = options.path_timeout_s;
+  // A decision stands while its inputs are fresh; it must not outlive the slower of them.
+  supervisor.decision_timeout_s = std::max(options.map_timeout_s, options.path_timeout_s);
+  supervisor.fallback_speed_mps = options.fallback_speed_mps;
+  supervisor.governor.hold_time_s = options.hold_time_s;
+  supervisor.governor.rise_rate_mps2 = options.rise_rate_mps2;
+  return supervisor;
+}
+
+NodeOptions ReadOptions(const ros::NodeHandle& private_nh) {
+  NodeOptions options;
+  const Status status = LoadNodeOptions(private_nh, &options);
+  if (!status.ok) throw std::invalid_argument(status.reason);
+  return options;
+}
+
+}  // namespace
+
+SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      options_(ReadOptions(private_nh)),
+      tf_listener_(tf_buffer_),
+      supervisor_(SupervisorOptions(options_)) {
+  const OperationModesResult modes = LoadOperationModes(options_.modes_file);
+  if (!modes.status.ok) throw std::invalid_argument("modes_file: " + modes.status.reason);
+  modes_ = modes.modes;
+  if (FindMode(modes_, options_.initial_mode) == nullptr) {
+    throw std::invalid_argument("initial_mode: '" + options_.initial_mode + "' is not one of " + ModeNames(modes_));
+  }
+  active_mode_ = options_.initial_mode;
+  try {
+    vehicle_params_ = LoadVehicleParams(options_.vehicle_file);
+  } catch (const std::exception& error) {
+    throw std::invalid_argument(std::string("vehicle_file: ") + error.what());
+  }
+  model_ = std::make_unique<VehicleModel>(vehicle_params_);
+  simulator_ = std::make_unique<Simulator>(*model_, SimulatorOptions{});
+
+  AccelDatabaseLoadOptions load;
+  try {
+    load.expected_vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(options_.vehicle_file));
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument(std::string("vehicle_file: ") + error.what());
+  }
+  const AccelDatabaseLoadResult loaded = LoadAccelDatabase(options_.database_file, load);
+  database_status_ = loaded.status;
+  if (loaded.status.ok) {
+    database_ = loaded.database;
+    SpeedDecisionOptions decision;
+    decision.verify = options_.verification;
+    decision.decision_budget_s = options_.time_budget_s;
+    decision.unknown_terrain_speed_mps = options_.unknown_terrain_speed_mps;
+    decision.a_brake_mps2 = options_.a_brake_mps2;
+    decision.features.track_width_m = options_.track_width_m;
+    decider_ = std::make_unique<SpeedDecider>(*simulator_, database_, modes_, decision);
+  } else {
+    ROS_ERROR_STREAM("speed_arbiter: database unusable, publishing the fallback speed: " << loaded.status.reason);
+  }
+  extraction_options_.track_width_m = options_.track_width_m;
+  extraction_options_.preview_length_m = options_.preview_length_m;
+  extraction_options_.ds_m = options_.profile_ds_m;
+  extraction_options_.max_gap_m = options_.max_gap_m;
+  std::string why;
+  if (!extraction_options_.IsValid(&why)) throw std::invalid_argument("track extraction: " + why);
+
+  if (options_.map_type == "grid_map") {
+    map_subscriber_ = nh_.subscribe("elevation_map", 1, &SpeedArbiterNode::OnGridMap, this);
+  } else if (options_.map_type == "cloud") {
+    map_subscriber_ = nh_.subscribe("terrain_cloud", 1, &SpeedArbiterNode::OnCloud, this);
+  } else {
+    map_subscriber_ = nh_.subscribe("octomap_binary", 1, &SpeedArbiterNode::OnOctomap, this);
+    map_full_subscriber_ = nh_.subscribe("octomap_full", 1, &SpeedArbiterNode::OnOctomap, this);
+  }
+  path_subscriber_ = nh_.subscribe("plan", 1, &SpeedArbiterNode::OnPath, this);
+  mode_subscriber_ = nh_.subscribe("operation_mode", 10, &SpeedArbiterNode::OnModeTopic, this);
+  speed_limit_publisher_ = nh_.advertise<std_msgs::Float64>("speed_limit", 10);
+  speed_limits_publisher_ = nh_.advertise<terrain_speed_arbiter::SpeedLimits>("speed_limits", 10);
+  markers_publisher_ = private_nh_.advertise<visualization_msgs::MarkerArray>("markers", 2);
+  set_mode_service_ = private_nh_.advertiseService("set_mode", &SpeedArbiterNode::OnSetMode, this);
+  if (options_.clamp_cmd_vel) {
+    cmd_vel_subscriber_ = nh_.subscribe("cmd_vel_in", 10, &SpeedArbiterNode::OnCmdVel, this);
+    cmd_vel_publisher_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+  }
+  diagnostics_.setHardwareID("terrain_speed_arbiter");
+  diagnostics_.add("speed arbiter", this, &SpeedArbiterNode::Diagnose);
+
+  worker_ = std::thread(&SpeedArbiterNode::WorkerLoop, this);
+  timer_ = nh_.createTimer(ros::Duration(1.0 / options_.rate_hz), &SpeedArbiterNode::OnTimer, this);
+  ROS_INFO_STREAM("speed_arbiter: map_type " << options_.map_type << ", modes " << ModeNames(modes_) << ", active "
+                                              << active_mode_ << ", " << options_.rate_hz << " Hz, verification "
+                                              << (options_.verification ? "on" : "off"));
+}
+
+SpeedArbiterNode::~SpeedArbiterNode() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_worker_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void SpeedArbiterNode::MapArrived(double stamp_s, const std::string& frame_id) {
+  const Status recorded = supervisor_.MapReceived(stamp_s, ros::Time::now().toSec());
+  if (!recorded.ok) {
+    map_reason_ = recorded.reason;
+    ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map rejected: " << recorded.reason);
+    return;
+  }
+  if (NormalizeFrameId(frame_id).empty()) {
+    supervisor_.MapRejected();
+    map_reason_ = "map has no frame id";
+    return;
+  }
+  ++map_version_;
+}
+
+void SpeedArbiterNode::OnGridMap(const grid_map_msgs::GridMap::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_grid_map_ = msg;
+  latest_map_stamp_ = msg->info.header.stamp;
+  MapArrived(msg->info.header.stamp.toSec(), msg->info.header.frame_id);
+}
+
+void SpeedArbiterNode::OnCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_cloud_ = msg;
+  latest_map_stamp_ = msg->header.stamp;
+  MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+}
+
+void SpeedArbiterNode::OnOctomap(const octomap_msgs::Octomap::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_octomap_ = msg;
+  latest_map_stamp_ = msg->header.stamp;
+  MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+}
+
+void SpeedArbiterNode::OnPath(const nav_msgs::Path::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Status recorded = supervisor_.PathReceived(msg->header.stamp.toSec(), ros::Time::now().toSec());
+  if (!recorded.ok) {
+    path_reason_ = recorded.reason;
+    ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: path rejected: " << recorded.reason);
+    return;
+  }
+  latest_path_ = msg;
+  path_frame_ = NormalizeFrameId(msg->header.frame_id);
+}
+
+bool SpeedArbiterNode::SwitchMode(const std::string& mode, std::string* message) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (FindMode(modes_, mode) == nullptr) {
+    *message = "unknown mode '" + mode + "'; known modes: " + ModeNames(modes_) + "; active mode stays " + active_mode_;
+    return false;
+  }
+  active_mode_ = mode;
+  // The new mode's speed from the latest decision (every mode is decided each cycle).
+  supervisor_.ClearDecision();
+  if (has_decisions_) {
+    for (const ModeDecision& decision : latest_decisions_.modes) {
+      if (decision.mode == mode) {
+        supervisor_.DecisionMade(decision.status, decision.max_speed_mps, decision.degraded, decision.reason,
+                                 ros::Time::now().toSec());
+      }
+    }
+  }
+  *message = "active mode: " + mode;
+  return true;
+}
+
+void SpeedArbiterNode::OnModeTopic(const std_msgs::String::ConstPtr& msg) {
+  std::string message;
+  if (SwitchMode(msg->data, &message)) {
+    ROS_INFO_STREAM("speed_arbiter: " << message);
+  } else {
+    ROS_WARN_STREAM("speed_arbiter: " << message);
+  }
+}
+
+bool SpeedArbiterNode::OnSetMode(terrain_speed_arbiter::SetMode::Request& request,
+                                 terrain_speed_arbiter::SetMode::Response& response) {
+  response.success = SwitchMode(request.mode, &response.message);
+  return true;
+}
+
+void SpeedArbiterNode::OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
+  double limit = 0.0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double age_s = (ros::Time::now() - last_publish_time_).toSec();
+    const bool fresh = !last_publish_time_.isZero() && age_s >= 0.0 && age_s <= 2.0 / options_.rate_hz;
+    limit = fresh ? last_commanded_mps_ : 0.0;
+  }
+  geometry_msgs::Twist out = *msg;
+  const double speed = std::hypot(msg->linear.x, msg->linear.y);
+  const double scale = !std::isfinite(speed) ? 0.0 : (speed > limit ? (speed > 0.0 ? limit / speed : 0.0) : 1.0);
+  out.linear.x *= scale;
+  out.linear.y *= scale;
+  out.linear.z *= scale;
+  out.angular.x *= scale;
+  out.angular.y *= scale;
+  out.angular.z *= scale;
+  cmd_vel_publisher_.publish(out);
+}
+
+Status SpeedArbiterNode::TfHealth(const std::string& path_frame) {
+  if (path_frame.empty()) return Status::Failure("no path frame yet");
+  try {
+    const geometry_msgs::TransformStamped base =
+        tf_buffer_.lookupTransform(path_frame, options_.base_frame, ros::Time(0));
+    const double age_s = (ros::Time::now() - base.header.stamp).toSec();
+    if (!base.header.stamp.isZero() && age_s > options_.tf_timeout_s) {
+      return Status::Failure(path_frame + " -> " + options_.base_frame + " is " + std::to_string(age_s) + " s old");
+    }
+  } catch (const tf2::TransformException& error) {
+    return Status::Failure(error.what());
+  }
+  return Status::Ok();
+}
+
+void SpeedArbiterNode::OnTimer(const ros::TimerEvent&) {
+  std::string path_frame;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    path_frame = path_frame_;
+  }
+  const Status tf = TfHealth(path_frame);
+  const ros::Time now = ros::Time::now();
+  SupervisorOutput out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tf_reason_ = tf.ok ? "" : tf.reason;
+    out = supervisor_.Step(now.toSec(), database_status_, tf);
+    last_commanded_mps_ = out.commanded_speed_mps;
+    last_publish_time_ = now;
+    last_status_ = out.status;
+  }
+  Publish(out, now);
+  wake_worker_.notify_one();
+  diagnostics_.update();
+}
+
+void SpeedArbiterNode::WorkerLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_) {
+    wake_worker_.wait(lock);
+    if (stop_) break;
+    lock.unlock();
+    DecideOnce();
+    lock.lock();
+  }
+}
+
+void SpeedArbiterNode::DecideOnce() {
+  if (!decider_) return;
+  grid_map_msgs::GridMap::ConstPtr grid_map;
+  sensor_msgs::PointCloud2::ConstPtr cloud;
+  octomap_msgs::Octomap::ConstPtr octomap;
+  nav_msgs::Path::ConstPtr path;
+  std::uint64_t version = 0;
+  std::string active;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    grid_map = latest_grid_map_;
+    cloud = latest_cloud_;
+    octomap = latest_octomap_;
+    path = latest_path_;
+    version = map_version_;
+    active = active_mode_;
+  }
+  if (version == 0 || !path) return;
+  if (version != converted_map_version_) {
+    HeightGridResult converted;
+    if (grid_map) {
+      GridMapOptions options;
+      options.layer = options_.map_layer;
+      converted = GridMapToHeightGrid(*grid_map, options);
+    } else if (cloud) {
+      CloudGridOptions options;
+      options.resolution_m = options_.grid_resolution_m;
+      options.statistic = ParseCellStatistic(options_.cell_statistic);
+      converted = CloudToHeightGrid(*cloud, options);
+    } else if (octomap) {
+      OctomapGridOptions options;
+      options.z_min_m = options_.octomap_min_z_m;
+      options.z_max_m = options_.octomap_max_z_m;
+      converted = OctomapToHeightGrid(*octomap, options);
+    }
+    converted_map_version_ = version;
+    grid_valid_ = converted.status.ok;
+    if (converted.status.ok) {
+      grid_ = std::move(converted.grid);
+    } else {
+      std::lock_guard<std::mutex> lock(mutex_);
+      map_reason_ = converted.status.reason;
+      supervisor_.MapRejected();
+      ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map unusable: " << converted.status.reason);
+    }
+  }
+  if (!grid_valid_) return;
+
+  // Path and vehicle into the map frame.
+  const std::string path_frame = NormalizeFrameId(path->header.frame_id);
+  std::vector<Eigen::Vector2d> path_xy;
+  Eigen::Vector2d vehicle_xy;
+  try {
+    const geometry_msgs::TransformStamped path_to_map = tf_buffer_.lookupTransform(grid_.frame_id(), path_frame, ros::Time(0));
+    for (const geometry_msgs::PoseStamped& pose : path->poses) {
+      geometry_msgs::Point point;
+      tf2::doTransform(pose.pose.position, point, path_to_map);
+      path_xy.emplace_back(point.x, point.y);
+    }
+    const geometry_msgs::TransformStamped base = tf_buffer_.lookupTransform(grid_.frame_id(), options_.base_frame, ros::Time(0));
+    vehicle_xy = Eigen::Vector2d(base.transform.translation.x, base.transform.translation.y);
+  } catch (const tf2::TransformException& error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tf_reason_ = error.what();
+    supervisor_.DecisionMade(Status::Failure(std::string("tf: ") + error.what()), 0.0, false, "", ros::Time::now().toSec());
+    return;
+  }
+  const TrackExtractionResult tracks = ExtractTrackProfiles(grid_, path_xy, extraction_options_, &vehicle_xy);
+  if (!tracks.status.ok) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    path_reason_ = tracks.status.reason;
+    supervisor_.DecisionMade(Status::Failure("tracks: " + tracks.status.reason), 0.0, false, "", ros::Time::now().toSec());
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  SpeedDecisions decisions = decider_->Decide(tracks.profiles);
+  const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_solve_time_s_ = solve_s;
+  for (const ModeDecision& decision : decisions.modes) {
+    if (decision.mode == active_mode_) {
+      supervisor_.DecisionMade(decision.status, decision.max_speed_mps, decision.degraded, decision.reason,
+                               ros::Time::now().toSec());
+    }
+  }
+  latest_decisions_ = std::move(decisions);
+  has_decisions_ = true;
+  map_frame_ = grid_.frame_id();
+  latest_left_track_.clear();
+  latest_right_track_.clear();
+  latest_track_s_.clear();
+  for (std::size_t i = 0; i < tracks.profiles.size(); ++i) {
+    latest_left_track_.emplace_back(tracks.left_xy_m[i].x(), tracks.left_xy_m[i].y(), tracks.profiles.z_left_m[i]);
+    latest_right_track_.emplace_back(tracks.right_xy_m[i].x(), tracks.right_xy_m[i].y(), tracks.profiles.z_right_m[i]);
+    latest_track_s_.push_back(tracks.profiles.s_m(i));
+  }
+}
+
+void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now) {
+  std_msgs::Float64 speed;
+  speed.data = out.commanded_speed_mps;
+  speed_limit_publisher_.publish(speed);
+
+  terrain_speed_arbiter::SpeedLimits limits;
+  std::vector<Eigen::Vector3d> left, right;
+  std::vector<double> track_s;
+  std::string map_frame;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    limits.header.stamp = latest_map_stamp_.isZero() ? now : latest_map_stamp_;
+    limits.header.frame_id = path_frame_;
+    limits.active_mode = active_mode_;
+    if (has_decisions_ && out.status != ArbiterStatus::kFailsafe) {
+      FillSpeedLimits(latest_decisions_, active_mode_, &limits);
+    } else {
+      FillFallbackLimits(modes_, std::min(options_.fallback_speed_mps, out.commanded_speed_mps), &limits);
+      if (has_decisions_) FillRoadAssessment(latest_decisions_.road, &limits.road);
+    }
+    left = latest_left_track_;
+    right = latest_right_track_;
+    track_s = latest_track_s_;
+    map_frame = map_frame_;
+  }
+  limits.commanded_speed = out.commanded_speed_mps;
+  limits.status = static_cast<std::uint8_t>(out.status);
+  limits.reason = out.reason;
+  speed_limits_publisher_.publish(limits);
+  if (markers_publisher_.getNumSubscribers() > 0) {
+    markers_publisher_.publish(MakeMarkers(limits, left, right, track_s, map_frame, now));
+  }
+}
+
+void SpeedArbiterNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = ros::Time::now().toSec();
+  const Status map = supervisor_.map_monitor().Check(now);
+  const Status path = supervisor_.path_monitor().Check(now);
+  if (last_status_ == ArbiterStatus::kFailsafe) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "FAILSAFE");
+  } else if (last_status_ == ArbiterStatus::kDegraded) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "DEGRADED");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "OK");
+  }
+  status.add("active mode", active_mode_);
+  status.add("commanded speed [m/s]", last_commanded_mps_);
+  status.add("map age [s]", supervisor_.map_monitor().AgeS(now));
+  status.add("map", map.ok ? std::string("ok") : map.reason);
+  status.add("last map problem", map_reason_);
+  status.add("path age [s]", supervisor_.path_monitor().AgeS(now));
+  status.add("path", path.ok ? std::string("ok") : path.reason);
+  status.add("last path problem", path_reason_);
+  status.add("tf", tf_reason_.empty() ? std::string("ok") : tf_reason_);
+  status.add("database", database_status_.ok ? options_.database_file : database_status_.reason);
+  status.add("solve time [s]", last_solve_time_s_);
+}
+
+}  // namespace tsa

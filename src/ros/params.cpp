@@ -1,0 +1,110 @@
+#include "terrain_speed_arbiter/ros/params.h"
+
+#include <cmath>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+// Reads `name` into `value` if present. False (with `why`) when present with another type.
+bool ReadDouble(const ros::NodeHandle& nh, const std::string& name, double* value, std::string* why) {
+  if (!nh.hasParam(name)) return true;
+  double number = 0.0;
+  if (nh.getParam(name, number)) {
+    *value = number;
+    return true;
+  }
+  int integer = 0;
+  if (nh.getParam(name, integer)) {
+    *value = integer;
+    return true;
+  }
+  return Invalid(why, "parameter ~" + name + ": expected a number");
+}
+
+bool ReadBool(const ros::NodeHandle& nh, const std::string& name, bool* value, std::string* why) {
+  if (!nh.hasParam(name)) return true;
+  if (nh.getParam(name, *value)) return true;
+  return Invalid(why, "parameter ~" + name + ": expected true or false");
+}
+
+bool ReadString(const ros::NodeHandle& nh, const std::string& name, std::string* value, std::string* why) {
+  if (!nh.hasParam(name)) return true;
+  if (nh.getParam(name, *value)) return true;
+  return Invalid(why, "parameter ~" + name + ": expected a string");
+}
+
+bool Positive(double value) { return std::isfinite(value) && value > 0.0; }
+bool NonNegative(double value) { return std::isfinite(value) && value >= 0.0; }
+
+}  // namespace
+
+bool NodeOptions::IsValid(std::string* why) const {
+  if (map_type != "grid_map" && map_type != "cloud" && map_type != "octomap") {
+    return Invalid(why, "map_type: expected grid_map, cloud or octomap, got '" + map_type + "'");
+  }
+  if (map_layer.empty()) return Invalid(why, "map_layer: expected a layer name");
+  if (vehicle_file.empty()) return Invalid(why, "vehicle_file: expected the path of a vehicle YAML");
+  if (database_file.empty()) return Invalid(why, "database_file: expected the path of an acceleration database");
+  if (modes_file.empty()) return Invalid(why, "modes_file: expected the path of a modes YAML");
+  if (initial_mode.empty()) return Invalid(why, "initial_mode: expected a mode name");
+  if (!(Positive(rate_hz) && rate_hz <= 1000.0)) return Invalid(why, "rate: expected a value in (0, 1000] Hz, got " + DescribeValue(rate_hz));
+  const std::pair<const char*, double> positives[] = {
+      {"preview_length", preview_length_m}, {"track_width", track_width_m},   {"grid_resolution", grid_resolution_m},
+      {"time_budget", time_budget_s},       {"map_timeout", map_timeout_s},   {"path_timeout", path_timeout_s},
+      {"tf_timeout", tf_timeout_s},         {"rise_rate", rise_rate_mps2},    {"a_brake", a_brake_mps2},
+      {"cmd_vel_timeout", cmd_vel_timeout_s}};
+  for (const auto& entry : positives) {
+    if (!Positive(entry.second)) return Invalid(why, std::string(entry.first) + ": expected a finite value > 0, got " + DescribeValue(entry.second));
+  }
+  const std::pair<const char*, double> non_negatives[] = {{"profile_ds", profile_ds_m},
+                                                           {"max_gap", max_gap_m},
+                                                           {"fallback_speed", fallback_speed_mps},
+                                                           {"unknown_terrain_speed", unknown_terrain_speed_mps},
+                                                           {"hold_time", hold_time_s}};
+  for (const auto& entry : non_negatives) {
+    if (!NonNegative(entry.second)) return Invalid(why, std::string(entry.first) + ": expected a finite value >= 0, got " + DescribeValue(entry.second));
+  }
+  if (cell_statistic != "mean" && cell_statistic != "max" && cell_statistic != "min") {
+    return Invalid(why, "cell_statistic: expected mean, max or min, got '" + cell_statistic + "'");
+  }
+  if (!(std::isfinite(octomap_min_z_m) && std::isfinite(octomap_max_z_m) && octomap_min_z_m < octomap_max_z_m)) {
+    return Invalid(why, "octomap_min_z/octomap_max_z: expected finite values with min < max");
+  }
+  if (base_frame.empty()) return Invalid(why, "base_frame: expected a frame id");
+  return true;
+}
+
+Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
+  std::string why;
+  const bool read =
+      ReadString(nh, "map_type", &options->map_type, &why) && ReadString(nh, "map_layer", &options->map_layer, &why) &&
+      ReadString(nh, "vehicle_file", &options->vehicle_file, &why) &&
+      ReadString(nh, "database_file", &options->database_file, &why) &&
+      ReadString(nh, "modes_file", &options->modes_file, &why) &&
+      ReadString(nh, "initial_mode", &options->initial_mode, &why) && ReadDouble(nh, "rate", &options->rate_hz, &why) &&
+      ReadDouble(nh, "preview_length", &options->preview_length_m, &why) &&
+      ReadDouble(nh, "track_width", &options->track_width_m, &why) &&
+      ReadDouble(nh, "profile_ds", &options->profile_ds_m, &why) && ReadDouble(nh, "max_gap", &options->max_gap_m, &why) &&
+      ReadDouble(nh, "grid_resolution", &options->grid_resolution_m, &why) &&
+      ReadString(nh, "cell_statistic", &options->cell_statistic, &why) &&
+      ReadDouble(nh, "octomap_min_z", &options->octomap_min_z_m, &why) &&
+      ReadDouble(nh, "octomap_max_z", &options->octomap_max_z_m, &why) &&
+      ReadBool(nh, "verification", &options->verification, &why) &&
+      ReadDouble(nh, "time_budget", &options->time_budget_s, &why) &&
+      ReadDouble(nh, "map_timeout", &options->map_timeout_s, &why) &&
+      ReadDouble(nh, "path_timeout", &options->path_timeout_s, &why) &&
+      ReadDouble(nh, "tf_timeout", &options->tf_timeout_s, &why) &&
+      ReadDouble(nh, "fallback_speed", &options->fallback_speed_mps, &why) &&
+      ReadDouble(nh, "unknown_terrain_speed", &options->unknown_terrain_speed_mps, &why) &&
+      ReadDouble(nh, "hold_time", &options->hold_time_s, &why) && ReadDouble(nh, "rise_rate", &options->rise_rate_mps2, &why) &&
+      ReadDouble(nh, "a_brake", &options->a_brake_mps2, &why) && ReadString(nh, "base_frame", &options->base_frame, &why) &&
+      ReadBool(nh, "clamp_cmd_vel", &options->clamp_cmd_vel, &why) &&
+      ReadDouble(nh, "cmd_vel_timeout", &options->cmd_vel_timeout_s, &why);
+  if (!read) return Status::Failure(why);
+  if (!options->IsValid(&why)) return Status::Failure("parameter ~" + why);
+  return Status::Ok();
+}
+
+}  // namespace tsa
