@@ -64,6 +64,8 @@ add_dependencies(${PROJECT_NAME}_adapters ${catkin_EXPORTED_TARGETS})
 file(GLOB TSA_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
 add_executable(tsa ${TSA_TOOL_SOURCES})
 target_link_libraries(tsa ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core)
+# Default paths of config files when not given (the source tree; rosrun users pass them).
+target_compile_definitions(tsa PRIVATE TSA_SOURCE_DIR_FOR_TOOLS="${PROJECT_SOURCE_DIR}")
 
 # The ROS layer (node, parameters, conversions) and the nodes: src/nodes/<name>_main.cpp -> <name>_node.
 file(GLOB TSA_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)

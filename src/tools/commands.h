@@ -33,5 +33,9 @@ int RunGenerateRoad(const CommandLine& args);
 /// `tsa generate-bump --shape cosine|halfround|step|ramp --height H --length L [--tracks ...] --out FILE`.
 int RunGenerateBump(const CommandLine& args);
 
+// decision_commands.cpp
+int RunDecide(const CommandLine& args);
+int RunPaperTables(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa

@@ -52,6 +52,12 @@ const Command kCommands[] = {
      "  --jobs      worker threads (default: all cores); the result does not depend on it\n"
      "  --shard     build slice i of N (levels l with l % N == i); join slices with tsa db-merge",
      RunBuildDb, ""},
+    {"decide", "maximum safe speed of one operation mode over a profile (database, or simulation with --verify)",
+     "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S]\n"
+     "       [--fuzzy] [--allow-other-vehicle] [--json]",
+     RunDecide, "verify json fuzzy allow-other-vehicle"},
+    {"paper-tables", "the paper's Tables 2 and 4 on the reference vehicle, beside the paper's values",
+     "tsa paper-tables [--vehicle FILE] [--modes FILE] [--length 60] [--seed 2009]", RunPaperTables, ""},
     {"db-query", "look up a_max in an acceleration database (and the highest speed within a limit)",
      "tsa db-query --db FILE --s0 X [--speed V] [--limit A_MPS2] [--stat mean|mean+ksigma|p90|max] [--k-sigma K]",
      RunDbQuery, ""},

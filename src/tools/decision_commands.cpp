@@ -1,0 +1,148 @@
+// tsa decide and tsa paper-tables: the speed decision per operation mode (issue 7).
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/sha256.h"
+#include "terrain_speed_arbiter/core/decision/paper_reproduction.h"
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+
+namespace tsa {
+namespace cli {
+namespace {
+
+std::string DefaultModesFile() { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/modes.yaml"; }
+
+}  // namespace
+
+int RunDecide(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "db", "profile", "mode", "modes", "verify", "json", "budget", "fuzzy", "allow-other-vehicle"});
+  const std::string vehicle_path = args.String("vehicle");
+  const VehicleParams params = LoadVehicleParams(vehicle_path);
+  const VehicleModel model(params);
+  const Simulator simulator(model, SimulatorOptions{});
+  AccelDatabaseLoadOptions load;
+  load.expected_vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(vehicle_path));
+  load.allow_other_vehicle = args.Has("allow-other-vehicle");
+  const AccelDatabaseLoadResult database = LoadAccelDatabase(args.String("db"), load);
+  if (!database.status.ok) {
+    std::cerr << "tsa decide: " << database.status.reason << "\n";
+    return 1;
+  }
+  const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultModesFile()));
+  if (!modes.status.ok) {
+    std::cerr << "tsa decide: " << modes.status.reason << "\n";
+    return 1;
+  }
+  const std::string mode_name = args.String("mode");
+  const OperationMode* mode = FindMode(modes.modes, mode_name);
+  if (mode == nullptr) throw std::invalid_argument("--mode: '" + mode_name + "' is not one of " + ModeNames(modes.modes));
+  const ProfileReadResult profile = ReadProfileCsv(args.String("profile"));
+  if (!profile.status.ok) {
+    std::cerr << "tsa decide: " << profile.status.reason << "\n";
+    return 1;
+  }
+  SpeedDecisionOptions options;
+  options.verify = args.Has("verify");
+  options.decision_budget_s = args.Number("budget", options.decision_budget_s);
+  if (args.Has("fuzzy")) options.first_guess = FirstGuess::kFuzzy;
+  SpeedDecider decider(simulator, database.database, {*mode}, options);
+  const RoadAssessment road = decider.Assess(profile.profiles);
+  const ModeDecision decision = decider.DecideMode(*mode, profile.profiles, road);
+  const SpeedSearchResult& s = decision.search;
+  if (args.Has("json")) {
+    JsonWriter json(std::cout);
+    json.BeginObject()
+        .Field("mode", decision.mode)
+        .Field("max_speed_mps", decision.max_speed_mps)
+        .Field("v1", s.v1_mps)
+        .Field("a1", s.a1_mps2)
+        .Field("v2", s.v2_mps)
+        .Field("a2", s.a2_mps2)
+        .Field("v_det", s.v_det_mps)
+        .Field("a_max", s.a_max_mps2)
+        .Field("a_lim", decision.accel_limit_mps2)
+        .Field("predicted_accel_mps2", decision.predicted_accel_mps2)
+        .Field("verified", decision.verified)
+        .Field("source", LimitSourceName(decision.source))
+        .Field("degraded", decision.degraded)
+        .Field("iterations", s.evaluations)
+        .Field("solve_time_ms", 1e3 * decision.solve_time_s)
+        .Field("reason", decision.reason)
+        .Key("road")
+        .BeginObject()
+        .Field("status", road.status.ok ? "ok" : road.status.reason)
+        .Field("s0", road.roughness_s0)
+        .Field("class", std::string(road.road_class == '\0' ? "" : std::string(1, road.road_class)))
+        .Field("sub_level", road.sub_level)
+        .Field("max_step_m", road.max_step_height_m)
+        .EndObject()
+        .Key("profile_s_m")
+        .NumberArray(decision.profile.s_m)
+        .Key("profile_speed_mps")
+        .NumberArray(decision.profile.speed_mps)
+        .EndObject();
+  } else {
+    std::printf("mode %s: max speed %.3f m/s (%s%s), a_lim %.3f m/s^2, predicted %.3f m/s^2\n", decision.mode.c_str(),
+                decision.max_speed_mps, LimitSourceName(decision.source), decision.verified ? ", verified" : "",
+                decision.accel_limit_mps2, decision.predicted_accel_mps2);
+    std::printf("search: V1 %.3f a1 %.3f V2 %.3f a2 %.3f Vdet %.3f amax %.3f, %d evaluations, %.2f ms\n", s.v1_mps,
+                s.a1_mps2, s.v2_mps, s.a2_mps2, s.v_det_mps, s.a_max_mps2, s.evaluations, 1e3 * decision.solve_time_s);
+    if (!decision.reason.empty()) std::printf("note: %s\n", decision.reason.c_str());
+  }
+  return 0;
+}
+
+int RunPaperTables(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "modes", "length", "seed"});
+  const VehicleParams params = LoadVehicleParams(args.String("vehicle", std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/vehicle_666.yaml"));
+  const VehicleModel model(params);
+  const Simulator simulator(model, SimulatorOptions{});
+  const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultModesFile()));
+  if (!modes.status.ok) {
+    std::cerr << "tsa paper-tables: " << modes.status.reason << "\n";
+    return 1;
+  }
+  PaperReproductionOptions options;
+  options.random_road_length_m = args.Number("length", options.random_road_length_m);
+  options.seed = static_cast<unsigned long long>(args.Integer("seed", static_cast<long long>(options.seed)));
+  const PaperTables tables = RunPaperTables(simulator, modes.modes, options);
+  std::printf("Table 2: a_lim = 2 g = %.3f m/s^2, limit velocity 9 m/s (paper | ours on %s)\n\n", 2.0 * 9.80665, params.name.c_str());
+  std::printf("| road | V1 m/s | a1 m/s^2 | V2 m/s | a2 m/s^2 | Vdet m/s | amax m/s^2 | solving time ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (std::size_t i = 0; i < tables.table2.size(); ++i) {
+    const PaperTable2Row& p = tables.paper_table2[i];
+    const SpeedSearchResult& s = tables.table2[i].search;
+    if (!s.status.ok) {
+      std::printf("| %s | failed: %s |\n", tables.table2[i].road.c_str(), s.status.reason.c_str());
+      continue;
+    }
+    std::printf("| %s | %.3g \\| %.3f | %.3f \\| %.3f | %.3g \\| %.3f | %.3f \\| %.3f | %.3f \\| %.3f | %.3f \\| %.3f | %.0f \\| %.0f |\n",
+                tables.table2[i].road.c_str(), p.v1_mps, s.v1_mps, p.a1_mps2, s.a1_mps2, p.v2_mps, s.v2_mps, p.a2_mps2,
+                s.a2_mps2, p.v_det_mps, s.v_det_mps, p.a_max_mps2, s.a_max_mps2, p.solve_time_ms, tables.table2[i].solve_time_ms);
+  }
+  std::printf("\nTable 4: decided speed per mode [m/s] (paper: retreat most, patrol cannot traverse road 4)\n\n");
+  std::printf("| mode | a_lim m/s^2 |");
+  for (const PaperRoad& road : tables.roads) {
+    if (!road.is_bump) std::printf(" %s: Vdet / amax |", road.name.c_str());
+  }
+  std::printf("\n|---|---|---|---|\n");
+  for (std::size_t i = 0; i + 1 < tables.table4.size(); i += 2) {
+    std::printf("| %s | %.3f |", tables.table4[i].mode.c_str(), tables.table4[i].a_lim_mps2);
+    for (std::size_t k = i; k < i + 2; ++k) {
+      const SpeedSearchResult& s = tables.table4[k].search;
+      if (s.status.ok) {
+        std::printf(" %.3f / %.3f |", s.v_det_mps, s.a_max_mps2);
+      } else {
+        std::printf(" failed: %s |", s.status.reason.c_str());
+      }
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
+}  // namespace cli
+}  // namespace tsa
