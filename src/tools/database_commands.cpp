@@ -11,6 +11,7 @@
 #include "terrain_speed_arbiter/core/common/sha256.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 #include "terrain_speed_arbiter/core/database/database_builder.h"
+#include "terrain_speed_arbiter/core/database/standard_build.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
@@ -84,59 +85,36 @@ int RunBuildDb(const CommandLine& args) {
   RequireValid(grid, "build-db");
 
   const VehicleParams params = LoadVehicleParams(vehicle_path);
-  const VehicleModel model(params);
-  SimulatorOptions simulator_options;
-  simulator_options.newmark.time_step_s = args.Number("dt", simulator_options.newmark.time_step_s);
-  const Simulator simulator(model, simulator_options);
   for (const double v : grid.speeds_mps) {
     Require(v <= params.speed_limit_mps, "--speeds", "speeds up to the vehicle's speed limit " + DescribeValue(params.speed_limit_mps), v);
   }
-
-  RoadGeneratorOptions road;
-  road.length_m = args.Number("length", 100.0);
-  road.ds_m = args.Number("ds", 0.05);
-  road.track_width_m = std::abs(params.pivot_m[0].y() - params.pivot_m[3].y());
+  StandardBuildSettings settings;
+  settings.simulator.newmark.time_step_s = args.Number("dt", settings.simulator.newmark.time_step_s);
+  settings.road.length_m = args.Number("length", 100.0);
+  settings.road.ds_m = args.Number("ds", 0.05);
+  settings.road.track_width_m = std::abs(params.pivot_m[0].y() - params.pivot_m[3].y());
+  settings.fade_in_m = args.Number("fade", settings.fade_in_m);
   const std::string coherence = args.String("coherence", "ammon");
   if (coherence == "ammon") {
-    road.coherence = CoherenceModel::kAmmon;
+    settings.road.coherence = CoherenceModel::kAmmon;
   } else if (coherence == "isotropic") {
-    road.coherence = CoherenceModel::kIsotropic;
+    settings.road.coherence = CoherenceModel::kIsotropic;
   } else {
     throw std::invalid_argument("--coherence: expected ammon or isotropic, got '" + coherence + "'");
   }
-  RequireValid(road, "build-db road");
+  RequireValid(settings, "build-db");
+  const VehicleModel model(params);
+  const Simulator simulator(model, settings.simulator);
 
   AccelDatabaseProvenance provenance;
   provenance.vehicle_name = params.name;
   provenance.vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(vehicle_path));
   provenance.tool_version = TSA_VERSION;
   provenance.build_date_utc = UtcNow();
-  provenance.generator["model"] = "paper two-slope PSD (N1 = 2, N2 = 1.5), spectral synthesis";
-  provenance.generator["coherence"] = coherence;
-  provenance.generator["length_m"] = road.length_m;
-  provenance.generator["ds_m"] = road.ds_m;
-  provenance.generator["min_frequency_cpm"] = road.min_frequency_cpm;
-  provenance.generator["track_width_m"] = road.track_width_m;
-  provenance.simulator["dt_s"] = simulator_options.newmark.time_step_s;
-  provenance.simulator["newmark_beta"] = simulator_options.newmark.beta;
-  provenance.simulator["newmark_gamma"] = simulator_options.newmark.gamma;
-  provenance.simulator["newton_tolerance"] = simulator_options.newmark.tolerance;
-  provenance.simulator["run_in_m"] = simulator_options.run_in_length_m;
-
-  const double fade_m = args.Number("fade", 5.0);
-  provenance.generator["fade_in_m"] = fade_m;
-  const auto generator = [&road, fade_m](double s0, std::uint64_t seed) {
-    TrackProfiles profile = GenerateRandomRoad(RoadPsdModel::Paper(s0), road, seed);
-    FadeInFromLevel(fade_m, &profile);
-    return profile;
-  };
-  const RoadRunnerFactory runners = [&simulator]() {
-    auto workspace = std::make_shared<SimulationWorkspace>();
-    return RoadRunner([&simulator, workspace](const TrackProfiles& profile, double speed_mps) {
-      const SimulationResult run = simulator.Run(profile, speed_mps, workspace.get());
-      return RoadRun{run.status, run.a_max_mps2};
-    });
-  };
+  provenance.generator = settings.GeneratorYaml();
+  provenance.simulator = settings.SimulatorYaml();
+  const RoadForSeed generator = StandardRoadForSeed(settings);
+  const RoadRunnerFactory runners = SimulatorRunnerFactory(simulator);
   const auto start = std::chrono::steady_clock::now();
   const AccelDatabase database = BuildAccelDatabase(grid, provenance, generator, runners);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
