@@ -42,8 +42,13 @@ void BM_Lookup(benchmark::State& state) {
   const double s0_max = db.levels_s0().back(), v_max = db.speeds_mps().back();
   std::uniform_real_distribution<double> log_s0(std::log(db.levels_s0().front()), std::log(s0_max));
   std::uniform_real_distribution<double> speed(0.5, v_max);
-  std::vector<std::pair<double, double>> queries(1024);
-  for (auto& q : queries) q = {speed(random), std::exp(log_s0(random))};
+  // Points with an answer (cells without failed runs): the decision's hot path. A point without an
+  // answer builds its reason string and costs more; that path is not timed here.
+  std::vector<std::pair<double, double>> queries;
+  while (queries.size() < 1024) {
+    const std::pair<double, double> q{speed(random), std::exp(log_s0(random))};
+    if (db.Lookup(q.first, q.second).status.ok) queries.push_back(q);
+  }
   std::size_t i = 0;
   for (auto _ : state) {
     const auto& q = queries[i++ & 1023];
