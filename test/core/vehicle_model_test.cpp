@@ -85,6 +85,40 @@ TEST(VehicleModel, FastPathHandlesANonAxisymmetricWheel) {
   }
 }
 
+// The integrator's residual evaluates M du + h body by body without forming M: it must agree with both
+// the block evaluation and the plain reference, on the reference vehicle and on a non-axisymmetric wheel.
+TEST(VehicleModel, InverseDynamicsMatchesMassTimesAccelerationPlusBias) {
+  VehicleParams skewed = Reference();
+  skewed.wheel_inertia_kgm2 << 1.7, 0.05, 0.1, 0.05, 3.2, -0.02, 0.1, -0.02, 2.1;
+  skewed.arm_inertia_kgm2 << 0.4, 0.01, 0.03, 0.01, 0.9, -0.02, 0.03, -0.02, 0.8;
+  for (const VehicleParams& params : {Reference(), skewed}) {
+    const VehicleModel model(params);
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int trial = 0; trial < 50; ++trial) {
+      Vector18d q, u, du;
+      RandomState(&rng, &q, &u);
+      for (int j = 0; j < kNumDof; ++j) du[j] = 50.0 * unit(rng);
+      Matrix18d m_ref;
+      Vector18d h_ref;
+      model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+      const Vector18d tau_ref = m_ref * du + h_ref;
+      VehicleKinematics kin;
+      model.ComputeKinematics(q, &kin);
+      ArrowheadMatrix m_fast;
+      Vector18d h_fast, m_du, tau;
+      model.MassAndBias(kin, u, &m_fast, &h_fast);
+      m_fast.Multiply(du, &m_du);
+      model.InverseDynamics(kin, u, du, &tau);
+      EXPECT_LT(RelativeError(tau, tau_ref), 1e-13) << "trial " << trial;
+      EXPECT_LT(RelativeError(tau, m_du + h_fast), 1e-13) << "trial " << trial;
+      // Zero accelerations leave h alone.
+      model.InverseDynamics(kin, u, Vector18d::Zero(), &tau);
+      EXPECT_LT(RelativeError(tau, h_ref), 1e-13) << "trial " << trial;
+    }
+  }
+}
+
 TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {
   const VehicleModel model(Reference());
   std::mt19937_64 rng(11);

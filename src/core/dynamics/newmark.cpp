@@ -85,16 +85,15 @@ NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOpt
 void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
                                  bool fixed) const {
   model_.ComputeKinematics(s.q, s.rotation, &kin_);
-  Vector18d bias, applied;
-  model_.MassAndBias(kin_, s.u, &mass_, &bias);
+  Vector18d applied;
+  model_.InverseDynamics(kin_, s.u, s.a, r);
   AppliedForceInputs inputs;
   inputs.ground = environment_.ground;
   inputs.suspension_damping = environment_.suspension_damping;
   inputs.drive_torque_nm = s.drive_torque_nm;
   if (fixed) inputs.fixed_segments = &segments_;
   model_.AppliedForces(kin_, s.u, inputs, &applied, contacts);
-  mass_.Multiply(s.a, r);
-  *r += bias - applied;
+  *r -= applied;
 }
 
 void NewmarkIntegrator::EquationResidual(const VehicleState& state, Vector18d* residual,
@@ -188,6 +187,8 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   Vector18d r;
   Residual(*state, &r, &contacts_, false);
   for (int i = 0; i < kNumWheels; ++i) segments_[i] = contacts_[i].segment;
+  Vector18d bias;
+  model_.MassAndBias(kin_, state->u, &mass_, &bias);
   ArrowheadSolver mass_solver;
   if (!mass_solver.Factorize(mass_)) return Status::Failure("mass matrix is singular at the initial state");
   Vector18d a;

@@ -294,6 +294,50 @@ void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u,
   bias->segment<3>(3) = moment_sum;
 }
 
+void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du,
+                                   Vector18d* tau) const {
+  const Vector3d v = u.segment<3>(0);
+  const Vector3d w = u.segment<3>(3);
+  const Vector3d dw = du.segment<3>(3);
+  const Vector3d w_cross_y(-w.z(), 0.0, w.x());  // w x (0, 1, 0)
+  // Acceleration of the chassis centre of mass minus gravity, the part every body shares.
+  const Vector3d base = du.segment<3>(0) + w.cross(v) - kin.gravity_C_mps2;
+  const Matrix3d& ic = params_.chassis_inertia_kgm2;
+  Vector3d force_sum = params_.chassis_mass_kg * base;
+  Vector3d moment_sum = ic * dw + w.cross(ic * w);
+  const double masses[2] = {params_.arm_mass_kg, params_.wheel_mass_kg};
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double th_rate = u[ArmDof(i)], th_acc = du[ArmDof(i)];
+    const double rel_rates[2] = {th_rate, th_rate + u[WheelDof(i)]};
+    const double rel_accs[2] = {th_acc, th_acc + du[WheelDof(i)]};
+    const Vector3d* rhos[2] = {&kin.arm_com_C_m[i], &kin.axle_C_m[i]};
+    const Vector3d* es[2] = {&kin.arm_com_from_pivot_C_m[i], &kin.axle_from_pivot_C_m[i]};
+    const Matrix3d* inertias[2] = {&kin.arm_inertia_C[i], &kin.wheel_inertia_C[i]};
+    double h_arm = 0.0, h_wheel = 0.0;
+    for (int b = 0; b < 2; ++b) {
+      const Vector3d& rho = *rhos[b];
+      const Matrix3d& inertia = *inertias[b];
+      const Vector3d gv = YCross(*es[b]);  // velocity per unit arm rate
+      // Body centre-of-mass acceleration minus gravity: chassis part, rotation of the chassis, the arm.
+      const Vector3d accel = base + dw.cross(rho) + w.cross(w.cross(rho)) + th_acc * gv +
+                             (2.0 * th_rate) * w.cross(gv) + (th_rate * th_rate) * YCross(gv);
+      const Vector3d f = masses[b] * accel;
+      const double omega_rel = rel_rates[b];
+      const Vector3d alpha(dw.x() + omega_rel * w_cross_y.x(), dw.y() + rel_accs[b], dw.z() + omega_rel * w_cross_y.z());
+      const Vector3d wb(w.x(), w.y() + omega_rel, w.z());
+      const Vector3d t = inertia * alpha + wb.cross(inertia * wb);
+      force_sum += f;
+      moment_sum += rho.cross(f) + t;
+      h_arm += gv.dot(f) + t.y();
+      h_wheel = t.y();
+    }
+    (*tau)[ArmDof(i)] = h_arm;
+    (*tau)[WheelDof(i)] = h_wheel;
+  }
+  tau->segment<3>(0) = force_sum;
+  tau->segment<3>(3) = moment_sum;
+}
+
 void VehicleModel::ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, Matrix18d* mass_out,
                                         Vector18d* bias_out) const {
   constexpr int kBodies = 1 + 2 * kNumWheels;

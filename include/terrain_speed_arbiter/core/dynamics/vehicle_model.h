@@ -153,6 +153,11 @@ class VehicleModel {
   /// kinematics, with fixed-size blocks and no allocation.
   void MassAndBias(const VehicleKinematics& kin, const Vector18d& u, ArrowheadMatrix* mass, Vector18d* bias) const;
 
+  /// Fast inverse dynamics: `tau` = M(q) du + h(q, u) for accelerations `du` (dim 18), body by body
+  /// (Newton-Euler on each body's acceleration) without forming M. The integrator's residual uses it at
+  /// every Newton iteration; equal to MassAndBias's M du + h up to rounding.
+  void InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du, Vector18d* tau) const;
+
   /// Reference path, written plainly for testing the fast path: Cartesian velocities of the 13 bodies in
   /// the world, Ydot = B(q) u, then M = B^T Mc B and h = B^T (Mc Bdot u + gyroscopic - gravity) with full
   /// dynamic-size matrices. Allocates; not for the integration loop.
