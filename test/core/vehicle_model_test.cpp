@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -117,6 +118,80 @@ TEST(VehicleModel, InverseDynamicsMatchesMassTimesAccelerationPlusBias) {
       EXPECT_LT(RelativeError(tau, h_ref), 1e-13) << "trial " << trial;
     }
   }
+}
+
+// The integrator's applied forces prune the contact search and build the tyre frame in chassis axes; the
+// plain reference projects on every segment in reach and works in the world. Over a rough, steep ground
+// (hollows narrower than the wheel, where the nearest point can jump) and random states with every wheel
+// near it, both must pick the same segment and give the same forces, with and without fixed segments.
+TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
+  const VehicleModel model(Reference());
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<double> z_left(400), z_right(400);
+  double level_left = 0.0, level_right = 0.0;
+  for (std::size_t k = 0; k < z_left.size(); ++k) {
+    level_left += 0.03 * unit(rng);
+    level_right += 0.03 * unit(rng);
+    z_left[k] = level_left + (k % 9 == 0 ? 0.08 : 0.0);  // narrow ridges
+    z_right[k] = level_right - (k % 7 == 0 ? 0.06 : 0.0);  // narrow grooves
+  }
+  TrackGround ground;
+  ground.x_start_m = -10.0;
+  ground.dx_m = 0.05;
+  ground.z_left_m = z_left.data();
+  ground.z_right_m = z_right.data();
+  ground.count = static_cast<int>(z_left.size());
+  const double ground_at_zero = 0.5 * (z_left[200] + z_right[200]);
+  int contacts_seen = 0, airborne_seen = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
+    q[0] = 2.0 * unit(rng);
+    q[1] = 0.05 * unit(rng);
+    q[2] = ground_at_zero + 0.78 + 0.12 * unit(rng);
+    q[3] = 0.08 * unit(rng);
+    q[4] = 0.08 * unit(rng);
+    q[5] = 0.05 * unit(rng);
+    for (int j = 0; j < 6; ++j) u[j] = (j < 3 ? 2.0 : 0.5) * unit(rng);
+    u[0] += 5.0;
+    for (int i = 0; i < kNumWheels; ++i) {
+      q[ArmDof(i)] = 0.25 * unit(rng);
+      q[WheelDof(i)] = kPi * unit(rng);
+      u[ArmDof(i)] = 2.0 * unit(rng);
+      u[WheelDof(i)] = 12.5 + 3.0 * unit(rng);
+    }
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    AppliedForceInputs inputs;
+    inputs.ground = &ground;
+    for (int i = 0; i < kNumWheels; ++i) inputs.drive_torque_nm[i] = 100.0 * unit(rng);
+    std::array<WheelContact, kNumWheels> fast_contacts, ref_contacts;
+    Vector18d fast, ref;
+    model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
+    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "trial " << trial;
+    for (int i = 0; i < kNumWheels; ++i) {
+      EXPECT_EQ(fast_contacts[i].segment, ref_contacts[i].segment) << "trial " << trial << " wheel " << i;
+      EXPECT_EQ(fast_contacts[i].in_contact, ref_contacts[i].in_contact) << "trial " << trial << " wheel " << i;
+      EXPECT_NEAR(fast_contacts[i].normal_force_n, ref_contacts[i].normal_force_n, 1e-12 * std::abs(ref_contacts[i].normal_force_n) + 1e-9);
+      EXPECT_NEAR(fast_contacts[i].longitudinal_force_n, ref_contacts[i].longitudinal_force_n, 1e-12 * std::abs(ref_contacts[i].longitudinal_force_n) + 1e-9);
+      EXPECT_NEAR(fast_contacts[i].lateral_force_n, ref_contacts[i].lateral_force_n, 1e-12 * std::abs(ref_contacts[i].lateral_force_n) + 1e-9);
+      EXPECT_NEAR(fast_contacts[i].deflection_m, ref_contacts[i].deflection_m, 1e-15);
+      EXPECT_LE((fast_contacts[i].point_W_m - ref_contacts[i].point_W_m).norm(), 1e-12);
+      contacts_seen += ref_contacts[i].in_contact ? 1 : 0;
+      airborne_seen += ref_contacts[i].segment < 0 ? 1 : 0;
+    }
+    // The later Newton iterations keep the segments found (some of them neighbours of the nearest one).
+    std::array<int, kNumWheels> fixed;
+    for (int i = 0; i < kNumWheels; ++i) fixed[i] = ref_contacts[i].segment < 0 ? -1 : ref_contacts[i].segment + (trial % 3) - 1;
+    inputs.fixed_segments = &fixed;
+    model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
+    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "fixed, trial " << trial;
+  }
+  // Both regimes were exercised.
+  EXPECT_GT(contacts_seen, 400);
+  EXPECT_GT(airborne_seen, 200);
 }
 
 TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {

@@ -71,6 +71,61 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
   return best;
 }
 
+// Squared distance from (cx, cz) to segment k and its nearest point, by the formula of NearestProfilePoint.
+inline double SegmentDistance2(const TrackGround& g, const double* z, int k, double cx, double cz, double* px,
+                               double* pz) {
+  const double dx = g.dx_m;
+  const double x0 = g.x_start_m + k * dx;
+  const double z0 = z[k];
+  const double dz = z[k + 1] - z0;
+  const double rx = cx - x0, rz = cz - z0;
+  double t = (rx * dx + rz * dz) / (dx * dx + dz * dz);
+  t = std::min(1.0, std::max(0.0, t));
+  const double ex = rx - t * dx, ez = rz - t * dz;
+  *px = x0 + t * dx;
+  *pz = z0 + t * dz;
+  return ex * ex + ez * ez;
+}
+
+// NearestProfilePoint's answer where it matters, with fewer projections: the segment under the centre gives
+// an upper bound on the least distance (capped at `cap2`, beyond which the caller has no contact anyway), and
+// a segment is projected on only when the distance to its bounding box is within that bound. The candidates
+// are visited in the same order and kept on the same strict comparison, so the segment chosen is the
+// window scan's whenever the least distance is below cap2; otherwise the result is >= cap2 as well.
+double NearestProfilePointPruned(const TrackGround& g, const double* z, double cx, double cz, double reach,
+                                 double cap2, double* px, double* pz, int* segment) {
+  const double inv_dx = 1.0 / g.dx_m;
+  // Integer floor and ceiling by truncation (same values as std::floor/ceil here: the clamps absorb the
+  // negative side), without the library calls.
+  const double lo = (cx - reach - g.x_start_m) * inv_dx, hi = (cx + reach - g.x_start_m) * inv_dx;
+  const int k0 = std::max(static_cast<int>(lo), 0);
+  const int hi_trunc = static_cast<int>(hi);
+  const int k1 = std::min(hi_trunc + (hi_trunc < hi ? 1 : 0), g.count - 1);
+  *segment = -1;
+  double best = std::numeric_limits<double>::infinity();
+  if (k0 >= k1) return best;
+  const int kc = std::min(std::max(static_cast<int>((cx - g.x_start_m) * inv_dx), k0), k1 - 1);
+  double qx, qz;
+  // Margin for the rounding of the box distance against the projected one [m^2].
+  const double bound = std::min(SegmentDistance2(g, z, kc, cx, cz, &qx, &qz), cap2) + 1e-12;
+  const double dx = g.dx_m, half_dx = 0.5 * dx;
+  const double mid0 = g.x_start_m + half_dx - cx;  // segment 0's middle from the centre in x
+  for (int k = k0; k < k1; ++k) {
+    // Lower bound of the distance to segment k: horizontal gap to its x range, vertical gap above its top.
+    const double hx = std::max(0.0, std::abs(mid0 + k * dx) - half_dx);
+    const double hz = std::max(0.0, cz - std::max(z[k], z[k + 1]));
+    if (hx * hx + hz * hz > bound) continue;
+    const double d2 = SegmentDistance2(g, z, k, cx, cz, &qx, &qz);
+    if (d2 < best) {
+      best = d2;
+      *px = qx;
+      *pz = qz;
+      *segment = k;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 Matrix3d ChassisRotation(double roll_rad, double pitch_rad, double yaw_rad) {
@@ -445,8 +500,9 @@ double VehicleModel::SpringForce(const VehicleKinematics& kin, const Vector18d& 
   return force;
 }
 
-void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
-                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Vector18d& u,
+                                          const AppliedForceInputs& inputs, Vector18d* q_out,
+                                          std::array<WheelContact, kNumWheels>* contacts) const {
   Vector18d& gen = *q_out;
   gen.setZero();
   const double k_s = params_.spring_stiffness_npm;
@@ -512,6 +568,107 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const Vector3d f_c = r.transpose() * f_world;
     const Vector3d from_centre_c = -dist * (r.transpose() * normal);  // contact point from the wheel centre
     const Vector3d point_c = kin.axle_C_m[i] + from_centre_c;
+    force_c += f_c;
+    moment_c += point_c.cross(f_c);
+    const Vector3d from_pivot = point_c - params_.pivot_m[i];
+    gen[ArmDof(i)] += from_pivot.z() * f_c.x() - from_pivot.x() * f_c.z();
+    gen[WheelDof(i)] += from_centre_c.z() * f_c.x() - from_centre_c.x() * f_c.z();
+    if (contact != nullptr) {
+      contact->in_contact = true;
+      contact->normal_force_n = fn;
+      contact->longitudinal_force_n = f_long;
+      contact->lateral_force_n = f_lat;
+      contact->slip_ratio = slip;
+      contact->slip_angle_rad = alpha;
+      contact->point_W_m = Vector3d(px, centre.y(), pz);
+    }
+  }
+  gen.segment<3>(0) = force_c;
+  gen.segment<3>(3) = moment_c;
+}
+
+void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+  Vector18d& gen = *q_out;
+  const double k_s = params_.spring_stiffness_npm;
+  const double c_s = inputs.suspension_damping ? params_.spring_damping_nspm : 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d& mount = kin.mount_from_pivot_C_m[i];
+    const Vector3d spring = mount - params_.chassis_mount_from_pivot_m;
+    const double length = spring.norm();
+    const double lever = spring.dot(YCross(mount)) / length;  // d(length)/d(arm angle)
+    const double force = k_s * (length - params_.spring_free_length_m) + c_s * lever * u[ArmDof(i)];
+    gen[ArmDof(i)] = -force * lever;
+    gen[WheelDof(i)] = inputs.drive_torque_nm[i];
+  }
+  if (contacts != nullptr) {
+    for (WheelContact& c : *contacts) c = WheelContact{};
+  }
+  gen.head<6>().setZero();
+  if (inputs.ground == nullptr) return;
+
+  // The tyre frame is built in C: R^T of the world normal (0 in y, like the profile plane), the heading
+  // y x n and the lateral n x heading, so no world velocity or force is formed.
+  const TrackGround& ground = *inputs.ground;
+  const Matrix3d& r = kin.rotation;
+  const Vector3d v = u.segment<3>(0);
+  const Vector3d w = u.segment<3>(3);
+  const double radius = params_.wheel_radius_m, radius2 = radius * radius;
+  const double eps = options_.slip_speed_floor_mps;
+  const double inv_ramp = options_.tyre_damping_ramp_m > 0.0 ? 1.0 / options_.tyre_damping_ramp_m : 0.0;
+  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d& axle = kin.axle_C_m[i];
+    const Vector3d centre = kin.position_W_m + r * axle;  // as the reference forms it: same nearest segment
+    const double cx = centre.x(), cz = centre.z();
+    const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
+    double px = 0.0, pz = 0.0, d2;
+    int segment = -1;
+    const int fixed = inputs.fixed_segments != nullptr ? (*inputs.fixed_segments)[i] : -1;
+    if (fixed >= 0 && fixed < ground.count - 1) {
+      d2 = SegmentDistance2(ground, z, fixed, cx, cz, &px, &pz);
+      segment = fixed;
+    } else {
+      d2 = NearestProfilePointPruned(ground, z, cx, cz, radius, radius2, &px, &pz, &segment);
+    }
+    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
+    if (contact != nullptr) contact->segment = d2 < radius2 ? segment : -1;
+    if (!(d2 < radius2)) continue;
+    const double dist = std::sqrt(d2);
+    double nx = 0.0, nz = 1.0;  // world normal
+    if (dist > 1e-9) {
+      nx = (cx - px) / dist;
+      nz = (cz - pz) / dist;
+    }
+    const Vector3d n(r(0, 0) * nx + r(2, 0) * nz, r(0, 1) * nx + r(2, 1) * nz, r(0, 2) * nx + r(2, 2) * nz);
+    const Vector3d v_centre = v + w.cross(axle) + u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+    const double deflection = radius - dist;
+    const double deflection_rate = -n.dot(v_centre);
+    const double ramp = deflection < options_.tyre_damping_ramp_m ? deflection * inv_ramp : 1.0;
+    const double fn = params_.tyre_vertical_stiffness_npm * deflection +
+                      ramp * params_.tyre_vertical_damping_nspm * deflection_rate;
+    if (contact != nullptr) contact->deflection_m = deflection;
+    if (fn <= 0.0) continue;
+
+    Vector3d heading(n.z(), 0.0, -n.x());  // y x n
+    const double heading_norm = std::sqrt(n.z() * n.z() + n.x() * n.x());
+    if (heading_norm > 1e-9) {
+      heading /= heading_norm;
+    } else {
+      heading = r.row(0).transpose();  // world x in C
+    }
+    const Vector3d lateral = n.cross(heading);
+    const double vx = heading.dot(v_centre);
+    const double vy = lateral.dot(v_centre);
+    const double spin = w.y() + u[ArmDof(i)] + u[WheelDof(i)];
+    const double slip = SlipRatio(spin * radius, vx, eps);
+    const double f_long = DadsLongitudinalFriction(slip, params_.tyre_friction) * fn;
+    const double alpha = std::atan2(vy, std::max(std::abs(vx), eps));
+    const double f_lat = -DadsLateralForce(alpha, fn, params_.tyre_cornering_stiffness_nprad, params_.tyre_friction);
+
+    const Vector3d f_c = fn * n + f_long * heading + f_lat * lateral;
+    const Vector3d from_centre_c = -dist * n;  // contact point from the wheel centre
+    const Vector3d point_c = axle + from_centre_c;
     force_c += f_c;
     moment_c += point_c.cross(f_c);
     const Vector3d from_pivot = point_c - params_.pivot_m[i];

@@ -168,6 +168,11 @@ class VehicleModel {
   void AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
                      Vector18d* generalized_force, std::array<WheelContact, kNumWheels>* contacts) const;
 
+  /// Reference of AppliedForces, written plainly for testing it: every segment in the wheel's reach is
+  /// projected on, the tyre frame is built in the world. Same results up to rounding.
+  void ReferenceAppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                              Vector18d* generalized_force, std::array<WheelContact, kNumWheels>* contacts) const;
+
   /// World velocity of the chassis centre of mass [m/s] and of wheel i's centre.
   Eigen::Vector3d WheelCentreVelocityW(const VehicleKinematics& kin, const Vector18d& u, int wheel) const;
 
