@@ -28,6 +28,20 @@ inline Vector3d RotateY(double c, double s, const Vector3d& v) {
   return Vector3d(c * v.x() + s * v.z(), v.y(), -s * v.x() + c * v.z());
 }
 
+// out = Ry I Ry^T for a symmetric I, Ry the rotation about y by the angle of cosine c and sine s.
+void RotateInertiaY(double c, double s, const Matrix3d& in, Matrix3d* out) {
+  const double xx = in(0, 0), yy = in(1, 1), zz = in(2, 2), xy = in(0, 1), xz = in(0, 2), yz = in(1, 2);
+  const double a0 = c * xx + s * xz, a2 = c * xz + s * zz;   // row 0 of Ry I (x and z)
+  const double b0 = -s * xx + c * xz, b2 = -s * xz + c * zz;  // row 2 of Ry I
+  Matrix3d& o = *out;
+  o(0, 0) = c * a0 + s * a2;
+  o(2, 2) = -s * b0 + c * b2;
+  o(0, 2) = o(2, 0) = -s * a0 + c * a2;
+  o(0, 1) = o(1, 0) = c * xy + s * yz;
+  o(1, 2) = o(2, 1) = -s * xy + c * yz;
+  o(1, 1) = yy;
+}
+
 Matrix3d RotationY(double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   Matrix3d r;
@@ -262,9 +276,7 @@ void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotatio
     kin->mount_from_pivot_C_m[i] = params_.arm_mount_fraction * axle;
     kin->arm_com_C_m[i] = params_.pivot_m[i] + kin->arm_com_from_pivot_C_m[i];
     kin->axle_C_m[i] = params_.pivot_m[i] + axle;
-    Matrix3d ry;
-    ry << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
-    kin->arm_inertia_C[i].noalias() = ry * params_.arm_inertia_kgm2 * ry.transpose();
+    RotateInertiaY(c, s, params_.arm_inertia_kgm2, &kin->arm_inertia_C[i]);
     if (wheel_inertia_axisymmetric_) {
       kin->wheel_inertia_C[i] = params_.wheel_inertia_kgm2;
     } else {
@@ -351,15 +363,34 @@ void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u,
 
 void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du,
                                    Vector18d* tau) const {
-  const Vector3d v = u.segment<3>(0);
-  const Vector3d w = u.segment<3>(3);
-  const Vector3d dw = du.segment<3>(3);
-  const Vector3d w_cross_y(-w.z(), 0.0, w.x());  // w x (0, 1, 0)
-  // Acceleration of the chassis centre of mass minus gravity, the part every body shares.
-  const Vector3d base = du.segment<3>(0) + w.cross(v) - kin.gravity_C_mps2;
+  // Written out in scalars: the zeros of the joint axis (+y of C) and of the arm-plane vectors are not
+  // multiplied through, and the chassis's rigid-body acceleration field a(rho) = base + A rho is formed once.
+  const double vx = u[0], vy = u[1], vz = u[2];
+  const double wx = u[3], wy = u[4], wz = u[5];
+  const double dwx = du[3], dwy = du[4], dwz = du[5];
+  const Vector3d& g = kin.gravity_C_mps2;
+  // Acceleration of the chassis centre of mass minus gravity (dv + w x v - g), shared by every body.
+  const double bx = du[0] + (wy * vz - wz * vy) - g.x();
+  const double by = du[1] + (wz * vx - wx * vz) - g.y();
+  const double bz = du[2] + (wx * vy - wy * vx) - g.z();
+  // A = [dw]x + [w]x [w]x.
+  const double wxx = wx * wx, wyy = wy * wy, wzz = wz * wz, wxy = wx * wy, wxz = wx * wz, wyz = wy * wz;
+  const double a00 = -(wyy + wzz), a01 = wxy - dwz, a02 = wxz + dwy;
+  const double a10 = wxy + dwz, a11 = -(wxx + wzz), a12 = wyz - dwx;
+  const double a20 = wxz - dwy, a21 = wyz + dwx, a22 = -(wxx + wyy);
+
   const Matrix3d& ic = params_.chassis_inertia_kgm2;
-  Vector3d force_sum = params_.chassis_mass_kg * base;
-  Vector3d moment_sum = ic * dw + w.cross(ic * w);
+  const double mc = params_.chassis_mass_kg;
+  double fx = mc * bx, fy = mc * by, fz = mc * bz;
+  double mx, my, mz;
+  {
+    const double iwx = ic(0, 0) * wx + ic(0, 1) * wy + ic(0, 2) * wz;
+    const double iwy = ic(1, 0) * wx + ic(1, 1) * wy + ic(1, 2) * wz;
+    const double iwz = ic(2, 0) * wx + ic(2, 1) * wy + ic(2, 2) * wz;
+    mx = ic(0, 0) * dwx + ic(0, 1) * dwy + ic(0, 2) * dwz + (wy * iwz - wz * iwy);
+    my = ic(1, 0) * dwx + ic(1, 1) * dwy + ic(1, 2) * dwz + (wz * iwx - wx * iwz);
+    mz = ic(2, 0) * dwx + ic(2, 1) * dwy + ic(2, 2) * dwz + (wx * iwy - wy * iwx);
+  }
   const double masses[2] = {params_.arm_mass_kg, params_.wheel_mass_kg};
   for (int i = 0; i < kNumWheels; ++i) {
     const double th_rate = u[ArmDof(i)], th_acc = du[ArmDof(i)];
@@ -368,29 +399,47 @@ void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d
     const Vector3d* rhos[2] = {&kin.arm_com_C_m[i], &kin.axle_C_m[i]};
     const Vector3d* es[2] = {&kin.arm_com_from_pivot_C_m[i], &kin.axle_from_pivot_C_m[i]};
     const Matrix3d* inertias[2] = {&kin.arm_inertia_C[i], &kin.wheel_inertia_C[i]};
+    const double two_rate = 2.0 * th_rate, rate2 = th_rate * th_rate;
     double h_arm = 0.0, h_wheel = 0.0;
     for (int b = 0; b < 2; ++b) {
-      const Vector3d& rho = *rhos[b];
-      const Matrix3d& inertia = *inertias[b];
-      const Vector3d gv = YCross(*es[b]);  // velocity per unit arm rate
-      // Body centre-of-mass acceleration minus gravity: chassis part, rotation of the chassis, the arm.
-      const Vector3d accel = base + dw.cross(rho) + w.cross(w.cross(rho)) + th_acc * gv +
-                             (2.0 * th_rate) * w.cross(gv) + (th_rate * th_rate) * YCross(gv);
-      const Vector3d f = masses[b] * accel;
+      const double rx = (*rhos[b])[0], ry = (*rhos[b])[1], rz = (*rhos[b])[2];
+      // gv = y x e = (p, 0, q): the body's velocity per unit arm rate (e has no y part: it lies in the arm plane).
+      const double p = (*es[b])[2], q = -(*es[b])[0];
+      // base + A rho + th_acc gv + 2 th_rate w x gv + th_rate^2 y x gv.
+      const double ax = bx + a00 * rx + a01 * ry + a02 * rz + th_acc * p + two_rate * (wy * q) + rate2 * q;
+      const double ay = by + a10 * rx + a11 * ry + a12 * rz + two_rate * (wz * p - wx * q);
+      const double az = bz + a20 * rx + a21 * ry + a22 * rz + th_acc * q - two_rate * (wy * p) - rate2 * p;
+      const double m = masses[b];
+      const double f0 = m * ax, f1 = m * ay, f2 = m * az;
+      // Angular acceleration (dw + rel_acc y + omega_rel w x y) and velocity (w + omega_rel y) of the body.
       const double omega_rel = rel_rates[b];
-      const Vector3d alpha(dw.x() + omega_rel * w_cross_y.x(), dw.y() + rel_accs[b], dw.z() + omega_rel * w_cross_y.z());
-      const Vector3d wb(w.x(), w.y() + omega_rel, w.z());
-      const Vector3d t = inertia * alpha + wb.cross(inertia * wb);
-      force_sum += f;
-      moment_sum += rho.cross(f) + t;
-      h_arm += gv.dot(f) + t.y();
-      h_wheel = t.y();
+      const double alx = dwx - omega_rel * wz, aly = dwy + rel_accs[b], alz = dwz + omega_rel * wx;
+      const double wby = wy + omega_rel;
+      const Matrix3d& in = *inertias[b];
+      const double iwx = in(0, 0) * wx + in(0, 1) * wby + in(0, 2) * wz;
+      const double iwy = in(1, 0) * wx + in(1, 1) * wby + in(1, 2) * wz;
+      const double iwz = in(2, 0) * wx + in(2, 1) * wby + in(2, 2) * wz;
+      const double t0 = in(0, 0) * alx + in(0, 1) * aly + in(0, 2) * alz + (wby * iwz - wz * iwy);
+      const double t1 = in(1, 0) * alx + in(1, 1) * aly + in(1, 2) * alz + (wz * iwx - wx * iwz);
+      const double t2 = in(2, 0) * alx + in(2, 1) * aly + in(2, 2) * alz + (wx * iwy - wby * iwx);
+      fx += f0;
+      fy += f1;
+      fz += f2;
+      mx += (ry * f2 - rz * f1) + t0;
+      my += (rz * f0 - rx * f2) + t1;
+      mz += (rx * f1 - ry * f0) + t2;
+      h_arm += (p * f0 + q * f2) + t1;
+      h_wheel = t1;
     }
     (*tau)[ArmDof(i)] = h_arm;
     (*tau)[WheelDof(i)] = h_wheel;
   }
-  tau->segment<3>(0) = force_sum;
-  tau->segment<3>(3) = moment_sum;
+  (*tau)[0] = fx;
+  (*tau)[1] = fy;
+  (*tau)[2] = fz;
+  (*tau)[3] = mx;
+  (*tau)[4] = my;
+  (*tau)[5] = mz;
 }
 
 void VehicleModel::ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, Matrix18d* mass_out,
