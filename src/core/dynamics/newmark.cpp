@@ -14,20 +14,28 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
+// Rodrigues: exp([v]x) = I + a [v]x + b [v]x^2, a = sin|v| / |v|, b = (1 - cos|v|) / |v|^2. A time step turns
+// the chassis by far less than 0.01 rad, where the series of a and b (exact to rounding there, and without
+// the cancellation of 1 - cos) replace the library calls.
 Matrix3d ExpSo3(const Vector3d& v) {
-  const double angle2 = v.squaredNorm();
-  Matrix3d k;
-  k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  const double x2 = v.squaredNorm();
   double a, b;
-  if (angle2 < 1e-12) {
-    a = 1.0 - angle2 / 6.0;
-    b = 0.5 - angle2 / 24.0;
+  if (x2 < 1e-4) {
+    a = 1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
+    b = 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0) * (1.0 - x2 * (1.0 / 90.0)))));
   } else {
-    const double angle = std::sqrt(angle2);
+    const double angle = std::sqrt(x2);
     a = std::sin(angle) / angle;
-    b = (1.0 - std::cos(angle)) / angle2;
+    b = (1.0 - std::cos(angle)) / x2;
   }
-  return Matrix3d::Identity() + a * k + b * (k * k);
+  // [v]x^2 = v v^T - |v|^2 I.
+  const double bxy = b * v.x() * v.y(), bxz = b * v.x() * v.z(), byz = b * v.y() * v.z();
+  const double ax = a * v.x(), ay = a * v.y(), az = a * v.z();
+  Matrix3d r;
+  r << 1.0 - b * (v.y() * v.y() + v.z() * v.z()), bxy - az, bxz + ay,  //
+      bxy + az, 1.0 - b * (v.x() * v.x() + v.z() * v.z()), byz - ax,   //
+      bxz - ay, byz + ax, 1.0 - b * (v.x() * v.x() + v.y() * v.y());
+  return r;
 }
 
 std::string AtTime(double t) {

@@ -28,6 +28,33 @@ inline Vector3d RotateY(double c, double s, const Vector3d& v) {
   return Vector3d(c * v.x() + s * v.z(), v.y(), -s * v.x() + c * v.z());
 }
 
+// sin and cos of an arm angle. Arm angles from nominal stay well within +-0.5 rad, where the Taylor series
+// to x^15 and x^16 are exact to rounding (next terms below 1e-19) and cost a fraction of the library call.
+inline void SinCos(double x, double* s, double* c) {
+  if (!(std::abs(x) < 0.5)) {
+    *s = std::sin(x);
+    *c = std::cos(x);
+    return;
+  }
+  const double x2 = x * x;
+  double ps = 1.0 - x2 * (1.0 / 210.0);
+  ps = 1.0 - x2 * (1.0 / 156.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 110.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 72.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 42.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 20.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 6.0) * ps;
+  double pc = 1.0 - x2 * (1.0 / 240.0);
+  pc = 1.0 - x2 * (1.0 / 182.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 132.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 90.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 56.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 30.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 12.0) * pc;
+  *s = x * ps;
+  *c = 1.0 - x2 * 0.5 * pc;
+}
+
 // out = Ry I Ry^T for a symmetric I, Ry the rotation about y by the angle of cosine c and sine s.
 void RotateInertiaY(double c, double s, const Matrix3d& in, Matrix3d* out) {
   const double xx = in(0, 0), yy = in(1, 1), zz = in(2, 2), xy = in(0, 1), xz = in(0, 2), yz = in(1, 2);
@@ -269,7 +296,8 @@ void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotatio
   kin->gravity_C_mps2 = rotation.row(2).transpose() * (-params_.gravity_mps2);
   for (int i = 0; i < kNumWheels; ++i) {
     const double th = q[ArmDof(i)];
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    SinCos(th, &s, &c);
     const Vector3d axle = RotateY(c, s, axle_nominal_from_pivot_[i]);
     kin->axle_from_pivot_C_m[i] = axle;
     kin->arm_com_from_pivot_C_m[i] = params_.arm_com_fraction * axle;
