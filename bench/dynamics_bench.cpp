@@ -1,7 +1,8 @@
 // Dynamics stage: the 18-DOF simulation of 100 m of F-grade road (S(Omega0) = 4096e-6 m^3) at 5 m/s and
 // dt = 1 ms (about 20 s simulated, plus the run-in and run-out), against MuJoCo stepping the same 18-DOF
 // vehicle (same bodies and inertias, suspension tendons, velocity-servo drive, cylinder wheels on a height
-// field of the same road) for the same simulated time at the same dt, in the same benchmark run.
+// field of the same road) for the same simulated time at the same dt, in the same benchmark run; and the
+// online verification's unit, one run over a 30 m preview.
 #include <mujoco/mujoco.h>
 
 #include <benchmark/benchmark.h>
@@ -131,6 +132,28 @@ void BM_Simulate100mFRoadAt5mps(benchmark::State& state) {
   state.counters["us_per_step"] = 1e6 * per_run / steps;
 }
 BENCHMARK(BM_Simulate100mFRoadAt5mps)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The online verification's unit of work: one run over a 30 m preview of F-grade road at 5 m/s (about 7.5 s
+// simulated with the run-in and run-out); runs_in_30ms says how many fit in the verification's budget.
+void BM_Simulate30mPreviewFRoadAt5mps(benchmark::State& state) {
+  static const TrackProfiles preview = testing_roads::HarmonicRoad(4096.0, 30.0, 0.05, 2);
+  const VehicleModel model(Params());
+  const Simulator simulator(model, Options());
+  SimulationWorkspace workspace;
+  double sim_time = 0.0, wall = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const SimulationResult result = simulator.Run(preview, kSpeed_mps, &workspace);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!result.status.ok) throw std::runtime_error("simulation failed: " + result.status.reason);
+    sim_time = result.sim_time_s;
+  }
+  const double per_run = wall / state.iterations();
+  state.counters["sim_time_s"] = sim_time;
+  state.counters["real_time_factor"] = sim_time / per_run;
+  state.counters["runs_in_30ms"] = 0.030 / per_run;
+}
+BENCHMARK(BM_Simulate30mPreviewFRoadAt5mps)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_MujocoSameVehicleSameRoad(benchmark::State& state) {
   MujocoVehicle mujoco;
