@@ -28,6 +28,47 @@ inline Vector3d RotateY(double c, double s, const Vector3d& v) {
   return Vector3d(c * v.x() + s * v.z(), v.y(), -s * v.x() + c * v.z());
 }
 
+// sin and cos of an arm angle. Arm angles from nominal stay well within +-0.5 rad, where the Taylor series
+// to x^15 and x^16 are exact to rounding (next terms below 1e-19) and cost a fraction of the library call.
+inline void SinCos(double x, double* s, double* c) {
+  if (!(std::abs(x) < 0.5)) {
+    *s = std::sin(x);
+    *c = std::cos(x);
+    return;
+  }
+  const double x2 = x * x;
+  double ps = 1.0 - x2 * (1.0 / 210.0);
+  ps = 1.0 - x2 * (1.0 / 156.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 110.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 72.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 42.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 20.0) * ps;
+  ps = 1.0 - x2 * (1.0 / 6.0) * ps;
+  double pc = 1.0 - x2 * (1.0 / 240.0);
+  pc = 1.0 - x2 * (1.0 / 182.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 132.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 90.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 56.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 30.0) * pc;
+  pc = 1.0 - x2 * (1.0 / 12.0) * pc;
+  *s = x * ps;
+  *c = 1.0 - x2 * 0.5 * pc;
+}
+
+// out = Ry I Ry^T for a symmetric I, Ry the rotation about y by the angle of cosine c and sine s.
+void RotateInertiaY(double c, double s, const Matrix3d& in, Matrix3d* out) {
+  const double xx = in(0, 0), yy = in(1, 1), zz = in(2, 2), xy = in(0, 1), xz = in(0, 2), yz = in(1, 2);
+  const double a0 = c * xx + s * xz, a2 = c * xz + s * zz;   // row 0 of Ry I (x and z)
+  const double b0 = -s * xx + c * xz, b2 = -s * xz + c * zz;  // row 2 of Ry I
+  Matrix3d& o = *out;
+  o(0, 0) = c * a0 + s * a2;
+  o(2, 2) = -s * b0 + c * b2;
+  o(0, 2) = o(2, 0) = -s * a0 + c * a2;
+  o(0, 1) = o(1, 0) = c * xy + s * yz;
+  o(1, 2) = o(2, 1) = -s * xy + c * yz;
+  o(1, 1) = yy;
+}
+
 Matrix3d RotationY(double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   Matrix3d r;
@@ -65,6 +106,61 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
       best = d2;
       *px = x0 + t * dx;
       *pz = z0 + t * dz;
+      *segment = k;
+    }
+  }
+  return best;
+}
+
+// Squared distance from (cx, cz) to segment k and its nearest point, by the formula of NearestProfilePoint.
+inline double SegmentDistance2(const TrackGround& g, const double* z, int k, double cx, double cz, double* px,
+                               double* pz) {
+  const double dx = g.dx_m;
+  const double x0 = g.x_start_m + k * dx;
+  const double z0 = z[k];
+  const double dz = z[k + 1] - z0;
+  const double rx = cx - x0, rz = cz - z0;
+  double t = (rx * dx + rz * dz) / (dx * dx + dz * dz);
+  t = std::min(1.0, std::max(0.0, t));
+  const double ex = rx - t * dx, ez = rz - t * dz;
+  *px = x0 + t * dx;
+  *pz = z0 + t * dz;
+  return ex * ex + ez * ez;
+}
+
+// NearestProfilePoint's answer where it matters, with fewer projections: the segment under the centre gives
+// an upper bound on the least distance (capped at `cap2`, beyond which the caller has no contact anyway), and
+// a segment is projected on only when the distance to its bounding box is within that bound. The candidates
+// are visited in the same order and kept on the same strict comparison, so the segment chosen is the
+// window scan's whenever the least distance is below cap2; otherwise the result is >= cap2 as well.
+double NearestProfilePointPruned(const TrackGround& g, const double* z, double cx, double cz, double reach,
+                                 double cap2, double* px, double* pz, int* segment) {
+  const double inv_dx = 1.0 / g.dx_m;
+  // Integer floor and ceiling by truncation (same values as std::floor/ceil here: the clamps absorb the
+  // negative side), without the library calls.
+  const double lo = (cx - reach - g.x_start_m) * inv_dx, hi = (cx + reach - g.x_start_m) * inv_dx;
+  const int k0 = std::max(static_cast<int>(lo), 0);
+  const int hi_trunc = static_cast<int>(hi);
+  const int k1 = std::min(hi_trunc + (hi_trunc < hi ? 1 : 0), g.count - 1);
+  *segment = -1;
+  double best = std::numeric_limits<double>::infinity();
+  if (k0 >= k1) return best;
+  const int kc = std::min(std::max(static_cast<int>((cx - g.x_start_m) * inv_dx), k0), k1 - 1);
+  double qx, qz;
+  // Margin for the rounding of the box distance against the projected one [m^2].
+  const double bound = std::min(SegmentDistance2(g, z, kc, cx, cz, &qx, &qz), cap2) + 1e-12;
+  const double dx = g.dx_m, half_dx = 0.5 * dx;
+  const double mid0 = g.x_start_m + half_dx - cx;  // segment 0's middle from the centre in x
+  for (int k = k0; k < k1; ++k) {
+    // Lower bound of the distance to segment k: horizontal gap to its x range, vertical gap above its top.
+    const double hx = std::max(0.0, std::abs(mid0 + k * dx) - half_dx);
+    const double hz = std::max(0.0, cz - std::max(z[k], z[k + 1]));
+    if (hx * hx + hz * hz > bound) continue;
+    const double d2 = SegmentDistance2(g, z, k, cx, cz, &qx, &qz);
+    if (d2 < best) {
+      best = d2;
+      *px = qx;
+      *pz = qz;
       *segment = k;
     }
   }
@@ -200,16 +296,15 @@ void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotatio
   kin->gravity_C_mps2 = rotation.row(2).transpose() * (-params_.gravity_mps2);
   for (int i = 0; i < kNumWheels; ++i) {
     const double th = q[ArmDof(i)];
-    const double c = std::cos(th), s = std::sin(th);
+    double c, s;
+    SinCos(th, &s, &c);
     const Vector3d axle = RotateY(c, s, axle_nominal_from_pivot_[i]);
     kin->axle_from_pivot_C_m[i] = axle;
     kin->arm_com_from_pivot_C_m[i] = params_.arm_com_fraction * axle;
     kin->mount_from_pivot_C_m[i] = params_.arm_mount_fraction * axle;
     kin->arm_com_C_m[i] = params_.pivot_m[i] + kin->arm_com_from_pivot_C_m[i];
     kin->axle_C_m[i] = params_.pivot_m[i] + axle;
-    Matrix3d ry;
-    ry << c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c;
-    kin->arm_inertia_C[i].noalias() = ry * params_.arm_inertia_kgm2 * ry.transpose();
+    RotateInertiaY(c, s, params_.arm_inertia_kgm2, &kin->arm_inertia_C[i]);
     if (wheel_inertia_axisymmetric_) {
       kin->wheel_inertia_C[i] = params_.wheel_inertia_kgm2;
     } else {
@@ -292,6 +387,87 @@ void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u,
   cc.bottomRightCorner<3, 3>() = rotational;
   bias->segment<3>(0) = force_sum;
   bias->segment<3>(3) = moment_sum;
+}
+
+void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du,
+                                   Vector18d* tau) const {
+  // Written out in scalars: the zeros of the joint axis (+y of C) and of the arm-plane vectors are not
+  // multiplied through, and the chassis's rigid-body acceleration field a(rho) = base + A rho is formed once.
+  const double vx = u[0], vy = u[1], vz = u[2];
+  const double wx = u[3], wy = u[4], wz = u[5];
+  const double dwx = du[3], dwy = du[4], dwz = du[5];
+  const Vector3d& g = kin.gravity_C_mps2;
+  // Acceleration of the chassis centre of mass minus gravity (dv + w x v - g), shared by every body.
+  const double bx = du[0] + (wy * vz - wz * vy) - g.x();
+  const double by = du[1] + (wz * vx - wx * vz) - g.y();
+  const double bz = du[2] + (wx * vy - wy * vx) - g.z();
+  // A = [dw]x + [w]x [w]x.
+  const double wxx = wx * wx, wyy = wy * wy, wzz = wz * wz, wxy = wx * wy, wxz = wx * wz, wyz = wy * wz;
+  const double a00 = -(wyy + wzz), a01 = wxy - dwz, a02 = wxz + dwy;
+  const double a10 = wxy + dwz, a11 = -(wxx + wzz), a12 = wyz - dwx;
+  const double a20 = wxz - dwy, a21 = wyz + dwx, a22 = -(wxx + wyy);
+
+  const Matrix3d& ic = params_.chassis_inertia_kgm2;
+  const double mc = params_.chassis_mass_kg;
+  double fx = mc * bx, fy = mc * by, fz = mc * bz;
+  double mx, my, mz;
+  {
+    const double iwx = ic(0, 0) * wx + ic(0, 1) * wy + ic(0, 2) * wz;
+    const double iwy = ic(1, 0) * wx + ic(1, 1) * wy + ic(1, 2) * wz;
+    const double iwz = ic(2, 0) * wx + ic(2, 1) * wy + ic(2, 2) * wz;
+    mx = ic(0, 0) * dwx + ic(0, 1) * dwy + ic(0, 2) * dwz + (wy * iwz - wz * iwy);
+    my = ic(1, 0) * dwx + ic(1, 1) * dwy + ic(1, 2) * dwz + (wz * iwx - wx * iwz);
+    mz = ic(2, 0) * dwx + ic(2, 1) * dwy + ic(2, 2) * dwz + (wx * iwy - wy * iwx);
+  }
+  const double masses[2] = {params_.arm_mass_kg, params_.wheel_mass_kg};
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double th_rate = u[ArmDof(i)], th_acc = du[ArmDof(i)];
+    const double rel_rates[2] = {th_rate, th_rate + u[WheelDof(i)]};
+    const double rel_accs[2] = {th_acc, th_acc + du[WheelDof(i)]};
+    const Vector3d* rhos[2] = {&kin.arm_com_C_m[i], &kin.axle_C_m[i]};
+    const Vector3d* es[2] = {&kin.arm_com_from_pivot_C_m[i], &kin.axle_from_pivot_C_m[i]};
+    const Matrix3d* inertias[2] = {&kin.arm_inertia_C[i], &kin.wheel_inertia_C[i]};
+    const double two_rate = 2.0 * th_rate, rate2 = th_rate * th_rate;
+    double h_arm = 0.0, h_wheel = 0.0;
+    for (int b = 0; b < 2; ++b) {
+      const double rx = (*rhos[b])[0], ry = (*rhos[b])[1], rz = (*rhos[b])[2];
+      // gv = y x e = (p, 0, q): the body's velocity per unit arm rate (e has no y part: it lies in the arm plane).
+      const double p = (*es[b])[2], q = -(*es[b])[0];
+      // base + A rho + th_acc gv + 2 th_rate w x gv + th_rate^2 y x gv.
+      const double ax = bx + a00 * rx + a01 * ry + a02 * rz + th_acc * p + two_rate * (wy * q) + rate2 * q;
+      const double ay = by + a10 * rx + a11 * ry + a12 * rz + two_rate * (wz * p - wx * q);
+      const double az = bz + a20 * rx + a21 * ry + a22 * rz + th_acc * q - two_rate * (wy * p) - rate2 * p;
+      const double m = masses[b];
+      const double f0 = m * ax, f1 = m * ay, f2 = m * az;
+      // Angular acceleration (dw + rel_acc y + omega_rel w x y) and velocity (w + omega_rel y) of the body.
+      const double omega_rel = rel_rates[b];
+      const double alx = dwx - omega_rel * wz, aly = dwy + rel_accs[b], alz = dwz + omega_rel * wx;
+      const double wby = wy + omega_rel;
+      const Matrix3d& in = *inertias[b];
+      const double iwx = in(0, 0) * wx + in(0, 1) * wby + in(0, 2) * wz;
+      const double iwy = in(1, 0) * wx + in(1, 1) * wby + in(1, 2) * wz;
+      const double iwz = in(2, 0) * wx + in(2, 1) * wby + in(2, 2) * wz;
+      const double t0 = in(0, 0) * alx + in(0, 1) * aly + in(0, 2) * alz + (wby * iwz - wz * iwy);
+      const double t1 = in(1, 0) * alx + in(1, 1) * aly + in(1, 2) * alz + (wz * iwx - wx * iwz);
+      const double t2 = in(2, 0) * alx + in(2, 1) * aly + in(2, 2) * alz + (wx * iwy - wby * iwx);
+      fx += f0;
+      fy += f1;
+      fz += f2;
+      mx += (ry * f2 - rz * f1) + t0;
+      my += (rz * f0 - rx * f2) + t1;
+      mz += (rx * f1 - ry * f0) + t2;
+      h_arm += (p * f0 + q * f2) + t1;
+      h_wheel = t1;
+    }
+    (*tau)[ArmDof(i)] = h_arm;
+    (*tau)[WheelDof(i)] = h_wheel;
+  }
+  (*tau)[0] = fx;
+  (*tau)[1] = fy;
+  (*tau)[2] = fz;
+  (*tau)[3] = mx;
+  (*tau)[4] = my;
+  (*tau)[5] = mz;
 }
 
 void VehicleModel::ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, Matrix18d* mass_out,
@@ -401,8 +577,9 @@ double VehicleModel::SpringForce(const VehicleKinematics& kin, const Vector18d& 
   return force;
 }
 
-void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
-                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Vector18d& u,
+                                          const AppliedForceInputs& inputs, Vector18d* q_out,
+                                          std::array<WheelContact, kNumWheels>* contacts) const {
   Vector18d& gen = *q_out;
   gen.setZero();
   const double k_s = params_.spring_stiffness_npm;
@@ -468,6 +645,107 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const Vector3d f_c = r.transpose() * f_world;
     const Vector3d from_centre_c = -dist * (r.transpose() * normal);  // contact point from the wheel centre
     const Vector3d point_c = kin.axle_C_m[i] + from_centre_c;
+    force_c += f_c;
+    moment_c += point_c.cross(f_c);
+    const Vector3d from_pivot = point_c - params_.pivot_m[i];
+    gen[ArmDof(i)] += from_pivot.z() * f_c.x() - from_pivot.x() * f_c.z();
+    gen[WheelDof(i)] += from_centre_c.z() * f_c.x() - from_centre_c.x() * f_c.z();
+    if (contact != nullptr) {
+      contact->in_contact = true;
+      contact->normal_force_n = fn;
+      contact->longitudinal_force_n = f_long;
+      contact->lateral_force_n = f_lat;
+      contact->slip_ratio = slip;
+      contact->slip_angle_rad = alpha;
+      contact->point_W_m = Vector3d(px, centre.y(), pz);
+    }
+  }
+  gen.segment<3>(0) = force_c;
+  gen.segment<3>(3) = moment_c;
+}
+
+void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+  Vector18d& gen = *q_out;
+  const double k_s = params_.spring_stiffness_npm;
+  const double c_s = inputs.suspension_damping ? params_.spring_damping_nspm : 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d& mount = kin.mount_from_pivot_C_m[i];
+    const Vector3d spring = mount - params_.chassis_mount_from_pivot_m;
+    const double length = spring.norm();
+    const double lever = spring.dot(YCross(mount)) / length;  // d(length)/d(arm angle)
+    const double force = k_s * (length - params_.spring_free_length_m) + c_s * lever * u[ArmDof(i)];
+    gen[ArmDof(i)] = -force * lever;
+    gen[WheelDof(i)] = inputs.drive_torque_nm[i];
+  }
+  if (contacts != nullptr) {
+    for (WheelContact& c : *contacts) c = WheelContact{};
+  }
+  gen.head<6>().setZero();
+  if (inputs.ground == nullptr) return;
+
+  // The tyre frame is built in C: R^T of the world normal (0 in y, like the profile plane), the heading
+  // y x n and the lateral n x heading, so no world velocity or force is formed.
+  const TrackGround& ground = *inputs.ground;
+  const Matrix3d& r = kin.rotation;
+  const Vector3d v = u.segment<3>(0);
+  const Vector3d w = u.segment<3>(3);
+  const double radius = params_.wheel_radius_m, radius2 = radius * radius;
+  const double eps = options_.slip_speed_floor_mps;
+  const double inv_ramp = options_.tyre_damping_ramp_m > 0.0 ? 1.0 / options_.tyre_damping_ramp_m : 0.0;
+  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const Vector3d& axle = kin.axle_C_m[i];
+    const Vector3d centre = kin.position_W_m + r * axle;  // as the reference forms it: same nearest segment
+    const double cx = centre.x(), cz = centre.z();
+    const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
+    double px = 0.0, pz = 0.0, d2;
+    int segment = -1;
+    const int fixed = inputs.fixed_segments != nullptr ? (*inputs.fixed_segments)[i] : -1;
+    if (fixed >= 0 && fixed < ground.count - 1) {
+      d2 = SegmentDistance2(ground, z, fixed, cx, cz, &px, &pz);
+      segment = fixed;
+    } else {
+      d2 = NearestProfilePointPruned(ground, z, cx, cz, radius, radius2, &px, &pz, &segment);
+    }
+    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
+    if (contact != nullptr) contact->segment = d2 < radius2 ? segment : -1;
+    if (!(d2 < radius2)) continue;
+    const double dist = std::sqrt(d2);
+    double nx = 0.0, nz = 1.0;  // world normal
+    if (dist > 1e-9) {
+      nx = (cx - px) / dist;
+      nz = (cz - pz) / dist;
+    }
+    const Vector3d n(r(0, 0) * nx + r(2, 0) * nz, r(0, 1) * nx + r(2, 1) * nz, r(0, 2) * nx + r(2, 2) * nz);
+    const Vector3d v_centre = v + w.cross(axle) + u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+    const double deflection = radius - dist;
+    const double deflection_rate = -n.dot(v_centre);
+    const double ramp = deflection < options_.tyre_damping_ramp_m ? deflection * inv_ramp : 1.0;
+    const double fn = params_.tyre_vertical_stiffness_npm * deflection +
+                      ramp * params_.tyre_vertical_damping_nspm * deflection_rate;
+    if (contact != nullptr) contact->deflection_m = deflection;
+    if (fn <= 0.0) continue;
+
+    Vector3d heading(n.z(), 0.0, -n.x());  // y x n
+    const double heading_norm = std::sqrt(n.z() * n.z() + n.x() * n.x());
+    if (heading_norm > 1e-9) {
+      heading /= heading_norm;
+    } else {
+      heading = r.row(0).transpose();  // world x in C
+    }
+    const Vector3d lateral = n.cross(heading);
+    const double vx = heading.dot(v_centre);
+    const double vy = lateral.dot(v_centre);
+    const double spin = w.y() + u[ArmDof(i)] + u[WheelDof(i)];
+    const double slip = SlipRatio(spin * radius, vx, eps);
+    const double f_long = DadsLongitudinalFriction(slip, params_.tyre_friction) * fn;
+    const double alpha = std::atan2(vy, std::max(std::abs(vx), eps));
+    const double f_lat = -DadsLateralForce(alpha, fn, params_.tyre_cornering_stiffness_nprad, params_.tyre_friction);
+
+    const Vector3d f_c = fn * n + f_long * heading + f_lat * lateral;
+    const Vector3d from_centre_c = -dist * n;  // contact point from the wheel centre
+    const Vector3d point_c = axle + from_centre_c;
     force_c += f_c;
     moment_c += point_c.cross(f_c);
     const Vector3d from_pivot = point_c - params_.pivot_m[i];

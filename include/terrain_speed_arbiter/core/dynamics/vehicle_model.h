@@ -153,6 +153,11 @@ class VehicleModel {
   /// kinematics, with fixed-size blocks and no allocation.
   void MassAndBias(const VehicleKinematics& kin, const Vector18d& u, ArrowheadMatrix* mass, Vector18d* bias) const;
 
+  /// Fast inverse dynamics: `tau` = M(q) du + h(q, u) for accelerations `du` (dim 18), body by body
+  /// (Newton-Euler on each body's acceleration) without forming M. The integrator's residual uses it at
+  /// every Newton iteration; equal to MassAndBias's M du + h up to rounding.
+  void InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du, Vector18d* tau) const;
+
   /// Reference path, written plainly for testing the fast path: Cartesian velocities of the 13 bodies in
   /// the world, Ydot = B(q) u, then M = B^T Mc B and h = B^T (Mc Bdot u + gyroscopic - gravity) with full
   /// dynamic-size matrices. Allocates; not for the integration loop.
@@ -162,6 +167,11 @@ class VehicleModel {
   /// nullptr. Ground heights are read around each wheel only.
   void AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
                      Vector18d* generalized_force, std::array<WheelContact, kNumWheels>* contacts) const;
+
+  /// Reference of AppliedForces, written plainly for testing it: every segment in the wheel's reach is
+  /// projected on, the tyre frame is built in the world. Same results up to rounding.
+  void ReferenceAppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                              Vector18d* generalized_force, std::array<WheelContact, kNumWheels>* contacts) const;
 
   /// World velocity of the chassis centre of mass [m/s] and of wheel i's centre.
   Eigen::Vector3d WheelCentreVelocityW(const VehicleKinematics& kin, const Vector18d& u, int wheel) const;
