@@ -5,7 +5,7 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 BUILD_DIR ?= $(CURDIR)/.build
 export TSA_BUILD_DIR := $(BUILD_DIR)
 
-.PHONY: all deps build test test-asan lint bench clean
+.PHONY: all deps build test test-asan fuzz lint bench clean
 
 all: build
 
@@ -23,6 +23,12 @@ test: build
 # Core unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (plain CMake, no ROS).
 test-asan: deps
 	@bash scripts/run_asan_tests.sh
+
+# libFuzzer targets (clang, ASan + UBSan) of every parser and map converter, FUZZ_SECONDS each
+# (default 30); fails on any finding. Not part of `make test`: .ci/run calls it (see README).
+FUZZ_SECONDS ?= 30
+fuzz: build
+	@FUZZ_SECONDS=$(FUZZ_SECONDS) bash scripts/run_fuzz.sh
 
 lint: build
 	@bash scripts/lint.sh

@@ -222,6 +222,10 @@ HeightGridResult ConvertStream(const std::uint8_t* data, std::size_t size, bool 
   if (!(std::isfinite(resolution) && resolution > 0.0)) {
     return Fail("resolution must be finite and > 0, got " + DescribeValue(resolution));
   }
+  if (resolution < kMinOctreeResolution_m || resolution > kMaxOctreeResolution_m) {
+    return Fail("resolution " + DescribeValue(resolution) + " m is outside [" + DescribeValue(kMinOctreeResolution_m) +
+                ", " + DescribeValue(kMaxOctreeResolution_m) + "] m");
+  }
   const std::size_t payload = FullPayloadBytes(id);
   if (payload == 0) return Fail("unknown octree id '" + id + "' (expected OcTree, ColorOcTree or OcTreeStamped)");
   if (size == 0) return Fail("the " + std::string(binary ? "binary" : "full") + " stream is empty");

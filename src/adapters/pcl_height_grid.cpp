@@ -184,6 +184,12 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
     result.status = Status::Failure("the cloud has no finite point (all " + std::to_string(skipped) + " are NaN or Inf)");
     return result;
   }
+  const double highest_abs_z_m = std::max(std::abs(double(min_z)), std::abs(double(max_z)));
+  if (highest_abs_z_m > kMaxCloudAbsHeight_m) {
+    result.status = Status::Failure("point heights reach " + DescribeValue(highest_abs_z_m) + " m, beyond +-" +
+                                    DescribeValue(kMaxCloudAbsHeight_m) + " m (a corrupt cloud, not terrain)");
+    return result;
+  }
   const GridGeometry geometry = AlignedGeometry(min_x, max_x, min_y, max_y, options.resolution_m);
   if (geometry.CellCount() > static_cast<double>(options.max_cells)) {
     result.status = Status::Failure("the points span " + DescribeValue(double(max_x) - min_x) + " m x " +

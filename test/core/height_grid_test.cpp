@@ -157,6 +157,22 @@ TEST(AlignedGeometry, CoversItsBoundsOnMultiplesOfTheResolution) {
   EXPECT_THROW(HeightAccumulator(huge, CellStatistic::kMean), std::invalid_argument);
 }
 
+// Found by fuzz/octomap_binary: with a resolution whose inverse overflows, or bounds whose scaled value
+// does, the cell count was inf or NaN and its conversion to int64 was undefined behaviour (UBSan:
+// "-inf is outside the range of representable values"). Such axes now get the cap, which every
+// caller refuses through CellCount().
+TEST(AlignedGeometry, OverflowingResolutionsAndBoundsGiveACountAboveEveryCap) {
+  const struct {
+    double lo, hi, resolution;
+  } cases[] = {{0.0, 1.0, 5e-324}, {-1.0, 1.0, 1e-314}, {-1e308, 1e308, 0.1}, {1.7e308, 1.7e308, 0.01}, {-1e300, 1e300, 1e-10}};
+  for (const auto& c : cases) {
+    const GridGeometry g = AlignedGeometry(c.lo, c.hi, 0.0, 0.0, c.resolution);
+    EXPECT_GE(g.CellCount(), 1e18) << c.lo << " .. " << c.hi << " at " << c.resolution;
+    EXPECT_GE(g.size_x, 1) << c.lo << " .. " << c.hi << " at " << c.resolution;
+    EXPECT_THROW(HeightAccumulator(g, CellStatistic::kMean), std::invalid_argument);
+  }
+}
+
 TEST(HeightAccumulator, ReducesEachCellWithItsStatistic) {
   const GridGeometry g = AlignedGeometry(0.0, 0.99, 0.0, 0.49, 0.5);
   ASSERT_EQ(g.size_x, 2);

@@ -48,6 +48,10 @@ TEST(ParseProfileCsv, RejectsMalformedInputWithAReason) {
       {"s,z\n0.2,1\n0.1,1\n", "s must increase"},
       {"s,z\n0,1\n0.1,1\n0.3,1\n0.4,1\n", "uniform"},
       {"s,z\n0,1\n0,1\n", "s must increase"},
+      // Found with fuzz/profile_csv's consistency property: ds = inf passed every uniformity check
+      // and the profile came back "ok" but inconsistent (ds_m not finite).
+      {"s,z\n-1e308,0\n1e308,0\n", "s spans more than a double can hold"},
+      {"s,z_left,z_right\n-1.5e308,0,0\n0,0,0\n1.5e308,0,0\n", "s spans more than a double can hold"},
   };
   for (const Case& c : cases) {
     const auto result = ParseProfileCsv(c.text);

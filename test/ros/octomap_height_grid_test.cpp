@@ -228,6 +228,11 @@ TEST(OctomapToHeightGrid, RejectsMalformedMessagesWithAReason) {
   with("zero resolution", binary, "resolution must be finite and > 0, got 0", [](auto& m) { m.resolution = 0.0; });
   with("negative resolution", full, "resolution must be finite and > 0", [](auto& m) { m.resolution = -0.1; });
   with("NaN resolution", binary, "resolution must be finite and > 0, got nan", [](auto& m) { m.resolution = std::nan(""); });
+  // Found by fuzz/octomap_full and octomap_binary: a huge resolution made liboctomap's float voxel
+  // centres infinite (an "ok" grid without one known cell); a denormal one overflowed the grid
+  // arithmetic (UB). Both are outside the accepted voxel sizes now.
+  with("huge resolution", full, "resolution 1e+71 m is outside [0.0001, 10000] m", [](auto& m) { m.resolution = 1e71; });
+  with("denormal resolution", binary, "is outside [0.0001, 10000] m", [](auto& m) { m.resolution = 5e-315; });
   with("unknown id", full, "unknown octree id 'OcTreeX'", [](auto& m) { m.id = "OcTreeX"; });
   with("empty id", binary, "unknown octree id ''", [](auto& m) { m.id = ""; });
   with("binary data flagged full", binary, "really a full one", [](auto& m) { m.binary = false; });

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -219,6 +220,65 @@ TEST(CloudToHeightGrid, RejectsMalformedCloudsWithAReason) {
         << c.name << ": expected '" << c.reason_part << "' in: " << result.status.reason;
     EXPECT_TRUE(result.grid.empty()) << c.name;
   }
+}
+
+// x, y, z float64 at 0, 8, 16 (point_step 24), one point per entry.
+sensor_msgs::PointCloud2 MakeCloud64(const std::vector<std::array<double, 3>>& points) {
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header.frame_id = "map";
+  cloud.fields = {Field("x", 0, 8), Field("y", 8, 8), Field("z", 16, 8)};
+  cloud.point_step = 24;
+  cloud.width = static_cast<std::uint32_t>(points.size());
+  cloud.height = 1;
+  cloud.row_step = cloud.width * cloud.point_step;
+  cloud.data.resize(cloud.row_step);
+  for (std::size_t i = 0; i < points.size(); ++i) std::memcpy(cloud.data.data() + 24 * i, points[i].data(), 24);
+  return cloud;
+}
+
+// Found by fuzz/pointcloud2_wire and pointcloud2_fields: a finite height beyond float's range (or near
+// it) threw std::invalid_argument out of the adapter (the accumulator's reference check), which would
+// have taken the node down on one corrupt message. A far x overflowed AlignedGeometry's cell count
+// (UB in the float-to-integer conversion). Each is now a failed status.
+TEST(CloudToHeightGrid, ImplausibleCoordinatesFailWithAReason) {
+  struct Case {
+    const char* name;
+    sensor_msgs::PointCloud2 cloud;
+    const char* reason_part;
+  };
+  const Case cases[] = {
+      {"float64 z beyond float", MakeCloud64({{0.1, 0.1, 1.971325373e+234}, {0.2, 0.2, 0.0}}), "point heights reach"},
+      {"float64 z at -1e8", MakeCloud64({{0.1, 0.1, -1e8}}), "beyond +-1e+07 m"},
+      {"float32 z near FLT_MAX", MakeCloud({{0.1f, 0.1f, 9.171235e37f}, {0.2f, 0.2f, -9.171235e37f}}, 2), "point heights reach"},
+      {"float64 x at 1e308", MakeCloud64({{1e308, 0.0, 0.0}, {-1e308, 0.0, 0.0}}), "more than max_cells"},
+      {"float64 x beyond the cell count", MakeCloud64({{1.7e308, 0.0, 0.0}, {0.0, 0.0, 0.0}}), "more than max_cells"},
+  };
+  for (const Case& c : cases) {
+    for (CellStatistic statistic : {CellStatistic::kMean, CellStatistic::kMax, CellStatistic::kMin}) {
+      CloudGridOptions options;
+      options.statistic = statistic;
+      HeightGridResult result;
+      ASSERT_NO_THROW(result = CloudToHeightGrid(c.cloud, options)) << c.name;
+      EXPECT_FALSE(result.status.ok) << c.name;
+      EXPECT_NE(result.status.reason.find(c.reason_part), std::string::npos)
+          << c.name << ": expected '" << c.reason_part << "' in: " << result.status.reason;
+    }
+  }
+  // Heights within the bound still bin: 9 km above the sea.
+  const auto high = CloudToHeightGrid(MakeCloud64({{0.1, 0.1, 9000.25}, {0.2, 0.2, 9000.75}}), HalfMetre());
+  ASSERT_TRUE(high.status.ok) << high.status.reason;
+  EXPECT_FLOAT_EQ(high.grid.height(0, 0), 9000.5f);
+}
+
+// Found by the same targets: a resolution that IsValid accepts but whose inverse overflows (the
+// smallest denormal) must give a clean failure too, not an exception or UB.
+TEST(CloudToHeightGrid, ATooFineResolutionFailsOnCellCount) {
+  CloudGridOptions options;
+  options.resolution_m = 5e-324;
+  HeightGridResult result;
+  ASSERT_NO_THROW(result = CloudToHeightGrid(MakeCloud(SamplePoints(), 6), options));
+  EXPECT_FALSE(result.status.ok);
+  EXPECT_NE(result.status.reason.find("more than max_cells"), std::string::npos) << result.status.reason;
 }
 
 TEST(CloudToHeightGrid, RejectsInvalidOptions) {

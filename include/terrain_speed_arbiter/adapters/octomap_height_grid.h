@@ -23,6 +23,12 @@
 
 namespace tsa {
 
+/// Voxel sizes the adapters accept [m]. liboctomap keeps voxel centres in float (65536 voxels per axis):
+/// far above the upper bound they overflow to infinity; below the lower bound the grid arithmetic
+/// (1 / resolution over the map's extent) leaves double's range. Real octrees use 0.02 .. 1 m.
+constexpr double kMinOctreeResolution_m = 1e-4;
+constexpr double kMaxOctreeResolution_m = 1e4;
+
 /// Options of the OctoMap adapters.
 struct OctomapGridOptions {
   double resolution_m = 0.0;  ///< output cell side [m]: 0 = the octree's, else finite >= the octree's
@@ -35,9 +41,9 @@ struct OctomapGridOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Converts an Octomap message, binary or full. Checks resolution (finite, > 0), id (OcTree,
-/// ColorOcTree or OcTreeStamped), non-empty data and the stream's structure before liboctomap reads
-/// it. Throws std::invalid_argument on invalid options only. `used` counts the occupied voxels in the
+/// Converts an Octomap message, binary or full. Checks resolution (finite, in [kMinOctreeResolution_m,
+/// kMaxOctreeResolution_m]), id (OcTree, ColorOcTree or OcTreeStamped), non-empty data and the stream's
+/// structure before liboctomap reads it. Throws std::invalid_argument on invalid options only. `used` counts the occupied voxels in the
 /// band, `skipped` the occupied voxels outside it.
 HeightGridResult OctomapToHeightGrid(const octomap_msgs::Octomap& map, const OctomapGridOptions& options);
 

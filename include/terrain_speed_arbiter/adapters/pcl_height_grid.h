@@ -27,8 +27,13 @@ struct CloudGridOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// Largest |z| of a point the cloud adapters accept [m]: 1e7 m holds every map frame up to ECEF. Cells
+/// are float; a finite double z beyond float's range would become an infinite height.
+constexpr double kMaxCloudAbsHeight_m = 1e7;
+
 /// Bins a PointCloud2 into a height grid. Throws std::invalid_argument on invalid options only.
-/// `used` counts the finite points binned, `skipped` the NaN/Inf ones.
+/// `used` counts the finite points binned, `skipped` the NaN/Inf ones. A finite point with |z| above
+/// kMaxCloudAbsHeight_m fails the whole cloud (a corrupt message is not used in part).
 HeightGridResult CloudToHeightGrid(const sensor_msgs::PointCloud2& cloud, const CloudGridOptions& options);
 
 /// The same for PCL's PCLPointCloud2 (what pcl::io and pcl_conversions::toPCL produce).

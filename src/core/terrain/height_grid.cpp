@@ -164,7 +164,9 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
     *origin = std::floor(lo * inv) * resolution_m;
     if (*origin > lo) *origin -= resolution_m;  // floor(lo / r) * r may round above lo
     const double cells = std::floor((hi - *origin) * inv) + 1.0;
-    *size = static_cast<std::int64_t>(std::min(cells, kCap));
+    // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf): such an axis has
+    // more cells than any grid accepts, so it gets the cap and the callers refuse it through CellCount().
+    *size = std::isfinite(*origin) && cells < kCap ? static_cast<std::int64_t>(cells) : static_cast<std::int64_t>(kCap);
   };
   axis(min_x_m, max_x_m, &geometry.origin_x_m, &geometry.size_x);
   axis(min_y_m, max_y_m, &geometry.origin_y_m, &geometry.size_y);

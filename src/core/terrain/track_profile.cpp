@@ -124,6 +124,13 @@ ProfileReadResult ParseProfileCsv(const std::string& text) {
                                     std::to_string(s_values.back()));
     return result;
   }
+  // Finite s values can still span more than double's range (-1e308 .. 1e308): ds is then infinite and
+  // every step comparison below is NaN or inf, so they would all pass.
+  if (!std::isfinite(ds)) {
+    result.status = Status::Failure("s spans more than a double can hold (" + std::to_string(s_values.front()) +
+                                    " to " + std::to_string(s_values.back()) + ")");
+    return result;
+  }
   const double tolerance = 1e-4 * ds;
   for (std::size_t i = 1; i < s_values.size(); ++i) {
     const double step = s_values[i] - s_values[i - 1];

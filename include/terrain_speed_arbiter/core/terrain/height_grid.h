@@ -117,6 +117,8 @@ struct GridGeometry {
 
 /// The aligned geometry covering the bounds; every point inside the bounds maps to a cell in range
 /// with the arithmetic of HeightAccumulator. Bounds must be finite with min <= max, resolution > 0.
+/// When the resolution is too fine for the bounds to count their cells in double, an axis gets a size
+/// of 4e18 (more than any max_cells), so callers checking CellCount() refuse it.
 GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, double max_y_m, double resolution_m);
 
 /// Bins (x, y, z) points into the cells of a grid and reduces each cell with a CellStatistic.
