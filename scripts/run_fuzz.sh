@@ -20,8 +20,9 @@ fi
 cmake -S "$root/fuzz" -B "$fuzz_dir" -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DTSA_MSG_INCLUDE_DIR="$msg_include" >/dev/null || exit 2
 cmake --build "$fuzz_dir" -j"$(nproc)" || exit 2
-rm -rf "$fuzz_dir/seeds"
-"$fuzz_dir/make_seeds" "$fuzz_dir/seeds" >/dev/null || exit 2
+seeds=$(mktemp -d "$fuzz_dir/seeds.XXXXXX")  # per run: two runs on different targets may overlap
+trap 'rm -rf "$seeds"' EXIT
+"$fuzz_dir/make_seeds" "$seeds" >/dev/null || exit 2
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
@@ -40,7 +41,7 @@ for target in "${targets[@]}"; do
   findings=$fuzz_dir/findings/$target
   log=$fuzz_dir/logs/$target.log
   mkdir -p "$corpus" "$findings" "$(dirname "$log")"
-  inputs=("$corpus" "$fuzz_dir/seeds/$target")
+  inputs=("$corpus" "$seeds/$target")
   [ -d "$root/fuzz/corpus/$target" ] && inputs+=("$root/fuzz/corpus/$target")
   dict=()
   [ -f "$root/fuzz/dict/$target.dict" ] && dict=(-dict="$root/fuzz/dict/$target.dict")

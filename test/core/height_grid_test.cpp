@@ -164,7 +164,11 @@ TEST(AlignedGeometry, CoversItsBoundsOnMultiplesOfTheResolution) {
 TEST(AlignedGeometry, OverflowingResolutionsAndBoundsGiveACountAboveEveryCap) {
   const struct {
     double lo, hi, resolution;
-  } cases[] = {{0.0, 1.0, 5e-324}, {-1.0, 1.0, 1e-314}, {-1e308, 1e308, 0.1}, {1.7e308, 1.7e308, 0.01}, {-1e300, 1e300, 1e-10}};
+  } cases[] = {{0.0, 1.0, 5e-324}, {-1.0, 1.0, 1e-314}, {-1e308, 1e308, 0.1}, {1.7e308, 1.7e308, 0.01},
+               {-1e300, 1e300, 1e-10},
+               // Found by fuzz/pointcloud2_wire after the first fix: a resolution below the spacing of
+               // doubles at the bounds leaves the origin above lo and the count negative (-2.4e25, -20479).
+               {1.293482871556498e+40, 1.293482871556498e+40, 0.1}, {9.758176600844726e+18, 9.758176600844726e+18, 0.1}};
   for (const auto& c : cases) {
     const GridGeometry g = AlignedGeometry(c.lo, c.hi, 0.0, 0.0, c.resolution);
     EXPECT_GE(g.CellCount(), 1e18) << c.lo << " .. " << c.hi << " at " << c.resolution;

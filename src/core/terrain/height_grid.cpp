@@ -164,9 +164,12 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
     *origin = std::floor(lo * inv) * resolution_m;
     if (*origin > lo) *origin -= resolution_m;  // floor(lo / r) * r may round above lo
     const double cells = std::floor((hi - *origin) * inv) + 1.0;
-    // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf): such an axis has
-    // more cells than any grid accepts, so it gets the cap and the callers refuse it through CellCount().
-    *size = std::isfinite(*origin) && cells < kCap ? static_cast<std::int64_t>(cells) : static_cast<std::int64_t>(kCap);
+    // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf), and far from 0
+    // the resolution falls below the spacing of doubles so that no origin <= lo is found (cells then
+    // goes negative). Such an axis cannot be gridded: it gets the cap, which every caller refuses
+    // through CellCount().
+    const bool representable = std::isfinite(*origin) && *origin <= lo && cells >= 1.0 && cells < kCap;
+    *size = representable ? static_cast<std::int64_t>(cells) : static_cast<std::int64_t>(kCap);
   };
   axis(min_x_m, max_x_m, &geometry.origin_x_m, &geometry.size_x);
   axis(min_y_m, max_y_m, &geometry.origin_y_m, &geometry.size_y);
