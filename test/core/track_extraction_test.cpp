@@ -241,6 +241,26 @@ TEST(ExtractTrackProfiles, RejectsBadPathsWithAReason) {
             std::string::npos);
 }
 
+// Found by fuzz/path_csv: a path point at 2e307 m (finite, parsed fine) overflowed the segment norm,
+// and the extraction came back ok with s_start_m = inf (from the vehicle's nearest point) or an
+// infinite path length: profiles that look valid but are not.
+TEST(ExtractTrackProfiles, PathsTooLongToMeasureFailWithAReason) {
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  const std::vector<Eigen::Vector2d> excursion = {{0.0, 0.0}, {2e307, 0.00749844}, {0.599, 0.023}, {3.38785, 1.04799}};
+  const std::vector<Eigen::Vector2d> two_points = {{0.0, 0.0}, {1e200, 0.0}};
+  const Eigen::Vector2d vehicle(0.3, -0.2);
+  for (const auto* path : {&excursion, &two_points}) {
+    for (const Eigen::Vector2d* at : {static_cast<const Eigen::Vector2d*>(nullptr), &vehicle}) {
+      const auto result = ExtractTrackProfiles(grid, *path, TrackExtractionOptions{}, at);
+      EXPECT_FALSE(result.status.ok) << "s_start " << result.profiles.s_start_m;
+      EXPECT_NE(result.status.reason.find("arc length is not finite"), std::string::npos) << result.status.reason;
+    }
+  }
+  // Far but measurable: 1e150 m is still a number (the samples then lie outside the map).
+  const auto far = ExtractTrackProfiles(grid, {{0.0, 0.0}, {1e150, 0.0}}, TrackExtractionOptions{});
+  EXPECT_TRUE(std::isfinite(far.path_length_m));
+}
+
 TEST(ExtractTrackProfiles, MergesDuplicatePosesAndSaysSo) {
   const HeightGrid grid = PlaneGrid(0.0, 0.02, 0.05);
   const auto clean = StraightPath(10.0, 0.5);

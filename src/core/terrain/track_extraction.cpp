@@ -169,6 +169,13 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
     return result;
   }
   const Polyline line(std::move(points));
+  // Finite points more than ~1e154 m apart overflow the segment norm: every arc length after them is
+  // infinite, and so would be the profile's s.
+  if (!std::isfinite(line.length_m())) {
+    result.status = Status::Failure("the path's arc length is not finite: its points lie too far apart to measure (" +
+                                    DescribeValue(line.length_m()) + " m)");
+    return result;
+  }
   result.path_length_m = line.length_m();
   result.s_vehicle_m = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
 
