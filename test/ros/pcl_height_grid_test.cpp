@@ -270,8 +270,9 @@ TEST(CloudToHeightGrid, ImplausibleCoordinatesFailWithAReason) {
   EXPECT_FLOAT_EQ(high.grid.height(0, 0), 9000.5f);
 }
 
-// Found by the same targets: a resolution that IsValid accepts but whose inverse overflows (the
-// smallest denormal) must give a clean failure too, not an exception or UB.
+// The AlignedGeometry overflow found through fuzz/octomap_binary, reached here through the options: a
+// resolution that IsValid accepts but whose inverse overflows (the smallest denormal) must give a clean
+// failure too, not an exception or UB.
 TEST(CloudToHeightGrid, ATooFineResolutionFailsOnCellCount) {
   CloudGridOptions options;
   options.resolution_m = 5e-324;
