@@ -128,6 +128,24 @@ TEST(HeightGrid, FootprintFindsExtremesInARotatedRectangle) {
   EXPECT_THROW(grid.Footprint(cx, cy, 0.0, 0.1, 1e9), std::invalid_argument);
 }
 
+// Found by fuzz/path_csv (footprint-max sampling of a path point at 4.4e79 m): the footprint's cell
+// bounds were converted to long long without a range check (UB). Far footprints are unknown now.
+TEST(HeightGrid, FootprintFarOutsideTheGridIsUnknown) {
+  HeightGrid grid("map", 0.0, 0.0, 0.1, 10, 10);
+  grid.set_height(0, 0, 1.0f);
+  for (const double x : {4.4444e79, -1e300, 2.2e8, 1.7e308}) {
+    const FootprintHeights far = grid.Footprint(x, 0.05, 0.3, 0.15, 0.15);
+    EXPECT_EQ(far.known_cells, 0u) << x;
+    EXPECT_EQ(far.unknown_cells, 1u) << x;
+    EXPECT_TRUE(std::isnan(far.max_m)) << x;
+    EXPECT_TRUE(std::isnan(grid.Footprint(0.05, x, 0.0, 0.15, 0.15).min_m)) << x;
+  }
+  // Near the grid the footprint still counts every cell centre outside it.
+  const FootprintHeights near = grid.Footprint(-0.52, 0.05, 0.0, 0.15, 0.15);
+  EXPECT_EQ(near.known_cells, 0u);
+  EXPECT_EQ(near.unknown_cells, 9u);
+}
+
 TEST(AlignedGeometry, CoversItsBoundsOnMultiplesOfTheResolution) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-50.0, 50.0);

@@ -111,10 +111,21 @@ FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, d
   const double extent_x = std::abs(c) * half_length_m + std::abs(s) * half_width_m;
   const double extent_y = std::abs(s) * half_length_m + std::abs(c) * half_width_m;
   const double r = resolution_m_;
-  const long long ix_lo = static_cast<long long>(std::ceil((x_m - extent_x - origin_x_m_) / r - 0.5));
-  const long long ix_hi = static_cast<long long>(std::floor((x_m + extent_x - origin_x_m_) / r - 0.5));
-  const long long iy_lo = static_cast<long long>(std::ceil((y_m - extent_y - origin_y_m_) / r - 0.5));
-  const long long iy_hi = static_cast<long long>(std::floor((y_m + extent_y - origin_y_m_) / r - 0.5));
+  const double fx_lo = std::ceil((x_m - extent_x - origin_x_m_) / r - 0.5);
+  const double fx_hi = std::floor((x_m + extent_x - origin_x_m_) / r - 0.5);
+  const double fy_lo = std::ceil((y_m - extent_y - origin_y_m_) / r - 0.5);
+  const double fy_hi = std::floor((y_m + extent_y - origin_y_m_) / r - 0.5);
+  // A footprint 2^31 cells or more from the grid (sizes are int) lies wholly outside it, and its cell
+  // indices may not fit an integer: it is one unknown cell, like a footprint without a centre outside.
+  constexpr double kFar = 2147483648.0;
+  if (!(std::abs(fx_lo) < kFar && std::abs(fx_hi) < kFar && std::abs(fy_lo) < kFar && std::abs(fy_hi) < kFar)) {
+    result.unknown_cells = 1;
+    return result;
+  }
+  const long long ix_lo = static_cast<long long>(fx_lo);
+  const long long ix_hi = static_cast<long long>(fx_hi);
+  const long long iy_lo = static_cast<long long>(fy_lo);
+  const long long iy_hi = static_cast<long long>(fy_hi);
   bool any_centre = false;
   for (long long iy = iy_lo; iy <= iy_hi; ++iy) {
     for (long long ix = ix_lo; ix <= ix_hi; ++ix) {

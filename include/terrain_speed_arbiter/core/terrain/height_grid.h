@@ -82,7 +82,8 @@ class HeightGrid {
 
   /// Lowest and highest known cell whose centre lies in the rectangle centred at (x, y) with the given
   /// yaw [rad] (length along the heading), half_length_m and half_width_m in [0, 5] [m] (else
-  /// std::invalid_argument). A footprint containing no cell centre uses the cell containing (x, y).
+  /// std::invalid_argument). A footprint containing no cell centre uses the cell containing (x, y);
+  /// one 2^31 cells or more away from the grid is a single unknown cell.
   FootprintHeights Footprint(double x_m, double y_m, double yaw_rad, double half_length_m,
                              double half_width_m) const;
 
