@@ -248,7 +248,7 @@ TEST(CloudToHeightGrid, ImplausibleCoordinatesFailWithAReason) {
   };
   const Case cases[] = {
       {"float64 z beyond float", MakeCloud64({{0.1, 0.1, 1.971325373e+234}, {0.2, 0.2, 0.0}}), "point heights reach"},
-      {"float64 z at -1e8", MakeCloud64({{0.1, 0.1, -1e8}}), "beyond +-1e+07 m"},
+      {"float64 z at -1e8", MakeCloud64({{0.1, 0.1, -1e8}}), "beyond +-10000000 m"},
       {"float32 z near FLT_MAX", MakeCloud({{0.1f, 0.1f, 9.171235e37f}, {0.2f, 0.2f, -9.171235e37f}}, 2), "point heights reach"},
       {"float64 x at 1e308", MakeCloud64({{1e308, 0.0, 0.0}, {-1e308, 0.0, 0.0}}), "more than max_cells"},
       {"float64 x beyond the cell count", MakeCloud64({{1.7e308, 0.0, 0.0}, {0.0, 0.0, 0.0}}), "more than max_cells"},
