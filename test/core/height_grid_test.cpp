@@ -128,6 +128,24 @@ TEST(HeightGrid, FootprintFindsExtremesInARotatedRectangle) {
   EXPECT_THROW(grid.Footprint(cx, cy, 0.0, 0.1, 1e9), std::invalid_argument);
 }
 
+// Found by fuzz/path_csv (footprint-max sampling of a path point at 4.4e79 m): the footprint's cell
+// bounds were converted to long long without a range check (UB). Far footprints are unknown now.
+TEST(HeightGrid, FootprintFarOutsideTheGridIsUnknown) {
+  HeightGrid grid("map", 0.0, 0.0, 0.1, 10, 10);
+  grid.set_height(0, 0, 1.0f);
+  for (const double x : {4.4444e79, -1e300, 2.2e8, 1.7e308}) {
+    const FootprintHeights far = grid.Footprint(x, 0.05, 0.3, 0.15, 0.15);
+    EXPECT_EQ(far.known_cells, 0u) << x;
+    EXPECT_EQ(far.unknown_cells, 1u) << x;
+    EXPECT_TRUE(std::isnan(far.max_m)) << x;
+    EXPECT_TRUE(std::isnan(grid.Footprint(0.05, x, 0.0, 0.15, 0.15).min_m)) << x;
+  }
+  // Near the grid the footprint still counts every cell centre outside it.
+  const FootprintHeights near = grid.Footprint(-0.52, 0.05, 0.0, 0.15, 0.15);
+  EXPECT_EQ(near.known_cells, 0u);
+  EXPECT_EQ(near.unknown_cells, 9u);
+}
+
 TEST(AlignedGeometry, CoversItsBoundsOnMultiplesOfTheResolution) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-50.0, 50.0);
@@ -155,6 +173,26 @@ TEST(AlignedGeometry, CoversItsBoundsOnMultiplesOfTheResolution) {
   const GridGeometry huge = AlignedGeometry(-1e30, 1e30, 0.0, 1.0, 0.1);
   EXPECT_GT(huge.CellCount(), 1e18);
   EXPECT_THROW(HeightAccumulator(huge, CellStatistic::kMean), std::invalid_argument);
+}
+
+// Found by fuzz/octomap_binary: with a resolution whose inverse overflows, or bounds whose scaled value
+// does, the cell count was inf or NaN and its conversion to int64 was undefined behaviour (UBSan:
+// "-inf is outside the range of representable values"). Such axes now get the cap, which every
+// caller refuses through CellCount().
+TEST(AlignedGeometry, OverflowingResolutionsAndBoundsGiveACountAboveEveryCap) {
+  const struct {
+    double lo, hi, resolution;
+  } cases[] = {{0.0, 1.0, 5e-324}, {-1.0, 1.0, 1e-314}, {-1e308, 1e308, 0.1}, {1.7e308, 1.7e308, 0.01},
+               {-1e300, 1e300, 1e-10},
+               // Found by fuzz/pointcloud2_wire after the first fix: a resolution below the spacing of
+               // doubles at the bounds leaves the origin above lo and the count negative (-2.4e25, -20479).
+               {1.293482871556498e+40, 1.293482871556498e+40, 0.1}, {9.758176600844726e+18, 9.758176600844726e+18, 0.1}};
+  for (const auto& c : cases) {
+    const GridGeometry g = AlignedGeometry(c.lo, c.hi, 0.0, 0.0, c.resolution);
+    EXPECT_GE(g.CellCount(), 1e18) << c.lo << " .. " << c.hi << " at " << c.resolution;
+    EXPECT_GE(g.size_x, 1) << c.lo << " .. " << c.hi << " at " << c.resolution;
+    EXPECT_THROW(HeightAccumulator(g, CellStatistic::kMean), std::invalid_argument);
+  }
 }
 
 TEST(HeightAccumulator, ReducesEachCellWithItsStatistic) {

@@ -111,10 +111,21 @@ FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, d
   const double extent_x = std::abs(c) * half_length_m + std::abs(s) * half_width_m;
   const double extent_y = std::abs(s) * half_length_m + std::abs(c) * half_width_m;
   const double r = resolution_m_;
-  const long long ix_lo = static_cast<long long>(std::ceil((x_m - extent_x - origin_x_m_) / r - 0.5));
-  const long long ix_hi = static_cast<long long>(std::floor((x_m + extent_x - origin_x_m_) / r - 0.5));
-  const long long iy_lo = static_cast<long long>(std::ceil((y_m - extent_y - origin_y_m_) / r - 0.5));
-  const long long iy_hi = static_cast<long long>(std::floor((y_m + extent_y - origin_y_m_) / r - 0.5));
+  const double fx_lo = std::ceil((x_m - extent_x - origin_x_m_) / r - 0.5);
+  const double fx_hi = std::floor((x_m + extent_x - origin_x_m_) / r - 0.5);
+  const double fy_lo = std::ceil((y_m - extent_y - origin_y_m_) / r - 0.5);
+  const double fy_hi = std::floor((y_m + extent_y - origin_y_m_) / r - 0.5);
+  // A footprint 2^31 cells or more from the grid (sizes are int) lies wholly outside it, and its cell
+  // indices may not fit an integer: it is one unknown cell, like a footprint without a centre outside.
+  constexpr double kFar = 2147483648.0;
+  if (!(std::abs(fx_lo) < kFar && std::abs(fx_hi) < kFar && std::abs(fy_lo) < kFar && std::abs(fy_hi) < kFar)) {
+    result.unknown_cells = 1;
+    return result;
+  }
+  const long long ix_lo = static_cast<long long>(fx_lo);
+  const long long ix_hi = static_cast<long long>(fx_hi);
+  const long long iy_lo = static_cast<long long>(fy_lo);
+  const long long iy_hi = static_cast<long long>(fy_hi);
   bool any_centre = false;
   for (long long iy = iy_lo; iy <= iy_hi; ++iy) {
     for (long long ix = ix_lo; ix <= ix_hi; ++ix) {
@@ -164,7 +175,12 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
     *origin = std::floor(lo * inv) * resolution_m;
     if (*origin > lo) *origin -= resolution_m;  // floor(lo / r) * r may round above lo
     const double cells = std::floor((hi - *origin) * inv) + 1.0;
-    *size = static_cast<std::int64_t>(std::min(cells, kCap));
+    // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf), and far from 0
+    // the resolution falls below the spacing of doubles so that no origin <= lo is found (cells then
+    // goes negative). Such an axis cannot be gridded: it gets the cap, which every caller refuses
+    // through CellCount().
+    const bool representable = std::isfinite(*origin) && *origin <= lo && cells >= 1.0 && cells < kCap;
+    *size = representable ? static_cast<std::int64_t>(cells) : static_cast<std::int64_t>(kCap);
   };
   axis(min_x_m, max_x_m, &geometry.origin_x_m, &geometry.size_x);
   axis(min_y_m, max_y_m, &geometry.origin_y_m, &geometry.size_y);

@@ -82,7 +82,8 @@ class HeightGrid {
 
   /// Lowest and highest known cell whose centre lies in the rectangle centred at (x, y) with the given
   /// yaw [rad] (length along the heading), half_length_m and half_width_m in [0, 5] [m] (else
-  /// std::invalid_argument). A footprint containing no cell centre uses the cell containing (x, y).
+  /// std::invalid_argument). A footprint containing no cell centre uses the cell containing (x, y);
+  /// one 2^31 cells or more away from the grid is a single unknown cell.
   FootprintHeights Footprint(double x_m, double y_m, double yaw_rad, double half_length_m,
                              double half_width_m) const;
 
@@ -117,6 +118,8 @@ struct GridGeometry {
 
 /// The aligned geometry covering the bounds; every point inside the bounds maps to a cell in range
 /// with the arithmetic of HeightAccumulator. Bounds must be finite with min <= max, resolution > 0.
+/// When the resolution is too fine for the bounds to count their cells in double, an axis gets a size
+/// of 4e18 (more than any max_cells), so callers checking CellCount() refuse it.
 GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, double max_y_m, double resolution_m);
 
 /// Bins (x, y, z) points into the cells of a grid and reduces each cell with a CellStatistic.
