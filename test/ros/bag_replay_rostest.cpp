@@ -1,0 +1,188 @@
+// Bag replay (issue 8): test/data/replay.bag (scripts/make_demo_bag.py --replay) is played with
+// `rosbag play --clock` under use_sim_time. The vehicle stands at x = 30 m for 4 s, then at x = 45 m;
+// the map is the same strip every time. This node records the same map, path and tf as the arbiter,
+// rebuilds the decision offline with the core (GridMap -> HeightGrid -> TrackProfiles -> SpeedDecider,
+// with the arbiter's own parameters) for both vehicle positions, and checks every published decision
+// against them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <mutex>
+#include <vector>
+
+#include <grid_map_msgs/GridMap.h>
+#include <nav_msgs/Path.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <yaml-cpp/yaml.h>
+
+#include "terrain_speed_arbiter/SpeedLimits.h"
+#include "terrain_speed_arbiter/adapters/frame_id.h"
+#include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
+#include "terrain_speed_arbiter/core/common/sha256.h"
+#include "terrain_speed_arbiter/core/database/accel_database.h"
+#include "terrain_speed_arbiter/core/decision/speed_decision.h"
+#include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/ros/params.h"
+
+namespace {
+
+constexpr double kBagStartS = 1700000000.0;  // scripts/make_demo_bag.py BAG_START_S
+constexpr double kMoveS = 4.0;               // the vehicle moves from x = 30 m to 45 m at this bag time
+constexpr double kBagEndS = 8.0;
+constexpr double kTolerance = 1e-6;          // [m/s] same code, same data
+
+struct Received {
+  double sim_s;
+  terrain_speed_arbiter::SpeedLimits msg;
+};
+
+std::mutex mutex;
+std::vector<grid_map_msgs::GridMap> maps;
+nav_msgs::Path path;
+std::vector<Received> received;
+tf2_ros::Buffer* tf_buffer = nullptr;
+
+bool Matches(const terrain_speed_arbiter::SpeedLimits& published, const tsa::SpeedDecisions& offline) {
+  if (published.limits.size() != offline.modes.size()) return false;
+  for (std::size_t i = 0; i < offline.modes.size(); ++i) {
+    if (published.limits[i].mode != offline.modes[i].mode) return false;
+    if (std::abs(published.limits[i].max_speed - offline.modes[i].max_speed_mps) > kTolerance) return false;
+  }
+  return std::abs(published.road.roughness - offline.road.roughness_s0) <= 1e-6 * std::max(1.0, offline.road.roughness_s0);
+}
+
+std::string Describe(const tsa::SpeedDecisions& d) {
+  std::string s = "S0 " + std::to_string(d.road.roughness_s0);
+  for (const auto& m : d.modes) s += ", " + m.mode + " " + std::to_string(m.max_speed_mps);
+  return s;
+}
+
+std::string Describe(const terrain_speed_arbiter::SpeedLimits& m) {
+  std::string s = "S0 " + std::to_string(m.road.roughness);
+  for (const auto& l : m.limits) s += ", " + l.mode + " " + std::to_string(l.max_speed);
+  return s;
+}
+
+TEST(BagReplay, PublishedLimitsEqualTheOfflineDecision) {
+  // Wait for the bag to end (sim time past its last message), or give up after a minute of wall time.
+  const ros::WallTime wall_start = ros::WallTime::now();
+  while (ros::ok() && (ros::WallTime::now() - wall_start).toSec() < 90.0 &&
+         ros::Time::now().toSec() < kBagStartS + kBagEndS - 0.2) {
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_GE(ros::Time::now().toSec(), kBagStartS + kBagEndS - 0.2) << "the bag did not play to its end";
+
+  // The arbiter's own parameters and files, as the node loads them.
+  tsa::NodeOptions options;
+  const tsa::Status loaded_options = tsa::LoadNodeOptions(ros::NodeHandle("/speed_arbiter"), &options);
+  ASSERT_TRUE(loaded_options.ok) << loaded_options.reason;
+  const tsa::OperationModesResult modes = tsa::LoadOperationModes(options.modes_file);
+  ASSERT_TRUE(modes.status.ok) << modes.status.reason;
+  const tsa::VehicleParams params = tsa::LoadVehicleParams(options.vehicle_file);
+  const tsa::VehicleModel model(params);
+  const tsa::Simulator simulator(model, tsa::SimulatorOptions{});
+  tsa::AccelDatabaseLoadOptions load;
+  load.expected_vehicle_sha256 = tsa::CanonicalYamlSha256(YAML::LoadFile(options.vehicle_file));
+  const tsa::AccelDatabaseLoadResult database = tsa::LoadAccelDatabase(options.database_file, load);
+  ASSERT_TRUE(database.status.ok) << database.status.reason;
+  tsa::SpeedDecisionOptions decision;
+  decision.verify = options.verification;
+  decision.decision_budget_s = options.time_budget_s;
+  decision.unknown_terrain_speed_mps = options.unknown_terrain_speed_mps;
+  decision.a_brake_mps2 = options.a_brake_mps2;
+  decision.features.track_width_m = options.track_width_m;
+  tsa::SpeedDecider decider(simulator, database.database, modes.modes, decision);
+  tsa::TrackExtractionOptions extraction;
+  extraction.track_width_m = options.track_width_m;
+  extraction.preview_length_m = options.preview_length_m;
+  extraction.ds_m = options.profile_ds_m;
+  extraction.max_gap_m = options.max_gap_m;
+
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_GE(maps.size(), 8u) << "maps recorded from the bag";
+  ASSERT_FALSE(path.poses.empty());
+  for (const auto& map : maps) ASSERT_EQ(map.data[0].data, maps.front().data[0].data) << "the bag's maps should be identical";
+  tsa::GridMapOptions grid_options;
+  grid_options.layer = options.map_layer;
+  const tsa::HeightGridResult grid = tsa::GridMapToHeightGrid(maps.front(), grid_options);
+  ASSERT_TRUE(grid.status.ok) << grid.status.reason;
+  ASSERT_EQ(tsa::NormalizeFrameId(path.header.frame_id), grid.grid.frame_id());
+  std::vector<Eigen::Vector2d> path_xy;
+  for (const auto& pose : path.poses) path_xy.emplace_back(pose.pose.position.x, pose.pose.position.y);
+
+  auto decide_at = [&](double bag_t_s) {
+    const auto base = tf_buffer->lookupTransform(grid.grid.frame_id(), options.base_frame, ros::Time(kBagStartS + bag_t_s));
+    const Eigen::Vector2d vehicle(base.transform.translation.x, base.transform.translation.y);
+    const tsa::TrackExtractionResult tracks = tsa::ExtractTrackProfiles(grid.grid, path_xy, extraction, &vehicle);
+    EXPECT_TRUE(tracks.status.ok) << tracks.status.reason;
+    return decider.Decide(tracks.profiles);
+  };
+  const tsa::SpeedDecisions at_30 = decide_at(2.0);
+  const tsa::SpeedDecisions at_45 = decide_at(6.0);
+  std::cout << "offline at x = 30 m: " << Describe(at_30) << "\noffline at x = 45 m: " << Describe(at_45) << std::endl;
+  bool differ = false;
+  for (std::size_t i = 0; i < at_30.modes.size(); ++i) {
+    differ = differ || std::abs(at_30.modes[i].max_speed_mps - at_45.modes[i].max_speed_mps) > 0.1;
+  }
+  ASSERT_TRUE(differ) << "the two positions should give different limits";
+
+  int decided = 0, phase_a = 0, phase_b = 0;
+  for (const Received& r : received) {
+    if (r.msg.status == terrain_speed_arbiter::SpeedLimits::STATUS_FAILSAFE) continue;
+    ++decided;
+    const double t = r.sim_s - kBagStartS;
+    const bool a = Matches(r.msg, at_30), b = Matches(r.msg, at_45);
+    EXPECT_TRUE(a || b) << "at bag time " << t << " s the published " << Describe(r.msg) << " is neither offline decision";
+    if (t > 1.5 && t < kMoveS - 0.1) {
+      EXPECT_TRUE(a) << "at bag time " << t << " s (vehicle at 30 m): " << Describe(r.msg);
+      phase_a += a;
+    }
+    if (t > kMoveS + 1.5) {
+      EXPECT_TRUE(b) << "at bag time " << t << " s (vehicle at 45 m): " << Describe(r.msg);
+      phase_b += b;
+    }
+    double active = std::nan("");
+    for (const auto& l : r.msg.limits) {
+      if (l.mode == r.msg.active_mode) active = l.max_speed;
+    }
+    EXPECT_LE(r.msg.commanded_speed, active + 1e-9) << "commanded above the active mode's limit";
+  }
+  std::cout << received.size() << " messages, " << decided << " decided, " << phase_a << " at 30 m, " << phase_b
+            << " at 45 m" << std::endl;
+  // 10 Hz for about 2 s of each phase; a loaded machine may drop a few.
+  EXPECT_GE(phase_a, 5);
+  EXPECT_GE(phase_b, 5);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "bag_replay_rostest");
+  ros::NodeHandle nh;
+  ros::Subscriber map_subscriber = nh.subscribe<grid_map_msgs::GridMap>("/elevation_map", 20, [](const grid_map_msgs::GridMap::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    maps.push_back(*m);
+  });
+  ros::Subscriber path_subscriber = nh.subscribe<nav_msgs::Path>("/plan", 5, [](const nav_msgs::Path::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    path = *m;
+  });
+  ros::Subscriber limits_subscriber =
+      nh.subscribe<terrain_speed_arbiter::SpeedLimits>("/speed_limits", 100, [](const terrain_speed_arbiter::SpeedLimits::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        received.push_back({ros::Time::now().toSec(), *m});
+      });
+  tf2_ros::Buffer buffer(ros::Duration(60.0));
+  tf2_ros::TransformListener listener(buffer);
+  tf_buffer = &buffer;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  return result;
+}
