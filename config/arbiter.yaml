@@ -10,8 +10,8 @@ preview_length: 30.0        # [m] path length ahead of the vehicle that is asses
 track_width: 1.6            # [m] distance between the left and right wheel tracks
 profile_ds: 0.0             # [m] track sample spacing; 0 = half the map resolution (at least 0.02 m)
 max_gap: 0.5                # [m] unknown gaps up to this length are filled linearly
-grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap
-cell_statistic: mean        # cloud cell height: mean | max | min
+grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap (a coarser octree keeps its own)
+cell_statistic: mean        # cell height from its points (cloud) or column tops (octomap): mean | max | min
 octomap_min_z: -100.0       # [m] octomap columns: occupied voxels below this are ignored
 octomap_max_z: 100.0        # [m] octomap columns: occupied voxels above this are ignored (overhangs, trees)
 verification: false         # simulate the previewed profiles to verify each decision

@@ -308,6 +308,11 @@ void SpeedArbiterNode::DecideOnce() {
       converted = CloudToHeightGrid(*cloud, options);
     } else if (octomap) {
       OctomapGridOptions options;
+      // grid_resolution applies to octomaps too (config/arbiter.yaml); a tree coarser than it keeps its own.
+      if (std::isfinite(octomap->resolution) && options_.grid_resolution_m >= octomap->resolution) {
+        options.resolution_m = options_.grid_resolution_m;
+      }
+      options.statistic = ParseCellStatistic(options_.cell_statistic);
       options.z_min_m = options_.octomap_min_z_m;
       options.z_max_m = options_.octomap_max_z_m;
       converted = OctomapToHeightGrid(*octomap, options);
@@ -320,6 +325,9 @@ void SpeedArbiterNode::DecideOnce() {
       std::lock_guard<std::mutex> lock(mutex_);
       map_reason_ = converted.status.reason;
       supervisor_.MapRejected();
+      // The decision made on the previous map must not stand again when the next (equally bad) map
+      // refreshes the map's freshness before the worker has converted it.
+      supervisor_.DecisionMade(Status::Failure("map: " + converted.status.reason), 0.0, false, "", ros::Time::now().toSec());
       ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map unusable: " << converted.status.reason);
     }
   }

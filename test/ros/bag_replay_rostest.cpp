@@ -27,6 +27,7 @@
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 #include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 #include "terrain_speed_arbiter/ros/params.h"
+#include "rostest_support.h"
 
 namespace {
 
@@ -164,16 +165,16 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "bag_replay_rostest");
   ros::NodeHandle nh;
-  ros::Subscriber map_subscriber = nh.subscribe<grid_map_msgs::GridMap>("/elevation_map", 20, [](const grid_map_msgs::GridMap::ConstPtr& m) {
+  ros::Subscriber map_subscriber = tsa_test::Subscribe<grid_map_msgs::GridMap>(nh, "/elevation_map", 20, [](const grid_map_msgs::GridMap::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
     maps.push_back(*m);
   });
-  ros::Subscriber path_subscriber = nh.subscribe<nav_msgs::Path>("/plan", 5, [](const nav_msgs::Path::ConstPtr& m) {
+  ros::Subscriber path_subscriber = tsa_test::Subscribe<nav_msgs::Path>(nh, "/plan", 5, [](const nav_msgs::Path::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
     path = *m;
   });
   ros::Subscriber limits_subscriber =
-      nh.subscribe<terrain_speed_arbiter::SpeedLimits>("/speed_limits", 100, [](const terrain_speed_arbiter::SpeedLimits::ConstPtr& m) {
+      tsa_test::Subscribe<terrain_speed_arbiter::SpeedLimits>(nh, "/speed_limits", 100, [](const terrain_speed_arbiter::SpeedLimits::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(mutex);
         received.push_back({ros::Time::now().toSec(), *m});
       });

@@ -51,7 +51,7 @@ TEST(MapInputs, SameTerrainSameLimits) {
     std::cout << std::endl;
   }
   // The limits are decided by the terrain, not by the caps (patrol 3, driving 6, attack/retreat 9).
-  EXPECT_LT(ModeLimit(grid_map, "attack"), 9.0 - 0.5);
+  EXPECT_LT(ModeLimit(grid_map, "patrol"), 3.0 - 0.3);
 }
 
 // Spoils the input with `spoil` for hold_s: the node of `type` (or every node, for "all") must go
@@ -69,13 +69,15 @@ void Malformed(const std::string& type, const std::function<void()>& spoil, cons
   restore();
   for (const std::string& t : types) {
     const auto received = nodes[t]->Since(t0);
+    // Settled: fail-safe at least 1 s after the input went bad (a decision on the last good input
+    // may still finish just after it); from then on it must stay at the fallback.
     bool failsafe = false;
     std::string reason;
     for (const auto& r : received) {
       if (r.wall_s > t1) break;
       EXPECT_LE(r.msg.commanded_speed, before[t] + 1e-9) << t << ": the limit rose on malformed input";
       if (failsafe) EXPECT_LE(r.msg.commanded_speed, kFallback) << t << ": rose again while the input stays malformed";
-      if (IsFailsafe(r.msg) && !failsafe) {
+      if (IsFailsafe(r.msg) && !failsafe && r.wall_s >= t0 + 1.0) {
         failsafe = true;
         reason = r.msg.reason;
         EXPECT_EQ(r.msg.commanded_speed, kFallback) << t;

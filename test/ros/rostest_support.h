@@ -31,6 +31,12 @@
 
 namespace tsa_test {
 
+/// nh.subscribe with a lambda (the overloads are ambiguous for a bare lambda).
+template <typename M, typename F>
+ros::Subscriber Subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue, F callback) {
+  return nh.subscribe<M>(topic, queue, boost::function<void(const boost::shared_ptr<const M>&)>(callback));
+}
+
 constexpr double kResolution = 0.1;  // grid_map and cloud binning resolution [m]
 constexpr double kVoxel = 0.02;      // octree voxel [m]
 constexpr double kTrackHalfWidth = 0.8;
@@ -285,12 +291,12 @@ struct Received {
 class Recorder {
  public:
   Recorder(ros::NodeHandle nh, const std::string& ns) {
-    limits_subscriber_ = nh.subscribe<terrain_speed_arbiter::SpeedLimits>(
-        ns + "/speed_limits", 50, [this](const terrain_speed_arbiter::SpeedLimits::ConstPtr& msg) {
+    limits_subscriber_ = Subscribe<terrain_speed_arbiter::SpeedLimits>(
+        nh, ns + "/speed_limits", 50, [this](const terrain_speed_arbiter::SpeedLimits::ConstPtr& msg) {
           std::lock_guard<std::mutex> lock(mutex_);
           received_.push_back({ros::WallTime::now().toSec(), *msg});
         });
-    limit_subscriber_ = nh.subscribe<std_msgs::Float64>(ns + "/speed_limit", 50, [this](const std_msgs::Float64::ConstPtr& msg) {
+    limit_subscriber_ = Subscribe<std_msgs::Float64>(nh, ns + "/speed_limit", 50, [this](const std_msgs::Float64::ConstPtr& msg) {
       std::lock_guard<std::mutex> lock(mutex_);
       last_speed_limit_ = msg->data;
       ++speed_limit_count_;
