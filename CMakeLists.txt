@@ -102,6 +102,8 @@ install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${PROJECT_NAME}_ro
 install(TARGETS ${TSA_NODES} tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The demo's printer (launch/demo.launch).
+catkin_install_python(PROGRAMS scripts/print_limits.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # ROS-layer tests that need no roscore (message md5sums, conversions).

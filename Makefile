@@ -5,7 +5,7 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 BUILD_DIR ?= $(CURDIR)/.build
 export TSA_BUILD_DIR := $(BUILD_DIR)
 
-.PHONY: all deps build test test-asan lint bench clean
+.PHONY: all deps build demo test test-asan lint bench clean
 
 all: build
 
@@ -14,6 +14,10 @@ deps:
 
 build: deps
 	@bash scripts/build.sh
+
+# Replay the demo bag (made when missing) through the node, print the limits per mode, plot them (PNG).
+demo: build
+	@bash scripts/run_demo.sh
 
 # Build, lint (catkin_lint), then every gtest and rostest; ends with "N passed, N failed, N skipped".
 test: build

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Regenerates test/data/accel_db_test.yaml, the small acceleration database of the rostests (paper
-# classes A-G, one road per class, 1-9 m/s): about a minute on one core. Needs the built `tsa`.
+# classes A-G, one road per class, 1-9 m/s): about a minute on one core. Needs the built `tsa`. Run: bash scripts/make_test_database.sh
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${TSA_BUILD_DIR:-$root/.build}

@@ -4,7 +4,8 @@ the path, and at shutdown (when the bag ends) writes a PNG of the speeds over th
 
 Parameters (private): ~terrain_csv (s,z_left,z_right beside the bag, from scripts/make_demo_bag.py),
 ~png (plot to write), ~every_m (print a line each time the vehicle has moved this far, default 2 m),
-~map_frame (map), ~base_frame (base_link).
+~map_frame (map), ~base_frame (base_link): the vehicle's position is the map -> base_frame
+transform on /tf (a direct parent-child pair, as in the demo bag).
 """
 import csv
 import os
@@ -13,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import rospy  # noqa: E402
-import tf2_ros  # noqa: E402
+from tf2_msgs.msg import TFMessage  # noqa: E402
 from terrain_speed_arbiter.msg import SpeedLimits  # noqa: E402
 
 STATUS = {0: "OK", 1: "DEGRADED", 2: "FAILSAFE"}
@@ -27,19 +28,20 @@ class Printer:
         self.base_frame = rospy.get_param("~base_frame", "base_link")
         self.png = rospy.get_param("~png", "")
         self.terrain_csv = rospy.get_param("~terrain_csv", "")
-        self.tf_buffer = tf2_ros.Buffer()
-        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.x = None  # latest map -> base_frame x [m] (Debian has no Python tf2_ros: read /tf directly)
+        rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=50)
         self.samples = []  # (x, commanded, {mode: max_speed}, status)
         self.last_printed_x = None
         self.modes = []
         rospy.Subscriber("speed_limits", SpeedLimits, self.on_limits, queue_size=20)
 
+    def on_tf(self, msg):
+        for t in msg.transforms:
+            if t.header.frame_id.lstrip("/") == self.map_frame and t.child_frame_id.lstrip("/") == self.base_frame:
+                self.x = t.transform.translation.x
+
     def vehicle_x(self):
-        try:
-            t = self.tf_buffer.lookup_transform(self.map_frame, self.base_frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-            return None
-        return t.transform.translation.x
+        return self.x
 
     def on_limits(self, msg):
         x = self.vehicle_x()
