@@ -83,7 +83,7 @@ TEST_F(SpeedDeciderTest, RandomRoadIsDecidedByTheDatabaseWithOrderedModes) {
 
 TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   SpeedDecisionOptions options;
-  options.decision_budget_s = 10.0;  // the logic, not the speed (bench/decision_bench.cpp)
+  options.decision_budget_s = 1000.0;  // the logic, not the speed (bench/decision_bench.cpp)
   SpeedDecider decider = MakeDecider(options);
   BumpRoadOptions bump;
   bump.height_m = 0.2;
@@ -148,7 +148,7 @@ TEST_F(SpeedDeciderTest, VerificationOverBudgetGivesTheDatabaseAnswerWithMargin)
 TEST_F(SpeedDeciderTest, VerifiedDecisionIsWithinTheLimitBySimulation) {
   SpeedDecisionOptions options;
   options.verify = true;
-  options.decision_budget_s = 10.0;
+  options.decision_budget_s = 1000.0;  // the logic, not the speed (and the sanitizer build is slow)
   SpeedDecider decider = MakeDecider(options);
   const TrackProfiles preview = RandomRoad(4096.0, 30.0, 8);
   const SpeedDecisions decisions = decider.Decide(preview);
