@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/text_file.h"
 
 namespace tsa {
 namespace {
@@ -542,17 +543,7 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
 }
 
 AccelDatabaseLoadResult LoadAccelDatabase(const std::string& path, const AccelDatabaseLoadOptions& options) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    AccelDatabaseLoadResult result;
-    result.status = Status::Failure("cannot open database file '" + path + "'");
-    return result;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  AccelDatabaseLoadResult result = ParseAccelDatabase(text.str(), options);
-  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
-  return result;
+  return ParseTextFile<AccelDatabaseLoadResult>(path, "database", [&options](const std::string& text) { return ParseAccelDatabase(text, options); });
 }
 
 }  // namespace tsa

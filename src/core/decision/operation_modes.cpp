@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/text_file.h"
 #include "terrain_speed_arbiter/core/common/units.h"
 
 namespace tsa {
@@ -82,17 +83,7 @@ OperationModesResult ParseOperationModes(const std::string& yaml_text) {
 }
 
 OperationModesResult LoadOperationModes(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    OperationModesResult result;
-    result.status = Status::Failure("cannot open modes file '" + path + "'");
-    return result;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  OperationModesResult result = ParseOperationModes(text.str());
-  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
-  return result;
+  return ParseTextFile<OperationModesResult>(path, "modes", [](const std::string& text) { return ParseOperationModes(text); });
 }
 
 const OperationMode* FindMode(const std::vector<OperationMode>& modes, const std::string& name) {

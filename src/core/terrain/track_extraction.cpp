@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/text_file.h"
 
 namespace tsa {
 namespace {
@@ -311,17 +312,7 @@ PathReadResult ParsePathCsv(const std::string& text) {
 }
 
 PathReadResult ReadPathCsv(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) {
-    PathReadResult result;
-    result.status = Status::Failure("cannot open path file '" + path + "'");
-    return result;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  PathReadResult result = ParsePathCsv(text.str());
-  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
-  return result;
+  return ParseTextFile<PathReadResult>(path, "path", [](const std::string& text) { return ParsePathCsv(text); });
 }
 
 }  // namespace tsa

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "terrain_speed_arbiter/core/common/text_file.h"
+
 namespace tsa {
 namespace {
 
@@ -152,17 +154,7 @@ ProfileReadResult ParseProfileCsv(const std::string& text) {
 }
 
 ProfileReadResult ReadProfileCsv(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    ProfileReadResult result;
-    result.status = Status::Failure("cannot open profile file '" + path + "'");
-    return result;
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  ProfileReadResult result = ParseProfileCsv(text.str());
-  if (!result.status.ok) result.status.reason = path + ": " + result.status.reason;
-  return result;
+  return ParseTextFile<ProfileReadResult>(path, "profile", [](const std::string& text) { return ParseProfileCsv(text); });
 }
 
 void WriteProfileCsv(const std::string& path, const TrackProfiles& profiles) {
