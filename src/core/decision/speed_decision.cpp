@@ -230,9 +230,12 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
   }
 
   // The whole preview by the database, then by simulation where it is needed.
-  const SpeedSearchResult by_database = db_cap >= options_.search.min_speed_mps
-                                            ? DatabaseSearch(a_lim, db_cap, s0, v1)
-                                            : SpeedSearchResult{Status::Failure("database top speed below the minimum speed")};
+  SpeedSearchResult by_database;
+  if (db_cap >= options_.search.min_speed_mps) {
+    by_database = DatabaseSearch(a_lim, db_cap, s0, v1);
+  } else {
+    by_database.status = Status::Failure("database top speed below the minimum speed");
+  }
   const double discrete_height_m = DiscreteFeatureHeight(road);
   const bool has_feature = road.max_step_height_m >= discrete_height_m;
   const bool simulate = options_.verify || has_feature;
