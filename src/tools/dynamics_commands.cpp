@@ -124,6 +124,7 @@ int RunSimulateCommand(const CommandLine& args) {
         .Field("real_time_factor", result.real_time_factor)
         .Field("steps", static_cast<long long>(result.steps))
         .Field("newton_iterations", static_cast<long long>(result.newton_iterations))
+        .Field("newton_matrix_updates", static_cast<long long>(result.newton_matrix_updates))
         .EndObject();
     std::cout << "\n";
   } else {

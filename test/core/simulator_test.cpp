@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <complex>
+#include <iostream>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "harmonic_road.h"
 #include "terrain_speed_arbiter/core/common/units.h"
+#include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
 namespace tsa {
 namespace {
@@ -236,6 +239,60 @@ TEST(Simulator, BounceFrequencyMatchesTheLinearisedEigenAnalysis) {
   const double f_simulated = 1.0 / (2.0 * half_period);
   std::printf("simulated free decay: %.4f Hz from %zu zero crossings\n", f_simulated, crossings.size());
   EXPECT_NEAR(f_simulated, f_linear, 0.02 * f_linear);
+}
+
+// Every accepted step solves the equations of motion: the acceleration error M^-1 r left by the Newton
+// iterations stays within a small multiple of the tolerance, on a class G road at 1 m/s where the wheels
+// cross the kinks of the friction curve and the iterations cycle unless damped. (An earlier version
+// accepted the first iterate after a Newton-matrix rebuild unchecked: errors of 1e3 rad/s^2 there.)
+TEST(Simulator, EveryAcceptedStepSolvesTheEquationsOnAVeryRoughRoad) {
+  const VehicleModel model(Reference());
+  RoadGeneratorOptions road_options;
+  road_options.length_m = 25.0;
+  road_options.s_start_m = 0.0;
+  TrackProfiles road = GenerateRandomRoad(RoadPsdModel::Paper(29193.0), road_options, 5);
+  // A flat run-in of 10 m before the road, at the road's first heights.
+  const int lead = 200;
+  std::vector<double> z_left(lead, road.z_left_m.front()), z_right(lead, road.z_right_m.front());
+  z_left.insert(z_left.end(), road.z_left_m.begin(), road.z_left_m.end());
+  z_right.insert(z_right.end(), road.z_right_m.begin(), road.z_right_m.end());
+  const TrackGround ground{-lead * road.ds_m, road.ds_m, z_left.data(), z_right.data(), static_cast<int>(z_left.size())};
+  const double speed_mps = 1.0;
+  VehicleState state;
+  ASSERT_TRUE(SolveStaticEquilibrium(model, ground, -6.0, speed_mps, &state).ok);
+  NewmarkOptions options;
+  NewmarkIntegrator integrator(model, options);
+  IntegratorEnvironment environment;
+  environment.ground = &ground;
+  environment.wheel_rate_target_radps = speed_mps / model.params().wheel_radius_m;
+  integrator.SetEnvironment(environment);
+  ASSERT_TRUE(integrator.Initialize(&state).ok);
+  double worst_ratio = 0.0;
+  long damped_or_refreshed_steps = 0;
+  while (state.q[0] < 22.0) {
+    const Status step = integrator.Step(&state);
+    ASSERT_TRUE(step.ok) << step.reason;
+    if (integrator.last_iterations() > 2) ++damped_or_refreshed_steps;
+    Vector18d residual;
+    integrator.EquationResidual(state, &residual);
+    VehicleKinematics kin;
+    model.ComputeKinematics(state.q, state.rotation, &kin);
+    ArrowheadMatrix mass;
+    Vector18d bias;
+    model.MassAndBias(kin, state.u, &mass, &bias);
+    ArrowheadSolver solver;
+    ASSERT_TRUE(solver.Factorize(mass));
+    Vector18d accel_error;
+    solver.Solve(residual, &accel_error);
+    const double allowed = options.tolerance * (1.0 + state.a.cwiseAbs().maxCoeff());
+    worst_ratio = std::max(worst_ratio, accel_error.cwiseAbs().maxCoeff() / allowed);
+  }
+  EXPECT_GT(damped_or_refreshed_steps, 0);  // the road does exercise the hard steps
+  // The estimate behind the convergence test assumes linear contraction, which a kink can fool by about an
+  // order of magnitude (17x measured here); accepting unconverged iterates gives thousands.
+  EXPECT_LT(worst_ratio, 50.0);
+  RecordProperty("worst_error_over_tolerance", std::to_string(worst_ratio));
+  std::cout << "worst Newton error / tolerance: " << worst_ratio << ", hard steps: " << damped_or_refreshed_steps << "\n";
 }
 
 TEST(Simulator, BadInputGivesAClearErrorOrAFailedStatus) {

@@ -103,6 +103,40 @@ TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   EXPECT_GE(attack.max_speed_mps, attack.search.v_det_mps - 1e-9);
 }
 
+// Random roads are the database's business: on seeded 30 m previews of every class from B to G at most
+// 2 % read a discrete feature (the threshold is calibrated at 1 %), while a real obstacle is still caught:
+// a 0.25 m bump on a class F road and a 0.12 m step on a class C road.
+TEST_F(SpeedDeciderTest, DiscreteFeaturesStandOutOfTheRoadsOwnRoughness) {
+  SpeedDecider decider = MakeDecider();
+  for (const double s0 : {16.0, 64.0, 256.0, 1024.0, 4096.0, 16384.0}) {
+    int flagged = 0;
+    const int previews = 200;
+    for (int k = 0; k < previews; ++k) {
+      const RoadAssessment road = decider.Assess(RandomRoad(s0, 30.0, 7000 + k));
+      ASSERT_TRUE(road.status.ok) << road.status.reason;
+      if (road.max_step_height_m >= decider.DiscreteFeatureHeightM(road)) ++flagged;
+    }
+    EXPECT_LE(flagged, previews / 50) << "S0 " << s0;
+  }
+  auto with_obstacle = [](TrackProfiles road, double s_m, double height_m, bool step) {
+    for (std::size_t k = 0; k < road.size(); ++k) {
+      const double s = road.s_m(k);
+      const bool inside = step ? s >= s_m : std::abs(s - s_m) <= 0.25;
+      if (inside) {
+        road.z_left_m[k] += height_m;
+        road.z_right_m[k] += height_m;
+      }
+    }
+    return road;
+  };
+  const RoadAssessment bump_on_f = decider.Assess(with_obstacle(RandomRoad(4096.0, 30.0, 11), 15.0, 0.25, false));
+  ASSERT_TRUE(bump_on_f.status.ok);
+  EXPECT_GE(bump_on_f.max_step_height_m, decider.DiscreteFeatureHeightM(bump_on_f));
+  const RoadAssessment step_on_c = decider.Assess(with_obstacle(RandomRoad(64.0, 30.0, 12), 15.0, 0.12, true));
+  ASSERT_TRUE(step_on_c.status.ok);
+  EXPECT_GE(step_on_c.max_step_height_m, decider.DiscreteFeatureHeightM(step_on_c));
+}
+
 TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeed) {
   SpeedDecisionOptions options;
   options.unknown_terrain_speed_mps = 0.7;

@@ -120,7 +120,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
   return road;
 }
 
-double SpeedDecider::DiscreteFeatureHeight(const RoadAssessment& road) const {
+double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   // Height variance of the paper's PSD above n_c = 1 / wheel diameter (where n > Omega0, slope N2 = 1.5):
   // integral of S0 (n / n0)^-1.5 dn from n_c to infinity = 2 S0 n0^1.5 / sqrt(n_c).
   const double s0_m3 = std::max(road.roughness_s0, 0.0) * 1e-6;
@@ -236,7 +236,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
   } else {
     by_database.status = Status::Failure("database top speed below the minimum speed");
   }
-  const double discrete_height_m = DiscreteFeatureHeight(road);
+  const double discrete_height_m = DiscreteFeatureHeightM(road);
   const bool has_feature = road.max_step_height_m >= discrete_height_m;
   const bool simulate = options_.verify || has_feature;
   double preview_speed = 0.0;

@@ -214,11 +214,17 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
   // Predictor: accelerations extrapolated linearly from the last two steps.
   Vector18d a = have_previous_a_ ? Vector18d(2.0 * s0.a - previous_a_) : s0.a;
   Vector18d r, da;
-  bool refreshed = false;
+  int refreshes = 0;  // Newton-matrix rebuilds in this step
   if (!newton_ready_ && !UpdateNewtonMatrix(s0, a)) {  // uses the segments of the last step
     return Status::Failure("Newton matrix is singular" + AtTime(s0.time_s));
   }
   double last_correction = 0.0;
+  // Damped phase: when the iterations stop contracting even with a fresh Newton matrix (they cycle across a
+  // kink of the tyre's friction curve or of the drive's torque limit), the step from the last iterate that
+  // contracted is shortened until the correction falls (Deuflhard's monotonicity test), then lengthened again.
+  bool damped = false;
+  double damping = 1.0;
+  Vector18d a_from = a, da_from = Vector18d::Zero();  // the iterate the step starts from and its correction
   for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
     Advance(s0, a, &trial_);
     // Contact detection at the first iteration; the later ones keep the segments found (smooth residual).
@@ -228,33 +234,59 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
     }
     if (!r.allFinite()) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
     newton_.Solve(r, &da);
-    a -= da;
     ++total_iterations_;
-    if (!a.allFinite()) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
+    if (!da.allFinite()) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
     const double correction = da.cwiseAbs().maxCoeff();
-    const double allowed = options_.tolerance * (1.0 + a.cwiseAbs().maxCoeff());
-    const double rate = iteration > 1 && last_correction > 0.0 ? correction / last_correction : 0.0;
-    last_correction = correction;
-    const bool converged =
-        correction <= allowed || (iteration > 1 && rate < 1.0 && rate / (1.0 - rate) * correction <= allowed);
-    if (converged) {
-      Advance(s0, a, &trial_);
-      last_iterations_ = iteration;
-      if (!trial_.q.allFinite() || !trial_.u.allFinite()) {
-        return Status::Failure("non-finite state (NaN/Inf)" + AtTime(trial_.time_s));
+    const double allowed = options_.tolerance * (1.0 + (a - da).cwiseAbs().maxCoeff());
+    if (damped) {
+      if (correction > (1.0 - 0.5 * damping) * last_correction && damping > kMinDamping) {
+        damping *= 0.5;  // no decrease: a shorter step from the same iterate
+        a = a_from - damping * da_from;
+        continue;
       }
-      if (trial_.u.cwiseAbs().maxCoeff() > options_.max_speed) {
-        return Status::Failure("diverged: a velocity exceeds " + DescribeValue(options_.max_speed) + AtTime(trial_.time_s));
+      a_from = a;
+      da_from = da;
+      last_correction = correction;
+      if (correction <= allowed) {
+        a -= da;
+        return Accept(s0, a, iteration, state);
       }
-      trial_.q.segment<3>(3) = RollPitchYaw(trial_.rotation);
-      previous_a_ = s0.a;
-      have_previous_a_ = true;
-      *state = trial_;
-      return Status::Ok();
+      if (damping < 1.0 && refreshes < kMaxRefreshesPerStep) {
+        // The matrix's slope is far from the residual's here: rebuild it at this iterate and iterate on.
+        ++refreshes;
+        damped = false;
+        last_correction = 0.0;
+        if (!UpdateNewtonMatrix(s0, a)) return Status::Failure("Newton matrix is singular" + AtTime(trial_.time_s));
+        continue;
+      }
+      damping = std::min(1.0, 2.0 * damping);
+      a = a_from - damping * da_from;
+      continue;
     }
-    const bool slow = rate > options_.refresh_rate || iteration >= options_.refresh_after_iterations;
-    if (slow && !refreshed) {  // rebuilt with this step's contact segments
-      refreshed = true;
+    const Vector18d a_evaluated = a;
+    a -= da;
+    // The contraction rate is measured from the second iteration after the last rebuild on; the first
+    // passes only when its own correction is within the tolerance (a rate carried over from earlier steps
+    // underestimates the error where a wheel crosses a kink of the friction curve).
+    const bool measured = iteration > 1 && last_correction > 0.0;
+    const double rate = measured ? correction / last_correction : 1.0;
+    const double previous_correction = last_correction;
+    last_correction = correction;
+    const bool converged = correction <= allowed || (rate < 1.0 && rate / (1.0 - rate) * correction <= allowed);
+    if (converged) return Accept(s0, a, iteration, state);
+    if (refreshes > 0 && measured && rate > options_.refresh_rate) {
+      // Back to the iterate before this one, half its step.
+      damped = true;
+      damping = 0.5;
+      last_correction = previous_correction;
+      a = a_from - damping * da_from;
+      continue;
+    }
+    a_from = a_evaluated;
+    da_from = da;
+    const bool slow = (measured && rate > options_.refresh_rate) || iteration >= options_.refresh_after_iterations;
+    if (slow && refreshes == 0) {  // rebuilt with this step's contact segments
+      ++refreshes;
       last_correction = 0.0;
       if (!UpdateNewtonMatrix(s0, a)) return Status::Failure("Newton matrix is singular" + AtTime(trial_.time_s));
     }
@@ -262,6 +294,22 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
   last_iterations_ = options_.max_iterations;
   return Status::Failure("Newton iterations did not converge in " + DescribeValue(options_.max_iterations) +
                          " iterations" + AtTime(s0.time_s + options_.time_step_s));
+}
+
+Status NewmarkIntegrator::Accept(const VehicleState& s0, const Vector18d& a, int iterations, VehicleState* state) {
+  Advance(s0, a, &trial_);
+  last_iterations_ = iterations;
+  if (!trial_.q.allFinite() || !trial_.u.allFinite()) {
+    return Status::Failure("non-finite state (NaN/Inf)" + AtTime(trial_.time_s));
+  }
+  if (trial_.u.cwiseAbs().maxCoeff() > options_.max_speed) {
+    return Status::Failure("diverged: a velocity exceeds " + DescribeValue(options_.max_speed) + AtTime(trial_.time_s));
+  }
+  trial_.q.segment<3>(3) = RollPitchYaw(trial_.rotation);
+  previous_a_ = s0.a;
+  have_previous_a_ = true;
+  *state = trial_;
+  return Status::Ok();
 }
 
 }  // namespace tsa

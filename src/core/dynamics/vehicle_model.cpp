@@ -55,6 +55,23 @@ inline void SinCos(double x, double* s, double* c) {
   *c = 1.0 - x2 * 0.5 * pc;
 }
 
+// atan2(y, x) for x > 0. Slip angles are mostly small: below |y/x| = 0.1 the series of atan to t^17 is exact
+// to rounding (next term below 1e-19 of the result) and costs a fraction of the library call.
+inline double AtanOfRatio(double y, double x) {
+  const double t = y / x;
+  if (!(std::abs(t) < 0.1)) return std::atan2(y, x);
+  const double t2 = t * t;
+  double p = 1.0 / 17.0;
+  p = 1.0 / 15.0 - t2 * p;
+  p = 1.0 / 13.0 - t2 * p;
+  p = 1.0 / 11.0 - t2 * p;
+  p = 1.0 / 9.0 - t2 * p;
+  p = 1.0 / 7.0 - t2 * p;
+  p = 1.0 / 5.0 - t2 * p;
+  p = 1.0 / 3.0 - t2 * p;
+  return t - t * t2 * p;
+}
+
 // out = Ry I Ry^T for a symmetric I, Ry the rotation about y by the angle of cosine c and sine s.
 void RotateInertiaY(double c, double s, const Matrix3d& in, Matrix3d* out) {
   const double xx = in(0, 0), yy = in(1, 1), zz = in(2, 2), xy = in(0, 1), xz = in(0, 2), yz = in(1, 2);
@@ -133,8 +150,8 @@ inline double SegmentDistance2(const TrackGround& g, const double* z, int k, dou
 // a segment is projected on only when the distance to its bounding box is within that bound. The candidates
 // are visited in the same order and kept on the same strict comparison, so the segment chosen is the
 // window scan's whenever the least distance is below cap2; otherwise the result is >= cap2 as well.
-double NearestProfilePointPruned(const TrackGround& g, const double* z, double cx, double cz, double reach,
-                                 double cap2, double* px, double* pz, int* segment) {
+double NearestProfilePointPruned(const TrackGround& g, const double* z, const double* block_top, double cx,
+                                 double cz, double reach, double cap2, double* px, double* pz, int* segment) {
   const double inv_dx = 1.0 / g.dx_m;
   // Integer floor and ceiling by truncation (same values as std::floor/ceil here: the clamps absorb the
   // negative side), without the library calls.
@@ -151,23 +168,50 @@ double NearestProfilePointPruned(const TrackGround& g, const double* z, double c
   const double bound = std::min(SegmentDistance2(g, z, kc, cx, cz, &qx, &qz), cap2) + 1e-12;
   const double dx = g.dx_m, half_dx = 0.5 * dx;
   const double mid0 = g.x_start_m + half_dx - cx;  // segment 0's middle from the centre in x
-  for (int k = k0; k < k1; ++k) {
-    // Lower bound of the distance to segment k: horizontal gap to its x range, vertical gap above its top.
-    const double hx = std::max(0.0, std::abs(mid0 + k * dx) - half_dx);
-    const double hz = std::max(0.0, cz - std::max(z[k], z[k + 1]));
-    if (hx * hx + hz * hz > bound) continue;
-    const double d2 = SegmentDistance2(g, z, k, cx, cz, &qx, &qz);
-    if (d2 < best) {
-      best = d2;
-      *px = qx;
-      *pz = qz;
-      *segment = k;
+  // Segments [k_begin, k_end) in order, each projected on unless the distance to its bounding box exceeds the bound.
+  auto scan = [&](int k_begin, int k_end) {
+    for (int k = k_begin; k < k_end; ++k) {
+      // Lower bound of the distance to segment k: horizontal gap to its x range, vertical gap above its top.
+      const double hx = std::max(0.0, std::abs(mid0 + k * dx) - half_dx);
+      const double hz = std::max(0.0, cz - std::max(z[k], z[k + 1]));
+      if (hx * hx + hz * hz > bound) continue;
+      const double d2 = SegmentDistance2(g, z, k, cx, cz, &qx, &qz);
+      if (d2 < best) {
+        best = d2;
+        *px = qx;
+        *pz = qz;
+        *segment = k;
+      }
     }
+  };
+  if (block_top == nullptr) {
+    scan(k0, k1);
+    return best;
+  }
+  // The same test on whole blocks first: a block whose box is beyond the bound holds no segment within it.
+  const double block_dx = kGroundBlockSegments * dx, half_block = 0.5 * block_dx;
+  const double block_mid0 = g.x_start_m + half_block - cx;
+  for (int b = k0 / kGroundBlockSegments; b * kGroundBlockSegments < k1; ++b) {
+    const double hx = std::max(0.0, std::abs(block_mid0 + b * block_dx) - half_block);
+    const double hz = std::max(0.0, cz - block_top[b]);
+    if (hx * hx + hz * hz > bound) continue;
+    scan(std::max(k0, b * kGroundBlockSegments), std::min(k1, (b + 1) * kGroundBlockSegments));
   }
   return best;
 }
 
 }  // namespace
+
+void ComputeGroundBlockTops(const double* z, int count, std::vector<double>* tops) {
+  tops->resize(count >= 2 ? GroundBlockCount(count) : 0);
+  for (std::size_t b = 0; b < tops->size(); ++b) {
+    const int first = static_cast<int>(b) * kGroundBlockSegments;
+    const int last = std::min(first + kGroundBlockSegments, count - 1);
+    double top = z[first];
+    for (int k = first + 1; k <= last; ++k) top = std::max(top, z[k]);
+    (*tops)[b] = top;
+  }
+}
 
 Matrix3d ChassisRotation(double roll_rad, double pitch_rad, double yaw_rad) {
   const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
@@ -706,7 +750,8 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
       d2 = SegmentDistance2(ground, z, fixed, cx, cz, &px, &pz);
       segment = fixed;
     } else {
-      d2 = NearestProfilePointPruned(ground, z, cx, cz, radius, radius2, &px, &pz, &segment);
+      const double* block_top = IsLeftWheel(i) ? ground.block_top_left_m : ground.block_top_right_m;
+      d2 = NearestProfilePointPruned(ground, z, block_top, cx, cz, radius, radius2, &px, &pz, &segment);
     }
     WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
     if (contact != nullptr) contact->segment = d2 < radius2 ? segment : -1;
@@ -740,7 +785,7 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const double spin = w.y() + u[ArmDof(i)] + u[WheelDof(i)];
     const double slip = SlipRatio(spin * radius, vx, eps);
     const double f_long = DadsLongitudinalFriction(slip, params_.tyre_friction) * fn;
-    const double alpha = std::atan2(vy, std::max(std::abs(vx), eps));
+    const double alpha = AtanOfRatio(vy, std::max(std::abs(vx), eps));
     const double f_lat = -DadsLateralForce(alpha, fn, params_.tyre_cornering_stiffness_nprad, params_.tyre_friction);
 
     const Vector3d f_c = fn * n + f_long * heading + f_lat * lateral;

@@ -51,10 +51,13 @@ struct SpeedDecisionOptions {
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
   /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
   /// is at least feature_height_m high and stands out of the road's own roughness: at least
-  /// feature_sigma_factor times the height standard deviation the assessed S(Omega0) gives at
-  /// wavelengths up to a wheel diameter (random F roads hold many 5 cm bumps of their own).
+  /// feature_sigma_factor times the height standard deviation sigma the assessed S(Omega0) gives at
+  /// wavelengths up to a wheel diameter. Random roads hold steps of their own, which the database has
+  /// seen: on 30 m previews of the paper's PSD the largest detector reading is 5.3 sigma in the median,
+  /// 7.5 sigma at the 99th percentile (8.0 on 60 m), whatever the class (README, Speed decision); the
+  /// default flags about 1 % of random previews.
   double feature_height_m = 0.1;       ///< [m], > 0
-  double feature_sigma_factor = 5.0;   ///< >= 0
+  double feature_sigma_factor = 8.0;   ///< >= 0
   double min_valid_fraction = 0.98;    ///< preview or window with less known data gets the unknown-terrain speed, in (0, 1]
   double unknown_terrain_speed_mps = 1.0;  ///< speed on previews or windows with unknown stretches [m/s], >= 0
   double a_brake_mps2 = 2.0;           ///< braking deceleration of the envelope [m/s^2], > 0
@@ -126,10 +129,13 @@ class SpeedDecider {
   /// Assess, then every mode.
   SpeedDecisions Decide(const TrackProfiles& preview);
 
+  /// Height from which a step, bump or pothole of an assessed road is discrete (see
+  /// SpeedDecisionOptions::feature_sigma_factor) [m].
+  double DiscreteFeatureHeightM(const RoadAssessment& road) const;
+
  private:
   AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps);
   double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0);
-  double DiscreteFeatureHeight(const RoadAssessment& road) const;
   double PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const;
   SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps) const;
 

@@ -22,11 +22,12 @@ struct NewmarkOptions {
   double beta = 0.25;            ///< Newmark beta, in (0, 0.5]
   double gamma = 0.5;            ///< Newmark gamma, in [0.5, 1]
   double time_step_s = 1e-3;     ///< dt [s] > 0
-  int max_iterations = 30;       ///< Newton iterations per step before the run fails, >= 1
+  int max_iterations = 50;       ///< Newton iterations per step (the damped phase included) before the run fails, >= 1
   /// A step has converged when the estimated remaining error of every acceleration, from the last
-  /// correction and the observed contraction rate theta (theta / (1 - theta) * |correction|), is at most
-  /// tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
-  double tolerance = 1e-5;
+  /// correction and the observed contraction rate theta (theta / (1 - theta) * |correction|), is at most tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
+  /// The default keeps the Newton error of a_max well below the time-discretization error at dt = 1 ms
+  /// (README, Vehicle dynamics: tolerance study).
+  double tolerance = 1e-3;
   /// Rebuild the Newton matrix when the contraction rate of the iterations exceeds this, in (0, 1).
   double refresh_rate = 0.3;
   /// Rebuild it also when a step needs more than this many iterations, >= 1.
@@ -99,6 +100,10 @@ class NewmarkIntegrator {
   void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
                 bool fixed) const;
   bool UpdateNewtonMatrix(const VehicleState& from, const Vector18d& a);
+  // Takes the converged accelerations `a`: the new state into *state after the divergence checks.
+  Status Accept(const VehicleState& from, const Vector18d& a, int iterations, VehicleState* state);
+  static constexpr double kMinDamping = 1.0 / 1024.0;  // shortest damped Newton step
+  static constexpr int kMaxRefreshesPerStep = 4;        // Newton-matrix rebuilds within one step
 
   const VehicleModel& model_;
   NewmarkOptions options_;

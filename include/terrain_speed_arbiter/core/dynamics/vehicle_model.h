@@ -96,7 +96,19 @@ struct TrackGround {
   const double* z_left_m = nullptr;   ///< dim count: left track heights [m], finite
   const double* z_right_m = nullptr;  ///< dim count: right track heights [m], finite
   int count = 0;                  ///< number of samples >= 2
+  /// Optional, for a faster contact search: the highest sample of each block of kGroundBlockSegments
+  /// segments, block b covering samples [b kGroundBlockSegments, (b + 1) kGroundBlockSegments] (clamped to
+  /// the last sample); dim GroundBlockCount(count). nullptr: every segment in reach is examined.
+  const double* block_top_left_m = nullptr;
+  const double* block_top_right_m = nullptr;
 };
+
+/// Segments per block of TrackGround's block tops.
+constexpr int kGroundBlockSegments = 4;
+/// Number of blocks of a ground with `count` samples.
+inline int GroundBlockCount(int count) { return (count - 1 + kGroundBlockSegments - 1) / kGroundBlockSegments; }
+/// Fills `tops` (resized to GroundBlockCount(count)) with the block tops of heights z[0..count).
+void ComputeGroundBlockTops(const double* z, int count, std::vector<double>* tops);
 
 /// Tyre state of one wheel at one instant.
 struct WheelContact {
