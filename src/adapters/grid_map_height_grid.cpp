@@ -1,5 +1,6 @@
 #include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,13 @@ HeightGridResult Fail(const std::string& why) {
 bool GridMapOptions::IsValid(std::string* why) const {
   if (layer.empty()) return Invalid(why, "layer must name a layer, got an empty string");
   if (max_cells == 0) return Invalid(why, "max_cells must be >= 1");
+  if (std::isnan(region_min_x_m) || std::isnan(region_max_x_m) || std::isnan(region_min_y_m) ||
+      std::isnan(region_max_y_m) || !(region_min_x_m <= region_max_x_m) || !(region_min_y_m <= region_max_y_m)) {
+    return Invalid(why, "the region must have min <= max on both axes, got x " + DescribeValue(region_min_x_m) + " .. " +
+                            DescribeValue(region_max_x_m) + ", y " + DescribeValue(region_min_y_m) + " .. " +
+                            DescribeValue(region_max_y_m) + " m");
+  }
+  if (region_border_cells < 0) return Invalid(why, "region_border_cells must be >= 0, got " + std::to_string(region_border_cells));
   return true;
 }
 
@@ -97,26 +105,50 @@ HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const Gr
 
   HeightGridResult result;
   const double r = info.resolution;
-  result.grid = HeightGrid(NormalizeFrameId(info.header.frame_id), info.pose.position.x - 0.5 * rows * r,
-                           info.pose.position.y - 0.5 * cols * r, r, static_cast<int>(rows), static_cast<int>(cols),
-                           options.max_cells);
+  const double origin_x = info.pose.position.x - 0.5 * rows * r;
+  const double origin_y = info.pose.position.y - 0.5 * cols * r;
+  // Grid cells ix in [ix0, ix1], iy in [iy0, iy1] overlap the region (computed in double: the region
+  // may be infinite or far away).
+  const double border = options.region_border_cells;
+  const double ix0 = std::max(0.0, std::floor((options.region_min_x_m - origin_x) / r) - border);
+  const double ix1 = std::min(rows_d - 1.0, std::floor((options.region_max_x_m - origin_x) / r) + border);
+  const double iy0 = std::max(0.0, std::floor((options.region_min_y_m - origin_y) / r) - border);
+  const double iy1 = std::min(cols_d - 1.0, std::floor((options.region_max_y_m - origin_y) / r) + border);
+  const bool whole_map = ix0 == 0.0 && iy0 == 0.0 && ix1 == rows_d - 1.0 && iy1 == cols_d - 1.0;
+  if (!(ix0 <= ix1 && iy0 <= iy1)) {
+    result.outside_region = true;
+    result.status = Status::Failure("GridMap: the region x " + DescribeValue(options.region_min_x_m) + " .. " +
+                                    DescribeValue(options.region_max_x_m) + ", y " + DescribeValue(options.region_min_y_m) +
+                                    " .. " + DescribeValue(options.region_max_y_m) + " m lies outside the map (x " +
+                                    DescribeValue(origin_x) + " .. " + DescribeValue(origin_x + rows * r) + ", y " +
+                                    DescribeValue(origin_y) + " .. " + DescribeValue(origin_y + cols * r) + " m)");
+    return result;
+  }
+  const int x_begin = static_cast<int>(ix0), x_end = static_cast<int>(ix1) + 1;
+  const int y_begin = static_cast<int>(iy0), y_end = static_cast<int>(iy1) + 1;
+  result.grid = HeightGrid(NormalizeFrameId(info.header.frame_id), origin_x + x_begin * r, origin_y + y_begin * r, r,
+                           x_end - x_begin, y_end - y_begin, options.max_cells);
+  // Grid cell (ix, iy) is unwrapped cell (row, c) = (rows - 1 - ix, cols - 1 - iy) (rows grow toward
+  // -x, columns toward -y), stored at buffer (row + outer, c + inner) mod (rows, cols).
   const std::uint64_t outer = map.outer_start_index;
   const std::uint64_t inner = map.inner_start_index;
-  for (std::uint64_t c_buffer = 0; c_buffer < cols; ++c_buffer) {
-    // Unwrapped column c lies at y index cols - 1 - c (columns grow toward -y).
-    const std::uint64_t c = (c_buffer + cols - inner) % cols;
-    const int iy = static_cast<int>(cols - 1 - c);
-    const float* column = array.data.data() + c_buffer * rows;
-    for (std::uint64_t r_buffer = 0; r_buffer < rows; ++r_buffer) {
-      const std::uint64_t row = (r_buffer + rows - outer) % rows;
-      const float value = column[r_buffer];
+  for (int iy = y_begin; iy < y_end; ++iy) {
+    const std::uint64_t c = cols - 1 - static_cast<std::uint64_t>(iy);
+    const float* column = array.data.data() + ((c + inner) % cols) * rows;
+    for (int ix = x_begin; ix < x_end; ++ix) {
+      const std::uint64_t row = rows - 1 - static_cast<std::uint64_t>(ix);
+      const float value = column[(row + outer) % rows];
       if (std::isfinite(value)) {
-        result.grid.set_height(static_cast<int>(rows - 1 - row), iy, value);
+        result.grid.set_height(ix - x_begin, iy - y_begin, value);
         ++result.used;
       } else {
         ++result.skipped;
       }
     }
+  }
+  if (!whole_map) {
+    result.status = Status::Ok();
+    return result;
   }
   if (result.used == 0) {
     result.status = Status::Failure("GridMap: layer '" + options.layer + "' has no finite cell");

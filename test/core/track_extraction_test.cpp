@@ -339,5 +339,69 @@ TEST(ParsePathCsv, ReadsPointsAndRejectsMalformedLines) {
   EXPECT_FALSE(ReadPathCsv("/nonexistent/path.csv").status.ok);
 }
 
+TEST(TrackCorridorBounds, StraightPathGivesThePreviewWidenedByHalfTheTrack) {
+  const std::vector<Eigen::Vector2d> path = {{0.0, 2.0}, {40.0, 2.0}, {100.0, 2.0}};
+  TrackExtractionOptions options;
+  options.preview_length_m = 30.0;
+  options.track_width_m = 1.6;
+  const Eigen::Vector2d vehicle(20.0, 2.7);
+  const TrackCorridorResult corridor = TrackCorridorBounds(path, options, &vehicle);
+  ASSERT_TRUE(corridor.status.ok) << corridor.status.reason;
+  EXPECT_DOUBLE_EQ(corridor.bounds.min_x_m, 19.2);
+  EXPECT_DOUBLE_EQ(corridor.bounds.max_x_m, 50.8);
+  EXPECT_DOUBLE_EQ(corridor.bounds.min_y_m, 1.2);
+  EXPECT_DOUBLE_EQ(corridor.bounds.max_y_m, 2.8);
+  // Near the path's end the preview is cut there; footprints widen the box by their half diagonal.
+  options.sampling = TrackSampling::kFootprintMax;
+  const Eigen::Vector2d late(90.0, 0.0);
+  const TrackCorridorResult end = TrackCorridorBounds(path, options, &late);
+  ASSERT_TRUE(end.status.ok) << end.status.reason;
+  const double margin = 0.8 + std::hypot(options.footprint_half_length_m, options.footprint_half_width_m);
+  EXPECT_DOUBLE_EQ(end.bounds.min_x_m, 90.0 - margin);
+  EXPECT_DOUBLE_EQ(end.bounds.max_x_m, 100.0 + margin);
+}
+
+TEST(TrackCorridorBounds, HoldsEveryTrackPointOfACurvedPath) {
+  std::vector<Eigen::Vector2d> path;
+  for (int i = 0; i <= 80; ++i) {
+    const double a = 0.05 * i;
+    path.emplace_back(12.0 * std::sin(a), 12.0 * (1.0 - std::cos(a)));  // a circle of radius 12 m, 4 rad
+  }
+  const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  TrackExtractionOptions options;
+  options.preview_length_m = 20.0;
+  for (const Eigen::Vector2d& vehicle : {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(9.0, 4.0), Eigen::Vector2d(-5.0, 20.0)}) {
+    const TrackCorridorResult corridor = TrackCorridorBounds(path, options, &vehicle);
+    ASSERT_TRUE(corridor.status.ok) << corridor.status.reason;
+    const TrackExtractionResult tracks = ExtractTrackProfiles(grid, path, options, &vehicle);
+    ASSERT_FALSE(tracks.left_xy_m.empty());
+    for (const auto* points : {&tracks.left_xy_m, &tracks.right_xy_m}) {
+      for (const Eigen::Vector2d& p : *points) {
+        EXPECT_GE(p.x(), corridor.bounds.min_x_m - 1e-9);
+        EXPECT_LE(p.x(), corridor.bounds.max_x_m + 1e-9);
+        EXPECT_GE(p.y(), corridor.bounds.min_y_m - 1e-9);
+        EXPECT_LE(p.y(), corridor.bounds.max_y_m + 1e-9);
+      }
+    }
+    // A box much smaller than the whole circle: only the preview is in it.
+    EXPECT_LT((corridor.bounds.max_x_m - corridor.bounds.min_x_m) * (corridor.bounds.max_y_m - corridor.bounds.min_y_m),
+              0.75 * 26.0 * 26.0);
+  }
+}
+
+TEST(TrackCorridorBounds, BadPathsFailWithTheExtractionsReason) {
+  TrackExtractionOptions options;
+  EXPECT_FALSE(TrackCorridorBounds({}, options).status.ok);
+  const TrackCorridorResult single = TrackCorridorBounds({{1.0, 1.0}, {1.0, 1.0}}, options);
+  EXPECT_FALSE(single.status.ok);
+  EXPECT_NE(single.status.reason.find("all at one point"), std::string::npos) << single.status.reason;
+  const TrackCorridorResult nan = TrackCorridorBounds({{0.0, 0.0}, {std::nan(""), 1.0}}, options);
+  EXPECT_NE(nan.status.reason.find("path point 1 is not finite"), std::string::npos) << nan.status.reason;
+  const Eigen::Vector2d lost(std::nan(""), 0.0);
+  EXPECT_FALSE(TrackCorridorBounds({{0.0, 0.0}, {1.0, 0.0}}, options, &lost).status.ok);
+  options.preview_length_m = -1.0;
+  EXPECT_THROW(TrackCorridorBounds({{0.0, 0.0}, {1.0, 0.0}}, options), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace tsa

@@ -5,11 +5,14 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include <std_msgs/MultiArrayDimension.h>
+
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 
 namespace tsa {
 namespace {
@@ -154,6 +157,147 @@ TEST(GridMapToHeightGrid, RejectsMalformedMapsWithAReason) {
     EXPECT_FALSE(result.status.ok) << c.name;
     EXPECT_NE(result.status.reason.find(c.reason_part), std::string::npos)
         << c.name << ": expected '" << c.reason_part << "' in: " << result.status.reason;
+  }
+}
+
+// A rough surface with known and unknown patches, so that a cell in the wrong place shows.
+const Surface kRough = [](double x, double y) {
+  if (x > 3.0 && x < 3.4 && y > -1.0) return std::numeric_limits<double>::quiet_NaN();
+  return 0.05 * std::sin(7.0 * x) * std::cos(5.0 * y) + 0.01 * x;
+};
+
+TEST(GridMapToHeightGrid, RegionHoldsTheSameCellsAsTheWholeMap) {
+  for (const auto& start : std::vector<std::pair<int, int>>{{0, 0}, {17, 0}, {0, 29}, {41, 33}}) {
+    const auto map = MakeGridMap(60, 45, 0.1, 4.0, -2.0, start.first, start.second, kRough);
+    const HeightGridResult whole = GridMapToHeightGrid(map, GridMapOptions{});
+    ASSERT_TRUE(whole.status.ok) << whole.status.reason;
+    GridMapOptions options;
+    options.region_min_x_m = 2.73;
+    options.region_max_x_m = 4.41;
+    options.region_min_y_m = -4.65;  // 0.4 m beyond the map's -y edge (-4.25 m): clipped to it
+    options.region_max_y_m = -1.07;
+    options.region_border_cells = 2;
+    const HeightGridResult part = GridMapToHeightGrid(map, options);
+    ASSERT_TRUE(part.status.ok) << part.status.reason;
+    const HeightGrid& g = part.grid;
+    // x: cells from floor((2.73 - 1.0) / 0.1) - 2 = 15 to floor((4.41 - 1.0) / 0.1) + 2 = 36; y from 0
+    // to floor((-1.07 + 4.25) / 0.1) + 2 = 33.
+    EXPECT_NEAR(g.origin_x_m(), whole.grid.origin_x_m() + 15 * 0.1, 1e-9);
+    EXPECT_NEAR(g.origin_y_m(), whole.grid.origin_y_m(), 1e-9);
+    EXPECT_EQ(g.size_x(), 36 - 15 + 1);
+    EXPECT_EQ(g.size_y(), 34);
+    EXPECT_EQ(g.frame_id(), "map");
+    EXPECT_EQ(part.used + part.skipped, g.cell_count());
+    EXPECT_GT(part.skipped, 0u);
+    for (int iy = 0; iy < g.size_y(); ++iy) {
+      for (int ix = 0; ix < g.size_x(); ++ix) {
+        const float expected = whole.grid.height(ix + 15, iy);
+        if (std::isnan(expected)) {
+          EXPECT_TRUE(std::isnan(g.height(ix, iy))) << ix << ", " << iy;
+        } else {
+          EXPECT_EQ(g.height(ix, iy), expected) << ix << ", " << iy;
+        }
+      }
+    }
+  }
+}
+
+TEST(GridMapToHeightGrid, RegionOutsideTheMapAndInvalidRegions) {
+  const auto map = MakeGridMap(20, 13, 0.1, 4.0, -2.0, 3, 5, kSlope);
+  GridMapOptions options;
+  options.region_min_x_m = 10.0;  // the map spans x 3 .. 5
+  options.region_max_x_m = 12.0;
+  const HeightGridResult outside = GridMapToHeightGrid(map, options);
+  EXPECT_FALSE(outside.status.ok);
+  EXPECT_TRUE(outside.outside_region);
+  EXPECT_NE(outside.status.reason.find("lies outside the map"), std::string::npos) << outside.status.reason;
+  // A malformed map is reported as malformed, not as outside the region.
+  auto bad = map;
+  bad.data[1].data.resize(7);
+  const HeightGridResult malformed = GridMapToHeightGrid(bad, options);
+  EXPECT_FALSE(malformed.status.ok);
+  EXPECT_FALSE(malformed.outside_region);
+  // A region over unknown cells only is a grid of unknown cells (the rest of the map may be known).
+  const auto holes = MakeGridMap(60, 45, 0.1, 4.0, -2.0, 0, 0, kRough);
+  GridMapOptions unknown;
+  unknown.region_min_x_m = unknown.region_max_x_m = 3.2;
+  unknown.region_min_y_m = unknown.region_max_y_m = 0.0;
+  unknown.region_border_cells = 0;
+  const HeightGridResult empty = GridMapToHeightGrid(holes, unknown);
+  ASSERT_TRUE(empty.status.ok) << empty.status.reason;
+  EXPECT_EQ(empty.grid.cell_count(), 1u);
+  EXPECT_EQ(empty.used, 0u);
+  GridMapOptions reversed;
+  reversed.region_min_x_m = 1.0;
+  reversed.region_max_x_m = 0.0;
+  EXPECT_THROW(GridMapToHeightGrid(map, reversed), std::invalid_argument);
+  GridMapOptions nan;
+  nan.region_min_y_m = std::nan("");
+  EXPECT_THROW(GridMapToHeightGrid(map, nan), std::invalid_argument);
+  GridMapOptions border;
+  border.region_border_cells = -1;
+  EXPECT_THROW(GridMapToHeightGrid(map, border), std::invalid_argument);
+}
+
+// The node converts only the preview corridor (TrackCorridorBounds): the tracks must be exactly those
+// of the whole map (to rounding), for curved paths, vehicles anywhere along them and both sampling modes.
+TEST(GridMapToHeightGrid, CorridorGivesTheTracksOfTheWholeMap) {
+  const auto map = MakeGridMap(600, 500, 0.1, 0.0, 0.0, 123, 77, [](double x, double y) {
+    if (std::hypot(x - 2.0, y - 1.0) < 0.3) return std::numeric_limits<double>::quiet_NaN();
+    return 0.04 * std::sin(3.1 * x + 1.7 * y) + 0.02 * std::cos(11.0 * x) + 0.001 * x * y;
+  });
+  const HeightGridResult whole = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_TRUE(whole.status.ok) << whole.status.reason;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 12; ++trial) {
+    // An arc of random radius and direction from near the centre of the 60 m x 50 m map, poses every
+    // 0.4 m, some of them repeated; the vehicle within 16 m of its start, so inside the map.
+    std::vector<Eigen::Vector2d> path;
+    const double radius = 8.0 + 30.0 * unit(rng);
+    const double heading0 = 6.283 * unit(rng);
+    Eigen::Vector2d p(-3.0 + 6.0 * unit(rng), -3.0 + 6.0 * unit(rng));
+    for (int i = 0; i < 60; ++i) {
+      const double heading = heading0 + 0.4 * i / radius;
+      p += 0.4 * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+      path.push_back(p);
+      if (i % 9 == 4) path.push_back(p);
+    }
+    TrackExtractionOptions options;
+    options.preview_length_m = 5.0 + 20.0 * unit(rng);
+    options.track_width_m = 1.0 + unit(rng);
+    options.sampling = trial % 2 == 0 ? TrackSampling::kBilinear : TrackSampling::kFootprintMax;
+    const Eigen::Vector2d vehicle = path[static_cast<std::size_t>(unit(rng) * 40.0)] + Eigen::Vector2d(0.3, -0.2);
+    const TrackCorridorResult corridor = TrackCorridorBounds(path, options, &vehicle);
+    ASSERT_TRUE(corridor.status.ok) << corridor.status.reason;
+    GridMapOptions region;
+    region.region_min_x_m = corridor.bounds.min_x_m;
+    region.region_max_x_m = corridor.bounds.max_x_m;
+    region.region_min_y_m = corridor.bounds.min_y_m;
+    region.region_max_y_m = corridor.bounds.max_y_m;
+    const HeightGridResult part = GridMapToHeightGrid(map, region);
+    ASSERT_TRUE(part.status.ok) << part.status.reason;
+    EXPECT_LT(part.grid.cell_count(), whole.grid.cell_count() / 2) << "trial " << trial;
+    const TrackExtractionResult a = ExtractTrackProfiles(whole.grid, path, options, &vehicle);
+    const TrackExtractionResult b = ExtractTrackProfiles(part.grid, path, options, &vehicle);
+    ASSERT_EQ(a.status.ok, b.status.ok) << a.status.reason << " / " << b.status.reason;
+    ASSERT_EQ(a.profiles.size(), b.profiles.size());
+    EXPECT_EQ(a.profiles.s_start_m, b.profiles.s_start_m);
+    EXPECT_EQ(a.valid_fraction, b.valid_fraction);
+    std::size_t known = 0;
+    for (std::size_t i = 0; i < a.profiles.size(); ++i) {
+      for (const auto* z : {&a.profiles.z_left_m, &a.profiles.z_right_m}) {
+        const auto& other = z == &a.profiles.z_left_m ? b.profiles.z_left_m : b.profiles.z_right_m;
+        if (std::isnan((*z)[i])) {
+          EXPECT_TRUE(std::isnan(other[i])) << "trial " << trial << " sample " << i;
+        } else {
+          ++known;
+          // Equal up to rounding: the bilinear weights are computed from a different grid origin.
+          EXPECT_NEAR((*z)[i], other[i], 1e-9) << "trial " << trial << " sample " << i;
+        }
+      }
+    }
+    EXPECT_GT(known, a.profiles.size()) << "trial " << trial << ": the path should cross known terrain";
   }
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include <grid_map_msgs/GridMap.h>
@@ -22,13 +23,25 @@ namespace tsa {
 struct GridMapOptions {
   std::string layer = "elevation";                  ///< layer holding the heights [m], non-empty
   std::size_t max_cells = kDefaultAdapterMaxCells;  ///< refuse larger maps, >= 1
+  /// Region of interest in the map frame [m] (min <= max, or infinite for the whole map): only the
+  /// cells overlapping it, plus region_border_cells around them, are converted. The node passes the
+  /// preview corridor (TrackCorridorBounds) so a 200 m map costs what its 30 m preview needs.
+  double region_min_x_m = -std::numeric_limits<double>::infinity();
+  double region_max_x_m = std::numeric_limits<double>::infinity();
+  double region_min_y_m = -std::numeric_limits<double>::infinity();
+  double region_max_y_m = std::numeric_limits<double>::infinity();
+  int region_border_cells = 2;  ///< cells added around the region (bilinear neighbours), >= 0
 
   bool IsValid(std::string* why) const;
 };
 
 /// Converts one layer of a GridMap message. Throws std::invalid_argument on invalid options only;
 /// row-major data, layer/data count mismatch, size mismatch and out-of-range start indices are failed
-/// statuses with the reason. `used` counts the finite cells, `skipped` the others.
+/// statuses with the reason. `used` counts the finite cells, `skipped` the others (of the region).
+/// The whole message is validated whatever the region. With a region, the grid covers the cells of the
+/// map inside it (same cell boundaries and heights as the whole conversion); a region that misses the
+/// map is a failure with `outside_region` set, and a region of unknown cells only is not a failure
+/// (the rest of the map may be known: the track extraction reports the unknown preview).
 HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const GridMapOptions& options);
 
 }  // namespace tsa

@@ -18,6 +18,7 @@ struct HeightGridResult {
   HeightGrid grid;     ///< valid only when status.ok; frame id without a leading '/'
   std::size_t used = 0;     ///< inputs that went into the grid: points, cells or occupied voxels
   std::size_t skipped = 0;  ///< inputs left out: non-finite points/cells, voxels outside the z band
+  bool outside_region = false;  ///< failed because the requested region of interest misses the map
 };
 
 }  // namespace tsa

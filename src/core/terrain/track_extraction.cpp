@@ -42,6 +42,20 @@ class Polyline {
     const std::size_t i = SegmentAt(std::clamp(s, 0.0, length_m()));
     return (points_[i + 1] - points_[i]).normalized();
   }
+  // Box of the polyline between arc lengths s0 <= s1: the two end points and the vertices between them.
+  Bounds2d BoxBetween(double s0, double s1) const {
+    const Eigen::Vector2d a = PointAt(s0);
+    const Eigen::Vector2d b = PointAt(s1);
+    Bounds2d box{std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.y(), b.y())};
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (s_m_[i] <= s0 || s_m_[i] >= s1) continue;
+      box.min_x_m = std::min(box.min_x_m, points_[i].x());
+      box.max_x_m = std::max(box.max_x_m, points_[i].x());
+      box.min_y_m = std::min(box.min_y_m, points_[i].y());
+      box.max_y_m = std::max(box.max_y_m, points_[i].y());
+    }
+    return box;
+  }
   // Arc length of the point of the polyline nearest `p`.
   double NearestS(const Eigen::Vector2d& p) const {
     double best_distance2 = std::numeric_limits<double>::infinity();
@@ -90,6 +104,39 @@ void FillGaps(std::vector<double>* z, Track track, const TrackProfiles& profiles
       result->unknown_stretches.push_back({track, profiles.s_m(first), profiles.s_m(last), last - first + 1});
     }
   }
+}
+
+// The path's finite points with consecutive duplicates merged; failure when fewer than two remain.
+Status DistinctPoints(const std::vector<Eigen::Vector2d>& path_xy_m, const TrackExtractionOptions& options,
+                      std::vector<Eigen::Vector2d>* points, std::size_t* merged_duplicates) {
+  points->reserve(path_xy_m.size());
+  for (std::size_t i = 0; i < path_xy_m.size(); ++i) {
+    const Eigen::Vector2d& p = path_xy_m[i];
+    if (!p.allFinite()) {
+      return Status::Failure("path point " + std::to_string(i) + " is not finite (" + DescribeValue(p.x()) + ", " +
+                             DescribeValue(p.y()) + ")");
+    }
+    if (!points->empty() && (p - points->back()).norm() <= options.duplicate_tolerance_m) {
+      ++*merged_duplicates;
+      continue;
+    }
+    points->push_back(p);
+  }
+  if (points->size() < 2) {
+    return Status::Failure(path_xy_m.size() == 1
+                               ? std::string("the path has a single pose; at least two distinct points are needed")
+                               : "the path's " + std::to_string(path_xy_m.size()) +
+                                     " poses are all at one point; at least two distinct points are needed");
+  }
+  return Status::Ok();
+}
+
+// Finite points more than ~1e154 m apart overflow the segment norm: every arc length after them is
+// infinite, and so would be the profile's s.
+Status CheckLength(const Polyline& line) {
+  if (std::isfinite(line.length_m())) return Status::Ok();
+  return Status::Failure("the path's arc length is not finite: its points lie too far apart to measure (" +
+                         DescribeValue(line.length_m()) + " m)");
 }
 
 std::string Trim(const std::string& text) {
@@ -148,35 +195,11 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
     return result;
   }
   std::vector<Eigen::Vector2d> points;
-  points.reserve(path_xy_m.size());
-  for (std::size_t i = 0; i < path_xy_m.size(); ++i) {
-    const Eigen::Vector2d& p = path_xy_m[i];
-    if (!p.allFinite()) {
-      result.status = Status::Failure("path point " + std::to_string(i) + " is not finite (" + DescribeValue(p.x()) +
-                                      ", " + DescribeValue(p.y()) + ")");
-      return result;
-    }
-    if (!points.empty() && (p - points.back()).norm() <= options.duplicate_tolerance_m) {
-      ++result.merged_duplicates;
-      continue;
-    }
-    points.push_back(p);
-  }
-  if (points.size() < 2) {
-    result.status = Status::Failure(
-        path_xy_m.size() == 1 ? std::string("the path has a single pose; at least two distinct points are needed")
-                              : "the path's " + std::to_string(path_xy_m.size()) +
-                                    " poses are all at one point; at least two distinct points are needed");
-    return result;
-  }
+  result.status = DistinctPoints(path_xy_m, options, &points, &result.merged_duplicates);
+  if (!result.status.ok) return result;
   const Polyline line(std::move(points));
-  // Finite points more than ~1e154 m apart overflow the segment norm: every arc length after them is
-  // infinite, and so would be the profile's s.
-  if (!std::isfinite(line.length_m())) {
-    result.status = Status::Failure("the path's arc length is not finite: its points lie too far apart to measure (" +
-                                    DescribeValue(line.length_m()) + " m)");
-    return result;
-  }
+  result.status = CheckLength(line);
+  if (!result.status.ok) return result;
   result.path_length_m = line.length_m();
   result.s_vehicle_m = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
 
@@ -253,6 +276,42 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   }
   if (!note.empty()) note.resize(note.size() - 2);
   result.status = Status::Ok(note);
+  return result;
+}
+
+TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path_xy_m,
+                                        const TrackExtractionOptions& options, const Eigen::Vector2d* vehicle_xy_m) {
+  RequireValid(options, "TrackExtractionOptions");
+  TrackCorridorResult result;
+  if (path_xy_m.empty()) {
+    result.status = Status::Failure("the path is empty");
+    return result;
+  }
+  if (vehicle_xy_m != nullptr && !vehicle_xy_m->allFinite()) {
+    result.status = Status::Failure("the vehicle position is not finite");
+    return result;
+  }
+  std::vector<Eigen::Vector2d> points;
+  std::size_t merged = 0;
+  result.status = DistinctPoints(path_xy_m, options, &points, &merged);
+  if (!result.status.ok) return result;
+  const Polyline line(std::move(points));
+  result.status = CheckLength(line);
+  if (!result.status.ok) return result;
+  // The samples lie at s in [s_vehicle, s_vehicle + covered] on the polyline, the tracks half a track
+  // width to either side (the normal is a unit vector), the footprints around those.
+  const double s0 = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
+  const double s1 = std::min(s0 + options.preview_length_m, line.length_m());
+  double margin_m = 0.5 * options.track_width_m;
+  if (options.sampling == TrackSampling::kFootprintMax) {
+    margin_m += std::hypot(options.footprint_half_length_m, options.footprint_half_width_m);
+  }
+  result.bounds = line.BoxBetween(s0, s1);
+  result.bounds.min_x_m -= margin_m;
+  result.bounds.max_x_m += margin_m;
+  result.bounds.min_y_m -= margin_m;
+  result.bounds.max_y_m += margin_m;
+  result.status = Status::Ok();
   return result;
 }
 

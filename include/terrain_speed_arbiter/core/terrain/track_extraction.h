@@ -78,6 +78,29 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
                                            const TrackExtractionOptions& options,
                                            const Eigen::Vector2d* vehicle_xy_m = nullptr);
 
+/// Axis-aligned box in the grid's frame [m].
+struct Bounds2d {
+  double min_x_m = 0.0;
+  double max_x_m = 0.0;
+  double min_y_m = 0.0;
+  double max_y_m = 0.0;
+};
+
+/// Result of TrackCorridorBounds.
+struct TrackCorridorResult {
+  Status status;    ///< failure (the reason ExtractTrackProfiles would give) on an unusable path or vehicle
+  Bounds2d bounds;  ///< valid only when status.ok
+};
+
+/// The box holding every point ExtractTrackProfiles reads the grid at for this path, options and
+/// vehicle (the track points of the preview, and with kFootprintMax their footprints), whatever the
+/// grid. A map producer that converts only the cells in this box, plus a border of two cells for the
+/// bilinear neighbours, gives the extraction exactly the heights of the whole map: the ROS node
+/// converts a 2000 x 2000 cell grid_map this way for a 30 m preview (README, "The node").
+TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path_xy_m,
+                                        const TrackExtractionOptions& options,
+                                        const Eigen::Vector2d* vehicle_xy_m = nullptr);
+
 /// Result of reading a path file.
 struct PathReadResult {
   Status status;                       ///< failure with the line and reason on malformed content
