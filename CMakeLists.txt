@@ -97,6 +97,12 @@ foreach(bench_source ${TSA_BENCH_SOURCES})
   endif()
 endforeach()
 
+# The end-to-end latency probe of the running node (scripts/measure_end_to_end.sh): a ROS node, not a
+# Google Benchmark (it times through roscore and the transport).
+add_executable(node_latency_probe bench/node_latency_probe.cpp)
+target_link_libraries(node_latency_probe ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(node_latency_probe ${PROJECT_NAME}_generate_messages_cpp)
+
 install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

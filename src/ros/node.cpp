@@ -14,6 +14,7 @@
 #include "terrain_speed_arbiter/adapters/octomap_height_grid.h"
 #include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
 #include "terrain_speed_arbiter/core/common/sha256.h"
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 #include "terrain_speed_arbiter/ros/conversions.h"
 
 namespace tsa {
@@ -109,8 +110,8 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
   diagnostics_.setHardwareID("terrain_speed_arbiter");
   diagnostics_.add("speed arbiter", this, &SpeedArbiterNode::Diagnose);
 
-  worker_ = std::thread(&SpeedArbiterNode::WorkerLoop, this);
   timer_ = nh_.createTimer(ros::Duration(1.0 / options_.rate_hz), &SpeedArbiterNode::OnTimer, this);
+  worker_ = std::thread(&SpeedArbiterNode::WorkerLoop, this);
   ROS_INFO_STREAM("speed_arbiter: map_type " << options_.map_type << ", modes " << ModeNames(modes_) << ", active "
                                               << active_mode_ << ", " << options_.rate_hz << " Hz, verification "
                                               << (options_.verification ? "on" : "off"));
@@ -140,25 +141,36 @@ void SpeedArbiterNode::MapArrived(double stamp_s, const std::string& frame_id) {
   ++map_version_;
 }
 
+// The map callbacks keep the message's shared pointer (no copy) and wake the worker, so that a new map
+// is decided on as soon as it arrives instead of at the next tick.
 void SpeedArbiterNode::OnGridMap(const grid_map_msgs::GridMap::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  latest_grid_map_ = msg;
-  latest_map_stamp_ = msg->info.header.stamp;
-  MapArrived(msg->info.header.stamp.toSec(), msg->info.header.frame_id);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_grid_map_ = msg;
+    MapArrived(msg->info.header.stamp.toSec(), msg->info.header.frame_id);
+    wake_pending_ = true;
+  }
+  wake_worker_.notify_one();
 }
 
 void SpeedArbiterNode::OnCloud(const sensor_msgs::PointCloud2::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  latest_cloud_ = msg;
-  latest_map_stamp_ = msg->header.stamp;
-  MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_cloud_ = msg;
+    MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+    wake_pending_ = true;
+  }
+  wake_worker_.notify_one();
 }
 
 void SpeedArbiterNode::OnOctomap(const octomap_msgs::Octomap::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  latest_octomap_ = msg;
-  latest_map_stamp_ = msg->header.stamp;
-  MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    latest_octomap_ = msg;
+    MapArrived(msg->header.stamp.toSec(), msg->header.frame_id);
+    wake_pending_ = true;
+  }
+  wake_worker_.notify_one();
 }
 
 void SpeedArbiterNode::OnPath(const nav_msgs::Path::ConstPtr& msg) {
@@ -245,13 +257,30 @@ Status SpeedArbiterNode::TfHealth(const std::string& path_frame) {
 }
 
 void SpeedArbiterNode::OnTimer(const ros::TimerEvent&) {
+  PublishCycle(false);
+  {
+    // Between maps the vehicle moves: decide again on the latest map, unless a decision is running.
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (worker_busy_) return;
+    wake_pending_ = true;
+  }
+  wake_worker_.notify_one();
+}
+
+void SpeedArbiterNode::PublishCycle(bool from_worker) {
+  std::lock_guard<std::mutex> cycle(cycle_mutex_);
+  const ros::Time now = ros::Time::now();
   std::string path_frame;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // A tick queued just before the worker published (and restarted the period) is not needed.
+    if (!from_worker && !last_publish_time_.isZero() && now >= last_publish_time_ &&
+        (now - last_publish_time_).toSec() < 0.5 / options_.rate_hz) {
+      return;
+    }
     path_frame = path_frame_;
   }
   const Status tf = TfHealth(path_frame);
-  const ros::Time now = ros::Time::now();
   SupervisorOutput out;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -262,23 +291,29 @@ void SpeedArbiterNode::OnTimer(const ros::TimerEvent&) {
     last_status_ = out.status;
   }
   Publish(out, now);
-  wake_worker_.notify_one();
+  // The fixed rate counts from this publication: a decision on a new map goes out when it is ready
+  // (the end-to-end latency), and the timer publishes whenever no new map was decided for a period.
+  if (from_worker) timer_.setPeriod(ros::Duration(1.0 / options_.rate_hz), true);
   diagnostics_.update();
 }
 
 void SpeedArbiterNode::WorkerLoop() {
   std::unique_lock<std::mutex> lock(mutex_);
-  while (!stop_) {
-    wake_worker_.wait(lock);
+  while (true) {
+    wake_worker_.wait(lock, [this] { return stop_ || wake_pending_; });
     if (stop_) break;
+    wake_pending_ = false;
+    worker_busy_ = true;
     lock.unlock();
-    DecideOnce();
+    const bool new_map = DecideOnce();
+    if (new_map) PublishCycle(true);
     lock.lock();
+    worker_busy_ = false;
   }
 }
 
-void SpeedArbiterNode::DecideOnce() {
-  if (!decider_) return;
+bool SpeedArbiterNode::DecideOnce() {
+  if (!decider_) return false;
   grid_map_msgs::GridMap::ConstPtr grid_map;
   sensor_msgs::PointCloud2::ConstPtr cloud;
   octomap_msgs::Octomap::ConstPtr octomap;
@@ -294,14 +329,23 @@ void SpeedArbiterNode::DecideOnce() {
     version = map_version_;
     active = active_mode_;
   }
-  if (version == 0 || !path) return;
-  if (version != converted_map_version_) {
+  if (version == 0 || !path) return false;
+  const bool new_map = version != converted_map_version_;
+  converted_map_version_ = version;
+  // A map the worker rejects must fail the decision: the one made on the previous map must not stand
+  // again when the next (equally bad) map refreshes the map's freshness.
+  const auto reject_map = [this, version](const std::string& reason) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    map_reason_ = reason;
+    if (map_version_ == version) supervisor_.MapRejected();  // not when a newer map came meanwhile
+    supervisor_.DecisionMade(Status::Failure("map: " + reason), 0.0, false, "", ros::Time::now().toSec());
+    ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map unusable: " << reason);
+  };
+  // grid_map: converted per decision over the preview corridor only (a 200 m map at 0.1 m is 4 M
+  // cells, the 30 m preview a few ten thousand); cloud and octomap: binned once per map.
+  if (!grid_map && new_map) {
     HeightGridResult converted;
-    if (grid_map) {
-      GridMapOptions options;
-      options.layer = options_.map_layer;
-      converted = GridMapToHeightGrid(*grid_map, options);
-    } else if (cloud) {
+    if (cloud) {
       CloudGridOptions options;
       options.resolution_m = options_.grid_resolution_m;
       options.statistic = ParseCellStatistic(options_.cell_statistic);
@@ -317,47 +361,68 @@ void SpeedArbiterNode::DecideOnce() {
       options.z_max_m = options_.octomap_max_z_m;
       converted = OctomapToHeightGrid(*octomap, options);
     }
-    converted_map_version_ = version;
     grid_valid_ = converted.status.ok;
     if (converted.status.ok) {
       grid_ = std::move(converted.grid);
     } else {
-      std::lock_guard<std::mutex> lock(mutex_);
-      map_reason_ = converted.status.reason;
-      supervisor_.MapRejected();
-      // The decision made on the previous map must not stand again when the next (equally bad) map
-      // refreshes the map's freshness before the worker has converted it.
-      supervisor_.DecisionMade(Status::Failure("map: " + converted.status.reason), 0.0, false, "", ros::Time::now().toSec());
-      ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map unusable: " << converted.status.reason);
+      reject_map(converted.status.reason);
     }
   }
-  if (!grid_valid_) return;
+  if (!grid_map && !grid_valid_) return new_map;
+  const std::string map_frame = grid_map ? NormalizeFrameId(grid_map->info.header.frame_id) : grid_.frame_id();
+  const ros::Time map_stamp = grid_map ? grid_map->info.header.stamp : cloud ? cloud->header.stamp : octomap->header.stamp;
 
   // Path and vehicle into the map frame.
   const std::string path_frame = NormalizeFrameId(path->header.frame_id);
   std::vector<Eigen::Vector2d> path_xy;
   Eigen::Vector2d vehicle_xy;
   try {
-    const geometry_msgs::TransformStamped path_to_map = tf_buffer_.lookupTransform(grid_.frame_id(), path_frame, ros::Time(0));
+    const geometry_msgs::TransformStamped path_to_map = tf_buffer_.lookupTransform(map_frame, path_frame, ros::Time(0));
     for (const geometry_msgs::PoseStamped& pose : path->poses) {
       geometry_msgs::Point point;
       tf2::doTransform(pose.pose.position, point, path_to_map);
       path_xy.emplace_back(point.x, point.y);
     }
-    const geometry_msgs::TransformStamped base = tf_buffer_.lookupTransform(grid_.frame_id(), options_.base_frame, ros::Time(0));
+    const geometry_msgs::TransformStamped base = tf_buffer_.lookupTransform(map_frame, options_.base_frame, ros::Time(0));
     vehicle_xy = Eigen::Vector2d(base.transform.translation.x, base.transform.translation.y);
   } catch (const tf2::TransformException& error) {
     std::lock_guard<std::mutex> lock(mutex_);
     tf_reason_ = error.what();
     supervisor_.DecisionMade(Status::Failure(std::string("tf: ") + error.what()), 0.0, false, "", ros::Time::now().toSec());
-    return;
+    return new_map;
+  }
+  const auto fail_tracks = [this](const std::string& reason) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    path_reason_ = reason;
+    supervisor_.DecisionMade(Status::Failure("tracks: " + reason), 0.0, false, "", ros::Time::now().toSec());
+  };
+  if (grid_map) {
+    const TrackCorridorResult corridor = TrackCorridorBounds(path_xy, extraction_options_, &vehicle_xy);
+    if (!corridor.status.ok) {
+      fail_tracks(corridor.status.reason);
+      return new_map;
+    }
+    GridMapOptions options;
+    options.layer = options_.map_layer;
+    options.region_min_x_m = corridor.bounds.min_x_m;
+    options.region_max_x_m = corridor.bounds.max_x_m;
+    options.region_min_y_m = corridor.bounds.min_y_m;
+    options.region_max_y_m = corridor.bounds.max_y_m;
+    HeightGridResult converted = GridMapToHeightGrid(*grid_map, options);
+    if (converted.outside_region) {
+      fail_tracks("the preview lies outside the map: " + converted.status.reason);
+      return new_map;
+    }
+    if (!converted.status.ok) {
+      reject_map(converted.status.reason);
+      return new_map;
+    }
+    grid_ = std::move(converted.grid);
   }
   const TrackExtractionResult tracks = ExtractTrackProfiles(grid_, path_xy, extraction_options_, &vehicle_xy);
   if (!tracks.status.ok) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    path_reason_ = tracks.status.reason;
-    supervisor_.DecisionMade(Status::Failure("tracks: " + tracks.status.reason), 0.0, false, "", ros::Time::now().toSec());
-    return;
+    fail_tracks(tracks.status.reason);
+    return new_map;
   }
   const auto start = std::chrono::steady_clock::now();
   SpeedDecisions decisions = decider_->Decide(tracks.profiles);
@@ -373,6 +438,7 @@ void SpeedArbiterNode::DecideOnce() {
   }
   latest_decisions_ = std::move(decisions);
   has_decisions_ = true;
+  decided_map_stamp_ = map_stamp;
   map_frame_ = grid_.frame_id();
   latest_left_track_.clear();
   latest_right_track_.clear();
@@ -382,6 +448,7 @@ void SpeedArbiterNode::DecideOnce() {
     latest_right_track_.emplace_back(tracks.right_xy_m[i].x(), tracks.right_xy_m[i].y(), tracks.profiles.z_right_m[i]);
     latest_track_s_.push_back(tracks.profiles.s_m(i));
   }
+  return new_map;
 }
 
 void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now) {
@@ -395,10 +462,12 @@ void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now
   std::string map_frame;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    limits.header.stamp = latest_map_stamp_.isZero() ? now : latest_map_stamp_;
+    // The stamp of the map the published decision was made on (the fallback: now).
+    const bool decided = has_decisions_ && out.status != ArbiterStatus::kFailsafe;
+    limits.header.stamp = decided && !decided_map_stamp_.isZero() ? decided_map_stamp_ : now;
     limits.header.frame_id = path_frame_;
     limits.active_mode = active_mode_;
-    if (has_decisions_ && out.status != ArbiterStatus::kFailsafe) {
+    if (decided) {
       FillSpeedLimits(latest_decisions_, active_mode_, &limits);
     } else {
       FillFallbackLimits(modes_, std::min(options_.fallback_speed_mps, out.commanded_speed_mps), &limits);

@@ -55,9 +55,13 @@ class SpeedArbiterNode {
   void OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
   void OnTimer(const ros::TimerEvent& event);
 
-  // Worker: map conversion, track extraction and the decision, off the callback thread.
+  // Worker: map conversion, track extraction and the decision, off the callback thread. DecideOnce
+  // returns true when it handled a map not handled before (its outcome is published at once).
   void WorkerLoop();
-  void DecideOnce();
+  bool DecideOnce();
+  // One publishing cycle: tf health, the supervisor's step, speed_limit(s), markers, diagnostics.
+  // The timer's cycle is skipped when the worker published less than half a period ago.
+  void PublishCycle(bool from_worker);
   bool SwitchMode(const std::string& mode, std::string* message);
   void MapArrived(double stamp_s, const std::string& frame_id);
   Status TfHealth(const std::string& path_frame);
@@ -88,6 +92,8 @@ class SpeedArbiterNode {
   std::mutex mutex_;
   std::condition_variable wake_worker_;
   bool stop_ = false;
+  bool wake_pending_ = false;  // a map arrived or a tick asked for a decision
+  bool worker_busy_ = false;
   FailSafeSupervisor supervisor_;
   grid_map_msgs::GridMap::ConstPtr latest_grid_map_;
   sensor_msgs::PointCloud2::ConstPtr latest_cloud_;
@@ -103,16 +109,17 @@ class SpeedArbiterNode {
   std::vector<double> latest_track_s_;
   std::string map_frame_;
   bool has_decisions_ = false;
-  ros::Time latest_map_stamp_;
+  ros::Time decided_map_stamp_;  // header stamp of the map latest_decisions_ were made on
   std::string path_frame_;
   double last_solve_time_s_ = 0.0;
   double last_commanded_mps_ = 0.0;
   ros::Time last_publish_time_;
   ArbiterStatus last_status_ = ArbiterStatus::kFailsafe;
+  std::mutex cycle_mutex_;  // one publishing cycle at a time (timer and worker); taken before mutex_
 
   // Worker-only state.
   std::uint64_t converted_map_version_ = 0;
-  HeightGrid grid_;
+  HeightGrid grid_;  // cloud and octomap: the whole converted map; grid_map: the preview corridor
   bool grid_valid_ = false;
   std::thread worker_;
 };
