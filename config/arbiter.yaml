@@ -26,4 +26,4 @@ rise_rate: 1.0              # [m/s per s] then rises at most this fast
 a_brake: 2.0                # [m/s^2] braking deceleration of the speed profile's envelope
 base_frame: base_link       # the vehicle's frame; its origin is the vehicle's position on the path
 clamp_cmd_vel: false        # also subscribe cmd_vel_in and publish cmd_vel capped by the limit
-cmd_vel_timeout: 0.5        # [s] (with clamp_cmd_vel) a limit older than two periods gives zero velocity
+cmd_vel_timeout: 0.5        # [s] (with clamp_cmd_vel) a limit published longer ago than this gives zero velocity

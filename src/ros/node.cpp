@@ -221,23 +221,35 @@ bool SpeedArbiterNode::OnSetMode(terrain_speed_arbiter::SetMode::Request& reques
   return true;
 }
 
+// cmd_vel_in -> cmd_vel: the planar speed capped by the commanded limit, every component scaled by the
+// same factor (the path's curvature is kept); zero when the limit is not current (older than
+// cmd_vel_timeout or no limit yet), when the node is FAILSAFE (the fallback speed is for a planner that
+// slows down on its own, not a speed to drive blind at), when the limit is 0 (stop, also no turning on
+// the spot) and on a non-finite input.
 void SpeedArbiterNode::OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
   double limit = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     const double age_s = (ros::Time::now() - last_publish_time_).toSec();
-    const bool fresh = !last_publish_time_.isZero() && age_s >= 0.0 && age_s <= 2.0 / options_.rate_hz;
-    limit = fresh ? last_commanded_mps_ : 0.0;
+    const bool fresh = !last_publish_time_.isZero() && age_s >= 0.0 && age_s <= options_.cmd_vel_timeout_s;
+    limit = fresh && last_status_ != ArbiterStatus::kFailsafe ? last_commanded_mps_ : 0.0;
   }
-  geometry_msgs::Twist out = *msg;
+  const double components[6] = {msg->linear.x, msg->linear.y, msg->linear.z, msg->angular.x, msg->angular.y, msg->angular.z};
+  const bool finite = std::all_of(std::begin(components), std::end(components), [](double v) { return std::isfinite(v); });
   const double speed = std::hypot(msg->linear.x, msg->linear.y);
-  const double scale = !std::isfinite(speed) ? 0.0 : (speed > limit ? (speed > 0.0 ? limit / speed : 0.0) : 1.0);
-  out.linear.x *= scale;
-  out.linear.y *= scale;
-  out.linear.z *= scale;
-  out.angular.x *= scale;
-  out.angular.y *= scale;
-  out.angular.z *= scale;
+  double scale = 0.0;
+  if (finite && std::isfinite(speed) && limit > 0.0) scale = speed > limit ? limit / speed : 1.0;
+  geometry_msgs::Twist out;  // zero
+  if (scale == 0.0) {
+    cmd_vel_publisher_.publish(out);  // not scale * input: 0 * NaN is NaN
+    return;
+  }
+  out.linear.x = scale * msg->linear.x;
+  out.linear.y = scale * msg->linear.y;
+  out.linear.z = scale * msg->linear.z;
+  out.angular.x = scale * msg->angular.x;
+  out.angular.y = scale * msg->angular.y;
+  out.angular.z = scale * msg->angular.z;
   cmd_vel_publisher_.publish(out);
 }
 

@@ -79,7 +79,22 @@ TEST(FailSafeSupervisor, AFutureStampedMapIsNotFresh) {
   EXPECT_FALSE(supervisor.MapReceived(50.0, 10.0).ok);
   EXPECT_TRUE(supervisor.PathReceived(10.0, 10.0).ok);
   supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 10.0);
-  EXPECT_EQ(supervisor.Step(10.1, Status::Ok(), Status::Ok()).status, ArbiterStatus::kFailsafe);
+  const SupervisorOutput out = supervisor.Step(10.1, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_TRUE(Says(out, "map: no valid data received; the last one was rejected: header stamp 50 s is in the future"))
+      << out.reason;
+}
+
+TEST(FailSafeSupervisor, FutureStampedMapsAfterGoodOnesAreNamedWhenTheGoodOneAgesOut) {
+  FailSafeSupervisor supervisor = Running();
+  EXPECT_FALSE(supervisor.MapReceived(20.5, 10.5).ok);
+  EXPECT_EQ(supervisor.Step(10.5, Status::Ok(), Status::Ok()).status, ArbiterStatus::kOk);  // the good map stands
+  EXPECT_TRUE(supervisor.PathReceived(11.0, 11.0).ok);
+  const SupervisorOutput out = supervisor.Step(11.2, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_EQ(out.commanded_speed_mps, 0.0);
+  EXPECT_TRUE(Says(out, "map: last received")) << out.reason;
+  EXPECT_TRUE(Says(out, "is in the future")) << out.reason;
 }
 
 TEST(FailSafeSupervisor, FailedOrLateDecisionsFallBack) {

@@ -103,9 +103,18 @@ TEST(Timeouts, StaleMapByStamp) {
 }
 
 TEST(Timeouts, FutureStampedMap) {
-  // Maps stamped 10 s ahead of the clock are invalid: the last good map ages out.
-  Case([] { feeder->map_stamp_offset_s = 10.0; }, [] { feeder->map_stamp_offset_s = 0.0; }, "map: ", 5.0);
-  // The diagnostic reason says why the new maps were refused.
+  // Maps stamped 10 s ahead of the clock are invalid: the last good map ages out, and the published
+  // reason says why the new maps were refused.
+  Case([] { feeder->map_stamp_offset_s = 10.0; }, [] { feeder->map_stamp_offset_s = 0.0; }, "is in the future", 5.0);
+  const auto received = main_node->Since(ros::WallTime::now().toSec() - 30.0);
+  bool named = false;
+  for (const auto& r : received) {
+    if (IsFailsafe(r.msg) && HasText(r.msg.reason, "map: last received") &&
+        HasText(r.msg.reason, "the last one was rejected: header stamp") && HasText(r.msg.reason, "is in the future")) {
+      named = true;
+    }
+  }
+  EXPECT_TRUE(named) << "no FAILSAFE reason naming the future stamp";
 }
 
 TEST(Timeouts, StalePath) {

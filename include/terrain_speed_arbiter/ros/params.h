@@ -39,7 +39,7 @@ struct NodeOptions {
   double a_brake_mps2 = 2.0;            ///< braking deceleration of the speed profile [m/s^2], > 0
   std::string base_frame = "base_link"; ///< the vehicle's frame (its origin is the vehicle position)
   bool clamp_cmd_vel = false;           ///< also cap cmd_vel_in -> cmd_vel by the commanded limit
-  double cmd_vel_timeout_s = 0.5;       ///< cmd_vel_in older than this is not forwarded [s], > 0
+  double cmd_vel_timeout_s = 0.5;       ///< clamp: a commanded limit older than this gives zero cmd_vel [s], > 0
 
   bool IsValid(std::string* why) const;
 };

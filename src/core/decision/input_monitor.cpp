@@ -1,6 +1,7 @@
 #include "terrain_speed_arbiter/core/decision/input_monitor.h"
 
 #include <cmath>
+#include <utility>
 
 #include "terrain_speed_arbiter/core/common/check.h"
 
@@ -18,40 +19,47 @@ InputMonitor::InputMonitor(const InputMonitorOptions& options) : options_(option
   RequireValid(options_, "InputMonitor options");
 }
 
+Status InputMonitor::Reject(std::string why) {
+  last_rejection_ = std::move(why);
+  return Status::Failure(options_.name + ": " + last_rejection_);
+}
+
 Status InputMonitor::Record(double header_stamp_s, double now_s) {
-  if (!std::isfinite(now_s)) return Status::Failure(options_.name + ": clock time is not finite");
+  if (!std::isfinite(now_s)) return Reject("clock time is not finite");
   if (!std::isnan(last_clock_s_) && now_s < last_clock_s_) Reset();  // the clock jumped back
   last_clock_s_ = now_s;
   if (!std::isfinite(header_stamp_s) || header_stamp_s <= 0.0) {
-    return Status::Failure(options_.name + ": header stamp is zero or invalid (" + DescribeValue(header_stamp_s) + ")");
+    return Reject("header stamp is zero or invalid (" + DescribeValue(header_stamp_s) + ")");
   }
   if (header_stamp_s > now_s + options_.future_tolerance_s) {
-    return Status::Failure(options_.name + ": header stamp " + DescribeValue(header_stamp_s) + " s is in the future (now " +
-                           DescribeValue(now_s) + " s)");
+    return Reject("header stamp " + DescribeValue(header_stamp_s) + " s is in the future (now " + DescribeValue(now_s) +
+                  " s, tolerance " + DescribeValue(options_.future_tolerance_s) + " s)");
   }
   if (!std::isnan(last_stamp_s_) && header_stamp_s < last_stamp_s_) {
-    return Status::Failure(options_.name + ": header stamp jumped backward from " + DescribeValue(last_stamp_s_) + " to " +
-                           DescribeValue(header_stamp_s) + " s");
+    return Reject("header stamp jumped backward from " + DescribeValue(last_stamp_s_) + " to " +
+                  DescribeValue(header_stamp_s) + " s");
   }
   last_receive_s_ = now_s;
   last_stamp_s_ = header_stamp_s;
+  last_rejection_.clear();
   return Status::Ok();
 }
 
 Status InputMonitor::Check(double now_s) const {
-  if (std::isnan(last_receive_s_)) return Status::Failure(options_.name + ": no valid data received");
-  if (!std::isfinite(now_s) || now_s < last_receive_s_) return Status::Failure(options_.name + ": clock ran backward");
-  const double receive_age_s = now_s - last_receive_s_;
-  if (receive_age_s > options_.timeout_s) {
-    return Status::Failure(options_.name + ": last received " + DescribeValue(receive_age_s) + " s ago (timeout " +
-                           DescribeValue(options_.timeout_s) + " s)");
+  std::string why;
+  if (std::isnan(last_receive_s_)) {
+    why = "no valid data received";
+  } else if (!std::isfinite(now_s) || now_s < last_receive_s_) {
+    why = "clock ran backward";
+  } else if (now_s - last_receive_s_ > options_.timeout_s) {
+    why = "last received " + DescribeValue(now_s - last_receive_s_) + " s ago (timeout " + DescribeValue(options_.timeout_s) + " s)";
+  } else if (now_s - last_stamp_s_ > options_.timeout_s) {
+    why = "data stamped " + DescribeValue(now_s - last_stamp_s_) + " s ago (timeout " + DescribeValue(options_.timeout_s) + " s)";
+  } else {
+    return Status::Ok();
   }
-  const double stamp_age_s = now_s - last_stamp_s_;
-  if (stamp_age_s > options_.timeout_s) {
-    return Status::Failure(options_.name + ": data stamped " + DescribeValue(stamp_age_s) + " s ago (timeout " +
-                           DescribeValue(options_.timeout_s) + " s)");
-  }
-  return Status::Ok();
+  if (!last_rejection_.empty()) why += "; the last one was rejected: " + last_rejection_;
+  return Status::Failure(options_.name + ": " + why);
 }
 
 double InputMonitor::AgeS(double now_s) const {
@@ -61,6 +69,7 @@ double InputMonitor::AgeS(double now_s) const {
 
 void InputMonitor::Reset() {
   last_receive_s_ = last_stamp_s_ = std::numeric_limits<double>::quiet_NaN();
+  last_rejection_.clear();
 }
 
 }  // namespace tsa

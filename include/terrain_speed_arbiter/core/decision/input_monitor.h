@@ -30,20 +30,29 @@ class InputMonitor {
   /// sim-time reset) the history is cleared first, so the new data can be accepted.
   Status Record(double header_stamp_s, double now_s);
 
-  /// Ok when a valid arrival is no older than the timeout by receive time and by stamp; else why not.
+  /// Ok when a valid arrival is no older than the timeout by receive time and by stamp; else why not,
+  /// and when the arrivals since the last accepted one were rejected, why the last of them was (a
+  /// future-stamped map says so, not only that the last good one is old).
   Status Check(double now_s) const;
+
+  /// Why the last arrival was rejected ("header stamp ... is in the future ..."), without the name;
+  /// empty when the last arrival was accepted or none was rejected since the last Reset.
+  const std::string& last_rejection() const { return last_rejection_; }
 
   /// Age of the last accepted arrival by receive time [s]; +inf when none.
   double AgeS(double now_s) const;
 
-  /// Forgets every arrival (e.g. when the input's frame changes).
+  /// Forgets every arrival (e.g. when the input's frame changes), rejected ones too.
   void Reset();
 
  private:
+  Status Reject(std::string why);
+
   InputMonitorOptions options_;
   double last_receive_s_ = std::numeric_limits<double>::quiet_NaN();
   double last_stamp_s_ = std::numeric_limits<double>::quiet_NaN();
   double last_clock_s_ = std::numeric_limits<double>::quiet_NaN();
+  std::string last_rejection_;
 };
 
 }  // namespace tsa
