@@ -119,7 +119,12 @@ int main(int argc, char** argv) {
 
   ros::WallRate rate(rate_hz);
   const int total = warmup + maps;
+  double max_period_s = 0.0, max_publish_s = 0.0;  // the probe's own timing: a stalled probe is not the node
+  double last_start_s = ros::WallTime::now().toSec();
   for (int k = 0; k < total && ros::ok(); ++k) {
+    const double start_s = ros::WallTime::now().toSec();
+    if (k > warmup) max_period_s = std::max(max_period_s, start_s - last_start_s);
+    last_start_s = start_s;
     const double x_m = -5.0 + 3.0 * k / rate_hz;  // 3 m/s: the preview reaches the rough stretch (x >= 20 m)
     geometry_msgs::TransformStamped base;
     base.header.stamp = ros::Time::now();
@@ -143,6 +148,7 @@ int main(int argc, char** argv) {
       published[stamp.toSec()] = std::nan("");
     }
     map_publisher.publish(map);
+    if (k >= warmup) max_publish_s = std::max(max_publish_s, ros::WallTime::now().toSec() - stamp.toSec());
     rate.sleep();
   }
   ros::WallDuration(1.0).sleep();  // the last decisions
@@ -159,6 +165,8 @@ int main(int argc, char** argv) {
               1e3 * Percentile(decision_s, 0.5), 1e3 * Percentile(decision_s, 0.95));
   std::printf("messages with every mode verified: %d of %zu; FAILSAFE messages while measuring: %d\n", verified_messages,
               latencies_s.size(), failsafe_messages);
+  std::printf("probe: longest loop period %.1f ms (nominal %.1f), longest map publish() call %.1f ms\n",
+              1e3 * max_period_s, 1e3 / rate_hz, 1e3 * max_publish_s);
   if (failsafe_messages > 0) std::printf("first FAILSAFE reason: %s\n", failsafe_reason.c_str());
   std::printf("last decision: %s\n", last_reason.c_str());
   return latencies_s.empty() ? 1 : 0;

@@ -2,8 +2,8 @@
 // speed_limits out <= 50 ms at 10 Hz with a 200 m x 200 m grid at 0.1 m and verification on), stage by
 // stage on bench/large_terrain.h: GridMap message -> HeightGrid (the whole map, as the node did before,
 // and the preview corridor, as it does now) -> track extraction along the path (already in the map
-// frame: no tf) -> SpeedDecider over every mode, with verification off and on (their difference is the
-// verification's share) -> the total. Options are the node's defaults (ros/params.h NodeOptions,
+// frame: no tf) -> SpeedDecider over every mode, with verification off, on within the node's time
+// budget, and on without a budget (the differences are the verification's share) -> the total. Options are the node's defaults (ros/params.h NodeOptions,
 // config/arbiter.yaml) with verification on. The vehicle stands at x = 10 m: its 30 m preview runs from
 // class B road into the class E stretch (x >= 20 m).
 #include <benchmark/benchmark.h>
@@ -110,12 +110,15 @@ void BM_TrackExtraction(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackExtraction)->Unit(benchmark::kMillisecond);
 
-// Every mode, as the node decides each cycle; range(0) = verification off / on.
+// Every mode, as the node decides each cycle. range(0): 0 = verification off, 1 = on with the node's
+// time budget per mode (a mode whose simulation is predicted not to fit is decided unverified: see
+// verified_modes), 2 = on with no budget (every mode verified: the full cost of verification).
 void BM_DecideAllModes(benchmark::State& state) {
   Fixture& f = Shared();
   if (!Ready(state, f)) return;
-  const bool verify = state.range(0) != 0;
-  tsa::SpeedDecider decider(f.simulator, f.database, f.modes, f.Decision(verify));
+  tsa::SpeedDecisionOptions options = f.Decision(state.range(0) != 0);
+  if (state.range(0) == 2) options.decision_budget_s = 10.0;
+  tsa::SpeedDecider decider(f.simulator, f.database, f.modes, options);
   const tsa::TrackProfiles preview = f.Preview();
   int verified = 0, simulations = 0;
   for (auto _ : state) {
@@ -130,7 +133,7 @@ void BM_DecideAllModes(benchmark::State& state) {
   state.counters["verified_modes"] = verified;
   state.counters["evaluations"] = simulations;
 }
-BENCHMARK(BM_DecideAllModes)->ArgName("verify")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecideAllModes)->ArgName("verify")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The whole per-decision pipeline with verification on, as the node's worker runs it.
 void BM_PipelineTotal(benchmark::State& state) {
