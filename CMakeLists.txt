@@ -102,6 +102,7 @@ endforeach()
 add_executable(node_latency_probe bench/node_latency_probe.cpp)
 target_link_libraries(node_latency_probe ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(node_latency_probe ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS node_latency_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
