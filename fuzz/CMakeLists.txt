@@ -64,3 +64,4 @@ add_executable(make_seeds make_seeds.cpp)
 target_compile_options(make_seeds PRIVATE -fsanitize=${TSA_SANITIZERS})
 target_link_options(make_seeds PRIVATE -fsanitize=fuzzer-no-link,${TSA_SANITIZERS})
 target_link_libraries(make_seeds tsa_fuzz_code)
+target_compile_definitions(make_seeds PRIVATE TSA_ROOT_DIR="${TSA_ROOT}")  # reads config/*.yaml

@@ -2,12 +2,14 @@
 // in each target's input form. Usage: make_seeds OUT_DIR (creates OUT_DIR/<target>/seed_NN).
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <grid_map_msgs/GridMap.h>
@@ -198,6 +200,27 @@ tsa::AccelDatabase MakeDatabase() {
   return tsa::AccelDatabase(provenance, levels, speeds, cells);
 }
 
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    std::cerr << "make_seeds: cannot read " << path << "\n";
+    std::exit(2);
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// `text` with the first occurrence of `from` replaced by `to` (unchanged when absent).
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) {
+    std::cerr << "make_seeds: '" << from << "' not found\n";
+    std::exit(2);
+  }
+  return text.replace(at, from.size(), to);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -273,6 +296,48 @@ int main(int argc, char** argv) {
   database.Add(good);
   database.Add(good.substr(0, good.size() / 2));
   database.Add("[1, 2, 3]");
+  // Vehicle and modes YAML: the shipped files, then variants the unit tests refuse or accept (flow style,
+  // a field missing, out of range, not a number, NaN, huge, an alias).
+  const std::string vehicle_text = ReadFile(std::string(TSA_ROOT_DIR) + "/config/vehicle_666.yaml");
+  Corpus vehicle(out, "vehicle_yaml");
+  vehicle.Add(vehicle_text);
+  const std::pair<const char*, const char*> vehicle_edits[] = {
+      {"mass: 1200.0", "mass: -1200.0"},
+      {"mass: 1200.0", "mass: .nan"},
+      {"mass: 1200.0", "mass: 1e300"},
+      {"length: 0.45", "length: 1e-300"},
+      {"ixx: 450.0", "ixx: 4500.0"},
+      {"ixy: 0.0", "ixy: 900.0"},
+      {"nominal_angle_deg: 20.0", "nominal_angle_deg: 90.0"},
+      {"com_fraction: 0.5", "com_fraction: 1.5"},
+      {"radius: 0.40", "radius: [0.4]"},
+      {"front_left:   [ 1.10,  0.80, -0.25]", "front_left:   [ 1.10,  0.80]"},
+      {"chassis_mount_from_pivot: [-0.28, 0.0, 0.30]", "chassis_mount_from_pivot: &m [-0.28, 0.0, 0.30]"},
+      {"stiffness: 80000.0", "stiffness: 8.0e4\n  stiffness: 1"},
+      {"speed_limit: 9.0", "speed_limit: .inf"},
+      {"gravity: 9.80665", "gravity: 0"},
+      {"kp: 2000.0", "kp: 0x7d0"},
+  };
+  for (const auto& edit : vehicle_edits) vehicle.Add(Replaced(vehicle_text, edit.first, edit.second));
+  vehicle.Add(vehicle_text.substr(0, vehicle_text.size() / 2));
+  vehicle.Add("{}");
+
+  const std::string modes_text = ReadFile(std::string(TSA_ROOT_DIR) + "/config/modes.yaml");
+  Corpus modes(out, "operation_modes");
+  modes.Add(modes_text);
+  const std::pair<const char*, const char*> modes_edits[] = {
+      {"accel_limit_g: 0.8", "accel_limit_g: -0.8"},
+      {"accel_limit_g: 0.8", "accel_limit_g: 1e308"},
+      {"speed_cap_mps: 3.0", "speed_cap_mps: .inf"},
+      {"name: driving", "name: patrol"},
+      {"name: patrol", "name: [patrol]"},
+      {"description: slow", "description: {a: b}"},
+      {"accel_limit_g: 1.4", "accel_limit_g: one"},
+  };
+  for (const auto& edit : modes_edits) modes.Add(Replaced(modes_text, edit.first, edit.second));
+  modes.Add("modes: [{name: a, accel_limit_g: 1, speed_cap_mps: 3}, {name: b, accel_limit_g: 2e-320, speed_cap_mps: 1e-300}]");
+  modes.Add("modes: []");
+  modes.Add("modes: [*x]");
   std::cout << "seeds written to " << out.string() << "\n";
   return 0;
 }

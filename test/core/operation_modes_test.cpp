@@ -44,6 +44,9 @@ TEST(OperationModes, MalformedFilesFailWithTheField) {
       {"modes: [{name: '', accel_limit_g: 1, speed_cap_mps: 3}]", "non-empty"},
       {"modes: [3]", "expected a map"},
       {"modes: [{name: a, accel_limit_g: [1], speed_cap_mps: 3}]", "accel_limit_g: missing"},
+      // Found by fuzz/operation_modes_fuzz.cpp (corpus fuzz/corpus/operation_modes/finding-huge-accel-limit): finite
+      // in g, infinite in m/s^2, it was accepted as a limit no acceleration exceeds.
+      {"modes: [{name: a, accel_limit_g: 1e308, speed_cap_mps: 3}]", "accel_limit_g: expected a value whose m/s^2 is finite, got 1e+308"},
   };
   for (const auto& c : cases) {
     const auto result = ParseOperationModes(c.first);

@@ -1,5 +1,7 @@
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -73,6 +75,62 @@ TEST(VehicleParams, ErrorsNameTheField) {
   for (const Case& c : cases) {
     const std::string message = ErrorOf(c.text);
     EXPECT_NE(message.find(c.message_part), std::string::npos) << "expected '" << c.message_part << "' in: " << message;
+  }
+}
+
+// Found by fuzz/vehicle_yaml_fuzz.cpp (corpus fuzz/corpus/vehicle_yaml/finding-huge-chassis-mass): a 1e300 kg chassis
+// passed validation and gave a mass matrix the integrator could not factorize. Values of the right sign
+// but outside the plausible range are refused, naming the field and the range.
+TEST(VehicleParams, ImplausibleMagnitudesAreRefused) {
+  const std::pair<std::string, const char*> cases[] = {
+      {Edited("  mass: 1200.0", "  mass: 1e300"), "chassis.mass: expected a plausible value in [0.001, 100000], got 1e+300"},
+      {Edited("  mass: 40.0", "  mass: 1e-9"), "wheel.mass: expected a plausible value in"},
+      {Edited("ixx: 450.0, iyy: 1250.0, izz: 1500.0", "ixx: 4.5e8, iyy: 1.25e9, izz: 1.5e9"), "chassis.inertia: expected principal moments in"},
+      {Edited("ixx: 1.9, iyy: 3.2, izz: 1.9", "ixx: 1.9e-9, iyy: 3.2e-9, izz: 1.9e-9"), "wheel.inertia: expected principal moments in"},
+      {Edited("length: 0.45", "length: 1e200"), "arm.length: expected a plausible value in"},
+      {Edited("front_left:   [ 1.10,  0.80, -0.25]", "front_left:   [ 1.10e200,  0.80, -0.25]"), "arm.pivots.front_left: expected coordinates within +-50 m"},
+      {Edited("chassis_mount_from_pivot: [-0.28, 0.0, 0.30]", "chassis_mount_from_pivot: [-0.28, 0.0, 3e100]"), "suspension.chassis_mount_from_pivot: expected coordinates within"},
+      {Edited("gravity: 9.80665", "gravity: 1e300"), "gravity: expected a value in [0, 100]"},
+      {Edited("speed_limit: 9.0", "speed_limit: 1e6"), "speed_limit: expected a plausible value in"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = ErrorOf(c.first);
+    EXPECT_NE(message.find(c.second), std::string::npos) << "expected '" << c.second << "' in: " << message;
+  }
+}
+
+// The plausible range is one the model handles: at its corners (every mass, moment and length at its
+// lower or upper bound, in the combinations that condition the mass matrix worst) the design-state mass
+// matrix is finite and the integrator's solver factorizes it.
+TEST(VehicleParams, CornersOfThePlausibleRangeGiveAFactorizableMassMatrix) {
+  const VehicleParams reference = ParseVehicleParams(ReferenceText());
+  for (int corner = 0; corner < 64; ++corner) {
+    VehicleParams p = reference;
+    const auto pick = [corner](int bit, double low, double high) { return (corner >> bit & 1) ? high : low; };
+    p.chassis_mass_kg = pick(0, kMinBodyMass_kg, kMaxBodyMass_kg);
+    p.arm_mass_kg = pick(1, kMinBodyMass_kg, kMaxBodyMass_kg);
+    p.wheel_mass_kg = pick(2, kMinBodyMass_kg, kMaxBodyMass_kg);
+    const double chassis_moment = pick(3, kMinPrincipalMoment_kgm2, kMaxPrincipalMoment_kgm2);
+    const double pair_moment = pick(4, kMinPrincipalMoment_kgm2, kMaxPrincipalMoment_kgm2);
+    p.chassis_inertia_kgm2 = Eigen::Matrix3d::Identity() * chassis_moment;
+    p.arm_inertia_kgm2 = Eigen::Matrix3d::Identity() * pair_moment;
+    p.wheel_inertia_kgm2 = Eigen::Matrix3d::Identity() * pair_moment;
+    p.arm_length_m = pick(5, 1e-3, kMaxBodyLength_m);
+    p.wheel_radius_m = p.arm_length_m;
+    for (auto& pivot : p.pivot_m) pivot = pivot.normalized() * kMaxCoordinate_m * 0.5;
+    std::string why;
+    ASSERT_TRUE(p.IsValid(&why)) << "corner " << corner << ": " << why;
+    const VehicleModel model(p);
+    Vector18d q = Vector18d::Zero();
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    ArrowheadMatrix mass;
+    Vector18d bias;
+    model.MassAndBias(kin, Vector18d::Zero(), &mass, &bias);
+    EXPECT_TRUE(mass.ToDense().allFinite()) << "corner " << corner;
+    EXPECT_TRUE(bias.allFinite()) << "corner " << corner;
+    ArrowheadSolver solver;
+    EXPECT_TRUE(solver.Factorize(mass)) << "corner " << corner;
   }
 }
 

@@ -64,6 +64,11 @@ OperationModesResult ParseModes(const std::string& yaml_text) {
         return result;
       }
       mode.accel_limit_mps2 = limit_g * kStandardGravity_mps2;
+      if (!std::isfinite(mode.accel_limit_mps2)) {  // 1e308 g is finite, its value in m/s^2 is not
+        result.status = Status::Failure(where + ".accel_limit_g: expected a value whose m/s^2 is finite, got " +
+                                        DescribeValue(limit_g));
+        return result;
+      }
       result.modes.push_back(mode);
     }
     result.status = Status::Ok();

@@ -74,6 +74,10 @@ bool InertiaInvalid(const Eigen::Matrix3d& inertia, const std::string& field, st
     return !Invalid(why, field + ": expected a positive-definite tensor, got smallest principal moment " +
                              DescribeValue(moments.minCoeff()));
   }
+  if (moments.minCoeff() < kMinPrincipalMoment_kgm2 || moments.maxCoeff() > kMaxPrincipalMoment_kgm2) {
+    return !Invalid(why, field + ": expected principal moments in [" + DescribeValue(kMinPrincipalMoment_kgm2) + ", " +
+                             DescribeValue(kMaxPrincipalMoment_kgm2) + "] kg m^2, got " + DescribeValue(moments.transpose()));
+  }
   const double tolerance = 1e-12 * moments.maxCoeff();
   if (moments[0] + moments[1] < moments[2] - tolerance) {
     return !Invalid(why, field + ": expected principal moments satisfying the triangle inequality, got " +
@@ -85,6 +89,22 @@ bool InertiaInvalid(const Eigen::Matrix3d& inertia, const std::string& field, st
 bool CheckPositive(double value, const std::string& field, std::string* why) {
   if (std::isfinite(value) && value > 0.0) return true;
   return Invalid(why, field + ": expected a finite value > 0, got " + DescribeValue(value));
+}
+
+// > 0 as CheckPositive, then within the plausible range [low, high] (a separate message: the value is
+// a number of the right sign, only implausibly small or large).
+bool CheckPlausible(double value, double low, double high, const std::string& field, std::string* why) {
+  if (!CheckPositive(value, field, why)) return false;
+  if (value >= low && value <= high) return true;
+  return Invalid(why, field + ": expected a plausible value in [" + DescribeValue(low) + ", " + DescribeValue(high) +
+                          "], got " + DescribeValue(value));
+}
+
+bool CheckCoordinates(const Eigen::Vector3d& v, const std::string& field, std::string* why) {
+  if (!v.allFinite()) return Invalid(why, field + ": expected finite coordinates");
+  if (v.cwiseAbs().maxCoeff() <= kMaxCoordinate_m) return true;
+  return Invalid(why, field + ": expected coordinates within +-" + DescribeValue(kMaxCoordinate_m) + " m, got " +
+                          DescribeValue(v.transpose()));
 }
 
 bool CheckNonNegative(double value, const std::string& field, std::string* why) {
@@ -102,31 +122,28 @@ bool CheckRange(double value, double low, double high, const std::string& field,
 
 bool VehicleParams::IsValid(std::string* why) const {
   if (!CheckNonNegative(gravity_mps2, "gravity", why)) return false;
-  if (!CheckPositive(chassis_mass_kg, "chassis.mass", why)) return false;
+  if (!CheckRange(gravity_mps2, 0.0, kMaxGravity_mps2, "gravity", why)) return false;
+  if (!CheckPlausible(chassis_mass_kg, kMinBodyMass_kg, kMaxBodyMass_kg, "chassis.mass", why)) return false;
   if (InertiaInvalid(chassis_inertia_kgm2, "chassis.inertia", why)) return false;
-  if (!CheckPositive(arm_mass_kg, "arm.mass", why)) return false;
+  if (!CheckPlausible(arm_mass_kg, kMinBodyMass_kg, kMaxBodyMass_kg, "arm.mass", why)) return false;
   if (InertiaInvalid(arm_inertia_kgm2, "arm.inertia", why)) return false;
-  if (!CheckPositive(arm_length_m, "arm.length", why)) return false;
+  if (!CheckPlausible(arm_length_m, 0.0, kMaxBodyLength_m, "arm.length", why)) return false;
   if (!CheckRange(arm_com_fraction, 0.0, 1.0, "arm.com_fraction", why)) return false;
   if (!CheckRange(arm_nominal_angle_rad, -DegToRad(89.0), DegToRad(89.0), "arm.nominal_angle_deg (in rad)", why)) {
     return false;
   }
   for (int i = 0; i < kNumWheels; ++i) {
-    if (!pivot_m[i].allFinite()) {
-      return Invalid(why, std::string("arm.pivots.") + kWheelNames[i] + ": expected finite coordinates");
-    }
+    if (!CheckCoordinates(pivot_m[i], std::string("arm.pivots.") + kWheelNames[i], why)) return false;
   }
-  if (!CheckPositive(wheel_mass_kg, "wheel.mass", why)) return false;
+  if (!CheckPlausible(wheel_mass_kg, kMinBodyMass_kg, kMaxBodyMass_kg, "wheel.mass", why)) return false;
   if (InertiaInvalid(wheel_inertia_kgm2, "wheel.inertia", why)) return false;
-  if (!CheckPositive(wheel_radius_m, "wheel.radius", why)) return false;
-  if (!CheckPositive(wheel_width_m, "wheel.width", why)) return false;
+  if (!CheckPlausible(wheel_radius_m, 0.0, kMaxBodyLength_m, "wheel.radius", why)) return false;
+  if (!CheckPlausible(wheel_width_m, 0.0, kMaxBodyLength_m, "wheel.width", why)) return false;
   if (!CheckPositive(spring_stiffness_npm, "suspension.stiffness", why)) return false;
   if (!CheckNonNegative(spring_damping_nspm, "suspension.damping", why)) return false;
-  if (!chassis_mount_from_pivot_m.allFinite()) {
-    return Invalid(why, "suspension.chassis_mount_from_pivot: expected finite coordinates");
-  }
+  if (!CheckCoordinates(chassis_mount_from_pivot_m, "suspension.chassis_mount_from_pivot", why)) return false;
   if (!CheckRange(arm_mount_fraction, 1e-3, 1.0, "suspension.arm_mount_fraction", why)) return false;
-  if (!CheckPositive(spring_free_length_m, "suspension.free_length", why)) return false;
+  if (!CheckPlausible(spring_free_length_m, 0.0, kMaxBodyLength_m, "suspension.free_length", why)) return false;
   if (!CheckPositive(tyre_vertical_stiffness_npm, "tyre.vertical_stiffness", why)) return false;
   if (!CheckNonNegative(tyre_vertical_damping_nspm, "tyre.vertical_damping", why)) return false;
   if (!CheckPositive(tyre_friction, "tyre.friction", why)) return false;
@@ -134,7 +151,7 @@ bool VehicleParams::IsValid(std::string* why) const {
   if (!CheckNonNegative(drive_kp_nms, "drive.kp", why)) return false;
   if (!CheckNonNegative(drive_ki_nm, "drive.ki", why)) return false;
   if (!CheckPositive(drive_torque_limit_nm, "drive.torque_limit", why)) return false;
-  if (!CheckPositive(speed_limit_mps, "speed_limit", why)) return false;
+  if (!CheckPlausible(speed_limit_mps, 0.0, kMaxVehicleSpeed_mps, "speed_limit", why)) return false;
   // The spring must not start at zero length at the design configuration (its direction is undefined there).
   const Eigen::Vector3d axle(-arm_length_m * std::cos(arm_nominal_angle_rad), 0.0,
                              -arm_length_m * std::sin(arm_nominal_angle_rad));

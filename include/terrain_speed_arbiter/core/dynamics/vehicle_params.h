@@ -19,33 +19,45 @@ extern const std::array<const char*, kNumWheels> kWheelNames;
 /// True for the wheels that run on the left track (indices 0, 1, 2).
 constexpr bool IsLeftWheel(int wheel) { return wheel < 3; }
 
+/// Plausible ranges of the fields the mass matrix depends on, wide enough for any ground vehicle from a
+/// toy to a heavy truck. Outside them the model's mass matrix overflows or loses so much precision
+/// that the integrator cannot factorize it (found by fuzz/vehicle_yaml_fuzz.cpp: a 1e300 kg chassis).
+constexpr double kMinBodyMass_kg = 1e-3;          ///< chassis, arm, wheel
+constexpr double kMaxBodyMass_kg = 1e5;
+constexpr double kMinPrincipalMoment_kgm2 = 1e-6;  ///< every principal moment of every inertia
+constexpr double kMaxPrincipalMoment_kgm2 = 1e6;
+constexpr double kMaxBodyLength_m = 10.0;         ///< arm length, wheel radius and width, spring free length
+constexpr double kMaxCoordinate_m = 50.0;         ///< |coordinate| of pivots and spring mounts
+constexpr double kMaxGravity_mps2 = 100.0;
+constexpr double kMaxVehicleSpeed_mps = 100.0;    ///< speed_limit
+
 /// Parameters of the reference vehicle. Positions are in the chassis frame C (origin at the chassis
 /// centre of mass, x forward, y left, z up) at the design configuration; inertias are about each body's
 /// own centre of mass with axes parallel to C at the design configuration.
 struct VehicleParams {
   std::string name = "vehicle";           ///< model name (informative)
-  double gravity_mps2 = 9.80665;          ///< [m/s^2] along -z of the world, >= 0
+  double gravity_mps2 = 9.80665;          ///< [m/s^2] along -z of the world, in [0, kMaxGravity_mps2]
 
-  double chassis_mass_kg = 0.0;           ///< [kg] > 0
-  Eigen::Matrix3d chassis_inertia_kgm2 = Eigen::Matrix3d::Zero();  ///< [kg m^2] positive definite
+  double chassis_mass_kg = 0.0;           ///< [kg] in [kMinBodyMass_kg, kMaxBodyMass_kg]
+  Eigen::Matrix3d chassis_inertia_kgm2 = Eigen::Matrix3d::Zero();  ///< [kg m^2] positive definite, moments in range
 
-  double arm_mass_kg = 0.0;               ///< [kg] > 0, each arm
-  Eigen::Matrix3d arm_inertia_kgm2 = Eigen::Matrix3d::Zero();      ///< [kg m^2] positive definite
-  double arm_length_m = 0.0;              ///< [m] > 0, pivot to wheel axle
+  double arm_mass_kg = 0.0;               ///< [kg] in [kMinBodyMass_kg, kMaxBodyMass_kg], each arm
+  Eigen::Matrix3d arm_inertia_kgm2 = Eigen::Matrix3d::Zero();      ///< [kg m^2] positive definite, moments in range
+  double arm_length_m = 0.0;              ///< [m] in (0, kMaxBodyLength_m], pivot to wheel axle
   double arm_com_fraction = 0.5;          ///< in [0, 1]: arm centre of mass on the pivot-axle line from the pivot
   double arm_nominal_angle_rad = 0.0;     ///< [rad] in (-pi/2, pi/2): design angle below the chassis x-y plane
-  std::array<Eigen::Vector3d, kNumWheels> pivot_m{};  ///< [m] in C, arm pivots in wheel order
+  std::array<Eigen::Vector3d, kNumWheels> pivot_m{};  ///< [m] in C, arm pivots in wheel order, |coordinates| <= kMaxCoordinate_m
 
-  double wheel_mass_kg = 0.0;             ///< [kg] > 0, each wheel
-  Eigen::Matrix3d wheel_inertia_kgm2 = Eigen::Matrix3d::Zero();    ///< [kg m^2] positive definite
-  double wheel_radius_m = 0.0;            ///< [m] > 0, unloaded
-  double wheel_width_m = 0.0;             ///< [m] > 0
+  double wheel_mass_kg = 0.0;             ///< [kg] in [kMinBodyMass_kg, kMaxBodyMass_kg], each wheel
+  Eigen::Matrix3d wheel_inertia_kgm2 = Eigen::Matrix3d::Zero();    ///< [kg m^2] positive definite, moments in range
+  double wheel_radius_m = 0.0;            ///< [m] in (0, kMaxBodyLength_m], unloaded
+  double wheel_width_m = 0.0;             ///< [m] in (0, kMaxBodyLength_m]
 
   double spring_stiffness_npm = 0.0;      ///< [N/m] > 0
   double spring_damping_nspm = 0.0;       ///< [N s/m] >= 0
-  Eigen::Vector3d chassis_mount_from_pivot_m = Eigen::Vector3d::Zero();  ///< [m] in C, added to the pivot
+  Eigen::Vector3d chassis_mount_from_pivot_m = Eigen::Vector3d::Zero();  ///< [m] in C, added to the pivot, |coordinates| <= kMaxCoordinate_m
   double arm_mount_fraction = 0.5;        ///< in (0, 1]: arm mount on the pivot-axle line from the pivot
-  double spring_free_length_m = 0.0;      ///< [m] > 0
+  double spring_free_length_m = 0.0;      ///< [m] in (0, kMaxBodyLength_m]
 
   double tyre_vertical_stiffness_npm = 0.0;     ///< [N/m] > 0, radial
   double tyre_vertical_damping_nspm = 0.0;      ///< [N s/m] >= 0
@@ -56,7 +68,7 @@ struct VehicleParams {
   double drive_ki_nm = 0.0;               ///< [N m/rad] >= 0, PI gain on the integrated error
   double drive_torque_limit_nm = 0.0;     ///< [N m] > 0, per wheel
 
-  double speed_limit_mps = 0.0;           ///< [m/s] > 0, the vehicle's top speed
+  double speed_limit_mps = 0.0;           ///< [m/s] in (0, kMaxVehicleSpeed_mps], the vehicle's top speed
 
   /// Empty `why` and true when every field is in range; otherwise false and `why` names the field
   /// (as its YAML path, e.g. "arm.inertia"), what was expected and what was got.
