@@ -141,6 +141,65 @@ TEST(FailSafeSupervisor, RecoveryRisesOnlyAfterTheHold) {
   EXPECT_NEAR(speed, 6.0, 1e-9);
 }
 
+// A bag played with --loop (or a simulator restarted) sets the clock back: the inputs and the decision
+// "received later" than now cannot be fresh, so the supervisor falls back at once, names the input, and
+// rises again only through the hold, once inputs of the new timeline arrive.
+TEST(FailSafeSupervisor, SimTimeResetFallsBackUntilFreshInputsOfTheNewTimeline) {
+  FailSafeOptions options = Options();
+  options.governor.hold_time_s = 1.0;
+  FailSafeSupervisor supervisor(options);
+  for (double t = 60.0; t <= 70.01; t += 0.1) {
+    ASSERT_TRUE(supervisor.MapReceived(t, t).ok);
+    ASSERT_TRUE(supervisor.PathReceived(t, t).ok);
+    supervisor.DecisionMade(Status::Ok(), 6.0, false, "", t);
+    supervisor.Step(t, Status::Ok(), Status::Ok());
+  }
+  ASSERT_DOUBLE_EQ(supervisor.Step(70.0, Status::Ok(), Status::Ok()).commanded_speed_mps, 6.0);
+  const auto after_reset = supervisor.Step(0.5, Status::Ok(), Status::Ok());  // the bag starts again
+  EXPECT_EQ(after_reset.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(after_reset.commanded_speed_mps, 0.0);
+  EXPECT_TRUE(Says(after_reset, "map")) << after_reset.reason;
+  // Inputs of the new timeline, but the decision is the old timeline's: still no speed.
+  ASSERT_TRUE(supervisor.MapReceived(0.6, 0.6).ok);
+  ASSERT_TRUE(supervisor.PathReceived(0.6, 0.6).ok);
+  const auto old_decision = supervisor.Step(0.7, Status::Ok(), Status::Ok());
+  EXPECT_EQ(old_decision.status, ArbiterStatus::kFailsafe) << old_decision.reason;
+  EXPECT_DOUBLE_EQ(old_decision.commanded_speed_mps, 0.0);
+  // A decision of the new timeline stands, and the limit rises only after the hold.
+  supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 0.8);
+  EXPECT_DOUBLE_EQ(supervisor.Step(0.9, Status::Ok(), Status::Ok()).commanded_speed_mps, 0.0);
+}
+
+// Stamps jumping backward while the clock runs on (a bag replayed without --clock, a republished old
+// message): the stale stamp is refused, and once the last good arrival ages out the limit falls.
+TEST(FailSafeSupervisor, StampsJumpingBackwardAreRefusedAndAgeOut) {
+  FailSafeSupervisor supervisor = Running();
+  EXPECT_FALSE(supervisor.MapReceived(5.0, 10.4).ok);
+  EXPECT_FALSE(supervisor.PathReceived(5.0, 10.4).ok);
+  EXPECT_EQ(supervisor.Step(10.5, Status::Ok(), Status::Ok()).status, ArbiterStatus::kOk);  // the 10 s map stands
+  EXPECT_FALSE(supervisor.MapReceived(5.1, 11.4).ok);
+  const auto out = supervisor.Step(11.5, Status::Ok(), Status::Ok());
+  EXPECT_EQ(out.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(out.commanded_speed_mps, 0.0);
+  EXPECT_TRUE(Says(out, "map")) << out.reason;
+}
+
+// CPU starved: decisions come late. The last limit stands while it and the inputs are fresh, and falls
+// at once when either ages out, even if a late decision then arrives with inputs gone stale.
+TEST(FailSafeSupervisor, LateDecisionsStandOnlyWhileTheInputsAreFresh) {
+  FailSafeSupervisor supervisor = Running();
+  ASSERT_TRUE(supervisor.MapReceived(10.8, 10.8).ok);
+  ASSERT_TRUE(supervisor.PathReceived(10.8, 10.8).ok);
+  EXPECT_DOUBLE_EQ(supervisor.Step(11.5, Status::Ok(), Status::Ok()).commanded_speed_mps, 6.0);  // 1.5 s old decision
+  const auto stale_inputs = supervisor.Step(11.9, Status::Ok(), Status::Ok());  // map 1.1 s old
+  EXPECT_EQ(stale_inputs.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(stale_inputs.commanded_speed_mps, 0.0);
+  supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 11.95);  // the late decision on the old inputs
+  const auto late = supervisor.Step(12.0, Status::Ok(), Status::Ok());
+  EXPECT_EQ(late.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(late.commanded_speed_mps, 0.0);
+}
+
 TEST(FailSafeSupervisor, RejectsInvalidOptions) {
   FailSafeOptions options = Options();
   options.map_timeout_s = 0.0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "terrain_speed_arbiter/core/common/units.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
@@ -142,6 +143,54 @@ TEST_F(SpeedDeciderTest, VerificationOverBudgetGivesTheDatabaseAnswerWithMargin)
     EXPECT_TRUE(mode.degraded) << mode.mode;
     EXPECT_NE(mode.reason.find("unverified"), std::string::npos) << mode.reason;
     EXPECT_LE(mode.max_speed_mps, database_only.modes[m].max_speed_mps + 1e-9) << mode.mode;
+  }
+}
+
+// A simulation that fails at run time (diverging: the integrator's divergence bound set below the driving
+// speed; Newton iterations not converging: one iteration allowed at a tolerance no step meets) is injected
+// through the real Simulator's options, no test seam needed. On a random road with verification on, every
+// mode gets the database answer for the reduced limit, marked unverified and never faster than the
+// database alone; with a bump (simulation required) every mode gets the unknown-terrain speed.
+TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeedNeverMore) {
+  SimulatorOptions diverging;
+  diverging.newmark.max_speed = 0.5;
+  SimulatorOptions not_converging;
+  not_converging.newmark.max_iterations = 1;
+  not_converging.newmark.tolerance = 1e-300;
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 1.0;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  const TrackProfiles bump_road = GenerateBumpRoad(bump);
+  const TrackProfiles random_road = RandomRoad(1024.0, 30.0, 5);
+  SpeedDecider plain = MakeDecider();
+  const SpeedDecisions database_only = plain.Decide(random_road);
+  const std::pair<SimulatorOptions, const char*> failures[] = {{diverging, "diverged"}, {not_converging, "did not converge"}};
+  for (const auto& [failing, failure] : failures) {
+    const Simulator simulator(model_, failing);
+    SpeedDecisionOptions options;
+    options.verify = true;
+    options.decision_budget_s = 1000.0;
+    SpeedDecider decider(simulator, database_, PaperModes(), options);
+    const SpeedDecisions random = decider.Decide(random_road);
+    for (std::size_t m = 0; m < random.modes.size(); ++m) {
+      const ModeDecision& mode = random.modes[m];
+      EXPECT_FALSE(mode.verified) << mode.mode;
+      EXPECT_TRUE(mode.degraded) << mode.mode;
+      EXPECT_NE(mode.reason.find("unverified"), std::string::npos) << mode.reason;
+      EXPECT_NE(mode.reason.find(failure), std::string::npos) << mode.reason;
+      EXPECT_LT(mode.max_speed_mps, database_only.modes[m].max_speed_mps + 1e-9) << mode.mode;
+    }
+    SpeedDecider bump_decider(simulator, database_, PaperModes(), options);
+    const SpeedDecisions bumpy = bump_decider.Decide(bump_road);
+    for (const ModeDecision& mode : bumpy.modes) {
+      EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
+      EXPECT_NE(mode.reason.find("simulation failed"), std::string::npos) << mode.reason;
+      EXPECT_NE(mode.reason.find(failure), std::string::npos) << mode.reason;
+      EXPECT_LE(mode.max_speed_mps, SpeedDecisionOptions{}.unknown_terrain_speed_mps) << mode.mode;
+      for (const double v : mode.profile.speed_mps) EXPECT_LE(v, SpeedDecisionOptions{}.unknown_terrain_speed_mps);
+    }
   }
 }
 
