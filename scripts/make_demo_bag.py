@@ -11,6 +11,10 @@ cosine bump, a straight path across them, tf map -> base_link, and robot-centric
 x = 45 m (inside the rough stretch), 4 s each, with a fixed map window and a narrower strip, so that the
 rostest can recompute every decision offline exactly (test/ros/bag_replay_rostest.cpp).
 
+--soak SECONDS: the soak run's bag (scripts/run_soak.sh): the vehicle drives back and forth along the
+strip (x = 2..100 m at 4 m/s, over the smooth and rough stretches and the bump) for SECONDS of bag time,
+stamps increasing throughout, with the replay bag's narrower strip to keep the file small.
+
 Beside the bag, <out>.terrain.csv holds the left/right wheel-track heights along the path (s,z_left,
 z_right; the tracks at y = +-0.8 m), for the demo's plot. Needs the workspace's devel space on
 PYTHONPATH (grid_map_msgs); `source .build/ws/devel/setup.bash` does that.
@@ -141,11 +145,13 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", required=True, help="bag to write")
     parser.add_argument("--replay", action="store_true", help="the replay rostest's bag (vehicle standing at two places)")
+    parser.add_argument("--soak", type=float, default=0.0, metavar="SECONDS",
+                        help="the soak run's bag: back and forth along the strip for SECONDS")
     parser.add_argument("--seed", type=int, default=8)
     args = parser.parse_args()
 
     rng = np.random.default_rng(args.seed)
-    half_width_m = 1.5 if args.replay else 3.0
+    half_width_m = 1.5 if args.replay or args.soak > 0.0 else 3.0
     x, y, z = make_terrain(rng, half_width_m)
     iy_left = len(y) // 2 + int(round(TRACK_HALF_WIDTH_M / RESOLUTION_M))
     iy_right = len(y) // 2 - int(round(TRACK_HALF_WIDTH_M / RESOLUTION_M))
@@ -156,6 +162,16 @@ def main():
             return 30.0 if t < 4.0 else 45.0
         def window(t):
             return int(round(25.0 / RESOLUTION_M)), int(round(80.0 / RESOLUTION_M))
+    elif args.soak > 0.0:
+        speed_mps, start_m, end_m = 4.0, 2.0, 100.0
+        duration_s, map_hz = args.soak, 2.0
+        leg_s = (end_m - start_m) / speed_mps
+        def vehicle_x(t):
+            phase = math.fmod(t, 2.0 * leg_s)  # triangle wave: out along the path, then back
+            return start_m + speed_mps * (phase if phase <= leg_s else 2.0 * leg_s - phase)
+        def window(t):
+            centre = int(round(vehicle_x(t) / RESOLUTION_M))
+            return max(centre - 50, 0), min(centre + 350, len(x))
     else:
         speed_mps, start_m, end_m = 4.0, 2.0, 100.0
         duration_s, map_hz = (end_m - start_m) / speed_mps + 1.0, 2.0
