@@ -1,4 +1,6 @@
 // speed_arbiter_node: the onboard speed arbiter (see README, "The node").
+#include <iostream>
+
 #include <ros/ros.h>
 
 #include "terrain_speed_arbiter/ros/node.h"
@@ -10,6 +12,9 @@ int main(int argc, char** argv) {
     ros::spin();
   } catch (const std::invalid_argument& error) {
     ROS_FATAL_STREAM("speed_arbiter: refusing to start: " << error.what());
+    // Also on stderr itself: without a rosconsole configuration (Debian's packaging installs none)
+    // rosconsole prints nothing, and the node exits before /rosout would carry the FATAL line.
+    std::cerr << "speed_arbiter: refusing to start: " << error.what() << std::endl;
     return 1;
   }
   return 0;
