@@ -89,14 +89,14 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
   if (!extraction_options_.IsValid(&why)) throw std::invalid_argument("track extraction: " + why);
 
   if (options_.map_type == "grid_map") {
-    map_subscriber_ = nh_.subscribe("elevation_map", 1, &SpeedArbiterNode::OnGridMap, this);
+    map_subscriber_ = GuardedSubscribe<grid_map_msgs::GridMap>("elevation_map", &SpeedArbiterNode::OnGridMap);
   } else if (options_.map_type == "cloud") {
-    map_subscriber_ = nh_.subscribe("terrain_cloud", 1, &SpeedArbiterNode::OnCloud, this);
+    map_subscriber_ = GuardedSubscribe<sensor_msgs::PointCloud2>("terrain_cloud", &SpeedArbiterNode::OnCloud);
   } else {
-    map_subscriber_ = nh_.subscribe("octomap_binary", 1, &SpeedArbiterNode::OnOctomap, this);
-    map_full_subscriber_ = nh_.subscribe("octomap_full", 1, &SpeedArbiterNode::OnOctomap, this);
+    map_subscriber_ = GuardedSubscribe<octomap_msgs::Octomap>("octomap_binary", &SpeedArbiterNode::OnOctomap);
+    map_full_subscriber_ = GuardedSubscribe<octomap_msgs::Octomap>("octomap_full", &SpeedArbiterNode::OnOctomap);
   }
-  path_subscriber_ = nh_.subscribe("plan", 1, &SpeedArbiterNode::OnPath, this);
+  path_subscriber_ = nh_.subscribe<Guarded<nav_msgs::Path>>("plan", 1, &SpeedArbiterNode::OnGuardedPath, this);
   mode_subscriber_ = nh_.subscribe("operation_mode", 10, &SpeedArbiterNode::OnModeTopic, this);
   speed_limit_publisher_ = nh_.advertise<std_msgs::Float64>("speed_limit", 10);
   speed_limits_publisher_ = nh_.advertise<terrain_speed_arbiter::SpeedLimits>("speed_limits", 10);
@@ -138,6 +138,33 @@ void SpeedArbiterNode::MapArrived(double stamp_s, const std::string& frame_id) {
     return;
   }
   ++map_version_;
+}
+
+template <class M>
+ros::Subscriber SpeedArbiterNode::GuardedSubscribe(const std::string& topic,
+                                                   void (SpeedArbiterNode::*next)(const boost::shared_ptr<const M>&)) {
+  // A bare lambda is ambiguous among subscribe's overloads: give it as the boost::function it becomes.
+  const boost::function<void(const boost::shared_ptr<const Guarded<M>>&)> callback =
+      [this, next](const boost::shared_ptr<const Guarded<M>>& guarded) { OnGuardedMap(guarded, next); };
+  return nh_.subscribe<Guarded<M>>(topic, 1, callback);
+}
+
+template <class M>
+void SpeedArbiterNode::OnGuardedMap(const boost::shared_ptr<const Guarded<M>>& guarded,
+                                    void (SpeedArbiterNode::*next)(const boost::shared_ptr<const M>&)) {
+  if (guarded->wire.ok) return (this->*next)(guarded->message);
+  std::lock_guard<std::mutex> lock(mutex_);
+  supervisor_.MapRejected();
+  map_reason_ = guarded->wire.reason;
+  ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: map refused before deserializing: " << guarded->wire.reason);
+}
+
+void SpeedArbiterNode::OnGuardedPath(const boost::shared_ptr<const Guarded<nav_msgs::Path>>& guarded) {
+  if (guarded->wire.ok) return OnPath(guarded->message);
+  std::lock_guard<std::mutex> lock(mutex_);
+  supervisor_.PathRejected();
+  path_reason_ = guarded->wire.reason;
+  ROS_WARN_STREAM_THROTTLE(2.0, "speed_arbiter: path refused before deserializing: " << guarded->wire.reason);
 }
 
 void SpeedArbiterNode::OnGridMap(const grid_map_msgs::GridMap::ConstPtr& msg) {

@@ -104,19 +104,22 @@ void RunAttack(const Attack& attack, double hold_s = 4.0) {
   }
   const double t1 = ros::WallTime::now().toSec();
   feeder->publish_map = true;
-  const auto received = node.Since(t0 - 0.5);
-  double last = t0 - 0.5, largest_gap = 0.0;
+  const auto received = node.Since(t0);
+  double last = t0, largest_gap = 0.0, gap_at = 0.0;
   bool failsafe = false;
   for (const auto& r : received) {
     if (r.wall_s > t1) break;
-    largest_gap = std::max(largest_gap, r.wall_s - last);
+    if (r.wall_s - last > largest_gap) {
+      largest_gap = r.wall_s - last;
+      gap_at = last - t0;
+    }
     last = r.wall_s;
     EXPECT_LE(r.msg.commanded_speed, before + 1e-9) << attack.name << ": the limit rose";
     if (IsFailsafe(r.msg) && r.wall_s > t0 + 1.0) failsafe = true;
   }
   largest_gap = std::max(largest_gap, t1 - last);
-  std::cout << attack.name << ": " << received.size() << " messages, largest gap " << largest_gap / kPeriodS << " periods"
-            << std::endl;
+  std::cout << attack.name << ": " << received.size() << " messages, largest gap " << largest_gap / kPeriodS << " periods at t0 + "
+            << gap_at << " s" << std::endl;
   EXPECT_LE(largest_gap, 2.0 * kPeriodS + 0.05) << attack.name << ": publishing gap";
   EXPECT_TRUE(failsafe) << attack.name << ": not fail-safe without a valid map";
   EXPECT_EQ(node.last_speed_limit(), kFallback) << attack.name;

@@ -30,6 +30,7 @@
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 #include "terrain_speed_arbiter/core/terrain/height_grid.h"
 #include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/ros/guarded_message.h"
 #include "terrain_speed_arbiter/ros/params.h"
 
 namespace tsa {
@@ -50,6 +51,13 @@ class SpeedArbiterNode {
   void OnCloud(const sensor_msgs::PointCloud2::ConstPtr& msg);
   void OnOctomap(const octomap_msgs::Octomap::ConstPtr& msg);
   void OnPath(const nav_msgs::Path::ConstPtr& msg);
+  // The map and path topics arrive through the wire check (guarded_message.h): refused bytes reject
+  // the input with the reason, checked ones go on to the callbacks above.
+  template <class M>
+  ros::Subscriber GuardedSubscribe(const std::string& topic, void (SpeedArbiterNode::*next)(const boost::shared_ptr<const M>&));
+  template <class M>
+  void OnGuardedMap(const boost::shared_ptr<const Guarded<M>>& guarded, void (SpeedArbiterNode::*next)(const boost::shared_ptr<const M>&));
+  void OnGuardedPath(const boost::shared_ptr<const Guarded<nav_msgs::Path>>& guarded);
   void OnModeTopic(const std_msgs::String::ConstPtr& msg);
   bool OnSetMode(terrain_speed_arbiter::SetMode::Request& request, terrain_speed_arbiter::SetMode::Response& response);
   void OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg);
