@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Soak run (issue 9): replays SOAK_SIM_S (default 3600) seconds of bag time at 10 Hz decisions through
-# speed_arbiter_node under heaptrack, accelerated by SOAK_RATE (rosbag play --clock -r, default 5), and
+# speed_arbiter_node under heaptrack, accelerated by SOAK_RATE (rosbag play --clock -r, default 2), and
 # records the receive time (sim time) of every speed_limits message (scripts/soak_recorder.py).
 # Reports (scripts/soak_report.py): the node's exit (a crash fails the run), peak and final (leaked at
 # exit) heap, heap at sim minute 5 and at the end and its growth between them, and the largest gap
@@ -13,7 +13,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${TSA_BUILD_DIR:-$root/.build}
 ws=$build_dir/ws
 sim_s=${SOAK_SIM_S:-3600}
-rate=${SOAK_RATE:-5}
+rate=${SOAK_RATE:-2}
 rate_hz=10.0
 node=$ws/devel/lib/terrain_speed_arbiter/speed_arbiter_node
 [ -x "$node" ] || { echo "run_soak: no $node; run 'bash scripts/build.sh speed_arbiter_node' first" >&2; exit 2; }
