@@ -138,6 +138,38 @@ TEST_F(SpeedDeciderTest, DiscreteFeaturesStandOutOfTheRoadsOwnRoughness) {
   EXPECT_GE(step_on_c.max_step_height_m, decider.DiscreteFeatureHeightM(step_on_c));
 }
 
+// A bump on a road the database already finds too rough for a mode: when its simulation cannot finish,
+// the fallback is the database's answer if that is below the unknown-terrain speed, never above it.
+TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 1e-9;  // no simulation fits
+  options.feature_sigma_factor = 0.0;  // any bump of 0.1 m counts (this test is not about the threshold)
+  SpeedDecider decider = MakeDecider(options);
+  const TrackProfiles rough = RandomRoad(40000.0, 30.0, 21);
+  TrackProfiles bumped = rough;
+  for (std::size_t k = 0; k < bumped.size(); ++k) {
+    if (std::abs(bumped.s_m(k) - 15.0) <= 0.25) {
+      bumped.z_left_m[k] += 0.3;
+      bumped.z_right_m[k] += 0.3;
+    }
+  }
+  SpeedDecider database_decider = MakeDecider();  // the road alone, by the database
+  const SpeedDecisions plain = database_decider.Decide(rough);
+  const SpeedDecisions with_bump = decider.Decide(bumped);
+  ASSERT_TRUE(with_bump.road.status.ok) << with_bump.road.status.reason;
+  ASSERT_GE(with_bump.road.max_step_height_m, decider.DiscreteFeatureHeightM(with_bump.road));
+  const ModeDecision& patrol_plain = plain.modes[0];
+  const ModeDecision& patrol = with_bump.modes[0];
+  ASSERT_EQ(patrol_plain.source, LimitSource::kDatabase) << patrol_plain.reason;
+  ASSERT_LT(patrol_plain.max_speed_mps, options.unknown_terrain_speed_mps);  // the case this test is about
+  EXPECT_EQ(patrol.source, LimitSource::kFallback);
+  EXPECT_TRUE(patrol.degraded);
+  EXPECT_LE(patrol.max_speed_mps, patrol_plain.max_speed_mps + 1e-9) << patrol.reason;
+  for (std::size_t j = 0; j < plain.modes.size(); ++j) {
+    EXPECT_LE(with_bump.modes[j].max_speed_mps, std::max(plain.modes[j].max_speed_mps, 0.0) + 1e-9) << plain.modes[j].mode;
+  }
+}
+
 TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeed) {
   SpeedDecisionOptions options;
   options.unknown_terrain_speed_mps = 0.7;

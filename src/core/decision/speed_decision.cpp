@@ -204,12 +204,15 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
     decision.status = Status::Ok();
     return decision;
   };
-  auto fall_back = [&](const std::string& why) {
+  // The unknown-terrain speed, or less where the database already asks for less (a bump on a road the
+  // database says is too rough: the bump can only add to the road's own accelerations).
+  auto fall_back = [&](const std::string& why, double ceiling_mps = std::numeric_limits<double>::infinity()) {
+    const double speed = std::min(unknown_speed, ceiling_mps);
     decision.source = LimitSource::kFallback;
-    decision.max_speed_mps = unknown_speed;
+    decision.max_speed_mps = speed;
     decision.reason = why;
     decision.degraded = true;
-    const SpeedProfile flat{{0.0, std::max(road.preview_length_m, 0.0)}, {unknown_speed, unknown_speed}};
+    const SpeedProfile flat{{0.0, std::max(road.preview_length_m, 0.0)}, {speed, speed}};
     decision.profile = flat;
     return finish();
   };
@@ -265,7 +268,8 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       decision.reason = "unverified (" + decision.search.status.reason + "): database answer with margin " +
                         DescribeValue(options_.unverified_margin);
     } else {
-      return fall_back("bump or step in the preview and its simulation failed: " + decision.search.status.reason);
+      const double ceiling = by_database.status.ok ? by_database.v_det_mps : std::numeric_limits<double>::infinity();
+      return fall_back("bump or step in the preview and its simulation failed: " + decision.search.status.reason, ceiling);
     }
   } else {
     decision.search = by_database;
