@@ -308,7 +308,7 @@ void SpeedArbiterNode::OnTimer(const ros::TimerEvent&) {
 
 void SpeedArbiterNode::PublishCycle(bool from_worker) {
   std::lock_guard<std::mutex> cycle(cycle_mutex_);
-  const ros::Time now = ros::Time::now();
+  ros::Time now = ros::Time::now();
   std::string path_frame;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -324,6 +324,9 @@ void SpeedArbiterNode::PublishCycle(bool from_worker) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     tf_reason_ = tf.ok ? "" : tf.reason;
+    // Read under the lock DecisionMade takes: a decision the worker recorded after the read at the top
+    // would otherwise be "in the future" and fail the tick.
+    now = ros::Time::now();
     out = supervisor_.Step(now.toSec(), database_status_, tf);
     last_commanded_mps_ = out.commanded_speed_mps;
     last_publish_time_ = now;

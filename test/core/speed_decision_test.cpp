@@ -170,6 +170,37 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   }
 }
 
+// The cost estimate that keeps the time budget cannot lock verification out for good: each decision it
+// blocks lowers it by a fifth towards the start-up calibration (CPU time), so a later one simulates again.
+TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
+  SpeedDecisionOptions options;
+  options.verify = true;
+  options.decision_budget_s = 1.0;               // the logic, not the speed
+  options.initial_simulation_cost_s_per_s = 1.0;  // as if the start had been very slow: 1 s per simulated s
+  SpeedDecider decider = MakeDecider(options);
+  const double floor = decider.simulation_cost_floor_s_per_s();
+  ASSERT_GT(floor, 0.0);
+  ASSERT_LT(floor, 0.02);  // a 30 m preview costs well under the budget at the calibrated cost
+  const TrackProfiles rough = RandomRoad(1024.0, 30.0, 31);
+  const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough));
+  EXPECT_TRUE(first.search.deadline_hit);  // a run of 6 s or more predicted at 6 s or more
+  EXPECT_EQ(first.search.evaluations, 0);
+  EXPECT_FALSE(first.verified);
+  EXPECT_DOUBLE_EQ(decider.simulation_cost_s_per_s(), 0.8);
+  int blocked = 1;
+  ModeDecision later;
+  for (int k = 0; k < 40; ++k) {
+    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough));
+    if (later.search.evaluations > 0) break;
+    ++blocked;
+    EXPECT_GE(decider.simulation_cost_s_per_s(), floor);
+  }
+  EXPECT_GT(later.search.evaluations, 0) << "verification never resumed";
+  EXPECT_TRUE(later.verified) << later.reason;
+  EXPECT_GT(blocked, 1);
+  EXPECT_LT(blocked, 40);
+}
+
 TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeed) {
   SpeedDecisionOptions options;
   options.unknown_terrain_speed_mps = 0.7;

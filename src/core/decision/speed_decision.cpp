@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/decision/fuzzy_first_guess.h"
@@ -10,6 +11,13 @@ namespace tsa {
 namespace {
 
 double NowS() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// CPU time of the calling thread [s].
+double ThreadCpuS() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
 
 bool SameSpacing(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
 
@@ -42,6 +50,9 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
   if (!psd.IsValid(&inner)) return Invalid(why, "psd: " + inner);
   if (!features.IsValid(&inner)) return Invalid(why, "features: " + inner);
   if (!(std::isfinite(decision_budget_s) && decision_budget_s > 0.0)) return Invalid(why, "decision_budget_s must be finite and > 0");
+  if (!(std::isfinite(initial_simulation_cost_s_per_s) && initial_simulation_cost_s_per_s >= 0.0)) {
+    return Invalid(why, "initial_simulation_cost_s_per_s must be finite and >= 0");
+  }
   if (!(unverified_margin >= 0.0 && unverified_margin < 1.0)) return Invalid(why, "unverified_margin must be in [0, 1)");
   if (!(std::isfinite(feature_height_m) && feature_height_m > 0.0)) return Invalid(why, "feature_height_m must be finite and > 0");
   if (!(std::isfinite(feature_sigma_factor) && feature_sigma_factor >= 0.0)) {
@@ -70,8 +81,15 @@ SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& data
   flat.ds_m = 0.05;
   flat.z_left_m.assign(241, 0.0);
   flat.z_right_m.assign(241, 0.0);
+  // On the thread's CPU time, not wall time: a start-up under load (the node starting beside a map
+  // server) would otherwise set a cost that blocks every simulation, and blocked simulations never measure
+  // a better one. Twice the flat run's cost: rough roads take about 1.75 times as many Newton iterations.
+  const double cpu_start_s = ThreadCpuS();
   const SimulationResult calibration = simulator_.Run(flat, std::min(5.0, simulator_.model().params().speed_limit_mps), &workspace_);
-  wall_per_simulated_s_ = calibration.sim_time_s > 0.0 ? 2.0 * calibration.wall_time_s / calibration.sim_time_s : 0.01;
+  const double cpu_s = ThreadCpuS() - cpu_start_s;
+  cost_floor_s_per_s_ = calibration.sim_time_s > 0.0 && cpu_s > 0.0 ? 2.0 * cpu_s / calibration.sim_time_s : 0.01;
+  wall_per_simulated_s_ = options_.initial_simulation_cost_s_per_s > 0.0 ? options_.initial_simulation_cost_s_per_s
+                                                                        : cost_floor_s_per_s_;
   Require(!modes_.empty(), "SpeedDecider modes", "at least one operation mode", 0);
   for (const OperationMode& mode : modes_) {
     RequirePositive(mode.accel_limit_mps2, "SpeedDecider mode " + mode.name + " accel_limit_mps2");
@@ -252,6 +270,11 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
     const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : v1;
     const AccelAtSpeed simulated = [this, &preview](double speed_mps) { return SimulatedAccel(preview, speed_mps); };
     decision.search = SearchSpeed(v1_sim, a_lim, cap, simulated, search);
+    if (decision.search.deadline_hit && decision.search.evaluations == 0) {
+      // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
+      // tried again and measures the machine as it is now (a slow one raises the estimate again at once).
+      wall_per_simulated_s_ = std::max(cost_floor_s_per_s_, 0.8 * wall_per_simulated_s_);
+    }
     if (decision.search.status.ok) {
       preview_speed = decision.search.v_det_mps;
       preview_accel = decision.search.a_max_mps2;

@@ -48,6 +48,8 @@ struct SpeedDecisionOptions {
   FirstGuess first_guess = FirstGuess::kDatabaseInverse;
   bool verify = false;                 ///< simulate the preview to verify every decision
   double decision_budget_s = 0.03;     ///< wall time for one mode's simulation search [s], > 0
+  /// Starting estimate of the wall time per simulated second [s/s], >= 0; 0: the start-up calibration.
+  double initial_simulation_cost_s_per_s = 0.0;
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
   /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
   /// is at least feature_height_m high and stands out of the road's own roughness: at least
@@ -129,6 +131,12 @@ class SpeedDecider {
   /// Assess, then every mode.
   SpeedDecisions Decide(const TrackProfiles& preview);
 
+  /// Wall time the time budget expects per simulated second [s/s], and its floor (the start-up
+  /// calibration on CPU time, twice a flat run's cost). Runs that measure more raise it at once; a
+  /// decision whose simulation the estimate blocked lowers it by a fifth, not below the floor.
+  double simulation_cost_s_per_s() const { return wall_per_simulated_s_; }
+  double simulation_cost_floor_s_per_s() const { return cost_floor_s_per_s_; }
+
   /// Height from which a step, bump or pothole of an assessed road is discrete (see
   /// SpeedDecisionOptions::feature_sigma_factor) [m].
   double DiscreteFeatureHeightM(const RoadAssessment& road) const;
@@ -149,6 +157,7 @@ class SpeedDecider {
   RoadFeatureExtractor feature_extractor_;
   std::vector<std::pair<double, AccelSample>> simulation_cache_;
   double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget
+  double cost_floor_s_per_s_ = 0.0;    // the start-up calibration on CPU time: the estimate's floor
   TrackProfiles window_scratch_;
   RoadPsdEstimate window_estimate_;
 };
