@@ -175,18 +175,20 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
 TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
   SpeedDecisionOptions options;
   options.verify = true;
-  options.decision_budget_s = 1.0;               // the logic, not the speed
-  options.initial_simulation_cost_s_per_s = 1.0;  // as if the start had been very slow: 1 s per simulated s
+  options.decision_budget_s = 5.0;                 // the logic, not the speed (also under the sanitizers)
+  options.initial_simulation_cost_s_per_s = 100.0;  // as if the start had been absurdly slow
   SpeedDecider decider = MakeDecider(options);
   const double floor = decider.simulation_cost_floor_s_per_s();
   ASSERT_GT(floor, 0.0);
-  ASSERT_LT(floor, 0.02);  // a 30 m preview costs well under the budget at the calibrated cost
+  // At the calibrated cost a run of the preview (at most about 40 s simulated at the slowest speeds
+  // searched here) fits the budget, at the initial one it does not.
+  ASSERT_LT(40.0 * floor, options.decision_budget_s);
   const TrackProfiles rough = RandomRoad(1024.0, 30.0, 31);
   const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough));
-  EXPECT_TRUE(first.search.deadline_hit);  // a run of 6 s or more predicted at 6 s or more
+  EXPECT_TRUE(first.search.deadline_hit);
   EXPECT_EQ(first.search.evaluations, 0);
   EXPECT_FALSE(first.verified);
-  EXPECT_DOUBLE_EQ(decider.simulation_cost_s_per_s(), 0.8);
+  EXPECT_DOUBLE_EQ(decider.simulation_cost_s_per_s(), 80.0);
   int blocked = 1;
   ModeDecision later;
   for (int k = 0; k < 40; ++k) {
