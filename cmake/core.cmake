@@ -15,7 +15,10 @@ target_include_directories(${PROJECT_NAME}_core PUBLIC ${TSA_ROOT}/include)
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_definitions(${PROJECT_NAME}_core PUBLIC TSA_VERSION="${TSA_VERSION}")
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+# -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
+# them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
+# dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math)
 
 # Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
 # (the independent engine of the dynamics cross-check).

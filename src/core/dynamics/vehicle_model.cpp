@@ -24,18 +24,12 @@ Matrix3d Skew(const Vector3d& v) {
 // y x w, y = +y of C: the velocity of a point at w from an axis along y per unit rate.
 inline Vector3d YCross(const Vector3d& w) { return Vector3d(w.z(), 0.0, -w.x()); }
 
-inline Vector3d RotateY(double c, double s, const Vector3d& v) {
-  return Vector3d(c * v.x() + s * v.z(), v.y(), -s * v.x() + c * v.z());
-}
-
-// sin and cos of an arm angle. Arm angles from nominal stay well within +-0.5 rad, where the Taylor series
-// to x^15 and x^16 are exact to rounding (next terms below 1e-19) and cost a fraction of the library call.
-inline void SinCos(double x, double* s, double* c) {
-  if (!(std::abs(x) < 0.5)) {
-    *s = std::sin(x);
-    *c = std::cos(x);
-    return;
-  }
+// sin and cos of an arm angle by their Taylor series to x^15 and x^16: exact to rounding for |x| below
+// kSinCosSeriesRange (next terms below 1e-19), where arm angles from nominal stay, at a fraction of the cost
+// of the library calls. Without a branch, so that a loop over the six arms vectorizes; the caller uses the
+// library outside the range.
+constexpr double kSinCosSeriesRange = 0.5;
+inline void SinCosSeries(double x, double* s, double* c) {
   const double x2 = x * x;
   double ps = 1.0 - x2 * (1.0 / 210.0);
   ps = 1.0 - x2 * (1.0 / 156.0) * ps;
@@ -53,37 +47,6 @@ inline void SinCos(double x, double* s, double* c) {
   pc = 1.0 - x2 * (1.0 / 12.0) * pc;
   *s = x * ps;
   *c = 1.0 - x2 * 0.5 * pc;
-}
-
-// atan2(y, x) for x > 0. Slip angles are mostly small: below |y/x| = 0.1 the series of atan to t^17 is exact
-// to rounding (next term below 1e-19 of the result) and costs a fraction of the library call.
-inline double AtanOfRatio(double y, double x) {
-  const double t = y / x;
-  if (!(std::abs(t) < 0.1)) return std::atan2(y, x);
-  const double t2 = t * t;
-  double p = 1.0 / 17.0;
-  p = 1.0 / 15.0 - t2 * p;
-  p = 1.0 / 13.0 - t2 * p;
-  p = 1.0 / 11.0 - t2 * p;
-  p = 1.0 / 9.0 - t2 * p;
-  p = 1.0 / 7.0 - t2 * p;
-  p = 1.0 / 5.0 - t2 * p;
-  p = 1.0 / 3.0 - t2 * p;
-  return t - t * t2 * p;
-}
-
-// out = Ry I Ry^T for a symmetric I, Ry the rotation about y by the angle of cosine c and sine s.
-void RotateInertiaY(double c, double s, const Matrix3d& in, Matrix3d* out) {
-  const double xx = in(0, 0), yy = in(1, 1), zz = in(2, 2), xy = in(0, 1), xz = in(0, 2), yz = in(1, 2);
-  const double a0 = c * xx + s * xz, a2 = c * xz + s * zz;   // row 0 of Ry I (x and z)
-  const double b0 = -s * xx + c * xz, b2 = -s * xz + c * zz;  // row 2 of Ry I
-  Matrix3d& o = *out;
-  o(0, 0) = c * a0 + s * a2;
-  o(2, 2) = -s * b0 + c * b2;
-  o(0, 2) = o(2, 0) = -s * a0 + c * a2;
-  o(0, 1) = o(1, 0) = c * xy + s * yz;
-  o(1, 2) = o(2, 1) = -s * xy + c * yz;
-  o(1, 1) = yy;
 }
 
 Matrix3d RotationY(double angle) {
@@ -213,6 +176,12 @@ void ComputeGroundBlockTops(const double* z, int count, std::vector<double>* top
   }
 }
 
+Matrix3d VehicleKinematics::Inertia(int body) const {
+  Matrix3d in;
+  in << i_xx[body], i_xy[body], i_xz[body], i_xy[body], i_yy[body], i_yz[body], i_xz[body], i_yz[body], i_zz[body];
+  return in;
+}
+
 Matrix3d ChassisRotation(double roll_rad, double pitch_rad, double yaw_rad) {
   const double cr = std::cos(roll_rad), sr = std::sin(roll_rad);
   const double cp = std::cos(pitch_rad), sp = std::sin(pitch_rad);
@@ -325,6 +294,11 @@ VehicleModel::VehicleModel(const VehicleParams& params, const VehicleModelOption
   const double a = params.arm_nominal_angle_rad;
   for (int i = 0; i < kNumWheels; ++i) {
     axle_nominal_from_pivot_[i] = Vector3d(-params.arm_length_m * std::cos(a), 0.0, -params.arm_length_m * std::sin(a));
+    axle_nominal_x_[i] = axle_nominal_from_pivot_[i].x();
+    axle_nominal_z_[i] = axle_nominal_from_pivot_[i].z();
+    pivot_x_[i] = params.pivot_m[i].x();
+    pivot_y_[i] = params.pivot_m[i].y();
+    pivot_z_[i] = params.pivot_m[i].z();
   }
   const Matrix3d& iw = params.wheel_inertia_kgm2;
   wheel_inertia_axisymmetric_ = iw(0, 1) == 0.0 && iw(1, 2) == 0.0 && iw(0, 2) == 0.0 && iw(0, 0) == iw(2, 2);
@@ -338,23 +312,59 @@ void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotatio
   kin->rotation = rotation;
   kin->position_W_m = q.head<3>();
   kin->gravity_C_mps2 = rotation.row(2).transpose() * (-params_.gravity_mps2);
+  // sin and cos of the six arm angles side by side (the series), the library where the series does not apply.
+  alignas(16) double c[kNumWheels], s[kNumWheels];
+  for (int i = 0; i < kNumWheels; ++i) SinCosSeries(q[ArmDof(i)], &s[i], &c[i]);
   for (int i = 0; i < kNumWheels; ++i) {
-    const double th = q[ArmDof(i)];
-    double c, s;
-    SinCos(th, &s, &c);
-    const Vector3d axle = RotateY(c, s, axle_nominal_from_pivot_[i]);
-    kin->axle_from_pivot_C_m[i] = axle;
-    kin->arm_com_from_pivot_C_m[i] = params_.arm_com_fraction * axle;
-    kin->mount_from_pivot_C_m[i] = params_.arm_mount_fraction * axle;
-    kin->arm_com_C_m[i] = params_.pivot_m[i] + kin->arm_com_from_pivot_C_m[i];
-    kin->axle_C_m[i] = params_.pivot_m[i] + axle;
-    RotateInertiaY(c, s, params_.arm_inertia_kgm2, &kin->arm_inertia_C[i]);
-    if (wheel_inertia_axisymmetric_) {
-      kin->wheel_inertia_C[i] = params_.wheel_inertia_kgm2;
-    } else {
-      const Matrix3d rw = RotationY(th + q[WheelDof(i)]);
-      kin->wheel_inertia_C[i].noalias() = rw * params_.wheel_inertia_kgm2 * rw.transpose();
+    if (!(std::abs(q[ArmDof(i)]) < kSinCosSeriesRange)) {
+      s[i] = std::sin(q[ArmDof(i)]);
+      c[i] = std::cos(q[ArmDof(i)]);
     }
+  }
+  const Matrix3d& ia = params_.arm_inertia_kgm2;
+  const double xx = ia(0, 0), yy = ia(1, 1), zz = ia(2, 2), xy = ia(0, 1), xz = ia(0, 2), yz = ia(1, 2);
+  const double com_fraction = params_.arm_com_fraction, mount_fraction = params_.arm_mount_fraction;
+  VehicleKinematics& k = *kin;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const int arm = ArmBody(i), wheel = WheelBody(i);
+    // Axle from the pivot: the design vector (x, 0, z) turned about y by the arm angle.
+    const double nx = axle_nominal_x_[i], nz = axle_nominal_z_[i];
+    const double axle_x = c[i] * nx + s[i] * nz, axle_z = -s[i] * nx + c[i] * nz;
+    k.e_x[wheel] = axle_x;
+    k.e_z[wheel] = axle_z;
+    k.e_x[arm] = com_fraction * axle_x;
+    k.e_z[arm] = com_fraction * axle_z;
+    k.mount_x[i] = mount_fraction * axle_x;
+    k.mount_z[i] = mount_fraction * axle_z;
+    k.rho_x[wheel] = pivot_x_[i] + axle_x;
+    k.rho_y[wheel] = pivot_y_[i];
+    k.rho_z[wheel] = pivot_z_[i] + axle_z;
+    k.rho_x[arm] = pivot_x_[i] + k.e_x[arm];
+    k.rho_y[arm] = pivot_y_[i];
+    k.rho_z[arm] = pivot_z_[i] + k.e_z[arm];
+    // Arm inertia in C: Ry I Ry^T.
+    const double a0 = c[i] * xx + s[i] * xz, a2 = c[i] * xz + s[i] * zz;    // row 0 of Ry I (x and z)
+    const double b0 = -s[i] * xx + c[i] * xz, b2 = -s[i] * xz + c[i] * zz;  // row 2 of Ry I
+    k.i_xx[arm] = c[i] * a0 + s[i] * a2;
+    k.i_zz[arm] = -s[i] * b0 + c[i] * b2;
+    k.i_xz[arm] = -s[i] * a0 + c[i] * a2;
+    k.i_xy[arm] = c[i] * xy + s[i] * yz;
+    k.i_yz[arm] = -s[i] * xy + c[i] * yz;
+    k.i_yy[arm] = yy;
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    Matrix3d iw = params_.wheel_inertia_kgm2;
+    if (!wheel_inertia_axisymmetric_) {  // turned with the wheel's absolute spin angle
+      const Matrix3d rw = RotationY(q[ArmDof(i)] + q[WheelDof(i)]);
+      iw = rw * params_.wheel_inertia_kgm2 * rw.transpose();
+    }
+    const int wheel = WheelBody(i);
+    k.i_xx[wheel] = iw(0, 0);
+    k.i_yy[wheel] = iw(1, 1);
+    k.i_zz[wheel] = iw(2, 2);
+    k.i_xy[wheel] = iw(0, 1);
+    k.i_xz[wheel] = iw(0, 2);
+    k.i_yz[wheel] = iw(1, 2);
   }
 }
 
@@ -388,8 +398,10 @@ void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u,
       const Matrix3d* inertia;
       double omega_rel;
     };
-    const Body bodies[2] = {{ma, &kin.arm_com_C_m[i], &kin.arm_com_from_pivot_C_m[i], &kin.arm_inertia_C[i], th_rate},
-                            {mw, &kin.axle_C_m[i], &kin.axle_from_pivot_C_m[i], &kin.wheel_inertia_C[i], spin_rate}};
+    const Vector3d rho_arm = kin.Rho(ArmBody(i)), rho_wheel = kin.Rho(WheelBody(i));
+    const Vector3d e_arm = kin.FromPivot(ArmBody(i)), e_wheel = kin.FromPivot(WheelBody(i));
+    const Matrix3d inertia_arm = kin.Inertia(ArmBody(i)), inertia_wheel = kin.Inertia(WheelBody(i));
+    const Body bodies[2] = {{ma, &rho_arm, &e_arm, &inertia_arm, th_rate}, {mw, &rho_wheel, &e_wheel, &inertia_wheel, spin_rate}};
     cp.setZero();
     pp.setZero();
     for (int b = 0; b < 2; ++b) {
@@ -463,48 +475,63 @@ void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d
     my = ic(1, 0) * dwx + ic(1, 1) * dwy + ic(1, 2) * dwz + (wz * iwx - wx * iwz);
     mz = ic(2, 0) * dwx + ic(2, 1) * dwy + ic(2, 2) * dwz + (wx * iwy - wy * iwx);
   }
-  const double masses[2] = {params_.arm_mass_kg, params_.wheel_mass_kg};
+  // The twelve arms and wheels side by side (the loop vectorizes); their sums below.
+  alignas(16) double th_rate[kNumBodies], th_acc[kNumBodies], omega_rel[kNumBodies], rel_acc[kNumBodies],
+      mass[kNumBodies];
   for (int i = 0; i < kNumWheels; ++i) {
-    const double th_rate = u[ArmDof(i)], th_acc = du[ArmDof(i)];
-    const double rel_rates[2] = {th_rate, th_rate + u[WheelDof(i)]};
-    const double rel_accs[2] = {th_acc, th_acc + du[WheelDof(i)]};
-    const Vector3d* rhos[2] = {&kin.arm_com_C_m[i], &kin.axle_C_m[i]};
-    const Vector3d* es[2] = {&kin.arm_com_from_pivot_C_m[i], &kin.axle_from_pivot_C_m[i]};
-    const Matrix3d* inertias[2] = {&kin.arm_inertia_C[i], &kin.wheel_inertia_C[i]};
-    const double two_rate = 2.0 * th_rate, rate2 = th_rate * th_rate;
-    double h_arm = 0.0, h_wheel = 0.0;
-    for (int b = 0; b < 2; ++b) {
-      const double rx = (*rhos[b])[0], ry = (*rhos[b])[1], rz = (*rhos[b])[2];
-      // gv = y x e = (p, 0, q): the body's velocity per unit arm rate (e has no y part: it lies in the arm plane).
-      const double p = (*es[b])[2], q = -(*es[b])[0];
-      // base + A rho + th_acc gv + 2 th_rate w x gv + th_rate^2 y x gv.
-      const double ax = bx + a00 * rx + a01 * ry + a02 * rz + th_acc * p + two_rate * (wy * q) + rate2 * q;
-      const double ay = by + a10 * rx + a11 * ry + a12 * rz + two_rate * (wz * p - wx * q);
-      const double az = bz + a20 * rx + a21 * ry + a22 * rz + th_acc * q - two_rate * (wy * p) - rate2 * p;
-      const double m = masses[b];
-      const double f0 = m * ax, f1 = m * ay, f2 = m * az;
-      // Angular acceleration (dw + rel_acc y + omega_rel w x y) and velocity (w + omega_rel y) of the body.
-      const double omega_rel = rel_rates[b];
-      const double alx = dwx - omega_rel * wz, aly = dwy + rel_accs[b], alz = dwz + omega_rel * wx;
-      const double wby = wy + omega_rel;
-      const Matrix3d& in = *inertias[b];
-      const double iwx = in(0, 0) * wx + in(0, 1) * wby + in(0, 2) * wz;
-      const double iwy = in(1, 0) * wx + in(1, 1) * wby + in(1, 2) * wz;
-      const double iwz = in(2, 0) * wx + in(2, 1) * wby + in(2, 2) * wz;
-      const double t0 = in(0, 0) * alx + in(0, 1) * aly + in(0, 2) * alz + (wby * iwz - wz * iwy);
-      const double t1 = in(1, 0) * alx + in(1, 1) * aly + in(1, 2) * alz + (wz * iwx - wx * iwz);
-      const double t2 = in(2, 0) * alx + in(2, 1) * aly + in(2, 2) * alz + (wx * iwy - wby * iwx);
-      fx += f0;
-      fy += f1;
-      fz += f2;
-      mx += (ry * f2 - rz * f1) + t0;
-      my += (rz * f0 - rx * f2) + t1;
-      mz += (rx * f1 - ry * f0) + t2;
-      h_arm += (p * f0 + q * f2) + t1;
-      h_wheel = t1;
-    }
-    (*tau)[ArmDof(i)] = h_arm;
-    (*tau)[WheelDof(i)] = h_wheel;
+    const int arm = ArmBody(i), wheel = WheelBody(i);
+    th_rate[arm] = th_rate[wheel] = omega_rel[arm] = u[ArmDof(i)];
+    th_acc[arm] = th_acc[wheel] = rel_acc[arm] = du[ArmDof(i)];
+    omega_rel[wheel] = u[ArmDof(i)] + u[WheelDof(i)];
+    rel_acc[wheel] = du[ArmDof(i)] + du[WheelDof(i)];
+    mass[arm] = params_.arm_mass_kg;
+    mass[wheel] = params_.wheel_mass_kg;
+  }
+  alignas(16) double body_fx[kNumBodies], body_fy[kNumBodies], body_fz[kNumBodies], body_mx[kNumBodies],
+      body_my[kNumBodies], body_mz[kNumBodies], body_arm[kNumBodies], body_spin[kNumBodies];
+  for (int k = 0; k < kNumBodies; ++k) {
+    const double rx = kin.rho_x[k], ry = kin.rho_y[k], rz = kin.rho_z[k];
+    // gv = y x e = (p, 0, q): the body's velocity per unit arm rate (e has no y part: it lies in the arm plane).
+    const double p = kin.e_z[k], q = -kin.e_x[k];
+    const double rate = th_rate[k], two_rate = 2.0 * rate, rate2 = rate * rate, acc = th_acc[k];
+    // base + A rho + th_acc gv + 2 th_rate w x gv + th_rate^2 y x gv.
+    const double ax = bx + a00 * rx + a01 * ry + a02 * rz + acc * p + two_rate * (wy * q) + rate2 * q;
+    const double ay = by + a10 * rx + a11 * ry + a12 * rz + two_rate * (wz * p - wx * q);
+    const double az = bz + a20 * rx + a21 * ry + a22 * rz + acc * q - two_rate * (wy * p) - rate2 * p;
+    const double m = mass[k];
+    const double f0 = m * ax, f1 = m * ay, f2 = m * az;
+    // Angular acceleration (dw + rel_acc y + omega_rel w x y) and velocity (w + omega_rel y) of the body.
+    const double om = omega_rel[k];
+    const double alx = dwx - om * wz, aly = dwy + rel_acc[k], alz = dwz + om * wx;
+    const double wby = wy + om;
+    const double ixx = kin.i_xx[k], iyy = kin.i_yy[k], izz = kin.i_zz[k];
+    const double ixy = kin.i_xy[k], ixz = kin.i_xz[k], iyz = kin.i_yz[k];
+    const double iwx = ixx * wx + ixy * wby + ixz * wz;
+    const double iwy = ixy * wx + iyy * wby + iyz * wz;
+    const double iwz = ixz * wx + iyz * wby + izz * wz;
+    const double t0 = ixx * alx + ixy * aly + ixz * alz + (wby * iwz - wz * iwy);
+    const double t1 = ixy * alx + iyy * aly + iyz * alz + (wz * iwx - wx * iwz);
+    const double t2 = ixz * alx + iyz * aly + izz * alz + (wx * iwy - wby * iwx);
+    body_fx[k] = f0;
+    body_fy[k] = f1;
+    body_fz[k] = f2;
+    body_mx[k] = (ry * f2 - rz * f1) + t0;
+    body_my[k] = (rz * f0 - rx * f2) + t1;
+    body_mz[k] = (rx * f1 - ry * f0) + t2;
+    body_arm[k] = (p * f0 + q * f2) + t1;  // its share of the arm's generalized force
+    body_spin[k] = t1;
+  }
+  for (int k = 0; k < kNumBodies; ++k) {
+    fx += body_fx[k];
+    fy += body_fy[k];
+    fz += body_fz[k];
+    mx += body_mx[k];
+    my += body_my[k];
+    mz += body_mz[k];
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    (*tau)[ArmDof(i)] = body_arm[ArmBody(i)] + body_arm[WheelBody(i)];
+    (*tau)[WheelDof(i)] = body_spin[WheelBody(i)];
   }
   (*tau)[0] = fx;
   (*tau)[1] = fy;
@@ -601,21 +628,21 @@ void VehicleModel::ReferenceMassAndBias(const Vector18d& q, const Vector18d& u, 
 }
 
 Vector3d VehicleModel::WheelCentreVelocityW(const VehicleKinematics& kin, const Vector18d& u, int i) const {
-  const Vector3d v_c = u.segment<3>(0) + u.segment<3>(3).cross(kin.axle_C_m[i]) +
-                       u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+  const Vector3d v_c = u.segment<3>(0) + u.segment<3>(3).cross(kin.AxleC(i)) +
+                       u[ArmDof(i)] * YCross(kin.AxleFromPivotC(i));
   return kin.rotation * v_c;
 }
 
 double VehicleModel::SpringLength(const VehicleKinematics& kin, int i) const {
-  return (kin.mount_from_pivot_C_m[i] - params_.chassis_mount_from_pivot_m).norm();
+  return (kin.MountFromPivotC(i) - params_.chassis_mount_from_pivot_m).norm();
 }
 
 double VehicleModel::SpringForce(const VehicleKinematics& kin, const Vector18d& u, int i, bool damping) const {
-  const Vector3d spring = kin.mount_from_pivot_C_m[i] - params_.chassis_mount_from_pivot_m;
+  const Vector3d spring = kin.MountFromPivotC(i) - params_.chassis_mount_from_pivot_m;
   const double length = spring.norm();
   double force = params_.spring_stiffness_npm * (length - params_.spring_free_length_m);
   if (damping) {
-    const double rate = spring.dot(YCross(kin.mount_from_pivot_C_m[i])) / length * u[ArmDof(i)];
+    const double rate = spring.dot(YCross(kin.MountFromPivotC(i))) / length * u[ArmDof(i)];
     force += params_.spring_damping_nspm * rate;
   }
   return force;
@@ -629,7 +656,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
   const double k_s = params_.spring_stiffness_npm;
   const double c_s = inputs.suspension_damping ? params_.spring_damping_nspm : 0.0;
   for (int i = 0; i < kNumWheels; ++i) {
-    const Vector3d& mount = kin.mount_from_pivot_C_m[i];
+    const Vector3d mount = kin.MountFromPivotC(i);
     const Vector3d spring = mount - params_.chassis_mount_from_pivot_m;
     const double length = spring.norm();
     const double lever = spring.dot(YCross(mount)) / length;  // d(length)/d(arm angle)
@@ -651,7 +678,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
   const Vector3d axis_w = r.col(1);
   Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
   for (int i = 0; i < kNumWheels; ++i) {
-    const Vector3d centre = kin.position_W_m + r * kin.axle_C_m[i];
+    const Vector3d centre = kin.position_W_m + r * kin.AxleC(i);
     const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
     double px = 0.0, pz = 0.0;
     int segment = -1;
@@ -663,7 +690,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
     const double dist = std::sqrt(d2);
     Vector3d normal(0.0, 0.0, 1.0);
     if (dist > 1e-9) normal = Vector3d((centre.x() - px) / dist, 0.0, (centre.z() - pz) / dist);
-    const Vector3d v_centre_c = v + w.cross(kin.axle_C_m[i]) + u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
+    const Vector3d v_centre_c = v + w.cross(kin.AxleC(i)) + u[ArmDof(i)] * YCross(kin.AxleFromPivotC(i));
     const Vector3d v_centre = r * v_centre_c;
     const double deflection = radius - dist;
     const double deflection_rate = -normal.dot(v_centre);
@@ -688,7 +715,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
     const Vector3d f_world = fn * normal + f_long * heading + f_lat * lateral;
     const Vector3d f_c = r.transpose() * f_world;
     const Vector3d from_centre_c = -dist * (r.transpose() * normal);  // contact point from the wheel centre
-    const Vector3d point_c = kin.axle_C_m[i] + from_centre_c;
+    const Vector3d point_c = kin.AxleC(i) + from_centre_c;
     force_c += f_c;
     moment_c += point_c.cross(f_c);
     const Vector3d from_pivot = point_c - params_.pivot_m[i];
@@ -713,11 +740,11 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   Vector18d& gen = *q_out;
   const double k_s = params_.spring_stiffness_npm;
   const double c_s = inputs.suspension_damping ? params_.spring_damping_nspm : 0.0;
+  const Vector3d& chassis_mount = params_.chassis_mount_from_pivot_m;
   for (int i = 0; i < kNumWheels; ++i) {
-    const Vector3d& mount = kin.mount_from_pivot_C_m[i];
-    const Vector3d spring = mount - params_.chassis_mount_from_pivot_m;
-    const double length = spring.norm();
-    const double lever = spring.dot(YCross(mount)) / length;  // d(length)/d(arm angle)
+    const double sx = kin.mount_x[i] - chassis_mount.x(), sy = -chassis_mount.y(), sz = kin.mount_z[i] - chassis_mount.z();
+    const double length = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double lever = (sx * kin.mount_z[i] - sz * kin.mount_x[i]) / length;  // d(length)/d(arm angle)
     const double force = k_s * (length - params_.spring_free_length_m) + c_s * lever * u[ArmDof(i)];
     gen[ArmDof(i)] = -force * lever;
     gen[WheelDof(i)] = inputs.drive_torque_nm[i];
@@ -728,19 +755,16 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   gen.head<6>().setZero();
   if (inputs.ground == nullptr) return;
 
-  // The tyre frame is built in C: R^T of the world normal (0 in y, like the profile plane), the heading
-  // y x n and the lateral n x heading, so no world velocity or force is formed.
+  // Contact search, wheel by wheel. The tyre frame is then built in C: R^T of the world normal (0 in y, like
+  // the profile plane), the heading y x n and the lateral n x heading, so no world velocity or force is formed.
   const TrackGround& ground = *inputs.ground;
   const Matrix3d& r = kin.rotation;
-  const Vector3d v = u.segment<3>(0);
-  const Vector3d w = u.segment<3>(3);
   const double radius = params_.wheel_radius_m, radius2 = radius * radius;
-  const double eps = options_.slip_speed_floor_mps;
-  const double inv_ramp = options_.tyre_damping_ramp_m > 0.0 ? 1.0 / options_.tyre_damping_ramp_m : 0.0;
-  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  alignas(16) double dist2[kNumWheels], point_x[kNumWheels], point_z[kNumWheels], centre_x[kNumWheels],
+      centre_z[kNumWheels];
+  int segments[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
-    const Vector3d& axle = kin.axle_C_m[i];
-    const Vector3d centre = kin.position_W_m + r * axle;  // as the reference forms it: same nearest segment
+    const Vector3d centre = kin.position_W_m + r * kin.AxleC(i);  // as the reference forms it: same nearest segment
     const double cx = centre.x(), cz = centre.z();
     const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
     double px = 0.0, pz = 0.0, d2;
@@ -753,61 +777,142 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
       const double* block_top = IsLeftWheel(i) ? ground.block_top_left_m : ground.block_top_right_m;
       d2 = NearestProfilePointPruned(ground, z, block_top, cx, cz, radius, radius2, &px, &pz, &segment);
     }
-    WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
-    if (contact != nullptr) contact->segment = d2 < radius2 ? segment : -1;
-    if (!(d2 < radius2)) continue;
-    const double dist = std::sqrt(d2);
-    double nx = 0.0, nz = 1.0;  // world normal
-    if (dist > 1e-9) {
-      nx = (cx - px) / dist;
-      nz = (cz - pz) / dist;
-    }
-    const Vector3d n(r(0, 0) * nx + r(2, 0) * nz, r(0, 1) * nx + r(2, 1) * nz, r(0, 2) * nx + r(2, 2) * nz);
-    const Vector3d v_centre = v + w.cross(axle) + u[ArmDof(i)] * YCross(kin.axle_from_pivot_C_m[i]);
-    const double deflection = radius - dist;
-    const double deflection_rate = -n.dot(v_centre);
-    const double ramp = deflection < options_.tyre_damping_ramp_m ? deflection * inv_ramp : 1.0;
-    const double fn = params_.tyre_vertical_stiffness_npm * deflection +
-                      ramp * params_.tyre_vertical_damping_nspm * deflection_rate;
-    if (contact != nullptr) contact->deflection_m = deflection;
-    if (fn <= 0.0) continue;
+    dist2[i] = d2 < radius2 ? d2 : radius2;  // out of reach: no deflection, no force
+    segments[i] = d2 < radius2 ? segment : -1;
+    point_x[i] = d2 < radius2 ? px : cx;
+    point_z[i] = d2 < radius2 ? pz : cz - radius;
+    centre_x[i] = cx;
+    centre_z[i] = cz;
+  }
 
-    Vector3d heading(n.z(), 0.0, -n.x());  // y x n
-    const double heading_norm = std::sqrt(n.z() * n.z() + n.x() * n.x());
-    if (heading_norm > 1e-9) {
-      heading /= heading_norm;
-    } else {
-      heading = r.row(0).transpose();  // world x in C
-    }
-    const Vector3d lateral = n.cross(heading);
-    const double vx = heading.dot(v_centre);
-    const double vy = lateral.dot(v_centre);
-    const double spin = w.y() + u[ArmDof(i)] + u[WheelDof(i)];
-    const double slip = SlipRatio(spin * radius, vx, eps);
-    const double f_long = DadsLongitudinalFriction(slip, params_.tyre_friction) * fn;
-    const double alpha = AtanOfRatio(vy, std::max(std::abs(vx), eps));
-    const double f_lat = -DadsLateralForce(alpha, fn, params_.tyre_cornering_stiffness_nprad, params_.tyre_friction);
-
-    const Vector3d f_c = fn * n + f_long * heading + f_lat * lateral;
-    const Vector3d from_centre_c = -dist * n;  // contact point from the wheel centre
-    const Vector3d point_c = axle + from_centre_c;
-    force_c += f_c;
-    moment_c += point_c.cross(f_c);
-    const Vector3d from_pivot = point_c - params_.pivot_m[i];
-    gen[ArmDof(i)] += from_pivot.z() * f_c.x() - from_pivot.x() * f_c.z();
-    gen[WheelDof(i)] += from_centre_c.z() * f_c.x() - from_centre_c.x() * f_c.z();
-    if (contact != nullptr) {
-      contact->in_contact = true;
-      contact->normal_force_n = fn;
-      contact->longitudinal_force_n = f_long;
-      contact->lateral_force_n = f_lat;
-      contact->slip_ratio = slip;
-      contact->slip_angle_rad = alpha;
-      contact->point_W_m = Vector3d(px, centre.y(), pz);
-    }
+  // The tyres of the six wheels side by side, with selects instead of branches (the loops vectorize).
+  const double vx_c = u[0], vy_c = u[1], vz_c = u[2], wx = u[3], wy = u[4], wz = u[5];
+  const double eps = options_.slip_speed_floor_mps;
+  const double ramp_m = options_.tyre_damping_ramp_m;
+  const double inv_ramp = ramp_m > 0.0 ? 1.0 / ramp_m : 0.0;
+  const double k_t = params_.tyre_vertical_stiffness_npm, c_t = params_.tyre_vertical_damping_nspm;
+  alignas(16) double ax[kNumWheels], ay[kNumWheels], az[kNumWheels], ex[kNumWheels], ez[kNumWheels],
+      arm_rate[kNumWheels], wheel_rate[kNumWheels];
+  for (int i = 0; i < kNumWheels; ++i) {
+    ax[i] = kin.rho_x[WheelBody(i)];
+    ay[i] = kin.rho_y[WheelBody(i)];
+    az[i] = kin.rho_z[WheelBody(i)];
+    ex[i] = kin.e_x[WheelBody(i)];
+    ez[i] = kin.e_z[WheelBody(i)];
+    arm_rate[i] = u[ArmDof(i)];
+    wheel_rate[i] = u[WheelDof(i)];
+  }
+  alignas(16) double n_x[kNumWheels], n_y[kNumWheels], n_z[kNumWheels], h_x[kNumWheels], h_y[kNumWheels],
+      h_z[kNumWheels], dist[kNumWheels], fn[kNumWheels], f_long[kNumWheels], slip[kNumWheels],
+      alpha[kNumWheels], ratio[kNumWheels], vy_t[kNumWheels], vx_abs[kNumWheels], deflection[kNumWheels];
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double d = std::sqrt(dist2[i]);
+    const bool apart = d > 1e-9;
+    const double nwx = apart ? (centre_x[i] - point_x[i]) / d : 0.0;  // world normal
+    const double nwz = apart ? (centre_z[i] - point_z[i]) / d : 1.0;
+    const double nx = r(0, 0) * nwx + r(2, 0) * nwz, ny = r(0, 1) * nwx + r(2, 1) * nwz,
+                 nz = r(0, 2) * nwx + r(2, 2) * nwz;
+    // Wheel centre velocity in C: v + w x axle + arm rate (y x e).
+    const double vcx = vx_c + (wy * az[i] - wz * ay[i]) + arm_rate[i] * ez[i];
+    const double vcy = vy_c + (wz * ax[i] - wx * az[i]);
+    const double vcz = vz_c + (wx * ay[i] - wy * ax[i]) - arm_rate[i] * ex[i];
+    const double defl = radius - d;
+    const double deflection_rate = -(nx * vcx + ny * vcy + nz * vcz);
+    const double ramp = defl < ramp_m ? defl * inv_ramp : 1.0;
+    const double force_n = k_t * defl + ramp * c_t * deflection_rate;
+    // The normal force never pulls; out of reach (dist2 clamped to the radius) there is none.
+    const double fn_pushing = dist2[i] < radius2 && force_n > 0.0 ? force_n : 0.0;
+    // Heading y x n, normalized; world x in C where the normal is along y.
+    const double heading_norm = std::sqrt(nz * nz + nx * nx);
+    const bool upright = heading_norm > 1e-9;
+    const double hx = upright ? nz / heading_norm : r(0, 0);
+    const double hy = upright ? 0.0 : r(0, 1);
+    const double hz = upright ? -nx / heading_norm : r(0, 2);
+    const double lx = ny * hz - nz * hy, ly = nz * hx - nx * hz, lz = nx * hy - ny * hx;  // n x heading
+    const double vx = hx * vcx + hy * vcy + hz * vcz;
+    const double vy = lx * vcx + ly * vcy + lz * vcz;
+    const double spin = wy + arm_rate[i] + wheel_rate[i];
+    const double s = SlipRatio(spin * radius, vx, eps);
+    // Slip angle atan2(vy, |vx|): the series of AtanOfRatio where it is exact (the rest below, one by one).
+    const double vxa = std::max(std::abs(vx), eps);
+    const double t = vy / vxa;
+    const double t2 = t * t;
+    double p = 1.0 / 17.0;
+    p = 1.0 / 15.0 - t2 * p;
+    p = 1.0 / 13.0 - t2 * p;
+    p = 1.0 / 11.0 - t2 * p;
+    p = 1.0 / 9.0 - t2 * p;
+    p = 1.0 / 7.0 - t2 * p;
+    p = 1.0 / 5.0 - t2 * p;
+    p = 1.0 / 3.0 - t2 * p;
+    n_x[i] = nx;
+    n_y[i] = ny;
+    n_z[i] = nz;
+    h_x[i] = hx;
+    h_y[i] = hy;
+    h_z[i] = hz;
+    dist[i] = d;
+    deflection[i] = defl;
+    fn[i] = fn_pushing;
+    slip[i] = s;
+    f_long[i] = DadsLongitudinalFriction(s, params_.tyre_friction) * fn_pushing;
+    alpha[i] = t - t * t2 * p;
+    ratio[i] = t;
+    vy_t[i] = vy;
+    vx_abs[i] = vxa;
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!(std::abs(ratio[i]) < 0.1)) alpha[i] = std::atan2(vy_t[i], vx_abs[i]);
+  }
+  alignas(16) double f_x[kNumWheels], f_y[kNumWheels], f_z[kNumWheels], f_lat[kNumWheels], m_x[kNumWheels],
+      m_y[kNumWheels], m_z[kNumWheels], q_arm[kNumWheels], q_wheel[kNumWheels];
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double lateral = -DadsLateralForce(alpha[i], fn[i], params_.tyre_cornering_stiffness_nprad,
+                                             params_.tyre_friction);
+    const double nx = n_x[i], ny = n_y[i], nz = n_z[i], hx = h_x[i], hy = h_y[i], hz = h_z[i];
+    const double lx = ny * hz - nz * hy, ly = nz * hx - nx * hz, lz = nx * hy - ny * hx;
+    // Zero where the normal force is (the friction forces are proportional to it).
+    const double fx = fn[i] * nx + f_long[i] * hx + lateral * lx;
+    const double fy = fn[i] * ny + f_long[i] * hy + lateral * ly;
+    const double fz = fn[i] * nz + f_long[i] * hz + lateral * lz;
+    // Contact point from the wheel centre (-dist n) and from the chassis centre of mass.
+    const double cpx = -dist[i] * nx, cpz = -dist[i] * nz;
+    const double px = ax[i] + cpx, py = ay[i] - dist[i] * ny, pz = az[i] + cpz;
+    f_x[i] = fx;
+    f_y[i] = fy;
+    f_z[i] = fz;
+    f_lat[i] = lateral;
+    m_x[i] = py * fz - pz * fy;
+    m_y[i] = pz * fx - px * fz;
+    m_z[i] = px * fy - py * fx;
+    // Arm: lever of the contact point from the pivot (point - pivot = axle from pivot + cp) in the x-z plane.
+    q_arm[i] = (ez[i] + cpz) * fx - (ex[i] + cpx) * fz;
+    q_wheel[i] = cpz * fx - cpx * fz;
+  }
+  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  for (int i = 0; i < kNumWheels; ++i) {
+    force_c += Vector3d(f_x[i], f_y[i], f_z[i]);
+    moment_c += Vector3d(m_x[i], m_y[i], m_z[i]);
+    gen[ArmDof(i)] += q_arm[i];
+    gen[WheelDof(i)] += q_wheel[i];
   }
   gen.segment<3>(0) = force_c;
   gen.segment<3>(3) = moment_c;
+  if (contacts == nullptr) return;
+  for (int i = 0; i < kNumWheels; ++i) {
+    WheelContact& c = (*contacts)[i];
+    c.segment = segments[i];
+    if (segments[i] < 0) continue;
+    c.deflection_m = deflection[i];
+    if (!(fn[i] > 0.0)) continue;
+    c.in_contact = true;
+    c.normal_force_n = fn[i];
+    c.longitudinal_force_n = f_long[i];
+    c.lateral_force_n = f_lat[i];
+    c.slip_ratio = slip[i];
+    c.slip_angle_rad = alpha[i];
+    c.point_W_m = Vector3d(point_x[i], kin.position_W_m.y() + r.row(1).dot(kin.AxleC(i)), point_z[i]);
+  }
 }
 
 double VehicleModel::KineticEnergy(const Vector18d& q, const Vector18d& u) const {
@@ -827,8 +932,8 @@ double VehicleModel::PotentialEnergy(const Vector18d& q) const {
   const double g = params_.gravity_mps2;
   double energy = g * params_.chassis_mass_kg * q[2];
   for (int i = 0; i < kNumWheels; ++i) {
-    energy += g * params_.arm_mass_kg * (q[2] + r.row(2).dot(kin.arm_com_C_m[i]));
-    energy += g * params_.wheel_mass_kg * (q[2] + r.row(2).dot(kin.axle_C_m[i]));
+    energy += g * params_.arm_mass_kg * (q[2] + r.row(2).dot(kin.Rho(ArmBody(i))));
+    energy += g * params_.wheel_mass_kg * (q[2] + r.row(2).dot(kin.AxleC(i)));
     const double stretch = SpringLength(kin, i) - params_.spring_free_length_m;
     energy += 0.5 * params_.spring_stiffness_npm * stretch * stretch;
   }
