@@ -18,7 +18,8 @@ set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE 
 # -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
 # them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
 # dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
-target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math)
+# -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math -funroll-loops)
 
 # Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
 # (the independent engine of the dynamics cross-check).

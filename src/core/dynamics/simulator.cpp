@@ -215,10 +215,10 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
   ws->ground.z_left_m = ws->z_left_m.data();
   ws->ground.z_right_m = ws->z_right_m.data();
   ws->ground.count = total;
-  ComputeGroundBlockTops(ws->z_left_m.data(), total, &ws->block_top_left_m);
-  ComputeGroundBlockTops(ws->z_right_m.data(), total, &ws->block_top_right_m);
-  ws->ground.block_top_left_m = ws->block_top_left_m.data();
-  ws->ground.block_top_right_m = ws->block_top_right_m.data();
+  ComputeInverseSegmentLength2(ws->z_left_m.data(), total, ds, &ws->inverse_length2_left);
+  ComputeInverseSegmentLength2(ws->z_right_m.data(), total, ds, &ws->inverse_length2_right);
+  ws->ground.inverse_length2_left = ws->inverse_length2_left.data();
+  ws->ground.inverse_length2_right = ws->inverse_length2_right.data();
 
   VehicleState& state = ws->state;
   Status equilibrium = SolveStaticEquilibrium(model_, ws->ground, x_start, speed_mps, &state);

@@ -108,15 +108,13 @@ inline double SegmentDistance2(const TrackGround& g, const double* z, int k, dou
   return ex * ex + ez * ez;
 }
 
-// NearestProfilePoint's answer where it matters, with fewer projections: the segment under the centre gives
-// an upper bound on the least distance (capped at `cap2`, beyond which the caller has no contact anyway), and
-// a segment is projected on only when the distance to its bounding box is within that bound. The candidates
-// are visited in the same order and kept on the same strict comparison, so the segment chosen is the
-// window scan's whenever the least distance is below cap2; otherwise the result is >= cap2 as well.
-double NearestProfilePointPruned(const TrackGround& g, const double* z, const double* block_top, double cx,
-                                 double cz, double reach, double cap2, double* px, double* pz, int* segment) {
+// NearestProfilePoint's window scan (the same segments in the same order, the first least distance kept),
+// for the fast path: every segment in reach is projected on in a branch-free loop that vectorizes, with
+// the segments' inverse squared lengths when the ground carries them. `fixed` is not supported here.
+double NearestProfilePointScan(const TrackGround& g, const double* z, const double* inverse_length2, double cx,
+                               double cz, double reach, double* px, double* pz, int* segment) {
   const double inv_dx = 1.0 / g.dx_m;
-  // Integer floor and ceiling by truncation (same values as std::floor/ceil here: the clamps absorb the
+  // Integer floor and ceiling by truncation (the same values as std::floor/ceil here: the clamps absorb the
   // negative side), without the library calls.
   const double lo = (cx - reach - g.x_start_m) * inv_dx, hi = (cx + reach - g.x_start_m) * inv_dx;
   const int k0 = std::max(static_cast<int>(lo), 0);
@@ -124,55 +122,47 @@ double NearestProfilePointPruned(const TrackGround& g, const double* z, const do
   const int k1 = std::min(hi_trunc + (hi_trunc < hi ? 1 : 0), g.count - 1);
   *segment = -1;
   double best = std::numeric_limits<double>::infinity();
-  if (k0 >= k1) return best;
-  const int kc = std::min(std::max(static_cast<int>((cx - g.x_start_m) * inv_dx), k0), k1 - 1);
-  double qx, qz;
-  // Margin for the rounding of the box distance against the projected one [m^2].
-  const double bound = std::min(SegmentDistance2(g, z, kc, cx, cz, &qx, &qz), cap2) + 1e-12;
-  const double dx = g.dx_m, half_dx = 0.5 * dx;
-  const double mid0 = g.x_start_m + half_dx - cx;  // segment 0's middle from the centre in x
-  // Segments [k_begin, k_end) in order, each projected on unless the distance to its bounding box exceeds the bound.
-  auto scan = [&](int k_begin, int k_end) {
-    for (int k = k_begin; k < k_end; ++k) {
-      // Lower bound of the distance to segment k: horizontal gap to its x range, vertical gap above its top.
-      const double hx = std::max(0.0, std::abs(mid0 + k * dx) - half_dx);
-      const double hz = std::max(0.0, cz - std::max(z[k], z[k + 1]));
-      if (hx * hx + hz * hz > bound) continue;
-      const double d2 = SegmentDistance2(g, z, k, cx, cz, &qx, &qz);
-      if (d2 < best) {
-        best = d2;
-        *px = qx;
-        *pz = qz;
-        *segment = k;
-      }
+  const double dx = g.dx_m, dx2 = dx * dx;
+  constexpr int kChunk = 64;  // segments projected per pass (a reach of 64 segments is already a fine profile)
+  alignas(16) double d2[kChunk], t_chunk[kChunk];
+  for (int c0 = k0; c0 < k1; c0 += kChunk) {
+    const int n = std::min(kChunk, k1 - c0);
+    for (int j = 0; j < n; ++j) {
+      const int k = c0 + j;
+      const double x0 = g.x_start_m + k * dx;
+      const double z0 = z[k];
+      const double dz = z[k + 1] - z0;
+      const double rx = cx - x0, rz = cz - z0;
+      const double inverse = inverse_length2 != nullptr ? inverse_length2[k] : 1.0 / (dx2 + dz * dz);
+      const double t = std::min(1.0, std::max(0.0, (rx * dx + rz * dz) * inverse));
+      const double ex = rx - t * dx, ez = rz - t * dz;
+      d2[j] = ex * ex + ez * ez;
+      t_chunk[j] = t;
     }
-  };
-  if (block_top == nullptr) {
-    scan(k0, k1);
-    return best;
-  }
-  // The same test on whole blocks first: a block whose box is beyond the bound holds no segment within it.
-  const double block_dx = kGroundBlockSegments * dx, half_block = 0.5 * block_dx;
-  const double block_mid0 = g.x_start_m + half_block - cx;
-  for (int b = k0 / kGroundBlockSegments; b * kGroundBlockSegments < k1; ++b) {
-    const double hx = std::max(0.0, std::abs(block_mid0 + b * block_dx) - half_block);
-    const double hz = std::max(0.0, cz - block_top[b]);
-    if (hx * hx + hz * hz > bound) continue;
-    scan(std::max(k0, b * kGroundBlockSegments), std::min(k1, (b + 1) * kGroundBlockSegments));
+    int first_least = -1;
+    for (int j = 0; j < n; ++j) {
+      const bool nearer = d2[j] < best;
+      best = nearer ? d2[j] : best;
+      first_least = nearer ? j : first_least;
+    }
+    if (first_least >= 0) {
+      const int k = c0 + first_least;
+      const double t = t_chunk[first_least];
+      *segment = k;
+      *px = g.x_start_m + k * dx + t * dx;
+      *pz = z[k] + t * (z[k + 1] - z[k]);
+    }
   }
   return best;
 }
 
 }  // namespace
 
-void ComputeGroundBlockTops(const double* z, int count, std::vector<double>* tops) {
-  tops->resize(count >= 2 ? GroundBlockCount(count) : 0);
-  for (std::size_t b = 0; b < tops->size(); ++b) {
-    const int first = static_cast<int>(b) * kGroundBlockSegments;
-    const int last = std::min(first + kGroundBlockSegments, count - 1);
-    double top = z[first];
-    for (int k = first + 1; k <= last; ++k) top = std::max(top, z[k]);
-    (*tops)[b] = top;
+void ComputeInverseSegmentLength2(const double* z, int count, double dx_m, std::vector<double>* inverse) {
+  inverse->resize(count >= 2 ? count - 1 : 0);
+  for (int k = 0; k + 1 < count; ++k) {
+    const double dz = z[k + 1] - z[k];
+    (*inverse)[k] = 1.0 / (dx_m * dx_m + dz * dz);
   }
 }
 
@@ -774,8 +764,8 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
       d2 = SegmentDistance2(ground, z, fixed, cx, cz, &px, &pz);
       segment = fixed;
     } else {
-      const double* block_top = IsLeftWheel(i) ? ground.block_top_left_m : ground.block_top_right_m;
-      d2 = NearestProfilePointPruned(ground, z, block_top, cx, cz, radius, radius2, &px, &pz, &segment);
+      const double* inverse = IsLeftWheel(i) ? ground.inverse_length2_left : ground.inverse_length2_right;
+      d2 = NearestProfilePointScan(ground, z, inverse, cx, cz, radius, &px, &pz, &segment);
     }
     dist2[i] = d2 < radius2 ? d2 : radius2;  // out of reach: no deflection, no force
     segments[i] = d2 < radius2 ? segment : -1;

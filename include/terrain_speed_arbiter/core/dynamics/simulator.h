@@ -63,7 +63,7 @@ struct SimulationResult {
 /// (except for the trace).
 struct SimulationWorkspace {
   std::vector<double> z_left_m, z_right_m;  ///< the course (run-in, profile, run-out) heights
-  std::vector<double> block_top_left_m, block_top_right_m;  ///< their block tops (TrackGround)
+  std::vector<double> inverse_length2_left, inverse_length2_right;  ///< of their segments (TrackGround)
   TrackGround ground;
   VehicleState state;
 };

@@ -112,19 +112,14 @@ struct TrackGround {
   const double* z_left_m = nullptr;   ///< dim count: left track heights [m], finite
   const double* z_right_m = nullptr;  ///< dim count: right track heights [m], finite
   int count = 0;                  ///< number of samples >= 2
-  /// Optional, for a faster contact search: the highest sample of each block of kGroundBlockSegments
-  /// segments, block b covering samples [b kGroundBlockSegments, (b + 1) kGroundBlockSegments] (clamped to
-  /// the last sample); dim GroundBlockCount(count). nullptr: every segment in reach is examined.
-  const double* block_top_left_m = nullptr;
-  const double* block_top_right_m = nullptr;
+  /// Optional, to save a division per segment in the contact search: 1 / (dx^2 + (z[k+1] - z[k])^2) of each
+  /// segment k of the track (ComputeInverseSegmentLength2), dim count - 1 [1/m^2]. nullptr: divided out.
+  const double* inverse_length2_left = nullptr;
+  const double* inverse_length2_right = nullptr;
 };
 
-/// Segments per block of TrackGround's block tops.
-constexpr int kGroundBlockSegments = 4;
-/// Number of blocks of a ground with `count` samples.
-inline int GroundBlockCount(int count) { return (count - 1 + kGroundBlockSegments - 1) / kGroundBlockSegments; }
-/// Fills `tops` (resized to GroundBlockCount(count)) with the block tops of heights z[0..count).
-void ComputeGroundBlockTops(const double* z, int count, std::vector<double>* tops);
+/// Fills `inverse` (resized to count - 1) with 1 / (dx^2 + (z[k+1] - z[k])^2) of the segments of heights z[0..count).
+void ComputeInverseSegmentLength2(const double* z, int count, double dx_m, std::vector<double>* inverse);
 
 /// Tyre state of one wheel at one instant.
 struct WheelContact {
