@@ -29,7 +29,7 @@ set(TSA_CORE_MARCH "" CACHE STRING "-march of the core library (empty: the compi
 if(TSA_CORE_MARCH)
   target_compile_options(${PROJECT_NAME}_core PRIVATE -march=${TSA_CORE_MARCH})
 endif()
-target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 TSA_CORE_MARCH="${TSA_CORE_MARCH}")
 
 # Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
 # (the independent engine of the dynamics cross-check).

@@ -3,8 +3,10 @@
 // fresh roads agree with it, and it grows with roughness.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <string>
 
 #include "terrain_speed_arbiter/core/common/sha256.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
@@ -81,13 +83,29 @@ TEST_F(DefaultDatabaseTest, CellsRebuildExactlyFromTheFilesOwnSettings) {
     double s0;
     std::size_t speed_index;
   } cells[] = {{PaperSubLevelValues('F')[2], 4}, {PaperSubLevelValues('C')[1], 8}};
+  // The file comes from the default build. A core compiled for another instruction set (TSA_CORE_MARCH)
+  // fuses multiplications and additions and sums Eigen's products in wider packets: the same physics,
+  // other last digits, which a run over a rough road carries into a_max through the Newton iterations'
+  // tolerance. There every road must agree to 1e-4 relative (-march=native on the development machine: 7e-6;
+  // README, Vehicle dynamics) instead of exactly.
+  const bool default_instruction_set = std::string(TSA_CORE_MARCH).empty();
+  double worst_relative = 0.0;
   for (const auto& c : cells) {
     const AccelCell rebuilt = Rebuild(c.s0, db.speeds_mps()[c.speed_index], db.provenance().base_seed);
     const AccelCell& stored = db.cell(LevelIndex(c.s0), c.speed_index);
     ASSERT_EQ(rebuilt.a_max_per_road_mps2.size(), stored.a_max_per_road_mps2.size());
     for (std::size_t r = 0; r < stored.a_max_per_road_mps2.size(); ++r) {
-      EXPECT_EQ(rebuilt.a_max_per_road_mps2[r], stored.a_max_per_road_mps2[r]) << "S0 " << c.s0 << " road " << r;
+      const double want = stored.a_max_per_road_mps2[r], got = rebuilt.a_max_per_road_mps2[r];
+      worst_relative = std::max(worst_relative, std::abs(got - want) / want);
+      if (default_instruction_set) {
+        EXPECT_EQ(got, want) << "S0 " << c.s0 << " road " << r;
+      } else {
+        EXPECT_NEAR(got, want, 1e-4 * want) << "S0 " << c.s0 << " road " << r << " (core built for -march=" << TSA_CORE_MARCH << ")";
+      }
     }
+  }
+  if (!default_instruction_set) {
+    std::cout << "core built for -march=" << TSA_CORE_MARCH << ": largest relative difference " << worst_relative << "\n";
   }
 }
 
