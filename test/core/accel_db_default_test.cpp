@@ -83,11 +83,11 @@ TEST_F(DefaultDatabaseTest, CellsRebuildExactlyFromTheFilesOwnSettings) {
     double s0;
     std::size_t speed_index;
   } cells[] = {{PaperSubLevelValues('F')[2], 4}, {PaperSubLevelValues('C')[1], 8}};
-  // The file comes from the default build. A core compiled for another instruction set (TSA_CORE_MARCH)
-  // fuses multiplications and additions and sums Eigen's products in wider packets: the same physics,
-  // other last digits, which a run over a rough road carries into a_max through the Newton iterations'
-  // tolerance. There every road must agree to 1e-4 relative (-march=native on the development machine: 7e-6;
-  // README, Vehicle dynamics) instead of exactly.
+  // The file comes from the default build. A core compiled for another instruction set (build option
+  // TERRAIN_SPEED_ARBITER_CORE_MARCH, compile definition TSA_CORE_MARCH) fuses multiplications and additions
+  // and sums Eigen's products in wider packets: the same physics, other last digits, which a run over a rough
+  // road carries into a_max through the Newton iterations' tolerance. There every road must agree to 1e-4
+  // relative instead of exactly (-march=native on the development machine: 7e-6; README, Vehicle dynamics).
   const bool default_instruction_set = std::string(TSA_CORE_MARCH).empty();
   double worst_relative = 0.0;
   for (const auto& c : cells) {

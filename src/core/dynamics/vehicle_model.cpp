@@ -110,7 +110,7 @@ inline double SegmentDistance2(const TrackGround& g, const double* z, int k, dou
 
 // NearestProfilePoint's window scan (the same segments in the same order, the first least distance kept),
 // for the fast path: every segment in reach is projected on in a branch-free loop that vectorizes, with
-// the segments' inverse squared lengths when the ground carries them. `fixed` is not supported here.
+// the segments' inverse squared lengths when the ground carries them (a fixed segment is the caller's case).
 double NearestProfilePointScan(const TrackGround& g, const double* z, const double* inverse_length2, double cx,
                                double cz, double reach, double* px, double* pz, int* segment) {
   const double inv_dx = 1.0 / g.dx_m;
@@ -781,17 +781,14 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   const double ramp_m = options_.tyre_damping_ramp_m;
   const double inv_ramp = ramp_m > 0.0 ? 1.0 / ramp_m : 0.0;
   const double k_t = params_.tyre_vertical_stiffness_npm, c_t = params_.tyre_vertical_damping_nspm;
-  alignas(16) double ax[kNumWheels], ay[kNumWheels], az[kNumWheels], ex[kNumWheels], ez[kNumWheels],
-      arm_rate[kNumWheels], wheel_rate[kNumWheels];
-  for (int i = 0; i < kNumWheels; ++i) {
-    ax[i] = kin.rho_x[WheelBody(i)];
-    ay[i] = kin.rho_y[WheelBody(i)];
-    az[i] = kin.rho_z[WheelBody(i)];
-    ex[i] = kin.e_x[WheelBody(i)];
-    ez[i] = kin.e_z[WheelBody(i)];
-    arm_rate[i] = u[ArmDof(i)];
-    wheel_rate[i] = u[WheelDof(i)];
-  }
+  // Wheel centres from the chassis centre of mass and from the pivots, arm and wheel rates.
+  const double* ax = kin.rho_x.data() + WheelBody(0);
+  const double* ay = kin.rho_y.data() + WheelBody(0);
+  const double* az = kin.rho_z.data() + WheelBody(0);
+  const double* ex = kin.e_x.data() + WheelBody(0);
+  const double* ez = kin.e_z.data() + WheelBody(0);
+  const double* arm_rate = u.data() + ArmDof(0);
+  const double* wheel_rate = u.data() + WheelDof(0);
   alignas(16) double n_x[kNumWheels], n_y[kNumWheels], n_z[kNumWheels], h_x[kNumWheels], h_y[kNumWheels],
       h_z[kNumWheels], dist[kNumWheels], fn[kNumWheels], f_long[kNumWheels], slip[kNumWheels],
       alpha[kNumWheels], ratio[kNumWheels], vy_t[kNumWheels], vx_abs[kNumWheels], deflection[kNumWheels];
