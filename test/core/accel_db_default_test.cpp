@@ -84,7 +84,7 @@ TEST_F(DefaultDatabaseTest, CellsRebuildExactlyFromTheFilesOwnSettings) {
     std::size_t speed_index;
   } cells[] = {{PaperSubLevelValues('F')[2], 4}, {PaperSubLevelValues('C')[1], 8}};
   // The file comes from the default build. A core compiled for another instruction set (build option
-  // TERRAIN_SPEED_ARBITER_CORE_MARCH, compile definition TSA_CORE_MARCH) fuses multiplications and additions
+  // terrain_speed_arbiter_CORE_MARCH, compile definition TSA_CORE_MARCH) fuses multiplications and additions
   // and sums Eigen's products in wider packets: the same physics, other last digits, which a run over a rough
   // road carries into a_max through the Newton iterations' tolerance. There every road must agree to 1e-4
   // relative instead of exactly (-march=native on the development machine: 7e-6; README, Vehicle dynamics).
