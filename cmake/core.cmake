@@ -20,16 +20,16 @@ set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE 
 # dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
 # -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math -funroll-loops -fno-semantic-interposition)
-# terrain_speed_arbiter_CORE_MARCH: the instruction set the core is compiled for (-march), e.g. native on the vehicle's own
+# terrain_speed_arbiter_CORE_MARCH (${PROJECT_NAME}_CORE_MARCH): the instruction set the core is compiled for (-march), e.g. native on the vehicle's own
 # computer (AVX2/AVX-512 widen those loops: README, Vehicle dynamics). Empty: the compiler's default, which
 # runs on any CPU of the architecture. Eigen's alignment is fixed at 16 bytes for every target that uses the
 # core, so its structures have one layout whatever instruction set each side was compiled for (the node's
 # other libraries, PCL among them, are built for 16).
-set(terrain_speed_arbiter_CORE_MARCH "" CACHE STRING "-march of the core library (empty: the compiler's default)")
-if(terrain_speed_arbiter_CORE_MARCH)
-  target_compile_options(${PROJECT_NAME}_core PRIVATE -march=${terrain_speed_arbiter_CORE_MARCH})
+set(${PROJECT_NAME}_CORE_MARCH "" CACHE STRING "-march of the core library (empty: the compiler's default)")
+if(${PROJECT_NAME}_CORE_MARCH)
+  target_compile_options(${PROJECT_NAME}_core PRIVATE -march=${${PROJECT_NAME}_CORE_MARCH})
 endif()
-target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 TSA_CORE_MARCH="${terrain_speed_arbiter_CORE_MARCH}")
+target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 TSA_CORE_MARCH="${${PROJECT_NAME}_CORE_MARCH}")
 
 # Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
 # (the independent engine of the dynamics cross-check).
