@@ -820,7 +820,8 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const double vy = lx * vcx + ly * vcy + lz * vcz;
     const double spin = wy + arm_rate[i] + wheel_rate[i];
     const double s = SlipRatio(spin * radius, vx, eps);
-    // Slip angle atan2(vy, |vx|): the series of AtanOfRatio where it is exact (the rest below, one by one).
+    // Slip angle atan2(vy, |vx|): below |vy/vx| = 0.1 the series of atan to t^17 is exact to rounding (next
+    // term below 1e-19 of the result); the library call for the other wheels after this loop.
     const double vxa = std::max(std::abs(vx), eps);
     const double t = vy / vxa;
     const double t2 = t * t;
