@@ -289,6 +289,8 @@ VehicleModel::VehicleModel(const VehicleParams& params, const VehicleModelOption
     pivot_x_[i] = params.pivot_m[i].x();
     pivot_y_[i] = params.pivot_m[i].y();
     pivot_z_[i] = params.pivot_m[i].z();
+    body_mass_kg_[ArmBody(i)] = params.arm_mass_kg;
+    body_mass_kg_[WheelBody(i)] = params.wheel_mass_kg;
   }
   const Matrix3d& iw = params.wheel_inertia_kgm2;
   wheel_inertia_axisymmetric_ = iw(0, 1) == 0.0 && iw(1, 2) == 0.0 && iw(0, 2) == 0.0 && iw(0, 0) == iw(2, 2);
@@ -466,16 +468,13 @@ void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d
     mz = ic(2, 0) * dwx + ic(2, 1) * dwy + ic(2, 2) * dwz + (wx * iwy - wy * iwx);
   }
   // The twelve arms and wheels side by side (the loop vectorizes); their sums below.
-  alignas(16) double th_rate[kNumBodies], th_acc[kNumBodies], omega_rel[kNumBodies], rel_acc[kNumBodies],
-      mass[kNumBodies];
+  alignas(16) double th_rate[kNumBodies], th_acc[kNumBodies], omega_rel[kNumBodies], rel_acc[kNumBodies];
   for (int i = 0; i < kNumWheels; ++i) {
     const int arm = ArmBody(i), wheel = WheelBody(i);
     th_rate[arm] = th_rate[wheel] = omega_rel[arm] = u[ArmDof(i)];
     th_acc[arm] = th_acc[wheel] = rel_acc[arm] = du[ArmDof(i)];
     omega_rel[wheel] = u[ArmDof(i)] + u[WheelDof(i)];
     rel_acc[wheel] = du[ArmDof(i)] + du[WheelDof(i)];
-    mass[arm] = params_.arm_mass_kg;
-    mass[wheel] = params_.wheel_mass_kg;
   }
   alignas(16) double body_fx[kNumBodies], body_fy[kNumBodies], body_fz[kNumBodies], body_mx[kNumBodies],
       body_my[kNumBodies], body_mz[kNumBodies], body_arm[kNumBodies], body_spin[kNumBodies];
@@ -488,7 +487,7 @@ void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d
     const double ax = bx + a00 * rx + a01 * ry + a02 * rz + acc * p + two_rate * (wy * q) + rate2 * q;
     const double ay = by + a10 * rx + a11 * ry + a12 * rz + two_rate * (wz * p - wx * q);
     const double az = bz + a20 * rx + a21 * ry + a22 * rz + acc * q - two_rate * (wy * p) - rate2 * p;
-    const double m = mass[k];
+    const double m = body_mass_kg_[k];
     const double f0 = m * ax, f1 = m * ay, f2 = m * az;
     // Angular acceleration (dw + rel_acc y + omega_rel w x y) and velocity (w + omega_rel y) of the body.
     const double om = omega_rel[k];
@@ -790,7 +789,7 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   const double* arm_rate = u.data() + ArmDof(0);
   const double* wheel_rate = u.data() + WheelDof(0);
   alignas(16) double n_x[kNumWheels], n_y[kNumWheels], n_z[kNumWheels], h_x[kNumWheels], h_y[kNumWheels],
-      h_z[kNumWheels], dist[kNumWheels], fn[kNumWheels], f_long[kNumWheels], slip[kNumWheels],
+      h_z[kNumWheels], l_x[kNumWheels], l_y[kNumWheels], l_z[kNumWheels], dist[kNumWheels], fn[kNumWheels], f_long[kNumWheels], slip[kNumWheels],
       alpha[kNumWheels], ratio[kNumWheels], vy_t[kNumWheels], vx_abs[kNumWheels], deflection[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
     const double d = std::sqrt(dist2[i]);
@@ -839,6 +838,9 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     h_x[i] = hx;
     h_y[i] = hy;
     h_z[i] = hz;
+    l_x[i] = lx;
+    l_y[i] = ly;
+    l_z[i] = lz;
     dist[i] = d;
     deflection[i] = defl;
     fn[i] = fn_pushing;
@@ -858,7 +860,7 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const double lateral = -DadsLateralForce(alpha[i], fn[i], params_.tyre_cornering_stiffness_nprad,
                                              params_.tyre_friction);
     const double nx = n_x[i], ny = n_y[i], nz = n_z[i], hx = h_x[i], hy = h_y[i], hz = h_z[i];
-    const double lx = ny * hz - nz * hy, ly = nz * hx - nx * hz, lz = nx * hy - ny * hx;
+    const double lx = l_x[i], ly = l_y[i], lz = l_z[i];
     // Zero where the normal force is (the friction forces are proportional to it).
     const double fx = fn[i] * nx + f_long[i] * hx + lateral * lx;
     const double fy = fn[i] * ny + f_long[i] * hy + lateral * ly;

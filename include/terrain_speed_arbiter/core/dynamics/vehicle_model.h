@@ -216,6 +216,7 @@ class VehicleModel {
   std::array<Eigen::Vector3d, kNumWheels> axle_nominal_from_pivot_{};  // pivot to axle at the design angle
   std::array<double, kNumWheels> axle_nominal_x_{}, axle_nominal_z_{};  // the same, x and z (y is 0)
   std::array<double, kNumWheels> pivot_x_{}, pivot_y_{}, pivot_z_{};    // pivots in C [m]
+  std::array<double, kNumBodies> body_mass_kg_{};                       // mass of each arm and wheel body [kg]
   bool wheel_inertia_axisymmetric_ = false;  // invariant under rotation about y: skip the spin angle
 };
 
