@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "../test/core/harmonic_road.h"
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_mjcf.h"
 
@@ -130,6 +131,7 @@ void BM_Simulate100mFRoadAt5mps(benchmark::State& state) {
   state.counters["sim_time_s"] = sim_time;
   state.counters["real_time_factor"] = sim_time / per_run;
   state.counters["us_per_step"] = 1e6 * per_run / steps;
+  state.SetLabel(DynamicsInstructionSet());
 }
 BENCHMARK(BM_Simulate100mFRoadAt5mps)->Unit(benchmark::kMillisecond)->UseRealTime();
 

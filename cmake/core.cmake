@@ -10,26 +10,51 @@ file(STRINGS ${TSA_ROOT}/package.xml TSA_VERSION_LINE REGEX "<version>")
 string(REGEX REPLACE ".*<version>([^<]+)</version>.*" "\\1" TSA_VERSION "${TSA_VERSION_LINE}")
 
 file(GLOB_RECURSE TSA_CORE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/*.cpp)
-add_library(${PROJECT_NAME}_core ${TSA_CORE_SOURCES})
-target_include_directories(${PROJECT_NAME}_core PUBLIC ${TSA_ROOT}/include)
-target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen yaml-cpp)
-target_compile_definitions(${PROJECT_NAME}_core PUBLIC TSA_VERSION="${TSA_VERSION}")
-set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
-# them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
-# dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
-# -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
-target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math -funroll-loops -fno-semantic-interposition)
+
 # terrain_speed_arbiter_CORE_MARCH (${PROJECT_NAME}_CORE_MARCH): the instruction set the core is compiled for (-march), e.g. native on the vehicle's own
 # computer (AVX2/AVX-512 widen those loops: README, Vehicle dynamics). Empty: the compiler's default, which
 # runs on any CPU of the architecture. Eigen's alignment is fixed at 16 bytes for every target that uses the
 # core, so its structures have one layout whatever instruction set each side was compiled for (the node's
 # other libraries, PCL among them, are built for 16).
 set(${PROJECT_NAME}_CORE_MARCH "" CACHE STRING "-march of the core library (empty: the compiler's default)")
-if(${PROJECT_NAME}_CORE_MARCH)
-  target_compile_options(${PROJECT_NAME}_core PRIVATE -march=${${PROJECT_NAME}_CORE_MARCH})
+# terrain_speed_arbiter_CORE_DISPATCH (${PROJECT_NAME}_CORE_DISPATCH): without an explicit -march, on x86-64
+# with GCC, the dynamics' hot functions are compiled for the baseline and for x86-64-v3 (AVX2) and the
+# loader picks the copy the CPU runs (include/terrain_speed_arbiter/core/common/cpu_dispatch.h). Both
+# copies give bitwise the same results (test/core/cpu_dispatch_test.cpp); the library still runs on any
+# x86-64 CPU.
+option(${PROJECT_NAME}_CORE_DISPATCH "run-time choice of the dynamics' instruction set (x86-64, GCC, no -march)" ON)
+set(TSA_CORE_DISPATCH OFF)
+if(${PROJECT_NAME}_CORE_DISPATCH AND NOT ${PROJECT_NAME}_CORE_MARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(TSA_CORE_DISPATCH ON)
 endif()
-target_compile_definitions(${PROJECT_NAME}_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 TSA_CORE_MARCH="${${PROJECT_NAME}_CORE_MARCH}")
+
+# The core's compile settings, for the library and for the baseline copy cpu_dispatch_test compares with.
+# -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
+# them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
+# dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
+# -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
+# -fno-semantic-interposition: calls within the shared library inline as in a static one.
+# -ffp-contract=off: a multiplication and an addition are never fused into one rounding, so the results do
+# not depend on whether the instruction set has FMA (the run-time dispatch relies on it).
+function(tsa_configure_core target)
+  target_include_directories(${target} PUBLIC ${TSA_ROOT}/include)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen yaml-cpp)
+  target_compile_definitions(${target} PUBLIC TSA_VERSION="${TSA_VERSION}" EIGEN_MAX_ALIGN_BYTES=16
+                             TSA_CORE_MARCH="${${PROJECT_NAME}_CORE_MARCH}")
+  set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math -funroll-loops
+                         -fno-semantic-interposition -ffp-contract=off)
+  if(${PROJECT_NAME}_CORE_MARCH)
+    target_compile_options(${target} PRIVATE -march=${${PROJECT_NAME}_CORE_MARCH})
+  endif()
+endfunction()
+
+add_library(${PROJECT_NAME}_core ${TSA_CORE_SOURCES})
+tsa_configure_core(${PROJECT_NAME}_core)
+if(TSA_CORE_DISPATCH)
+  target_compile_definitions(${PROJECT_NAME}_core PRIVATE TSA_CPU_DISPATCH=1)
+endif()
 
 # Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
 # (the independent engine of the dynamics cross-check).
@@ -50,3 +75,18 @@ foreach(test_source ${TSA_CORE_TEST_SOURCES})
     target_link_libraries(core_${test_name} ${TSA_MUJOCO_LIBRARY})
   endif()
 endforeach()
+
+# With dispatch: the same sources without it (the baseline copy only) in a probe that prints its results,
+# which cpu_dispatch_test compares bit for bit with those of the copy this CPU runs. Built for that test only.
+if(TSA_CORE_DISPATCH)
+  file(GLOB TSA_CORE_BASELINE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/common/*.cpp
+       ${TSA_ROOT}/src/core/dynamics/*.cpp ${TSA_ROOT}/src/core/terrain/*.cpp)
+  add_library(${PROJECT_NAME}_core_baseline STATIC EXCLUDE_FROM_ALL ${TSA_CORE_BASELINE_SOURCES})
+  tsa_configure_core(${PROJECT_NAME}_core_baseline)
+  add_executable(${PROJECT_NAME}_dynamics_baseline_probe EXCLUDE_FROM_ALL ${TSA_ROOT}/test/core/dynamics_baseline_probe.cpp)
+  target_link_libraries(${PROJECT_NAME}_dynamics_baseline_probe ${PROJECT_NAME}_core_baseline)
+  target_compile_definitions(${PROJECT_NAME}_dynamics_baseline_probe PRIVATE TSA_SOURCE_DIR="${TSA_ROOT}")
+  add_dependencies(core_cpu_dispatch_test ${PROJECT_NAME}_dynamics_baseline_probe)
+  target_compile_definitions(core_cpu_dispatch_test PRIVATE
+                             TSA_BASELINE_PROBE="$<TARGET_FILE:${PROJECT_NAME}_dynamics_baseline_probe>")
+endif()

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "commands.h"
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
@@ -122,6 +123,7 @@ int RunSimulateCommand(const CommandLine& args) {
         .Field("sim_time_s", result.sim_time_s)
         .Field("wall_time_s", result.wall_time_s)
         .Field("real_time_factor", result.real_time_factor)
+        .Field("instruction_set", DynamicsInstructionSet())
         .Field("steps", static_cast<long long>(result.steps))
         .Field("newton_iterations", static_cast<long long>(result.newton_iterations))
         .Field("newton_matrix_updates", static_cast<long long>(result.newton_matrix_updates))
@@ -136,8 +138,9 @@ int RunSimulateCommand(const CommandLine& args) {
                   result.a_max_mps2, result.a_rms_mps2, result.mean_speed_mps, result.max_pitch_rad,
                   result.max_roll_rad, result.contact_loss_fraction);
     }
-    std::printf("simulated %.3f s in %.4f s wall (%.0fx real time), %ld steps, %ld Newton iterations\n",
-                result.sim_time_s, result.wall_time_s, result.real_time_factor, result.steps, result.newton_iterations);
+    std::printf("simulated %.3f s in %.4f s wall (%.0fx real time, %s), %ld steps, %ld Newton iterations\n",
+                result.sim_time_s, result.wall_time_s, result.real_time_factor, DynamicsInstructionSet(), result.steps,
+                result.newton_iterations);
   }
   return result.status.ok ? 0 : 1;
 }

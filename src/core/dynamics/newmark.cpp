@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
 
 namespace tsa {
 namespace {
@@ -17,6 +18,7 @@ using Eigen::Vector3d;
 // Rodrigues: exp([v]x) = I + a [v]x + b [v]x^2, a = sin|v| / |v|, b = (1 - cos|v|) / |v|^2. A time step turns
 // the chassis by far less than 0.01 rad, where the series of a and b (exact to rounding there, and without
 // the cancellation of 1 - cos) replace the library calls.
+TSA_ALWAYS_INLINE
 Matrix3d ExpSo3(const Vector3d& v) {
   const double x2 = v.squaredNorm();
   double a, b;
@@ -90,6 +92,7 @@ NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOpt
   RequireValid(options, "NewmarkOptions");
 }
 
+TSA_HOT_PATH
 void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
                                  bool fixed) const {
   model_.ComputeKinematics(s.q, s.rotation, &kin_);
@@ -109,6 +112,7 @@ void NewmarkIntegrator::EquationResidual(const VehicleState& state, Vector18d* r
   Residual(state, residual, contacts, false);
 }
 
+TSA_HOT_PATH
 void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, VehicleState* s1) const {
   const double dt = options_.time_step_s, beta = options_.beta, gamma = options_.gamma;
   const double c_q0 = dt * dt * (0.5 - beta), c_q1 = dt * dt * beta;

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
 #include "terrain_speed_arbiter/core/dynamics/dads_tyre.h"
 
 namespace tsa {
@@ -15,6 +16,7 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
+TSA_ALWAYS_INLINE
 Matrix3d Skew(const Vector3d& v) {
   Matrix3d s;
   s << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
@@ -22,14 +24,16 @@ Matrix3d Skew(const Vector3d& v) {
 }
 
 // y x w, y = +y of C: the velocity of a point at w from an axis along y per unit rate.
-inline Vector3d YCross(const Vector3d& w) { return Vector3d(w.z(), 0.0, -w.x()); }
+TSA_ALWAYS_INLINE
+Vector3d YCross(const Vector3d& w) { return Vector3d(w.z(), 0.0, -w.x()); }
 
 // sin and cos of an arm angle by their Taylor series to x^15 and x^16: exact to rounding for |x| below
 // kSinCosSeriesRange (next terms below 1e-19), where arm angles from nominal stay, at a fraction of the cost
 // of the library calls. Without a branch, so that a loop over the six arms vectorizes; the caller uses the
 // library outside the range.
 constexpr double kSinCosSeriesRange = 0.5;
-inline void SinCosSeries(double x, double* s, double* c) {
+TSA_ALWAYS_INLINE
+void SinCosSeries(double x, double* s, double* c) {
   const double x2 = x * x;
   double ps = 1.0 - x2 * (1.0 / 210.0);
   ps = 1.0 - x2 * (1.0 / 156.0) * ps;
@@ -93,7 +97,8 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
 }
 
 // Squared distance from (cx, cz) to segment k and its nearest point, by the formula of NearestProfilePoint.
-inline double SegmentDistance2(const TrackGround& g, const double* z, int k, double cx, double cz, double* px,
+TSA_ALWAYS_INLINE
+double SegmentDistance2(const TrackGround& g, const double* z, int k, double cx, double cz, double* px,
                                double* pz) {
   const double dx = g.dx_m;
   const double x0 = g.x_start_m + k * dx;
@@ -111,6 +116,7 @@ inline double SegmentDistance2(const TrackGround& g, const double* z, int k, dou
 // NearestProfilePoint's window scan (the same segments in the same order, the first least distance kept),
 // for the fast path: every segment in reach is projected on in a branch-free loop that vectorizes, with
 // the segments' inverse squared lengths when the ground carries them (a fixed segment is the caller's case).
+TSA_ALWAYS_INLINE
 double NearestProfilePointScan(const TrackGround& g, const double* z, const double* inverse_length2, double cx,
                                double cz, double reach, double* px, double* pz, int* segment) {
   const double inv_dx = 1.0 / g.dx_m;
@@ -249,6 +255,7 @@ bool ArrowheadSolver::Factorize(const ArrowheadMatrix& a) {
   return schur_inverse_.allFinite();
 }
 
+TSA_HOT_PATH
 void ArrowheadSolver::Solve(const Vector18d& b, Vector18d* x) const {
   Vector6d rc = b.head<6>();
   std::array<Eigen::Vector2d, kNumWheels> y;
@@ -300,6 +307,7 @@ void VehicleModel::ComputeKinematics(const Vector18d& q, VehicleKinematics* kin)
   ComputeKinematics(q, ChassisRotation(q[3], q[4], q[5]), kin);
 }
 
+TSA_HOT_PATH
 void VehicleModel::ComputeKinematics(const Vector18d& q, const Matrix3d& rotation, VehicleKinematics* kin) const {
   kin->rotation = rotation;
   kin->position_W_m = q.head<3>();
@@ -437,6 +445,7 @@ void VehicleModel::MassAndBias(const VehicleKinematics& kin, const Vector18d& u,
   bias->segment<3>(3) = moment_sum;
 }
 
+TSA_HOT_PATH
 void VehicleModel::InverseDynamics(const VehicleKinematics& kin, const Vector18d& u, const Vector18d& du,
                                    Vector18d* tau) const {
   // Written out in scalars: the zeros of the joint axis (+y of C) and of the arm-plane vectors are not
@@ -724,6 +733,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
   gen.segment<3>(3) = moment_c;
 }
 
+TSA_HOT_PATH
 void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
                                  Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
   Vector18d& gen = *q_out;

@@ -7,12 +7,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
+
 namespace tsa {
 
 /// Longitudinal friction coefficient mu_long(s) of the DADS curve, odd in the slip ratio s:
 ///   1.05 mu * 5 s for 0 <= s < 0.2; 1.05 mu for 0.2 <= s < 0.25;
 ///   1.05 mu - 0.05 mu (s - 0.25) / 0.25 for 0.25 <= s < 0.5; mu for s >= 0.5.
-inline double DadsLongitudinalFriction(double slip_ratio, double friction) {
+TSA_ALWAYS_INLINE
+double DadsLongitudinalFriction(double slip_ratio, double friction) {
   const double s = std::abs(slip_ratio);
   const double peak = 1.05 * friction;
   const double rising = peak * 5.0 * s;
@@ -24,7 +27,8 @@ inline double DadsLongitudinalFriction(double slip_ratio, double friction) {
 /// Lateral force magnitude [N] of the DADS polynomial, odd in alpha [rad]:
 ///   C a - C^2 a|a| / (3 mu Fn) + C^3 a^3 / (27 mu^2 Fn^2) while |a| < 3 mu Fn / C, then mu Fn sign(a).
 /// It acts against the lateral slip (the caller applies the sign). Zero when Fn <= 0.
-inline double DadsLateralForce(double slip_angle_rad, double normal_force_n, double cornering_stiffness_nprad,
+TSA_ALWAYS_INLINE
+double DadsLateralForce(double slip_angle_rad, double normal_force_n, double cornering_stiffness_nprad,
                                double friction) {
   const double limit = friction * normal_force_n;
   const double a = std::abs(slip_angle_rad);
@@ -37,7 +41,8 @@ inline double DadsLateralForce(double slip_angle_rad, double normal_force_n, dou
 }
 
 /// Slip ratio s = (omega r - v_x) / max(|omega r|, |v_x|, eps), in [-1, 1].
-inline double SlipRatio(double rolling_speed_mps, double longitudinal_speed_mps, double speed_floor_mps) {
+TSA_ALWAYS_INLINE
+double SlipRatio(double rolling_speed_mps, double longitudinal_speed_mps, double speed_floor_mps) {
   const double scale =
       std::max(std::max(std::abs(rolling_speed_mps), std::abs(longitudinal_speed_mps)), speed_floor_mps);
   return (rolling_speed_mps - longitudinal_speed_mps) / scale;
