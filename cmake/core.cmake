@@ -79,6 +79,8 @@ endforeach()
 # With dispatch: the same sources without it (the baseline copy only) in a probe that prints its results,
 # which cpu_dispatch_test compares bit for bit with those of the copy this CPU runs. Built for that test only.
 if(TSA_CORE_DISPATCH)
+  # Test helpers, not among the package's installed files: catkin_lint skips this block.
+  #catkin_lint: skip
   file(GLOB TSA_CORE_BASELINE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/common/*.cpp
        ${TSA_ROOT}/src/core/dynamics/*.cpp ${TSA_ROOT}/src/core/terrain/*.cpp)
   add_library(${PROJECT_NAME}_core_baseline STATIC EXCLUDE_FROM_ALL ${TSA_CORE_BASELINE_SOURCES})
