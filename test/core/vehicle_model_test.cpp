@@ -143,7 +143,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
   ground.z_right_m = z_right.data();
   ground.count = static_cast<int>(z_left.size());
   const double ground_at_zero = 0.5 * (z_left[200] + z_right[200]);
-  int contacts_seen = 0, airborne_seen = 0;
+  int contacts_seen = 0, airborne_seen = 0, kept_out_of_reach = 0, searched_again = 0, touched_down = 0;
   for (int trial = 0; trial < 400; ++trial) {
     Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
     q[0] = 2.0 * unit(rng);
@@ -169,6 +169,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     Vector18d fast, ref;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
     model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    const std::array<WheelContact, kNumWheels> searched = fast_contacts;
     EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "trial " << trial;
     for (int i = 0; i < kNumWheels; ++i) {
       EXPECT_EQ(fast_contacts[i].segment, ref_contacts[i].segment) << "trial " << trial << " wheel " << i;
@@ -188,10 +189,44 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
     model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
     EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "fixed, trial " << trial;
+
+    // A wheel out of reach at the first iteration keeps the clearance its search proved: after a move shorter
+    // than that it stays out of reach without a search, after a longer one it is searched again (and may
+    // touch down). Either way the forces and segments are the reference's, which searches every time.
+    std::array<int, kNumWheels> kept;
+    std::array<WheelClearance, kNumWheels> clearances;
+    for (int i = 0; i < kNumWheels; ++i) {
+      kept[i] = searched[i].segment;
+      clearances[i] = {searched[i].centre_W_m.x(), searched[i].centre_W_m.z(), searched[i].clearance_m};
+      EXPECT_GE(searched[i].clearance_m, 0.0);
+      EXPECT_LE((searched[i].centre_W_m - ref_contacts[i].centre_W_m).norm(), 1e-12);
+    }
+    Vector18d q_moved = q;
+    q_moved[0] += 1.5e-3 * unit(rng);
+    q_moved[2] += trial % 4 == 0 ? -0.02 * std::abs(unit(rng)) : 1.5e-3 * unit(rng);  // some sink by up to 2 cm
+    VehicleKinematics kin_moved;
+    model.ComputeKinematics(q_moved, &kin_moved);
+    inputs.fixed_segments = &kept;
+    inputs.clearances = &clearances;
+    model.AppliedForces(kin_moved, u, inputs, &fast, &fast_contacts);
+    model.ReferenceAppliedForces(kin_moved, u, inputs, &ref, &ref_contacts);
+    EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "moved, trial " << trial;
+    for (int i = 0; i < kNumWheels; ++i) {
+      EXPECT_EQ(fast_contacts[i].segment, ref_contacts[i].segment) << "moved, trial " << trial << " wheel " << i;
+      if (kept[i] >= 0) continue;
+      const double moved = (fast_contacts[i].centre_W_m - searched[i].centre_W_m).norm();
+      kept_out_of_reach += moved < searched[i].clearance_m ? 1 : 0;
+      searched_again += moved < searched[i].clearance_m ? 0 : 1;
+      touched_down += ref_contacts[i].segment >= 0 ? 1 : 0;
+    }
+    inputs.clearances = nullptr;
   }
-  // Both regimes were exercised.
+  // Both regimes were exercised, and both sides of the clearance.
   EXPECT_GT(contacts_seen, 400);
   EXPECT_GT(airborne_seen, 200);
+  EXPECT_GT(kept_out_of_reach, 20);
+  EXPECT_GT(searched_again, 20);
+  EXPECT_GT(touched_down, 0);
 }
 
 TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {

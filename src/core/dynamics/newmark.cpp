@@ -102,7 +102,10 @@ void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r, std::array
   inputs.ground = environment_.ground;
   inputs.suspension_damping = environment_.suspension_damping;
   inputs.drive_torque_nm = s.drive_torque_nm;
-  if (fixed) inputs.fixed_segments = &segments_;
+  if (fixed) {
+    inputs.fixed_segments = &segments_;
+    inputs.clearances = &clearances_;
+  }
   model_.AppliedForces(kin_, s.u, inputs, &applied, contacts);
   *r -= applied;
 }
@@ -181,6 +184,14 @@ bool NewmarkIntegrator::UpdateNewtonMatrix(const VehicleState& s0, const Vector1
   return newton_ready_;
 }
 
+void NewmarkIntegrator::KeepContactSearch() {
+  for (int i = 0; i < kNumWheels; ++i) {
+    const WheelContact& c = contacts_[i];
+    segments_[i] = c.segment;
+    clearances_[i] = WheelClearance{c.centre_W_m.x(), c.centre_W_m.z(), c.segment < 0 ? c.clearance_m : 0.0};
+  }
+}
+
 Status NewmarkIntegrator::Initialize(VehicleState* state) {
   if (!state->q.allFinite() || !state->u.allFinite()) return Status::Failure("initial state is not finite");
   state->rotation = ChassisRotation(state->q[3], state->q[4], state->q[5]);
@@ -198,7 +209,7 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   state->a.setZero();
   Vector18d r;
   Residual(*state, &r, &contacts_, false);
-  for (int i = 0; i < kNumWheels; ++i) segments_[i] = contacts_[i].segment;
+  KeepContactSearch();
   Vector18d bias;
   model_.MassAndBias(kin_, state->u, &mass_, &bias);
   ArrowheadSolver mass_solver;
@@ -231,11 +242,10 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
   Vector18d a_from = a, da_from = Vector18d::Zero();  // the iterate the step starts from and its correction
   for (int iteration = 1; iteration <= options_.max_iterations; ++iteration) {
     Advance(s0, a, &trial_);
-    // Contact detection at the first iteration; the later ones keep the segments found (smooth residual).
+    // Contact detection at the first iteration; the later ones keep the segments found (smooth residual) and
+    // search for a wheel out of reach only once it has moved beyond the clearance found.
     Residual(trial_, &r, &contacts_, iteration > 1);
-    if (iteration == 1) {
-      for (int i = 0; i < kNumWheels; ++i) segments_[i] = contacts_[i].segment;
-    }
+    if (iteration == 1) KeepContactSearch();
     if (!r.allFinite()) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
     newton_.Solve(r, &da);
     ++total_iterations_;

@@ -60,6 +60,13 @@ Matrix3d RotationY(double angle) {
   return r;
 }
 
+// The fast path's contact search reaches this far beyond the wheel radius [m], so that it proves a clearance
+// for a wheel out of reach (AppliedForceInputs::clearances): far more than a wheel centre moves within the
+// Newton iterations of one step (micrometres), and at 1 mm rarely one more segment of a 5 cm profile.
+constexpr double kSearchMargin_m = 1e-3;
+// Taken off a proven clearance for the rounding of the distances it comes from [m].
+constexpr double kClearanceRounding_m = 1e-9;
+
 // Nearest point of a polyline z(x) (uniform samples) to (cx, cz), among segments within `reach` in x.
 // Returns the squared distance and the point; infinity when no segment is in reach.
 // `fixed` >= 0 restricts the search to that segment.
@@ -684,6 +691,7 @@ void VehicleModel::ReferenceAppliedForces(const VehicleKinematics& kin, const Ve
     const double d2 = NearestProfilePoint(ground, z, centre.x(), centre.z(), radius, fixed, &px, &pz, &segment);
     WheelContact* contact = contacts != nullptr ? &(*contacts)[i] : nullptr;
     if (contact != nullptr) contact->segment = d2 < radius * radius ? segment : -1;
+    if (contact != nullptr) contact->centre_W_m = centre;
     if (!(d2 < radius * radius)) continue;
     const double dist = std::sqrt(d2);
     Vector3d normal(0.0, 0.0, 1.0);
@@ -760,7 +768,7 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   const Matrix3d& r = kin.rotation;
   const double radius = params_.wheel_radius_m, radius2 = radius * radius;
   alignas(16) double dist2[kNumWheels], point_x[kNumWheels], point_z[kNumWheels], centre_x[kNumWheels],
-      centre_z[kNumWheels];
+      centre_y[kNumWheels], centre_z[kNumWheels], clearance[kNumWheels];
   int segments[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
     const Vector3d centre = kin.position_W_m + r * kin.AxleC(i);  // as the reference forms it: same nearest segment
@@ -768,19 +776,37 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
     double px = 0.0, pz = 0.0, d2;
     int segment = -1;
+    clearance[i] = 0.0;
     const int fixed = inputs.fixed_segments != nullptr ? (*inputs.fixed_segments)[i] : -1;
+    const WheelClearance* known = inputs.fixed_segments != nullptr && inputs.clearances != nullptr && fixed < 0
+                                      ? &(*inputs.clearances)[i]
+                                      : nullptr;
+    const double moved2 = known != nullptr ? (cx - known->centre_x_m) * (cx - known->centre_x_m) +
+                                                 (cz - known->centre_z_m) * (cz - known->centre_z_m)
+                                           : 0.0;
     if (fixed >= 0 && fixed < ground.count - 1) {
       d2 = SegmentDistance2(ground, z, fixed, cx, cz, &px, &pz);
       segment = fixed;
+    } else if (known != nullptr && moved2 < known->clearance_m * known->clearance_m) {
+      // Every segment is farther than radius + clearance from the known centre, and this one is nearer than
+      // the clearance to it: out of reach, as a search would find.
+      d2 = radius2;
+      clearance[i] = known->clearance_m - std::sqrt(moved2);
     } else {
+      // The window reaches kSearchMargin_m beyond the radius, so that a wheel out of reach learns its
+      // clearance: the segments outside the window are at least that far from the centre in x alone (the
+      // nearest point within the radius, and so the forces, are those of a window of the radius).
       const double* inverse = IsLeftWheel(i) ? ground.inverse_length2_left : ground.inverse_length2_right;
-      d2 = NearestProfilePointScan(ground, z, inverse, cx, cz, radius, &px, &pz, &segment);
+      d2 = NearestProfilePointScan(ground, z, inverse, cx, cz, radius + kSearchMargin_m, &px, &pz, &segment);
+      const double nearest = std::min(std::sqrt(d2), radius + kSearchMargin_m);
+      clearance[i] = std::max(0.0, nearest - radius - kClearanceRounding_m);
     }
     dist2[i] = d2 < radius2 ? d2 : radius2;  // out of reach: no deflection, no force
     segments[i] = d2 < radius2 ? segment : -1;
     point_x[i] = d2 < radius2 ? px : cx;
     point_z[i] = d2 < radius2 ? pz : cz - radius;
     centre_x[i] = cx;
+    centre_y[i] = centre.y();
     centre_z[i] = cz;
   }
 
@@ -902,7 +928,11 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   for (int i = 0; i < kNumWheels; ++i) {
     WheelContact& c = (*contacts)[i];
     c.segment = segments[i];
-    if (segments[i] < 0) continue;
+    c.centre_W_m = Vector3d(centre_x[i], centre_y[i], centre_z[i]);
+    if (segments[i] < 0) {
+      c.clearance_m = clearance[i];
+      continue;
+    }
     c.deflection_m = deflection[i];
     if (!(fn[i] > 0.0)) continue;
     c.in_contact = true;

@@ -100,6 +100,9 @@ class NewmarkIntegrator {
   void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
                 bool fixed) const;
   bool UpdateNewtonMatrix(const VehicleState& from, const Vector18d& a);
+  // Keeps the contact search of contacts_ (each wheel's segment, or its clearance when out of reach) for the
+  // later iterations of the step.
+  void KeepContactSearch();
   // Takes the converged accelerations `a`: the new state into *state after the divergence checks.
   Status Accept(const VehicleState& from, const Vector18d& a, int iterations, VehicleState* state);
   static constexpr double kMinDamping = 1.0 / 1024.0;  // shortest damped Newton step
@@ -113,6 +116,7 @@ class NewmarkIntegrator {
   VehicleState trial_;
   std::array<WheelContact, kNumWheels> contacts_{};
   std::array<int, kNumWheels> segments_{};
+  std::array<WheelClearance, kNumWheels> clearances_{};
   Vector18d previous_a_ = Vector18d::Zero();  // accelerations one step back, for the predictor
   bool have_previous_a_ = false;
   mutable VehicleKinematics kin_;

@@ -132,6 +132,16 @@ struct WheelContact {
   double slip_angle_rad = 0.0;     ///< [rad]
   int segment = -1;                ///< profile segment of the nearest point (samples segment, segment+1); -1: none in reach
   Eigen::Vector3d point_W_m = Eigen::Vector3d::Zero();  ///< contact point in the world [m]
+  Eigen::Vector3d centre_W_m = Eigen::Vector3d::Zero();  ///< wheel centre in the world [m]
+  /// For segment -1 from the fast path: every profile segment is farther than radius + this from the wheel
+  /// centre, as its search proved [m] >= 0 (0: not known). See AppliedForceInputs::clearances.
+  double clearance_m = 0.0;
+};
+
+/// Where a wheel out of reach was, and how far from reach (WheelContact::centre_W_m x and z, clearance_m).
+struct WheelClearance {
+  double centre_x_m = 0.0, centre_z_m = 0.0;  ///< wheel centre, world x and z [m]
+  double clearance_m = 0.0;                   ///< every segment is farther than radius + this from it [m] >= 0
 };
 
 /// What acts on the vehicle besides inertia and gravity, for one evaluation.
@@ -143,6 +153,11 @@ struct AppliedForceInputs {
   /// the whole window: the Newton iterations of one step keep the segment found at their first iteration,
   /// so the residual stays smooth while the nearest point would jump between the two sides of a hollow.
   const std::array<int, kNumWheels>* fixed_segments = nullptr;
+  /// With fixed_segments, for the wheels whose fixed segment is -1 (none in reach at the first iteration):
+  /// while the wheel centre is nearer than the clearance to where that was found, no segment can be within
+  /// the radius, so the search is skipped (it would find none: the forces are the same). Farther, the
+  /// window is searched. nullptr: always searched. The reference path ignores it.
+  const std::array<WheelClearance, kNumWheels>* clearances = nullptr;
 };
 
 /// Options of the model that the YAML does not carry.
