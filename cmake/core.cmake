@@ -35,8 +35,6 @@ endif()
 # dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
 # -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
 # -fno-semantic-interposition: calls within the shared library inline as in a static one.
-# -ffp-contract=off: a multiplication and an addition are never fused into one rounding, so the results do
-# not depend on whether the instruction set has FMA (the run-time dispatch relies on it).
 function(tsa_configure_core target)
   target_include_directories(${target} PUBLIC ${TSA_ROOT}/include)
   target_link_libraries(${target} PUBLIC Eigen3::Eigen yaml-cpp)
@@ -44,9 +42,14 @@ function(tsa_configure_core target)
                              TSA_CORE_MARCH="${${PROJECT_NAME}_CORE_MARCH}")
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(${target} PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math -funroll-loops
-                         -fno-semantic-interposition -ffp-contract=off)
+                         -fno-semantic-interposition)
   if(${PROJECT_NAME}_CORE_MARCH)
     target_compile_options(${target} PRIVATE -march=${${PROJECT_NAME}_CORE_MARCH})
+  endif()
+  # -ffp-contract=off with dispatch: a multiplication and an addition are never fused into one rounding, so
+  # the x86-64-v3 copy (which has FMA) gives the baseline copy's results. An explicit -march fuses them.
+  if(TSA_CORE_DISPATCH)
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
   endif()
 endfunction()
 
@@ -76,19 +79,28 @@ foreach(test_source ${TSA_CORE_TEST_SOURCES})
   endif()
 endforeach()
 
-# With dispatch: the same sources without it (the baseline copy only) in a probe that prints its results,
-# which cpu_dispatch_test compares bit for bit with those of the copy this CPU runs. Built for that test only.
+# With dispatch: the same sources built with the hot functions for one instruction set each (the baseline
+# copy, the x86-64-v3 one, the x86-64-v4 one), in probes that print their results; cpu_dispatch_test
+# compares them bit for bit with those of the copy the loader picked (running the probes this CPU can run).
+# Built for that test only.
 if(TSA_CORE_DISPATCH)
   # Test helpers, not among the package's installed files: catkin_lint skips this block.
   #catkin_lint: skip
-  file(GLOB TSA_CORE_BASELINE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/common/*.cpp
+  file(GLOB TSA_CORE_PROBE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/common/*.cpp
        ${TSA_ROOT}/src/core/dynamics/*.cpp ${TSA_ROOT}/src/core/terrain/*.cpp)
-  add_library(${PROJECT_NAME}_core_baseline STATIC EXCLUDE_FROM_ALL ${TSA_CORE_BASELINE_SOURCES})
-  tsa_configure_core(${PROJECT_NAME}_core_baseline)
-  add_executable(${PROJECT_NAME}_dynamics_baseline_probe EXCLUDE_FROM_ALL ${TSA_ROOT}/test/core/dynamics_baseline_probe.cpp)
-  target_link_libraries(${PROJECT_NAME}_dynamics_baseline_probe ${PROJECT_NAME}_core_baseline)
-  target_compile_definitions(${PROJECT_NAME}_dynamics_baseline_probe PRIVATE TSA_SOURCE_DIR="${TSA_ROOT}")
-  add_dependencies(core_cpu_dispatch_test ${PROJECT_NAME}_dynamics_baseline_probe)
-  target_compile_definitions(core_cpu_dispatch_test PRIVATE
-                             TSA_BASELINE_PROBE="$<TARGET_FILE:${PROJECT_NAME}_dynamics_baseline_probe>")
+  foreach(isa baseline x86-64-v3 x86-64-v4)
+    string(REPLACE "-" "_" isa_name ${isa})
+    add_library(${PROJECT_NAME}_core_${isa_name} STATIC EXCLUDE_FROM_ALL ${TSA_CORE_PROBE_SOURCES})
+    tsa_configure_core(${PROJECT_NAME}_core_${isa_name})
+    if(NOT isa STREQUAL "baseline")
+      target_compile_definitions(${PROJECT_NAME}_core_${isa_name} PRIVATE TSA_FORCE_INSTRUCTION_SET="${isa}")
+    endif()
+    set(probe ${PROJECT_NAME}_dynamics_probe_${isa_name})
+    add_executable(${probe} EXCLUDE_FROM_ALL ${TSA_ROOT}/test/core/dynamics_probe.cpp)
+    target_link_libraries(${probe} ${PROJECT_NAME}_core_${isa_name})
+    target_compile_definitions(${probe} PRIVATE TSA_SOURCE_DIR="${TSA_ROOT}")
+    add_dependencies(core_cpu_dispatch_test ${probe})
+    string(TOUPPER ${isa_name} isa_upper)
+    target_compile_definitions(core_cpu_dispatch_test PRIVATE TSA_PROBE_${isa_upper}="$<TARGET_FILE:${probe}>")
+  endforeach()
 endif()

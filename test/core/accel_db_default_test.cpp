@@ -87,10 +87,11 @@ TEST_F(DefaultDatabaseTest, CellsRebuildExactlyFromTheFilesOwnSettings) {
   // The file comes from the default build, and the default build gives the same bits whichever copy of the
   // dynamics' hot functions the CPU runs (run-time dispatch, cpu_dispatch.h): exact equality here checks the
   // x86-64-v3 copy against the baseline one that built the file. A core compiled for another instruction
-  // set (build option terrain_speed_arbiter_CORE_MARCH, compile definition TSA_CORE_MARCH) sums Eigen's
-  // products in wider packets: the same physics, other last digits, which a run over a rough road carries
-  // into a_max through the Newton iterations' tolerance. There every road must agree to 1e-4 relative
-  // instead of exactly (-march=native on the development machine: 7e-6; README, Vehicle dynamics).
+  // set (build option terrain_speed_arbiter_CORE_MARCH, compile definition TSA_CORE_MARCH) fuses
+  // multiplications and additions and sums Eigen's products in wider packets: the same physics, other last
+  // digits, which a run over a rough road carries into a_max through the Newton iterations' tolerance. There
+  // every road must agree to 1e-4 relative instead of exactly (-march=native on the development machine:
+  // 7e-6; README, Vehicle dynamics).
   const bool default_instruction_set = std::string(TSA_CORE_MARCH).empty();
   std::cout << "dynamics instruction set: " << DynamicsInstructionSet() << "\n";
   double worst_relative = 0.0;

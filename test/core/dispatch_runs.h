@@ -1,6 +1,6 @@
-// The runs that cpu_dispatch_test compares between the dispatching core (the x86-64-v3 copy on a CPU that
-// has it) and a core built without dispatch (the baseline copy, dynamics_baseline_probe): rough and smooth
-// roads, slow and fast, each summarized to every bit of its results.
+// The runs that cpu_dispatch_test compares between the dispatching core (the copy of the hot dynamics
+// functions the loader picked) and cores with one copy each (dynamics_probe): rough and smooth roads, slow
+// and fast, each summarized to every bit of its results.
 #pragma once
 
 #include <cstdio>

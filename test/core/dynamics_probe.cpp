@@ -1,5 +1,6 @@
-// Prints dispatch_runs::Summaries for the reference vehicle, from a core built without run-time dispatch
-// (the baseline copy of the dynamics' hot functions): cpu_dispatch_test compares it with its own.
+// Prints dispatch_runs::Summaries for the reference vehicle from a core whose hot dynamics functions were
+// compiled for one instruction set (the baseline, x86-64-v3 or x86-64-v4: cmake/core.cmake), after a first
+// line naming it: cpu_dispatch_test compares the output with its own.
 #include <iostream>
 #include <string>
 
