@@ -18,10 +18,10 @@ file(GLOB_RECURSE TSA_CORE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/*.cpp)
 # other libraries, PCL among them, are built for 16).
 set(${PROJECT_NAME}_CORE_MARCH "" CACHE STRING "-march of the core library (empty: the compiler's default)")
 # terrain_speed_arbiter_CORE_DISPATCH (${PROJECT_NAME}_CORE_DISPATCH): without an explicit -march, on x86-64
-# with GCC, the dynamics' hot functions are compiled for the baseline and for x86-64-v3 (AVX2) and the
-# loader picks the copy the CPU runs (include/terrain_speed_arbiter/core/common/cpu_dispatch.h). Both
-# copies give bitwise the same results (test/core/cpu_dispatch_test.cpp); the library still runs on any
-# x86-64 CPU.
+# with GCC, the dynamics' hot functions are compiled for the baseline, x86-64-v3 (AVX2) and x86-64-v4
+# (AVX-512), and the loader picks the widest copy the CPU runs
+# (include/terrain_speed_arbiter/core/common/cpu_dispatch.h). The copies give bitwise the same results
+# (test/core/cpu_dispatch_test.cpp); the library still runs on any x86-64 CPU.
 option(${PROJECT_NAME}_CORE_DISPATCH "run-time choice of the dynamics' instruction set (x86-64, GCC, no -march)" ON)
 set(TSA_CORE_DISPATCH OFF)
 if(${PROJECT_NAME}_CORE_DISPATCH AND NOT ${PROJECT_NAME}_CORE_MARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU"
@@ -29,7 +29,7 @@ if(${PROJECT_NAME}_CORE_DISPATCH AND NOT ${PROJECT_NAME}_CORE_MARCH AND CMAKE_CX
   set(TSA_CORE_DISPATCH ON)
 endif()
 
-# The core's compile settings, for the library and for the baseline copy cpu_dispatch_test compares with.
+# The core's compile settings, for the library and for the one-copy cores of cpu_dispatch_test's probes.
 # -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
 # them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
 # dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
@@ -47,7 +47,7 @@ function(tsa_configure_core target)
     target_compile_options(${target} PRIVATE -march=${${PROJECT_NAME}_CORE_MARCH})
   endif()
   # -ffp-contract=off with dispatch: a multiplication and an addition are never fused into one rounding, so
-  # the x86-64-v3 copy (which has FMA) gives the baseline copy's results. An explicit -march fuses them.
+  # the x86-64-v3 and -v4 copies (which have FMA) give the baseline copy's results. An explicit -march fuses.
   if(TSA_CORE_DISPATCH)
     target_compile_options(${target} PRIVATE -ffp-contract=off)
   endif()

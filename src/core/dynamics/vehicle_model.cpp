@@ -106,7 +106,7 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
 // Squared distance from (cx, cz) to segment k and its nearest point, by the formula of NearestProfilePoint.
 TSA_ALWAYS_INLINE
 double SegmentDistance2(const TrackGround& g, const double* z, int k, double cx, double cz, double* px,
-                               double* pz) {
+                        double* pz) {
   const double dx = g.dx_m;
   const double x0 = g.x_start_m + k * dx;
   const double z0 = z[k];

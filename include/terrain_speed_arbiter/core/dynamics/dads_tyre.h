@@ -29,7 +29,7 @@ double DadsLongitudinalFriction(double slip_ratio, double friction) {
 /// It acts against the lateral slip (the caller applies the sign). Zero when Fn <= 0.
 TSA_ALWAYS_INLINE
 double DadsLateralForce(double slip_angle_rad, double normal_force_n, double cornering_stiffness_nprad,
-                               double friction) {
+                        double friction) {
   const double limit = friction * normal_force_n;
   const double a = std::abs(slip_angle_rad);
   const double c = cornering_stiffness_nprad;
