@@ -26,10 +26,12 @@ inline std::string Summaries(const std::string& vehicle_yaml) {
     const TrackProfiles road = testing_roads::HarmonicRoad(run.s0_1e6_m3, run.length_m, 0.05, run.seed);
     const SimulationResult r = simulator.Run(road, run.speed_mps, &workspace);
     char line[512];
-    std::snprintf(line, sizeof(line), "%s a_max %.17g a_rms %.17g speed %.17g pitch %.17g roll %.17g loss %.17g steps %ld iterations %ld updates %ld\n",
-                  r.status.ok ? "ok" : ("failed: " + r.status.reason).c_str(), r.a_max_mps2, r.a_rms_mps2, r.mean_speed_mps,
-                  r.max_pitch_rad, r.max_roll_rad, r.contact_loss_fraction, r.steps, r.newton_iterations,
-                  r.newton_matrix_updates);
+    const std::string status = r.status.ok ? "ok" : "failed: " + r.status.reason;
+    std::snprintf(line, sizeof(line),
+                  "%s a_max %.17g a_rms %.17g speed %.17g pitch %.17g roll %.17g loss %.17g steps %ld iterations %ld "
+                  "updates %ld\n",
+                  status.c_str(), r.a_max_mps2, r.a_rms_mps2, r.mean_speed_mps, r.max_pitch_rad, r.max_roll_rad,
+                  r.contact_loss_fraction, r.steps, r.newton_iterations, r.newton_matrix_updates);
     out += line;
   }
   return out;
