@@ -825,8 +825,9 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   const double* arm_rate = u.data() + ArmDof(0);
   const double* wheel_rate = u.data() + WheelDof(0);
   alignas(16) double n_x[kNumWheels], n_y[kNumWheels], n_z[kNumWheels], h_x[kNumWheels], h_y[kNumWheels],
-      h_z[kNumWheels], l_x[kNumWheels], l_y[kNumWheels], l_z[kNumWheels], dist[kNumWheels], fn[kNumWheels], f_long[kNumWheels], slip[kNumWheels],
-      alpha[kNumWheels], ratio[kNumWheels], vy_t[kNumWheels], vx_abs[kNumWheels], deflection[kNumWheels];
+      h_z[kNumWheels], l_x[kNumWheels], l_y[kNumWheels], l_z[kNumWheels], dist[kNumWheels], fn[kNumWheels],
+      f_long[kNumWheels], slip[kNumWheels], alpha[kNumWheels], ratio[kNumWheels], vy_t[kNumWheels],
+      vx_abs[kNumWheels], deflection[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
     const double d = std::sqrt(dist2[i]);
     const bool apart = d > 1e-9;
