@@ -224,6 +224,7 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   return Status::Ok();
 }
 
+TSA_HOT_PATH
 Status NewmarkIntegrator::Step(VehicleState* state) {
   const VehicleState& s0 = *state;
   // Predictor: accelerations extrapolated linearly from the last two steps.
@@ -310,6 +311,7 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
                          " iterations" + AtTime(s0.time_s + options_.time_step_s));
 }
 
+TSA_HOT_PATH
 Status NewmarkIntegrator::Accept(const VehicleState& s0, const Vector18d& a, int iterations, VehicleState* state) {
   Advance(s0, a, &trial_);
   last_iterations_ = iterations;
