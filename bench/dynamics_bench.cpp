@@ -1,23 +1,27 @@
 // Dynamics stage: the 18-DOF simulation of 100 m of F-grade road (S(Omega0) = 4096e-6 m^3) at 5 m/s and
 // dt = 1 ms (about 20 s simulated, plus the run-in and run-out), against MuJoCo stepping the same 18-DOF
 // vehicle (same bodies and inertias, suspension tendons, velocity-servo drive, cylinder wheels on a height
-// field of the same road) for the same simulated time at the same dt, in the same benchmark run; and the
-// online verification's unit, one run over a 30 m preview.
+// field of the same road) for the same simulated time at the same dt, in the same benchmark run; the
+// online verification's unit, one run over a 30 m preview; and the parts of one residual evaluation
+// (kinematics, inverse dynamics, applied forces with and without the contact search).
 #include <mujoco/mujoco.h>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
 #include "../test/core/harmonic_road.h"
 #include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
+#include "terrain_speed_arbiter/core/dynamics/newmark.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_mjcf.h"
 
@@ -185,6 +189,120 @@ void BM_SpeedRatioOursOverMujoco(benchmark::State& state) {
   state.counters["ratio"] = theirs / ours;
 }
 BENCHMARK(BM_SpeedRatioOursOverMujoco)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The parts of one residual evaluation, each timed over states of the vehicle driving the benchmark road
+// (every tenth step of 5000 from the flat lead-in on), one call per benchmark iteration, cycling through
+// the states: what a Newton iteration spends where (README, Vehicle dynamics, Performance).
+class RoadStates {
+ public:
+  RoadStates() : model_(Params()) {
+    const TrackProfiles& road = Road();
+    const int lead = static_cast<int>(10.0 / road.ds_m);  // flat ground before the road, as for MuJoCo
+    for (int k = 0; k < lead + static_cast<int>(road.size()); ++k) {
+      z_left_.push_back(k < lead ? road.z_left_m[0] : road.z_left_m[k - lead]);
+      z_right_.push_back(k < lead ? road.z_right_m[0] : road.z_right_m[k - lead]);
+    }
+    ComputeInverseSegmentLength2(z_left_.data(), static_cast<int>(z_left_.size()), road.ds_m, &inverse_left_);
+    ComputeInverseSegmentLength2(z_right_.data(), static_cast<int>(z_right_.size()), road.ds_m, &inverse_right_);
+    ground_ = TrackGround{-lead * road.ds_m, road.ds_m, z_left_.data(), z_right_.data(),
+                          static_cast<int>(z_left_.size()), inverse_left_.data(), inverse_right_.data()};
+    VehicleState state;
+    if (!SolveStaticEquilibrium(model_, ground_, -2.0, kSpeed_mps, &state).ok) {
+      throw std::runtime_error("no static equilibrium on the lead-in");
+    }
+    NewmarkIntegrator integrator(model_, Options().newmark);
+    IntegratorEnvironment environment;
+    environment.ground = &ground_;
+    environment.wheel_rate_target_radps = kSpeed_mps / Params().wheel_radius_m;
+    integrator.SetEnvironment(environment);
+    if (!integrator.Initialize(&state).ok) throw std::runtime_error("integrator did not start");
+    for (int step = 0; step < 5000; ++step) {
+      if (!integrator.Step(&state).ok) throw std::runtime_error("simulation failed");
+      if (step % 10 != 0) continue;
+      states_.push_back(state);
+      std::array<int, kNumWheels> segments;
+      for (int i = 0; i < kNumWheels; ++i) segments[i] = integrator.contacts()[i].segment;
+      segments_.push_back(segments);
+    }
+  }
+  const VehicleModel& model() const { return model_; }
+  const TrackGround& ground() const { return ground_; }
+  std::size_t size() const { return states_.size(); }
+  const VehicleState& state(std::size_t k) const { return states_[k]; }
+  // Each wheel's contact segment at state k (-1: out of reach), as a later Newton iteration keeps it.
+  const std::array<int, kNumWheels>& segments(std::size_t k) const { return segments_[k]; }
+
+ private:
+  VehicleModel model_;
+  std::vector<double> z_left_, z_right_, inverse_left_, inverse_right_;
+  TrackGround ground_;
+  std::vector<VehicleState> states_;
+  std::vector<std::array<int, kNumWheels>> segments_;
+};
+
+const RoadStates& States() {
+  static const RoadStates states;
+  return states;
+}
+
+void BM_EvaluationKinematics(benchmark::State& state) {
+  const RoadStates& states = States();
+  VehicleKinematics kin;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const VehicleState& s = states.state(k);
+    states.model().ComputeKinematics(s.q, s.rotation, &kin);
+    benchmark::DoNotOptimize(kin);
+    k = k + 1 < states.size() ? k + 1 : 0;
+  }
+  state.SetLabel(DynamicsInstructionSet());
+}
+BENCHMARK(BM_EvaluationKinematics)->Unit(benchmark::kNanosecond);
+
+void BM_EvaluationInverseDynamics(benchmark::State& state) {
+  const RoadStates& states = States();
+  std::vector<VehicleKinematics> kins(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    states.model().ComputeKinematics(states.state(k).q, states.state(k).rotation, &kins[k]);
+  }
+  Vector18d tau;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    states.model().InverseDynamics(kins[k], states.state(k).u, states.state(k).a, &tau);
+    benchmark::DoNotOptimize(tau);
+    k = k + 1 < states.size() ? k + 1 : 0;
+  }
+}
+BENCHMARK(BM_EvaluationInverseDynamics)->Unit(benchmark::kNanosecond);
+
+// Applied forces as the first Newton iteration of a step evaluates them (contact search of all six wheels:
+// search = 1) and as the later ones do (each wheel's segment kept: search = 0), with the tyre states.
+void BM_EvaluationAppliedForces(benchmark::State& state) {
+  const RoadStates& states = States();
+  const bool search = state.range(0) != 0;
+  std::vector<VehicleKinematics> kins(states.size());
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    states.model().ComputeKinematics(states.state(k).q, states.state(k).rotation, &kins[k]);
+  }
+  const std::array<WheelClearance, kNumWheels> no_clearance{};
+  Vector18d applied;
+  std::array<WheelContact, kNumWheels> contacts;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    AppliedForceInputs inputs;
+    inputs.ground = &states.ground();
+    inputs.drive_torque_nm = states.state(k).drive_torque_nm;
+    if (!search) {
+      inputs.fixed_segments = &states.segments(k);
+      inputs.clearances = &no_clearance;
+    }
+    states.model().AppliedForces(kins[k], states.state(k).u, inputs, &applied, &contacts);
+    benchmark::DoNotOptimize(applied);
+    benchmark::DoNotOptimize(contacts);
+    k = k + 1 < states.size() ? k + 1 : 0;
+  }
+}
+BENCHMARK(BM_EvaluationAppliedForces)->ArgName("search")->Arg(1)->Arg(0)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 }  // namespace tsa
