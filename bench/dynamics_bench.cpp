@@ -221,16 +221,24 @@ class RoadStates {
       if (step % 10 != 0) continue;
       states_.push_back(state);
       std::array<int, kNumWheels> segments;
-      for (int i = 0; i < kNumWheels; ++i) segments[i] = integrator.contacts()[i].segment;
+      std::array<WheelClearance, kNumWheels> clearances;
+      for (int i = 0; i < kNumWheels; ++i) {
+        const WheelContact& c = integrator.contacts()[i];
+        segments[i] = c.segment;
+        clearances[i] = WheelClearance{c.centre_W_m.x(), c.centre_W_m.z(), c.segment < 0 ? c.clearance_m : 0.0};
+      }
       segments_.push_back(segments);
+      clearances_.push_back(clearances);
     }
   }
   const VehicleModel& model() const { return model_; }
   const TrackGround& ground() const { return ground_; }
   std::size_t size() const { return states_.size(); }
   const VehicleState& state(std::size_t k) const { return states_[k]; }
-  // Each wheel's contact segment at state k (-1: out of reach), as a later Newton iteration keeps it.
+  // Each wheel's contact segment at state k (-1: out of reach) and the clearance of the wheels out of reach,
+  // as a later Newton iteration keeps them (NewmarkIntegrator::KeepContactSearch).
   const std::array<int, kNumWheels>& segments(std::size_t k) const { return segments_[k]; }
+  const std::array<WheelClearance, kNumWheels>& clearances(std::size_t k) const { return clearances_[k]; }
 
  private:
   VehicleModel model_;
@@ -238,6 +246,7 @@ class RoadStates {
   TrackGround ground_;
   std::vector<VehicleState> states_;
   std::vector<std::array<int, kNumWheels>> segments_;
+  std::vector<std::array<WheelClearance, kNumWheels>> clearances_;
 };
 
 const RoadStates& States() {
@@ -276,7 +285,8 @@ void BM_EvaluationInverseDynamics(benchmark::State& state) {
 BENCHMARK(BM_EvaluationInverseDynamics)->Unit(benchmark::kNanosecond);
 
 // Applied forces as the first Newton iteration of a step evaluates them (contact search of all six wheels:
-// search = 1) and as the later ones do (each wheel's segment kept: search = 0), with the tyre states.
+// search = 1) and as the later ones do (each wheel's segment kept, wheels out of reach not searched again
+// within their clearance: search = 0), with the tyre states.
 void BM_EvaluationAppliedForces(benchmark::State& state) {
   const RoadStates& states = States();
   const bool search = state.range(0) != 0;
@@ -284,7 +294,6 @@ void BM_EvaluationAppliedForces(benchmark::State& state) {
   for (std::size_t k = 0; k < states.size(); ++k) {
     states.model().ComputeKinematics(states.state(k).q, states.state(k).rotation, &kins[k]);
   }
-  const std::array<WheelClearance, kNumWheels> no_clearance{};
   Vector18d applied;
   std::array<WheelContact, kNumWheels> contacts;
   std::size_t k = 0;
@@ -294,7 +303,7 @@ void BM_EvaluationAppliedForces(benchmark::State& state) {
     inputs.drive_torque_nm = states.state(k).drive_torque_nm;
     if (!search) {
       inputs.fixed_segments = &states.segments(k);
-      inputs.clearances = &no_clearance;
+      inputs.clearances = &states.clearances(k);
     }
     states.model().AppliedForces(kins[k], states.state(k).u, inputs, &applied, &contacts);
     benchmark::DoNotOptimize(applied);
