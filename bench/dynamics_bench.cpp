@@ -229,12 +229,15 @@ class RoadStates {
       }
       segments_.push_back(segments);
       clearances_.push_back(clearances);
+      kinematics_.emplace_back();
+      model_.ComputeKinematics(state.q, state.rotation, &kinematics_.back());
     }
   }
   const VehicleModel& model() const { return model_; }
   const TrackGround& ground() const { return ground_; }
   std::size_t size() const { return states_.size(); }
   const VehicleState& state(std::size_t k) const { return states_[k]; }
+  const VehicleKinematics& kinematics(std::size_t k) const { return kinematics_[k]; }
   // Each wheel's contact segment at state k (-1: out of reach) and the clearance of the wheels out of reach,
   // as a later Newton iteration keeps them (NewmarkIntegrator::KeepContactSearch).
   const std::array<int, kNumWheels>& segments(std::size_t k) const { return segments_[k]; }
@@ -247,6 +250,7 @@ class RoadStates {
   std::vector<VehicleState> states_;
   std::vector<std::array<int, kNumWheels>> segments_;
   std::vector<std::array<WheelClearance, kNumWheels>> clearances_;
+  std::vector<VehicleKinematics> kinematics_;
 };
 
 const RoadStates& States() {
@@ -270,14 +274,10 @@ BENCHMARK(BM_EvaluationKinematics)->Unit(benchmark::kNanosecond);
 
 void BM_EvaluationInverseDynamics(benchmark::State& state) {
   const RoadStates& states = States();
-  std::vector<VehicleKinematics> kins(states.size());
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    states.model().ComputeKinematics(states.state(k).q, states.state(k).rotation, &kins[k]);
-  }
   Vector18d tau;
   std::size_t k = 0;
   for (auto _ : state) {
-    states.model().InverseDynamics(kins[k], states.state(k).u, states.state(k).a, &tau);
+    states.model().InverseDynamics(states.kinematics(k), states.state(k).u, states.state(k).a, &tau);
     benchmark::DoNotOptimize(tau);
     k = k + 1 < states.size() ? k + 1 : 0;
   }
@@ -290,10 +290,6 @@ BENCHMARK(BM_EvaluationInverseDynamics)->Unit(benchmark::kNanosecond);
 void BM_EvaluationAppliedForces(benchmark::State& state) {
   const RoadStates& states = States();
   const bool search = state.range(0) != 0;
-  std::vector<VehicleKinematics> kins(states.size());
-  for (std::size_t k = 0; k < states.size(); ++k) {
-    states.model().ComputeKinematics(states.state(k).q, states.state(k).rotation, &kins[k]);
-  }
   Vector18d applied;
   std::array<WheelContact, kNumWheels> contacts;
   std::size_t k = 0;
@@ -305,7 +301,7 @@ void BM_EvaluationAppliedForces(benchmark::State& state) {
       inputs.fixed_segments = &states.segments(k);
       inputs.clearances = &states.clearances(k);
     }
-    states.model().AppliedForces(kins[k], states.state(k).u, inputs, &applied, &contacts);
+    states.model().AppliedForces(states.kinematics(k), states.state(k).u, inputs, &applied, &contacts);
     benchmark::DoNotOptimize(applied);
     benchmark::DoNotOptimize(contacts);
     k = k + 1 < states.size() ? k + 1 : 0;
