@@ -223,9 +223,8 @@ class RoadStates {
       std::array<int, kNumWheels> segments;
       std::array<WheelClearance, kNumWheels> clearances;
       for (int i = 0; i < kNumWheels; ++i) {
-        const WheelContact& c = integrator.contacts()[i];
-        segments[i] = c.segment;
-        clearances[i] = WheelClearance{c.centre_W_m.x(), c.centre_W_m.z(), c.segment < 0 ? c.clearance_m : 0.0};
+        segments[i] = integrator.contacts()[i].segment;
+        clearances[i] = ClearanceOf(integrator.contacts()[i]);
       }
       segments_.push_back(segments);
       clearances_.push_back(clearances);

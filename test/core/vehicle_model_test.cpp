@@ -197,7 +197,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     std::array<WheelClearance, kNumWheels> clearances;
     for (int i = 0; i < kNumWheels; ++i) {
       kept[i] = searched[i].segment;
-      clearances[i] = {searched[i].centre_W_m.x(), searched[i].centre_W_m.z(), searched[i].clearance_m};
+      clearances[i] = ClearanceOf(searched[i]);
       EXPECT_GE(searched[i].clearance_m, 0.0);
       EXPECT_LE((searched[i].centre_W_m - ref_contacts[i].centre_W_m).norm(), 1e-12);
     }

@@ -145,23 +145,30 @@ void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, Vehi
   s1->q.head<3>() = s0.q.head<3>() + dt * v0_w + c_q0 * a0_w + c_q1 * a1_w;
   s1->u.head<3>() = s1->rotation.transpose() * v1_w;
   // Drive: PI on each wheel's rate, trapezoidal integral clamped to the torque limit (anti-windup).
+  if (!environment_.drive) {
+    s1->drive_integral_rad.fill(0.0);
+    s1->drive_torque_nm.fill(0.0);
+    return;
+  }
   const VehicleParams& p = model_.params();
+  const double target = environment_.wheel_rate_target_radps, half_dt = 0.5 * dt;
+  const double kp = p.drive_kp_nms, ki = p.drive_ki_nm, limit = p.drive_torque_limit_nm;
+  const bool clamp = ki > 0.0;
+  const double bound = clamp ? limit / ki : 0.0;
+  // Into locals first, stored after the loop: for the compiler a store into *s1 could change s0, and each
+  // one would make it load the inputs again.
+  alignas(16) double integral_out[kNumWheels], torque_out[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
-    if (!environment_.drive) {
-      s1->drive_integral_rad[i] = 0.0;
-      s1->drive_torque_nm[i] = 0.0;
-      continue;
-    }
-    const double e0 = environment_.wheel_rate_target_radps - s0.u[WheelDof(i)];
-    const double e1 = environment_.wheel_rate_target_radps - s1->u[WheelDof(i)];
-    double integral = s0.drive_integral_rad[i] + 0.5 * dt * (e0 + e1);
-    if (p.drive_ki_nm > 0.0) {
-      const double bound = p.drive_torque_limit_nm / p.drive_ki_nm;
-      integral = std::min(bound, std::max(-bound, integral));
-    }
-    s1->drive_integral_rad[i] = integral;
-    const double torque = p.drive_kp_nms * e1 + p.drive_ki_nm * integral;
-    s1->drive_torque_nm[i] = std::min(p.drive_torque_limit_nm, std::max(-p.drive_torque_limit_nm, torque));
+    const double e0 = target - s0.u[WheelDof(i)];
+    const double e1 = target - s1->u[WheelDof(i)];
+    const double integral = s0.drive_integral_rad[i] + half_dt * (e0 + e1);
+    const double clamped = clamp ? std::min(bound, std::max(-bound, integral)) : integral;
+    integral_out[i] = clamped;
+    torque_out[i] = std::min(limit, std::max(-limit, kp * e1 + ki * clamped));
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    s1->drive_integral_rad[i] = integral_out[i];
+    s1->drive_torque_nm[i] = torque_out[i];
   }
 }
 
@@ -186,9 +193,8 @@ bool NewmarkIntegrator::UpdateNewtonMatrix(const VehicleState& s0, const Vector1
 
 void NewmarkIntegrator::KeepContactSearch() {
   for (int i = 0; i < kNumWheels; ++i) {
-    const WheelContact& c = contacts_[i];
-    segments_[i] = c.segment;
-    clearances_[i] = WheelClearance{c.centre_W_m.x(), c.centre_W_m.z(), c.segment < 0 ? c.clearance_m : 0.0};
+    segments_[i] = contacts_[i].segment;
+    clearances_[i] = ClearanceOf(contacts_[i]);
   }
 }
 

@@ -144,6 +144,12 @@ struct WheelClearance {
   double clearance_m = 0.0;                   ///< every segment is farther than radius + this from it [m] >= 0
 };
 
+/// The clearance the contact search of `contact` proved: its wheel centre, and for a wheel out of reach
+/// (segment -1) its clearance_m; 0 for a wheel in reach.
+inline WheelClearance ClearanceOf(const WheelContact& contact) {
+  return WheelClearance{contact.centre_W_m.x(), contact.centre_W_m.z(), contact.segment < 0 ? contact.clearance_m : 0.0};
+}
+
 /// What acts on the vehicle besides inertia and gravity, for one evaluation.
 struct AppliedForceInputs {
   const TrackGround* ground = nullptr;  ///< nullptr: no tyre forces (free flight)
