@@ -121,6 +121,33 @@ TEST(Newmark, NonFiniteStateFailsWithAReason) {
   EXPECT_NE(status.reason.find("not finite"), std::string::npos) << status.reason;
 }
 
+// A state that turns non-finite between steps (NaN or an infinity in a coordinate, a velocity or an
+// acceleration) ends the next step with a failed status that says so, and the state is not advanced.
+TEST(Newmark, NonFiniteValuesInAStepFailWithAReason) {
+  const VehicleModel model(Reference());
+  const double values[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()};
+  for (const double value : values) {
+    for (int field = 0; field < 3; ++field) {
+      for (const int dof : {2, 4, ArmDof(1), WheelDof(5)}) {
+        if (field == 0 && dof == 4) continue;  // q's roll, pitch and yaw follow the rotation (the model reads R)
+        NewmarkIntegrator integrator(model, NewmarkOptions{});
+        VehicleState state;
+        FreeFlightState(&state);
+        ASSERT_TRUE(integrator.Initialize(&state).ok);
+        ASSERT_TRUE(integrator.Step(&state).ok);
+        Vector18d& corrupted = field == 0 ? state.q : field == 1 ? state.u : state.a;
+        corrupted[dof] = value;
+        const double time_before = state.time_s;
+        const Status status = integrator.Step(&state);
+        EXPECT_FALSE(status.ok) << value << " in field " << field << ", dof " << dof;
+        EXPECT_NE(status.reason.find("non-finite"), std::string::npos) << status.reason;
+        EXPECT_EQ(state.time_s, time_before);
+      }
+    }
+  }
+}
+
 TEST(Newmark, DivergenceEndsTheRun) {
   const VehicleModel model(Reference());
   NewmarkOptions options;

@@ -40,6 +40,13 @@ Matrix3d ExpSo3(const Vector3d& v) {
   return r;
 }
 
+// Every coefficient finite, with one test instead of a branch per coefficient: x - x is 0 for a finite x and
+// NaN otherwise, and a sum with a NaN is NaN.
+template <typename Vector>
+TSA_ALWAYS_INLINE bool AllFinite(const Vector& v) {
+  return (v - v).sum() == 0.0;
+}
+
 std::string AtTime(double t) {
   std::ostringstream out;
   out << " at t = " << t << " s";
@@ -253,10 +260,10 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
     // search for a wheel out of reach only once it has moved beyond the clearance found.
     Residual(trial_, &r, &contacts_, iteration > 1);
     if (iteration == 1) KeepContactSearch();
-    if (!r.allFinite()) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
+    if (!AllFinite(r)) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
     newton_.Solve(r, &da);
     ++total_iterations_;
-    if (!da.allFinite()) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
+    if (!AllFinite(da)) return Status::Failure("non-finite accelerations (NaN/Inf)" + AtTime(trial_.time_s));
     const double correction = da.cwiseAbs().maxCoeff();
     const double allowed = options_.tolerance * (1.0 + (a - da).cwiseAbs().maxCoeff());
     if (damped) {
@@ -321,7 +328,7 @@ TSA_HOT_PATH
 Status NewmarkIntegrator::Accept(const VehicleState& s0, const Vector18d& a, int iterations, VehicleState* state) {
   Advance(s0, a, &trial_);
   last_iterations_ = iterations;
-  if (!trial_.q.allFinite() || !trial_.u.allFinite()) {
+  if (!AllFinite(trial_.q) || !AllFinite(trial_.u)) {
     return Status::Failure("non-finite state (NaN/Inf)" + AtTime(trial_.time_s));
   }
   if (trial_.u.cwiseAbs().maxCoeff() > options_.max_speed) {
