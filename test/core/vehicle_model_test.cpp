@@ -166,6 +166,14 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     inputs.ground = &ground;
     for (int i = 0; i < kNumWheels; ++i) inputs.drive_torque_nm[i] = 100.0 * unit(rng);
     std::array<WheelContact, kNumWheels> fast_contacts, ref_contacts;
+    // Left over from an earlier evaluation: every field must be written again.
+    for (WheelContact& c : fast_contacts) {
+      c.in_contact = true;
+      c.deflection_m = c.normal_force_n = c.longitudinal_force_n = c.lateral_force_n = 7.0;
+      c.slip_ratio = c.slip_angle_rad = c.clearance_m = 7.0;
+      c.segment = 7;
+      c.point_W_m = c.centre_W_m = Eigen::Vector3d::Constant(7.0);
+    }
     Vector18d fast, ref;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
     model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
@@ -179,6 +187,10 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
       EXPECT_NEAR(fast_contacts[i].lateral_force_n, ref_contacts[i].lateral_force_n, 1e-12 * std::abs(ref_contacts[i].lateral_force_n) + 1e-9);
       EXPECT_NEAR(fast_contacts[i].deflection_m, ref_contacts[i].deflection_m, 1e-15);
       EXPECT_LE((fast_contacts[i].point_W_m - ref_contacts[i].point_W_m).norm(), 1e-12);
+      EXPECT_NEAR(fast_contacts[i].slip_ratio, ref_contacts[i].slip_ratio, 1e-12);
+      EXPECT_NEAR(fast_contacts[i].slip_angle_rad, ref_contacts[i].slip_angle_rad, 1e-12);
+      EXPECT_LE((fast_contacts[i].centre_W_m - ref_contacts[i].centre_W_m).norm(), 1e-12);
+      if (fast_contacts[i].segment >= 0) EXPECT_EQ(fast_contacts[i].clearance_m, 0.0);
       contacts_seen += ref_contacts[i].in_contact ? 1 : 0;
       airborne_seen += ref_contacts[i].segment < 0 ? 1 : 0;
     }

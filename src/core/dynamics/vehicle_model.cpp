@@ -756,11 +756,13 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
     gen[ArmDof(i)] = -force * lever;
     gen[WheelDof(i)] = inputs.drive_torque_nm[i];
   }
-  if (contacts != nullptr) {
-    for (WheelContact& c : *contacts) c = WheelContact{};
-  }
   gen.head<6>().setZero();
-  if (inputs.ground == nullptr) return;
+  if (inputs.ground == nullptr) {
+    if (contacts != nullptr) {
+      for (WheelContact& c : *contacts) c = WheelContact{};
+    }
+    return;
+  }
 
   // Contact search, wheel by wheel. The tyre frame is then built in C: R^T of the world normal (0 in y, like
   // the profile plane), the heading y x n and the lateral n x heading, so no world velocity or force is formed.
@@ -926,23 +928,24 @@ void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& 
   gen.segment<3>(0) = force_c;
   gen.segment<3>(3) = moment_c;
   if (contacts == nullptr) return;
+  // Every field of every wheel written once, with selects: out of reach only the centre and the clearance,
+  // in reach the deflection, in contact the forces, slips and the point.
+  const double centre_y_w = kin.position_W_m.y();
   for (int i = 0; i < kNumWheels; ++i) {
     WheelContact& c = (*contacts)[i];
+    const bool reach = segments[i] >= 0;
+    const bool touching = reach && fn[i] > 0.0;
     c.segment = segments[i];
     c.centre_W_m = Vector3d(centre_x[i], centre_y[i], centre_z[i]);
-    if (segments[i] < 0) {
-      c.clearance_m = clearance[i];
-      continue;
-    }
-    c.deflection_m = deflection[i];
-    if (!(fn[i] > 0.0)) continue;
-    c.in_contact = true;
-    c.normal_force_n = fn[i];
-    c.longitudinal_force_n = f_long[i];
-    c.lateral_force_n = f_lat[i];
-    c.slip_ratio = slip[i];
-    c.slip_angle_rad = alpha[i];
-    c.point_W_m = Vector3d(point_x[i], kin.position_W_m.y() + r.row(1).dot(kin.AxleC(i)), point_z[i]);
+    c.clearance_m = reach ? 0.0 : clearance[i];
+    c.deflection_m = reach ? deflection[i] : 0.0;
+    c.in_contact = touching;
+    c.normal_force_n = touching ? fn[i] : 0.0;
+    c.longitudinal_force_n = touching ? f_long[i] : 0.0;
+    c.lateral_force_n = touching ? f_lat[i] : 0.0;
+    c.slip_ratio = touching ? slip[i] : 0.0;
+    c.slip_angle_rad = touching ? alpha[i] : 0.0;
+    c.point_W_m = touching ? Vector3d(point_x[i], centre_y_w + r.row(1).dot(kin.AxleC(i)), point_z[i]) : Vector3d::Zero();
   }
 }
 
