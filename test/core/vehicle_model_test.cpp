@@ -241,6 +241,63 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
   EXPECT_GT(touched_down, 0);
 }
 
+// A vehicle beyond either end of the ground, or whose position is not finite (a state gone NaN), finds no
+// ground under any wheel, by both contact searches (the window bounds are clamped before they become
+// indices: the sanitized build checks that no conversion overflows).
+TEST(VehicleModel, ContactSearchBeyondTheGroundOrFromANonFinitePositionFindsNoGround) {
+  const VehicleModel model(Reference());
+  const std::vector<double> z_left(200, 0.0), z_right(200, 0.0);
+  TrackGround ground;
+  ground.x_start_m = -5.0;
+  ground.dx_m = 0.05;
+  ground.z_left_m = z_left.data();
+  ground.z_right_m = z_right.data();
+  ground.count = static_cast<int>(z_left.size());
+  std::vector<double> inverse_left, inverse_right;
+  ComputeInverseSegmentLength2(z_left.data(), ground.count, ground.dx_m, &inverse_left);
+  ComputeInverseSegmentLength2(z_right.data(), ground.count, ground.dx_m, &inverse_right);
+  ground.inverse_length2_left = inverse_left.data();
+  ground.inverse_length2_right = inverse_right.data();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double x : {-100.0, 100.0, 1e300, -1e300, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+    Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
+    q[0] = x;
+    q[2] = 0.78;  // wheels pressed into the ground, were it under them
+    u[0] = 2.0;
+    VehicleKinematics kin;
+    model.ComputeKinematics(q, &kin);
+    AppliedForceInputs inputs;
+    inputs.ground = &ground;
+    Vector18d fast, ref;
+    std::array<WheelContact, kNumWheels> fast_contacts, ref_contacts;
+    model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
+    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    for (int i = 0; i < kNumWheels; ++i) {
+      EXPECT_EQ(fast_contacts[i].segment, -1) << "x " << x << " wheel " << i;
+      EXPECT_EQ(ref_contacts[i].segment, -1) << "x " << x << " wheel " << i;
+      EXPECT_FALSE(fast_contacts[i].in_contact) << "x " << x << " wheel " << i;
+      EXPECT_FALSE(ref_contacts[i].in_contact) << "x " << x << " wheel " << i;
+      EXPECT_EQ(fast_contacts[i].normal_force_n, 0.0) << "x " << x << " wheel " << i;
+    }
+    if (std::abs(x) < 1e3) {  // a finite vehicle off the ground: no tyre forces, springs and drive only
+      EXPECT_TRUE(fast.allFinite()) << "x " << x;
+      EXPECT_EQ(fast.head<6>(), Vector6d::Zero()) << "x " << x;
+      EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "x " << x;
+    }
+  }
+  // On the ground the same vehicle stands on every wheel (the test would pass vacuously otherwise).
+  Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
+  q[2] = 0.78;
+  VehicleKinematics kin;
+  model.ComputeKinematics(q, &kin);
+  AppliedForceInputs inputs;
+  inputs.ground = &ground;
+  Vector18d fast;
+  std::array<WheelContact, kNumWheels> contacts;
+  model.AppliedForces(kin, u, inputs, &fast, &contacts);
+  for (int i = 0; i < kNumWheels; ++i) EXPECT_TRUE(contacts[i].in_contact) << "wheel " << i;
+}
+
 TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {
   const VehicleModel model(Reference());
   std::mt19937_64 rng(11);

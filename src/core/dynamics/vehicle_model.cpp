@@ -67,6 +67,12 @@ constexpr double kSearchMargin_m = 1e-3;
 // Taken off a proven clearance for the rounding of the distances it comes from [m].
 constexpr double kClearanceRounding_m = 1e-9;
 
+// A window bound in segment units, clamped to [-1, count] before it is converted to int: the conversion of
+// NaN, or of a value beyond int, is undefined. Values in that range pass unchanged; a NaN (the centre of a
+// state gone non-finite) gives -1, and so an empty window.
+TSA_ALWAYS_INLINE
+double ClampWindowBound(double bound, int count) { return std::max(-1.0, std::min(bound, static_cast<double>(count))); }
+
 // Nearest point of a polyline z(x) (uniform samples) to (cx, cz), among segments within `reach` in x.
 // Returns the squared distance and the point; infinity when no segment is in reach.
 // `fixed` >= 0 restricts the search to that segment.
@@ -78,8 +84,9 @@ double NearestProfilePoint(const TrackGround& g, const double* z, double cx, dou
     k1 = fixed + 1;
   } else {
     const double inv_dx = 1.0 / g.dx_m;
-    k0 = std::max(static_cast<int>(std::floor((cx - reach - g.x_start_m) * inv_dx)), 0);
-    k1 = std::min(static_cast<int>(std::ceil((cx + reach - g.x_start_m) * inv_dx)), g.count - 1);
+    k0 = std::max(static_cast<int>(std::floor(ClampWindowBound((cx - reach - g.x_start_m) * inv_dx, g.count))), 0);
+    k1 = std::min(static_cast<int>(std::ceil(ClampWindowBound((cx + reach - g.x_start_m) * inv_dx, g.count))),
+                  g.count - 1);
   }
   *segment = -1;
   double best = std::numeric_limits<double>::infinity();
@@ -129,7 +136,8 @@ double NearestProfilePointScan(const TrackGround& g, const double* z, const doub
   const double inv_dx = 1.0 / g.dx_m;
   // Integer floor and ceiling by truncation (the same values as std::floor/ceil here: the clamps absorb the
   // negative side), without the library calls.
-  const double lo = (cx - reach - g.x_start_m) * inv_dx, hi = (cx + reach - g.x_start_m) * inv_dx;
+  const double lo = ClampWindowBound((cx - reach - g.x_start_m) * inv_dx, g.count);
+  const double hi = ClampWindowBound((cx + reach - g.x_start_m) * inv_dx, g.count);
   const int k0 = std::max(static_cast<int>(lo), 0);
   const int hi_trunc = static_cast<int>(hi);
   const int k1 = std::min(hi_trunc + (hi_trunc < hi ? 1 : 0), g.count - 1);
