@@ -15,6 +15,18 @@ namespace {
 
 VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"); }
 
+// Ground of the two tracks' heights (equal lengths) from x_start_m at dx_m; the vectors must outlive it.
+TrackGround GroundOf(const std::vector<double>& z_left, const std::vector<double>& z_right, double x_start_m,
+                     double dx_m) {
+  TrackGround ground;
+  ground.x_start_m = x_start_m;
+  ground.dx_m = dx_m;
+  ground.z_left_m = z_left.data();
+  ground.z_right_m = z_right.data();
+  ground.count = static_cast<int>(z_left.size());
+  return ground;
+}
+
 void RandomState(std::mt19937_64* rng, Vector18d* q, Vector18d* u) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (int j = 0; j < 3; ++j) (*q)[j] = 5.0 * unit(*rng);
@@ -136,12 +148,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     z_left[k] = level_left + (k % 9 == 0 ? 0.08 : 0.0);  // narrow ridges
     z_right[k] = level_right - (k % 7 == 0 ? 0.06 : 0.0);  // narrow grooves
   }
-  TrackGround ground;
-  ground.x_start_m = -10.0;
-  ground.dx_m = 0.05;
-  ground.z_left_m = z_left.data();
-  ground.z_right_m = z_right.data();
-  ground.count = static_cast<int>(z_left.size());
+  const TrackGround ground = GroundOf(z_left, z_right, -10.0, 0.05);
   const double ground_at_zero = 0.5 * (z_left[200] + z_right[200]);
   int contacts_seen = 0, airborne_seen = 0, kept_out_of_reach = 0, searched_again = 0, touched_down = 0;
   for (int trial = 0; trial < 400; ++trial) {
@@ -247,12 +254,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
 TEST(VehicleModel, ContactSearchBeyondTheGroundOrFromANonFinitePositionFindsNoGround) {
   const VehicleModel model(Reference());
   const std::vector<double> z_left(200, 0.0), z_right(200, 0.0);
-  TrackGround ground;
-  ground.x_start_m = -5.0;
-  ground.dx_m = 0.05;
-  ground.z_left_m = z_left.data();
-  ground.z_right_m = z_right.data();
-  ground.count = static_cast<int>(z_left.size());
+  TrackGround ground = GroundOf(z_left, z_right, -5.0, 0.05);
   std::vector<double> inverse_left, inverse_right;
   ComputeInverseSegmentLength2(z_left.data(), ground.count, ground.dx_m, &inverse_left);
   ComputeInverseSegmentLength2(z_right.data(), ground.count, ground.dx_m, &inverse_right);
