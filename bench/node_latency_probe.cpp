@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   std::map<double, double> published;  // map stamp [s] -> nothing yet (NaN) or latency [s]
   std::vector<double> latencies_s, decision_s;
   int verified_messages = 0, failsafe_messages = 0;
+  // After its last map the probe stops publishing (tf included) and waits for the last decisions; the node
+  // then falls to FAILSAFE once its tf is older than tf_timeout, as it should: counted apart.
+  int failsafe_after_inputs = 0;
+  bool inputs_flowing = true;
   std::string last_reason;  // of the last decided message: what the node said about the decision
   std::string failsafe_reason;  // of the first FAILSAFE message while measuring
   bool measuring = false;
@@ -68,8 +72,12 @@ int main(int argc, char** argv) {
             const double received_s = ros::WallTime::now().toSec();
             std::lock_guard<std::mutex> lock(mutex);
             if (!measuring) return;
-            if (msg->status == terrain_speed_arbiter::SpeedLimits::STATUS_FAILSAFE && failsafe_messages++ == 0) {
-              failsafe_reason = msg->reason;
+            if (msg->status == terrain_speed_arbiter::SpeedLimits::STATUS_FAILSAFE) {
+              if (!inputs_flowing) {
+                ++failsafe_after_inputs;
+              } else if (failsafe_messages++ == 0) {
+                failsafe_reason = msg->reason;
+              }
             }
             const auto found = published.find(msg->header.stamp.toSec());
             if (found == published.end() || !std::isnan(found->second)) return;
@@ -151,6 +159,10 @@ int main(int argc, char** argv) {
     if (k >= warmup) max_publish_s = std::max(max_publish_s, ros::WallTime::now().toSec() - stamp.toSec());
     rate.sleep();
   }
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    inputs_flowing = false;
+  }
   ros::WallDuration(1.0).sleep();  // the last decisions
   spinner.stop();
 
@@ -168,6 +180,8 @@ int main(int argc, char** argv) {
   std::printf("probe: longest loop period %.1f ms (nominal %.1f), longest map publish() call %.1f ms\n",
               1e3 * max_period_s, 1e3 / rate_hz, 1e3 * max_publish_s);
   if (failsafe_messages > 0) std::printf("first FAILSAFE reason: %s\n", failsafe_reason.c_str());
+  std::printf("FAILSAFE messages in the last second, the probe's inputs (tf included) stopped: %d\n",
+              failsafe_after_inputs);
   std::printf("last decision: %s\n", last_reason.c_str());
   return latencies_s.empty() ? 1 : 0;
 }
