@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   int failsafe_after_inputs = 0;
   bool inputs_flowing = true;
   std::string last_reason;  // of the last decided message: what the node said about the decision
-  std::string failsafe_reason;  // of the first FAILSAFE message while measuring
+  std::string failsafe_reason;  // of the first FAILSAFE message while measuring, the inputs flowing
   bool measuring = false;
   ros::Subscriber subscriber = nh.subscribe<terrain_speed_arbiter::SpeedLimits>(
       "/speed_limits", 20,
@@ -175,8 +175,8 @@ int main(int argc, char** argv) {
               latencies_s.empty() ? 0.0 : 1e3 * *std::max_element(latencies_s.begin(), latencies_s.end()));
   std::printf("node decision time (sum of solve_time over the modes) [ms]: median %.1f, p95 %.1f\n",
               1e3 * Percentile(decision_s, 0.5), 1e3 * Percentile(decision_s, 0.95));
-  std::printf("messages with every mode verified: %d of %zu; FAILSAFE messages while measuring: %d\n", verified_messages,
-              latencies_s.size(), failsafe_messages);
+  std::printf("messages with every mode verified: %d of %zu; FAILSAFE messages while the inputs flowed: %d\n",
+              verified_messages, latencies_s.size(), failsafe_messages);
   std::printf("probe: longest loop period %.1f ms (nominal %.1f), longest map publish() call %.1f ms\n",
               1e3 * max_period_s, 1e3 / rate_hz, 1e3 * max_publish_s);
   if (failsafe_messages > 0) std::printf("first FAILSAFE reason: %s\n", failsafe_reason.c_str());

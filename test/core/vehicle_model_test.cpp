@@ -260,20 +260,24 @@ TEST(VehicleModel, ContactSearchBeyondTheGroundOrFromANonFinitePositionFindsNoGr
   ComputeInverseSegmentLength2(z_right.data(), ground.count, ground.dx_m, &inverse_right);
   ground.inverse_length2_left = inverse_left.data();
   ground.inverse_length2_right = inverse_right.data();
-  const double inf = std::numeric_limits<double>::infinity();
-  for (const double x : {-100.0, 100.0, 1e300, -1e300, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+  // The vehicle level at x, its wheels pressed into the ground were it under them, rolling forward.
+  Vector18d fast, ref;
+  std::array<WheelContact, kNumWheels> fast_contacts, ref_contacts;
+  const auto evaluate_at = [&](double x) {
     Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
     q[0] = x;
-    q[2] = 0.78;  // wheels pressed into the ground, were it under them
+    q[2] = 0.78;
     u[0] = 2.0;
     VehicleKinematics kin;
     model.ComputeKinematics(q, &kin);
     AppliedForceInputs inputs;
     inputs.ground = &ground;
-    Vector18d fast, ref;
-    std::array<WheelContact, kNumWheels> fast_contacts, ref_contacts;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
     model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double x : {-100.0, 100.0, 1e300, -1e300, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+    evaluate_at(x);
     for (int i = 0; i < kNumWheels; ++i) {
       EXPECT_EQ(fast_contacts[i].segment, -1) << "x " << x << " wheel " << i;
       EXPECT_EQ(ref_contacts[i].segment, -1) << "x " << x << " wheel " << i;
@@ -288,16 +292,11 @@ TEST(VehicleModel, ContactSearchBeyondTheGroundOrFromANonFinitePositionFindsNoGr
     }
   }
   // On the ground the same vehicle stands on every wheel (the test would pass vacuously otherwise).
-  Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
-  q[2] = 0.78;
-  VehicleKinematics kin;
-  model.ComputeKinematics(q, &kin);
-  AppliedForceInputs inputs;
-  inputs.ground = &ground;
-  Vector18d fast;
-  std::array<WheelContact, kNumWheels> contacts;
-  model.AppliedForces(kin, u, inputs, &fast, &contacts);
-  for (int i = 0; i < kNumWheels; ++i) EXPECT_TRUE(contacts[i].in_contact) << "wheel " << i;
+  evaluate_at(0.0);
+  for (int i = 0; i < kNumWheels; ++i) {
+    EXPECT_TRUE(fast_contacts[i].in_contact) << "wheel " << i;
+    EXPECT_TRUE(ref_contacts[i].in_contact) << "wheel " << i;
+  }
 }
 
 TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) {
