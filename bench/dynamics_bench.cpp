@@ -213,7 +213,7 @@ class RoadStates {
     NewmarkIntegrator integrator(model_, Options().newmark);
     IntegratorEnvironment environment;
     environment.ground = &ground_;
-    environment.wheel_rate_target_radps = kSpeed_mps / Params().wheel_radius_m;
+    environment.speed_target_mps = kSpeed_mps;
     integrator.SetEnvironment(environment);
     if (!integrator.Initialize(&state).ok) throw std::runtime_error("integrator did not start");
     for (int step = 0; step < 5000; ++step) {

@@ -24,6 +24,8 @@ int RunDbQuery(const CommandLine& args);
 int RunDbMerge(const CommandLine& args);
 /// `tsa eom --vehicle FILE --state STATE.json`: M(q) and h(q, u) as JSON.
 int RunEomCommand(const CommandLine& args);
+/// `tsa rest --vehicle FILE [--json]`: the static equilibrium on flat ground; exit 1 when there is none.
+int RunRestCommand(const CommandLine& args);
 /// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--trace OUT.csv] [--json]`.
 int RunSimulateCommand(const CommandLine& args);
 /// `tsa roughness --profile FILE.csv [--json]`: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes.

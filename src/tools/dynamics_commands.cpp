@@ -1,4 +1,4 @@
-// `tsa eom` and `tsa simulate`: the 18-DOF vehicle model from the command line.
+// `tsa eom`, `tsa rest` and `tsa simulate`: the 18-DOF vehicle model from the command line.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
+#include "terrain_speed_arbiter/core/common/units.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
@@ -75,6 +76,49 @@ int RunEomCommand(const CommandLine& args) {
   return 0;
 }
 
+int RunRestCommand(const CommandLine& args) {
+  args.RejectUnknown({"vehicle", "json"});
+  const std::string vehicle_path = args.String("vehicle");
+  RestResult rest;
+  try {
+    const VehicleModel model(LoadVehicleParams(vehicle_path));
+    rest = SolveRestOnFlatGround(model);
+  } catch (const std::invalid_argument& error) {  // the vehicle file: a failed result, not a usage error
+    rest.status = Status::Failure("--vehicle " + vehicle_path + ": " + error.what());
+  }
+  if (args.Has("json")) {
+    JsonWriter json(std::cout);
+    json.BeginObject().Field("status", rest.status.ok ? "ok" : "failed").Field("reason", rest.status.reason);
+    if (rest.status.ok) {
+      const auto array = [&json](const char* key, const std::array<double, kNumWheels>& values, double scale) {
+        json.Key(key).BeginArray();
+        for (double v : values) json.Value(v * scale);
+        json.EndArray();
+      };
+      json.Field("com_height_m", rest.com_height_m)
+          .Field("pitch_deg", RadToDeg(rest.pitch_rad))
+          .Field("roll_deg", RadToDeg(rest.roll_rad));
+      array("arm_angles_deg", rest.arm_angle_rad, RadToDeg(1.0));
+      array("spring_forces_n", rest.spring_compression_force_n, 1.0);
+      array("tyre_loads_n", rest.tyre_load_n, 1.0);
+      json.Field("residual_n", rest.residual);
+    }
+    json.EndObject();
+    std::cout << "\n";
+  } else if (rest.status.ok) {
+    std::printf("chassis centre of mass %.4f m above the ground, pitch %.4f deg, roll %.4f deg (residual %.3g N)\n",
+                rest.com_height_m, RadToDeg(rest.pitch_rad), RadToDeg(rest.roll_rad), rest.residual);
+    std::printf("%-13s %20s %24s %14s\n", "wheel", "arm from nominal [deg]", "spring (compression) [N]",
+                "tyre load [N]");
+    for (int i = 0; i < kNumWheels; ++i) {
+      std::printf("%-13s %20.4f %24.2f %14.2f\n", kWheelNames[i], RadToDeg(rest.arm_angle_rad[i]),
+                  rest.spring_compression_force_n[i], rest.tyre_load_n[i]);
+    }
+  }
+  if (!rest.status.ok) std::cerr << "tsa rest: " << rest.status.reason << "\n";
+  return rest.status.ok ? 0 : 1;
+}
+
 int RunSimulateCommand(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "profile", "speed", "dt", "trace", "json"});
   const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
@@ -117,6 +161,7 @@ int RunSimulateCommand(const CommandLine& args) {
         .Field("a_max_mps2", result.a_max_mps2)
         .Field("a_rms_mps2", result.a_rms_mps2)
         .Field("mean_speed_mps", result.mean_speed_mps)
+        .Field("max_wheel_rate_radps", result.max_wheel_rate_radps)
         .Field("max_pitch_rad", result.max_pitch_rad)
         .Field("max_roll_rad", result.max_roll_rad)
         .Field("contact_loss_fraction", result.contact_loss_fraction)

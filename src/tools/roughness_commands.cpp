@@ -131,7 +131,7 @@ int RunRoughness(const CommandLine& args) {
 
 int RunGenerateRoad(const CommandLine& args) {
   args.RejectUnknown({"s0", "class", "sub-level", "iso8608-gd", "length", "ds", "seed", "out", "coherence",
-                      "track-width", "min-frequency"});
+                      "track-width", "min-frequency", "max-frequency"});
   const int given = (args.Has("s0") ? 1 : 0) + (args.Has("class") ? 1 : 0) + (args.Has("iso8608-gd") ? 1 : 0);
   if (given != 1) {
     throw std::invalid_argument("expected exactly one of --s0, --class, --iso8608-gd, got " + std::to_string(given));
@@ -154,6 +154,7 @@ int RunGenerateRoad(const CommandLine& args) {
   options.coherence = ParseCoherence(args.String("coherence", "ammon"));
   options.track_width_m = args.Number("track-width", options.track_width_m);
   options.min_frequency_cpm = args.Number("min-frequency", options.min_frequency_cpm);
+  options.max_frequency_cpm = args.Number("max-frequency", options.max_frequency_cpm);
   const long long seed = args.Integer("seed", -1);
   if (seed < 0) throw std::invalid_argument("--seed is required");
   const std::string out = args.String("out");

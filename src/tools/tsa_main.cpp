@@ -67,6 +67,13 @@ const Command kCommands[] = {
      "tsa eom --vehicle FILE.yaml --state STATE.json   (STATE.json: {\"q\": [18], \"u\": [18]}; h = velocity "
      "terms and gravity, M du/dt + h = Q_applied)",
      RunEomCommand, ""},
+    {"rest", "static equilibrium of the vehicle on flat ground: CoM height, attitude, arms, springs, tyre loads",
+     "tsa rest --vehicle FILE.yaml [--json]\n\n"
+     "Exit 1 with the reason when the vehicle file is invalid or has no stable equilibrium with every wheel on\n"
+     "the ground. JSON keys: com_height_m, pitch_deg, roll_deg, arm_angles_deg (6), spring_forces_n (6, positive\n"
+     "in compression), tyre_loads_n (6), residual_n (largest force or moment residual), wheels in the order\n"
+     "front_left, middle_left, rear_left, front_right, middle_right, rear_right.",
+     RunRestCommand, "json"},
     {"simulate", "drive the vehicle over a profile pair at a speed; a_max, a_rms, timing",
      "tsa simulate --vehicle FILE.yaml --profile FILE.csv --speed V [--dt S (default 0.001)] [--trace OUT.csv] "
      "[--json]",
@@ -77,7 +84,10 @@ const Command kCommands[] = {
      RunRoughness, "json"},
     {"generate-road", "random left/right road pair from a PSD, written as s,z_left,z_right",
      "tsa generate-road (--s0 X | --class A..H [--sub-level 1..6] | --iso8608-gd X) --length L --ds S --seed N "
-     "--out FILE.csv [--coherence ammon|isotropic|independent|identical] [--track-width M] [--min-frequency CPM]",
+     "--out FILE.csv [--coherence ammon|isotropic|independent|identical] [--track-width M] [--min-frequency CPM]\n"
+     "       [--max-frequency CPM]\n\n"
+     "  --min-frequency  no content below this spatial frequency [cycle/m] (0.01: wavelengths up to 100 m)\n"
+     "  --max-frequency  no content above it [cycle/m]; 0 (default) = up to the Nyquist frequency 1 / (2 ds)",
      RunGenerateRoad, ""},
     {"generate-bump", "single-obstacle road (flat run-in, obstacle, run-out), written as s,z_left,z_right",
      "tsa generate-bump --shape cosine|halfround|step|ramp --height H --length L [--tracks both|left|right] "

@@ -12,6 +12,7 @@
 
 #include "harmonic_road.h"
 #include "terrain_speed_arbiter/core/common/units.h"
+#include "terrain_speed_arbiter/core/database/standard_build.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
 namespace tsa {
@@ -44,8 +45,7 @@ TEST(StaticEquilibrium, ReferenceVehicleRestsInExactEquilibrium) {
   ASSERT_TRUE(SolveStaticEquilibrium(model, ground, 0.0, 0.0, &state).ok);
   const double weight = model.total_mass_kg() * model.params().gravity_mps2;
   EXPECT_LT(Imbalance(model, ground, state).cwiseAbs().maxCoeff(), 1e-6 * weight);
-  // The tyres carry the weight. The wheels of the trailing arms sit 0.42 m behind their pivots, so with
-  // the YAML's geometry the front tyres carry more than the rear: the chassis pitches nose down.
+  // The tyres carry the weight, each an equal share: the mean wheel x lies under the vehicle's centre of mass.
   std::array<WheelContact, kNumWheels> contacts;
   VehicleKinematics kin;
   model.ComputeKinematics(state.q, &kin);
@@ -56,38 +56,50 @@ TEST(StaticEquilibrium, ReferenceVehicleRestsInExactEquilibrium) {
   double load = 0.0;
   for (const WheelContact& c : contacts) {
     EXPECT_TRUE(c.in_contact);
+    EXPECT_NEAR(c.normal_force_n, weight / kNumWheels, 0.01 * weight / kNumWheels);
     load += c.normal_force_n;
   }
   EXPECT_NEAR(load, weight, 1e-6 * weight);
-  EXPECT_GT(contacts[0].normal_force_n, contacts[2].normal_force_n);
-  EXPECT_GT(state.q[4], 0.0);
   EXPECT_NEAR(state.q[3], 0.0, 1e-12);  // symmetric left/right: no roll
 }
 
-TEST(StaticEquilibrium, BalancedVehicleRestsAtTheReferenceFigures) {
-  // The YAML's rest figures (CoM 0.7931 m, arms nominal, springs 3205 N) hold when every tyre carries
-  // the same load, i.e. when the whole vehicle's centre of mass lies above the mean wheel position.
-  // Shift the pivots forward by the amount that achieves it (with the reference pivots it does not
-  // hold; see the test above), leaving every height unchanged.
-  VehicleParams p = Reference();
-  const double axle_x = -p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
-  const double ma = 6.0 * p.arm_mass_kg, mw = 6.0 * p.wheel_mass_kg, mc = p.chassis_mass_kg;
-  // Solve mean(wheel x) = total CoM x for the shift d (pivots symmetric about x = 0).
-  const double shift = (-axle_x * (ma + mw + mc) + ma * p.arm_com_fraction * axle_x + mw * axle_x) / mc;
-  for (auto& pivot : p.pivot_m) pivot.x() += shift;
-  const VehicleModel model(p);
-  const TrackProfiles flat = testing_roads::FlatRoad(20.0, 0.05);
-  const TrackGround ground = FlatGround(flat, -10.0);
-  VehicleState state;
-  ASSERT_TRUE(SolveStaticEquilibrium(model, ground, 0.0, 0.0, &state).ok);
-  EXPECT_NEAR(state.q[2], 0.7931, 1e-3);
-  for (int i = 0; i < kNumWheels; ++i) EXPECT_NEAR(RadToDeg(state.q[ArmDof(i)]), 0.0, 0.1) << kWheelNames[i];
-  VehicleKinematics kin;
-  model.ComputeKinematics(state.q, &kin);
+TEST(StaticEquilibrium, ReferenceVehicleRestsAtItsStatedFigures) {
+  // The vehicle file's rest figures: CoM 0.7931 m above the ground, level, arms at their nominal angle,
+  // springs 3205.0 N, tyre loads 2696.8 N.
+  const RestResult rest = SolveRestOnFlatGround(VehicleModel(Reference()));
+  ASSERT_TRUE(rest.status.ok) << rest.status.reason;
+  EXPECT_NEAR(rest.com_height_m, 0.7931, 1e-3);
+  EXPECT_LE(std::abs(RadToDeg(rest.pitch_rad)), 0.1);
+  EXPECT_LE(std::abs(RadToDeg(rest.roll_rad)), 0.1);
   for (int i = 0; i < kNumWheels; ++i) {
-    EXPECT_NEAR(-model.SpringForce(kin, state.u, i, true), 3205.0, 0.01 * 3205.0) << kWheelNames[i];
+    EXPECT_NEAR(RadToDeg(rest.arm_angle_rad[i]), 0.0, 0.1) << kWheelNames[i];
+    EXPECT_NEAR(rest.tyre_load_n[i], 2696.8, 0.01 * 2696.8) << kWheelNames[i];
+    EXPECT_NEAR(rest.spring_compression_force_n[i], 3205.0, 0.01 * 3205.0) << kWheelNames[i];
   }
-  EXPECT_NEAR(state.q[4], 0.0, 1e-3);
+  EXPECT_LT(rest.residual, 1e-6 * 2696.8 * kNumWheels);
+}
+
+TEST(StaticEquilibrium, RestRefusesAWheelOffTheGroundAndAnUnstableVehicle) {
+  // One arm's pivot 0.3 m higher than the others: its wheel hangs in the air, the other five carry the vehicle.
+  VehicleParams raised = Reference();
+  raised.pivot_m[0].z() += 0.3;
+  const RestResult hanging = SolveRestOnFlatGround(VehicleModel(raised));
+  EXPECT_FALSE(hanging.status.ok);
+  EXPECT_NE(hanging.status.reason.find("front_left"), std::string::npos) << hanging.status.reason;
+  EXPECT_NE(hanging.status.reason.find("off the ground"), std::string::npos) << hanging.status.reason;
+  // A track of 0.1 m under a centre of mass 0.8 m high: level is an equilibrium, but it falls over in roll.
+  VehicleParams narrow = Reference();
+  for (auto& pivot : narrow.pivot_m) pivot.y() = pivot.y() > 0.0 ? 0.05 : -0.05;
+  const RestResult tipping = SolveRestOnFlatGround(VehicleModel(narrow));
+  EXPECT_FALSE(tipping.status.ok);
+  EXPECT_NE(tipping.status.reason.find("unstable"), std::string::npos) << tipping.status.reason;
+  // Springs too soft to hold the chassis off the ground within any reasonable arm travel.
+  VehicleParams soft = Reference();
+  soft.spring_stiffness_npm = 10.0;
+  const RestResult sagging = SolveRestOnFlatGround(VehicleModel(soft));
+  EXPECT_FALSE(sagging.status.ok) << "com " << sagging.com_height_m;
+  std::cout << "raised pivot: " << hanging.status.reason << "\nnarrow track: " << tipping.status.reason
+            << "\nsoft springs: " << sagging.status.reason << "\n";
 }
 
 TEST(Simulator, StaysInEquilibriumOnFlatGroundAndHoldsItsSpeed) {
@@ -100,6 +112,57 @@ TEST(Simulator, StaysInEquilibriumOnFlatGroundAndHoldsItsSpeed) {
   EXPECT_NEAR(result.mean_speed_mps, 5.0, 1e-3);
   EXPECT_DOUBLE_EQ(result.contact_loss_fraction, 0.0);
   EXPECT_GT(result.sim_time_s, 30.0 / 5.0);
+}
+
+// The commanded speed is the chassis speed over the ground: on the database's own class F roads (its
+// generator and recipe, 100 m) the mean speed over the measured run is within 1.5 % of the command at
+// every speed of the paper's grid, and no wheel spins beyond the outer loop's bounded reference.
+TEST(Simulator, HoldsTheCommandedChassisSpeedOnClassFRoads) {
+  const VehicleModel model(Reference());
+  const StandardBuildSettings settings;
+  const Simulator simulator(model, settings.simulator);
+  const RoadForSeed road_for_seed = StandardRoadForSeed(settings);
+  SimulationWorkspace workspace;
+  const double radius = model.params().wheel_radius_m;
+  const double bound = 1.0 + settings.simulator.speed_control.max_correction_fraction;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const TrackProfiles road = road_for_seed(4096.0, seed);
+    for (const double speed_mps : {1.0, 3.0, 5.0, 7.0, 9.0}) {
+      const SimulationResult run = simulator.Run(road, speed_mps, &workspace);
+      ASSERT_TRUE(run.status.ok) << "seed " << seed << " at " << speed_mps << " m/s: " << run.status.reason;
+      EXPECT_NEAR(run.mean_speed_mps, speed_mps, 0.015 * speed_mps) << "seed " << seed;
+      EXPECT_LE(run.max_wheel_rate_radps, bound * speed_mps / radius) << "seed " << seed << " at " << speed_mps;
+      std::cout << "seed " << seed << " " << speed_mps << " m/s: mean " << run.mean_speed_mps << " m/s, contact loss "
+                << run.contact_loss_fraction << ", max wheel rate " << run.max_wheel_rate_radps * radius / speed_mps
+                << " V/r\n";
+    }
+  }
+}
+
+// Without the outer loop (the wheels' rate held at V / r) the vehicle runs faster than commanded on the
+// same roads: the effect the outer loop removes.
+TEST(Simulator, WheelRateLoopAloneOverrunsTheCommandOnClassFRoads) {
+  const VehicleModel model(Reference());
+  StandardBuildSettings settings;
+  const RoadForSeed road_for_seed = StandardRoadForSeed(settings);
+  settings.simulator.speed_control.kp = 0.0;
+  settings.simulator.speed_control.ki_per_s = 0.0;
+  const Simulator simulator(model, settings.simulator);
+  SimulationWorkspace workspace;
+  const SimulationResult run = simulator.Run(road_for_seed(4096.0, 1), 9.0, &workspace);
+  ASSERT_TRUE(run.status.ok) << run.status.reason;
+  EXPECT_GT(run.mean_speed_mps, 1.02 * 9.0);
+}
+
+TEST(Simulator, HoldsTheCommandedSpeedOnFlatGroundAtEverySpeed) {
+  const VehicleModel model(Reference());
+  const Simulator simulator(model, SimulatorOptions{});
+  SimulationWorkspace workspace;
+  for (const double speed_mps : {1.0, 3.0, 5.0, 7.0, 9.0}) {
+    const SimulationResult run = simulator.Run(testing_roads::FlatRoad(30.0, 0.05), speed_mps, &workspace);
+    ASSERT_TRUE(run.status.ok) << run.status.reason;
+    EXPECT_NEAR(run.mean_speed_mps, speed_mps, 0.001 * speed_mps);
+  }
 }
 
 TEST(Simulator, SymmetricInputGivesNoRollOrYaw) {
@@ -264,7 +327,7 @@ TEST(Simulator, EveryAcceptedStepSolvesTheEquationsOnAVeryRoughRoad) {
   NewmarkIntegrator integrator(model, options);
   IntegratorEnvironment environment;
   environment.ground = &ground;
-  environment.wheel_rate_target_radps = speed_mps / model.params().wheel_radius_m;
+  environment.speed_target_mps = speed_mps;
   integrator.SetEnvironment(environment);
   ASSERT_TRUE(integrator.Initialize(&state).ok);
   double worst_ratio = 0.0;

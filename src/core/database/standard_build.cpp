@@ -72,6 +72,9 @@ YAML::Node StandardBuildSettings::SimulatorYaml() const {
   node["newton_max_iterations"] = simulator.newmark.max_iterations;
   node["run_in_m"] = simulator.run_in_length_m;
   node["max_tilt_rad"] = simulator.max_tilt_rad;
+  node["speed_control_kp"] = simulator.speed_control.kp;
+  node["speed_control_ki_per_s"] = simulator.speed_control.ki_per_s;
+  node["speed_control_max_correction_fraction"] = simulator.speed_control.max_correction_fraction;
   return node;
 }
 
@@ -100,6 +103,10 @@ StandardBuildSettings StandardBuildSettings::FromProvenance(const AccelDatabaseP
   settings.simulator.newmark.max_iterations = static_cast<int>(Number(s, "newton_max_iterations", "simulator"));
   settings.simulator.run_in_length_m = Number(s, "run_in_m", "simulator");
   settings.simulator.max_tilt_rad = Number(s, "max_tilt_rad", "simulator");
+  settings.simulator.speed_control.kp = Number(s, "speed_control_kp", "simulator");
+  settings.simulator.speed_control.ki_per_s = Number(s, "speed_control_ki_per_s", "simulator");
+  settings.simulator.speed_control.max_correction_fraction =
+      Number(s, "speed_control_max_correction_fraction", "simulator");
   RequireValid(settings, "database provenance settings");
   return settings;
 }

@@ -79,6 +79,17 @@ bool NewmarkOptions::IsValid(std::string* why) const {
   return true;
 }
 
+bool SpeedControl::IsValid(std::string* why) const {
+  if (!(std::isfinite(kp) && kp >= 0.0)) return Invalid(why, "kp: expected a finite value >= 0, got " + DescribeValue(kp));
+  if (!(std::isfinite(ki_per_s) && ki_per_s >= 0.0)) {
+    return Invalid(why, "ki_per_s: expected a finite value >= 0, got " + DescribeValue(ki_per_s));
+  }
+  if (!(max_correction_fraction >= 0.0 && max_correction_fraction < 1.0)) {
+    return Invalid(why, "max_correction_fraction: expected a value in [0, 1), got " + DescribeValue(max_correction_fraction));
+  }
+  return true;
+}
+
 void VehicleState::Set(const Vector18d& q_in, const Vector18d& u_in) {
   time_s = 0.0;
   q = q_in;
@@ -87,6 +98,7 @@ void VehicleState::Set(const Vector18d& q_in, const Vector18d& u_in) {
   rotation = ChassisRotation(q[3], q[4], q[5]);
   drive_integral_rad.fill(0.0);
   drive_torque_nm.fill(0.0);
+  speed_error_integral_m = 0.0;
 }
 
 double VehicleState::VerticalAccelerationW() const {
@@ -97,6 +109,22 @@ double VehicleState::VerticalAccelerationW() const {
 NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOptions& options)
     : model_(model), options_(options) {
   RequireValid(options, "NewmarkOptions");
+}
+
+void NewmarkIntegrator::SetEnvironment(const IntegratorEnvironment& environment) {
+  RequireValid(environment.speed_control, "IntegratorEnvironment.speed_control");
+  Require(std::isfinite(environment.speed_target_mps) && environment.speed_target_mps >= 0.0,
+          "IntegratorEnvironment.speed_target_mps", "a finite value >= 0", environment.speed_target_mps);
+  environment_ = environment;
+}
+
+double NewmarkIntegrator::WheelRateReference(const VehicleState& s) const {
+  const SpeedControl& control = environment_.speed_control;
+  const double speed = environment_.speed_target_mps;
+  const double error = speed - s.rotation.row(0).dot(s.u.head<3>());
+  const double limit = control.max_correction_fraction * speed;
+  const double correction = std::min(limit, std::max(-limit, control.kp * error + control.ki_per_s * s.speed_error_integral_m));
+  return (speed + correction) / model_.params().wheel_radius_m;
 }
 
 TSA_HOT_PATH
@@ -151,14 +179,23 @@ void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, Vehi
   const Vector3d a1_w = r1_a + omega1.cross(v1_w);
   s1->q.head<3>() = s0.q.head<3>() + dt * v0_w + c_q0 * a0_w + c_q1 * a1_w;
   s1->u.head<3>() = s1->rotation.transpose() * v1_w;
-  // Drive: PI on each wheel's rate, trapezoidal integral clamped to the torque limit (anti-windup).
+  // Drive: PI on each wheel's rate, trapezoidal integral clamped to the torque limit (anti-windup), towards
+  // the outer loop's reference sampled at the start of the step; the outer loop's integral advances by the
+  // speed error at the start of the step, clamped with the correction (SpeedControl).
   if (!environment_.drive) {
     s1->drive_integral_rad.fill(0.0);
     s1->drive_torque_nm.fill(0.0);
+    s1->speed_error_integral_m = 0.0;
     return;
   }
+  const SpeedControl& control = environment_.speed_control;
+  const double speed_error = environment_.speed_target_mps - s0.rotation.row(0).dot(s0.u.head<3>());
+  const double speed_bound = control.ki_per_s > 0.0
+                                 ? control.max_correction_fraction * environment_.speed_target_mps / control.ki_per_s
+                                 : 0.0;
+  s1->speed_error_integral_m = std::min(speed_bound, std::max(-speed_bound, s0.speed_error_integral_m + dt * speed_error));
   const VehicleParams& p = model_.params();
-  const double target = environment_.wheel_rate_target_radps, half_dt = 0.5 * dt;
+  const double target = WheelRateReference(s0), half_dt = 0.5 * dt;
   const double kp = p.drive_kp_nms, ki = p.drive_ki_nm, limit = p.drive_torque_limit_nm;
   const bool clamp = ki > 0.0;
   const double bound = clamp ? limit / ki : 0.0;
@@ -209,10 +246,11 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   if (!state->q.allFinite() || !state->u.allFinite()) return Status::Failure("initial state is not finite");
   state->rotation = ChassisRotation(state->q[3], state->q[4], state->q[5]);
   const VehicleParams& p = model_.params();
+  const double target = WheelRateReference(*state);
   for (int i = 0; i < kNumWheels; ++i) {
     double torque = 0.0;
     if (environment_.drive) {
-      const double e = environment_.wheel_rate_target_radps - state->u[WheelDof(i)];
+      const double e = target - state->u[WheelDof(i)];
       torque = p.drive_kp_nms * e + p.drive_ki_nm * state->drive_integral_rad[i];
       torque = std::min(p.drive_torque_limit_nm, std::max(-p.drive_torque_limit_nm, torque));
     }

@@ -1,8 +1,11 @@
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -65,6 +68,26 @@ struct EquilibriumProblem {
     r << force_w.z(), moment_w.x(), moment_w.y(), g.segment<6>(6);
     return r;
   }
+
+  // d Residual / dx by central differences.
+  Matrix9d Jacobian(const Vector9d& x) const {
+    Matrix9d jacobian;
+    for (int j = 0; j < 9; ++j) {
+      const double h = 1e-7;
+      Vector9d xp = x, xm = x;
+      xp[j] += h;
+      xm[j] -= h;
+      jacobian.col(j) = (Residual(xp, nullptr) - Residual(xm, nullptr)) / (2.0 * h);
+    }
+    return jacobian;
+  }
+
+  // The unknowns of a state: height, roll, pitch, the six arm angles.
+  static Vector9d Unknowns(const Vector18d& q) {
+    Vector9d x;
+    x << q[2], q[3], q[4], q.segment<6>(6);
+    return x;
+  }
 };
 
 }  // namespace
@@ -99,14 +122,7 @@ Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& grou
   for (int iteration = 0; iteration < 60 && !converged; ++iteration) {
     const Vector9d r = problem.Residual(x, nullptr);
     if (!r.allFinite()) return Status::Failure("static equilibrium: non-finite forces");
-    Matrix9d jacobian;
-    for (int j = 0; j < 9; ++j) {
-      const double h = 1e-7;
-      Vector9d xp = x, xm = x;
-      xp[j] += h;
-      xm[j] -= h;
-      jacobian.col(j) = (problem.Residual(xp, nullptr) - problem.Residual(xm, nullptr)) / (2.0 * h);
-    }
+    const Matrix9d jacobian = problem.Jacobian(x);
     const Eigen::FullPivLU<Matrix9d> lu(jacobian);
     Vector9d dx;
     if (lu.isInvertible()) {
@@ -135,9 +151,72 @@ Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& grou
   return Status::Ok();
 }
 
+RestResult SolveRestOnFlatGround(const VehicleModel& model) {
+  RestResult result;
+  const VehicleParams& p = model.params();
+  // Level ground at z = 0 reaching well beyond every wheel.
+  double reach = p.wheel_radius_m + p.arm_length_m;
+  for (const Eigen::Vector3d& pivot : p.pivot_m) reach = std::max(reach, std::abs(pivot.x()) + p.arm_length_m + p.wheel_radius_m);
+  const double dx = 0.05;
+  const int count = 2 * static_cast<int>(std::ceil((reach + 5.0) / dx)) + 1;
+  const std::vector<double> flat(count, 0.0);
+  const TrackGround ground{-0.5 * (count - 1) * dx, dx, flat.data(), flat.data(), count};
+  VehicleState state;
+  const Status solved = SolveStaticEquilibrium(model, ground, 0.0, 0.0, &state);
+  if (!solved.ok) {
+    result.status = Status::Failure("no equilibrium on flat ground: " + solved.reason);
+    return result;
+  }
+  const EquilibriumProblem problem{model, ground, 0.0, 0.0};
+  const Vector9d x = EquilibriumProblem::Unknowns(state.q);
+  result.residual = problem.Residual(x, nullptr).cwiseAbs().maxCoeff();
+
+  VehicleKinematics kin;
+  model.ComputeKinematics(state.q, &kin);
+  Vector18d applied;
+  AppliedForceInputs inputs;
+  inputs.ground = &ground;
+  std::array<WheelContact, kNumWheels> contacts;
+  model.AppliedForces(kin, state.u, inputs, &applied, &contacts);
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!contacts[i].in_contact || !(contacts[i].normal_force_n > 0.0)) {
+      result.status = Status::Failure(std::string("wheel ") + kWheelNames[i] +
+                                      " is off the ground at the equilibrium found (the others carry the vehicle)");
+      return result;
+    }
+  }
+  // Stable when every small displacement is resisted: every eigenvalue of the stiffness d(h - Q)/dx has a
+  // positive real part (a narrow track under a high centre of mass, for one, fails in roll).
+  const Eigen::EigenSolver<Matrix9d> stiffness(problem.Jacobian(x), false);
+  if (stiffness.info() != Eigen::Success) {
+    result.status = Status::Failure("equilibrium found, but its stiffness could not be analysed");
+    return result;
+  }
+  const double weight = model.total_mass_kg() * p.gravity_mps2;
+  for (int k = 0; k < 9; ++k) {
+    if (!(stiffness.eigenvalues()[k].real() > 1e-9 * weight)) {
+      result.status = Status::Failure("equilibrium on flat ground is unstable: its stiffness has the eigenvalue " +
+                                      DescribeValue(stiffness.eigenvalues()[k].real()) +
+                                      " (N/m or N m/rad), not positive");
+      return result;
+    }
+  }
+  result.com_height_m = state.q[2];
+  result.roll_rad = state.q[3];
+  result.pitch_rad = state.q[4];
+  for (int i = 0; i < kNumWheels; ++i) {
+    result.arm_angle_rad[i] = state.q[ArmDof(i)];
+    result.spring_compression_force_n[i] = -model.SpringForce(kin, state.u, i, true);
+    result.tyre_load_n[i] = contacts[i].normal_force_n;
+  }
+  result.status = Status::Ok();
+  return result;
+}
+
 bool SimulatorOptions::IsValid(std::string* why) const {
   std::string inner;
   if (!newmark.IsValid(&inner)) return Invalid(why, "newmark." + inner);
+  if (!speed_control.IsValid(&inner)) return Invalid(why, "speed_control." + inner);
   if (!(std::isfinite(run_in_length_m) && run_in_length_m > 0.0)) {
     return Invalid(why, "run_in_length_m: expected a finite value > 0, got " + DescribeValue(run_in_length_m));
   }
@@ -229,7 +308,8 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
   NewmarkIntegrator integrator(model_, options_.newmark);
   IntegratorEnvironment environment;
   environment.ground = &ws->ground;
-  environment.wheel_rate_target_radps = speed_mps / r;
+  environment.speed_target_mps = speed_mps;
+  environment.speed_control = options_.speed_control;
   integrator.SetEnvironment(environment);
   Status init = integrator.Initialize(&state);
   if (!init.ok) {
@@ -264,6 +344,9 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
                                       DescribeValue(pitch) + " rad at t = " + DescribeValue(state.time_s) + " s");
       failed = true;
       break;
+    }
+    for (int i = 0; i < kNumWheels; ++i) {
+      result.max_wheel_rate_radps = std::max(result.max_wheel_rate_radps, std::abs(state.u[WheelDof(i)]));
     }
     const double accel = state.VerticalAccelerationW();
     const double speed = state.VelocityW().x();

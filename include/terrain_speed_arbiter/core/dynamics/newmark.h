@@ -46,6 +46,7 @@ struct VehicleState {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< R, consistent with q[3..5]
   std::array<double, kNumWheels> drive_integral_rad{};     ///< integral of each wheel's spin-rate error [rad]
   std::array<double, kNumWheels> drive_torque_nm{};        ///< drive torque applied at this state [N m]
+  double speed_error_integral_m = 0.0;  ///< integral of the chassis speed error (SpeedControl) [m]
 
   /// Sets q (and R from its angles), u, zero accelerations and zero drive state.
   void Set(const Vector18d& q_in, const Vector18d& u_in);
@@ -55,12 +56,40 @@ struct VehicleState {
   Eigen::Vector3d VelocityW() const { return rotation * u.head<3>(); }
 };
 
+/// The drive's outer loop: it holds the chassis speed over the ground, not the wheels' spin rate.
+///
+/// The drive is a cascade. The inner loop is each wheel's motor, a PI controller on the wheel's spin rate
+/// (gains and torque limit from the vehicle file). The outer loop, this one, sets the inner loops' common
+/// rate reference from the chassis speed error e = V - v, v the world forward (x) velocity of the chassis
+/// centre of mass:
+///     omega_ref = (V + c) / r,   c = kp e + ki integral(e dt),   |c| <= max_correction_fraction V
+/// (r the unloaded wheel radius). A wheel-rate loop alone holds the wheels at V / r, and on a rough road the
+/// vehicle then runs faster than V (wheels that land after a hop push it forward; 3-8 % on class F roads).
+/// The outer loop is sampled once per time step from the state at the start of the step, so the Newton
+/// iterations of a step see a constant reference, as a digital controller would give. Its integral is
+/// clamped with the correction (anti-windup). A wheel off the ground keeps following omega_ref through its
+/// own rate loop, so no wheel spin rate can run away: every reference lies within
+/// (1 +- max_correction_fraction) V / r.
+///
+/// Gains: at 9 m/s the speed follows a change of the wheels' rate reference with a time constant of about
+/// 0.2 s (the vehicle's mass against the six tyres' slip stiffness), shorter at lower speeds; kp = 0.5 and
+/// ki = 2 /s keep the outer loop well below that, without overshoot, and bring the mean speed over a
+/// 100 m class F road within 1 % of V (README, Vehicle dynamics).
+struct SpeedControl {
+  double kp = 0.5;                        ///< correction per unit speed error [1] >= 0
+  double ki_per_s = 2.0;                  ///< correction per unit integrated speed error [1/s] >= 0
+  double max_correction_fraction = 0.5;   ///< |c| <= this times V, in [0, 1)
+
+  bool IsValid(std::string* why) const;
+};
+
 /// What acts on the vehicle during the integration.
 struct IntegratorEnvironment {
   const TrackGround* ground = nullptr;  ///< nullptr: free flight, no tyre forces
   bool suspension_damping = true;       ///< false: springs only
   bool drive = true;                    ///< false: no drive torques
-  double wheel_rate_target_radps = 0.0;  ///< PI set point of every wheel's rate relative to its arm [rad/s]
+  double speed_target_mps = 0.0;        ///< V, the commanded chassis speed over the ground [m/s] >= 0
+  SpeedControl speed_control;           ///< the outer loop's gains
 };
 
 /// Integrates one vehicle; holds the Newton matrix and scratch space, no allocation per step.
@@ -69,7 +98,8 @@ class NewmarkIntegrator {
   /// Throws std::invalid_argument when `options` is invalid. `model` must outlive the integrator.
   NewmarkIntegrator(const VehicleModel& model, const NewmarkOptions& options);
 
-  void SetEnvironment(const IntegratorEnvironment& environment) { environment_ = environment; }
+  /// Throws std::invalid_argument when its speed control or speed target is invalid.
+  void SetEnvironment(const IntegratorEnvironment& environment);
   const NewmarkOptions& options() const { return options_; }
 
   /// Solves the accelerations of `state` from the equations of motion (updating state->a and the drive
@@ -93,6 +123,8 @@ class NewmarkIntegrator {
   long matrix_updates() const { return matrix_updates_; }
 
  private:
+  // The inner loops' wheel-rate reference at state `s` (SpeedControl) [rad/s].
+  double WheelRateReference(const VehicleState& s) const;
   // The state after one step with new accelerations `a` (positions, velocities, drive state).
   void Advance(const VehicleState& from, const Vector18d& a, VehicleState* to) const;
   // r = M a + h - Q at `state` (its a), with the drive torques already in the state.

@@ -1,5 +1,6 @@
-// Drives the vehicle at a commanded speed over a left/right profile pair and reports its response
-// (shared/DESIGN.md, Conventions: vertical acceleration). Built once from the const VehicleModel, run many
+// Drives the vehicle at a commanded speed (the chassis speed over the ground, held by the drive's outer
+// loop: SpeedControl in newmark.h) over a left/right profile pair and reports its response (the vertical
+// acceleration is that of the chassis centre of mass along world z, gravity excluded). Built once from the const VehicleModel, run many
 // times with a reusable SimulationWorkspace (the database builder and the online verification do both).
 //
 // Course along world x = arc length s: a flat run-in at each track's first height, the profile, then a flat
@@ -22,6 +23,7 @@ namespace tsa {
 /// Simulator settings.
 struct SimulatorOptions {
   NewmarkOptions newmark;             ///< integration (default dt = 1 ms, beta = 1/4, gamma = 1/2)
+  SpeedControl speed_control;         ///< the drive's outer loop, holding the commanded chassis speed
   double run_in_length_m = 5.0;       ///< flat ground the front wheels drive before the profile [m] > wheel radius
   double max_tilt_rad = 1.0471975511965976;  ///< |roll| or |pitch| beyond this ends the run as overturned [rad] in (0, 1.5]
   bool record_trace = false;          ///< keep the time history (SimulationResult::trace)
@@ -47,6 +49,7 @@ struct SimulationResult {
   double a_max_mps2 = 0.0;            ///< max |world-vertical acceleration of the chassis centre of mass| [m/s^2]
   double a_rms_mps2 = 0.0;            ///< its root mean square [m/s^2]
   double mean_speed_mps = 0.0;        ///< mean world forward speed of the chassis centre of mass [m/s]
+  double max_wheel_rate_radps = 0.0;  ///< largest |wheel spin rate| relative to its arm over the whole run [rad/s]
   double max_pitch_rad = 0.0;         ///< max |pitch| [rad]
   double max_roll_rad = 0.0;          ///< max |roll| [rad]
   double contact_loss_fraction = 0.0;  ///< fraction of wheel-steps without tyre contact, in [0, 1]
@@ -73,6 +76,25 @@ struct SimulationWorkspace {
 /// generalized forces vanish, with wheel rates matching the speed. `state` receives q, u and a.
 Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& ground, double x_m, double speed_mps,
                               VehicleState* state);
+
+/// The vehicle standing still on flat, level ground (z = 0): its static equilibrium and what holds it.
+/// Every figure is valid only when status.ok.
+struct RestResult {
+  Status status;  ///< failure with the reason: no equilibrium, a wheel off the ground, or an unstable one
+  double com_height_m = 0.0;  ///< chassis centre of mass above the ground [m]
+  double pitch_rad = 0.0;     ///< chassis pitch (positive nose down) [rad]
+  double roll_rad = 0.0;      ///< chassis roll (positive left side up) [rad]
+  std::array<double, kNumWheels> arm_angle_rad{};               ///< each arm from its nominal angle [rad]
+  std::array<double, kNumWheels> spring_compression_force_n{};  ///< each spring's force, positive in compression [N]
+  std::array<double, kNumWheels> tyre_load_n{};                 ///< each tyre's normal force [N]
+  /// Largest |h - Q| of the equilibrium's nine equations (vertical force [N], roll and pitch moments and the
+  /// six arm moments [N m]) at the solution.
+  double residual = 0.0;
+};
+
+/// Solves the static equilibrium at rest on flat ground (SolveStaticEquilibrium at speed 0) and checks it:
+/// every tyre carries load and the equilibrium is stable. Never throws for a valid model.
+RestResult SolveRestOnFlatGround(const VehicleModel& model);
 
 /// The simulator: const after construction.
 class Simulator {
