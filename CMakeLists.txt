@@ -124,11 +124,14 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(ros_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(ros_${test_name} ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
-  # The CLI test runs the built `tsa` end to end.
-  if(TARGET ros_profile_command_test)
-    target_compile_definitions(ros_profile_command_test PRIVATE TSA_TOOL="$<TARGET_FILE:tsa>")
-    add_dependencies(ros_profile_command_test tsa)
-  endif()
+  # The CLI tests (test/ros/*_command_test.cpp) run the built `tsa` end to end.
+  foreach(test_source ${TSA_ROS_GTEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    if(test_name MATCHES "_command_test$")
+      target_compile_definitions(ros_${test_name} PRIVATE TSA_TOOL="$<TARGET_FILE:tsa>")
+      add_dependencies(ros_${test_name} tsa)
+    endif()
+  endforeach()
 
   # rostests: test/ros/<name>.test; a gtest node test/ros/<name>_rostest.cpp goes with its .test file.
   find_package(rostest REQUIRED)

@@ -23,7 +23,9 @@ TEST(SearchSpeed, LinearResponseConvergesToTheLimitFromBelow) {
   EXPECT_LE(result.a_max_mps2, 2 * kG);
   EXPECT_GE(result.a_max_mps2, 2 * kG - 0.2);
   EXPECT_NEAR(result.v_det_mps, 2 * kG / 3.0, 0.2 / 3.0);
-  EXPECT_LE(result.evaluations, 3);
+  EXPECT_LE(result.evaluations - result.check_evaluations, 3);
+  EXPECT_TRUE(result.checked_below);
+  EXPECT_EQ(result.check_evaluations, 5);  // 1, 2, 4, 5, 6 m/s (3 m/s was V1)
   EXPECT_DOUBLE_EQ(result.v1_mps, 3.0);
   EXPECT_DOUBLE_EQ(result.a1_mps2, 9.0);
   EXPECT_GT(result.v2_mps, result.v1_mps);  // a1 below the limit: V2 is faster
@@ -42,7 +44,7 @@ TEST(SearchSpeed, StopsAtTheCapWhenTheLimitIsNeverReached) {
   ASSERT_TRUE(result.status.ok);
   EXPECT_DOUBLE_EQ(result.v_det_mps, 9.0);  // like the paper's road 1
   EXPECT_NEAR(result.a_max_mps2, 13.57 + 4 * 1.257, 1e-12);
-  EXPECT_LE(result.evaluations, 3);
+  EXPECT_LE(result.evaluations - result.check_evaluations, 3);
 }
 
 TEST(SearchSpeed, ZeroWhenEvenTheLowestSpeedExceedsTheLimit) {
@@ -76,9 +78,53 @@ TEST(SearchSpeed, TheAnswerIsAlwaysAnEvaluatedSafeSpeed) {
       EXPECT_LE(a_of_v(result.v_det_mps), 12.0) << k;
       EXPECT_NE(std::find(result.speeds_mps.begin(), result.speeds_mps.end(), result.v_det_mps), result.speeds_mps.end());
     }
-    EXPECT_LE(result.evaluations, 8);
+    // Within the limit at every check speed below the answer, too.
+    EXPECT_TRUE(result.checked_below) << k;
+    for (double v = 1.0; v < result.v_det_mps; v += 1.0) EXPECT_LE(a_of_v(v), 12.0) << k << " at " << v;
     EXPECT_LE(result.v_det_mps, 9.0);
   }
+}
+
+// a_max need not grow with speed: over a bump the vehicle's pitch and bounce resonate at some speeds. A hump
+// above the limit at 3 m/s under an answer of 9 m/s is found by the check below the answer, and the answer
+// moves below the hump; without the check the search would stop at the cap.
+TEST(SearchSpeed, AResonanceBelowTheAnswerCapsIt) {
+  const auto a_of_v = [](double v) { return 10.0 + v + 12.0 * std::exp(-std::pow((v - 3.0) / 0.3, 2)); };
+  const double a_lim = 2 * kG;
+  const auto result = SearchSpeed(2.0, a_lim, 9.0, Analytic(a_of_v));
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_TRUE(result.checked_below);
+  EXPECT_LT(result.v_det_mps, 3.0);
+  EXPECT_GT(result.v_det_mps, 2.0);
+  EXPECT_LE(a_of_v(result.v_det_mps), a_lim);
+  for (double v = result.v_det_mps; v <= 3.0; v += 0.01) {
+    if (a_of_v(v) > a_lim) break;
+    EXPECT_LT(v - result.v_det_mps, 0.25) << "the answer stops well short of the hump's edge";
+  }
+  SpeedSearchOptions unchecked;
+  unchecked.check_step_mps = 0.0;
+  const auto blind = SearchSpeed(2.0, a_lim, 9.0, Analytic(a_of_v), unchecked);
+  EXPECT_DOUBLE_EQ(blind.v_det_mps, 9.0);
+  EXPECT_FALSE(blind.checked_below);
+  EXPECT_EQ(blind.check_evaluations, 0);
+}
+
+// The check costs evaluations too: when the budget runs out during it, the answer stands with a flag.
+TEST(SearchSpeed, ABudgetSpentDuringTheCheckIsFlagged) {
+  double fake_now = 0.0;
+  const AccelAtSpeed accel = [&fake_now](double v) {
+    fake_now += 0.010;
+    return AccelSample{Status::Ok(), v};
+  };
+  SpeedSearchOptions options;
+  options.time_budget_s = 0.035;
+  const auto result = SearchSpeed(9.0, 20.0, 9.0, accel, options, [&fake_now] { return fake_now; });
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_DOUBLE_EQ(result.v_det_mps, 9.0);
+  EXPECT_TRUE(result.deadline_hit);
+  EXPECT_FALSE(result.checked_below);
+  EXPECT_EQ(result.check_evaluations, 2);  // 8 and 7 m/s fit in the budget; 6 m/s would not
+  EXPECT_NE(result.status.reason.find("before every speed below was checked"), std::string::npos) << result.status.reason;
 }
 
 TEST(SearchSpeed, NeverExceedsTheCapOrGoesBelowTheFloor) {
@@ -86,7 +132,8 @@ TEST(SearchSpeed, NeverExceedsTheCapOrGoesBelowTheFloor) {
   const auto result = SearchSpeed(50.0, 5.0, 6.0, Analytic([](double v) { return 0.1 * v; }, &calls));
   EXPECT_DOUBLE_EQ(result.v1_mps, 6.0);
   EXPECT_DOUBLE_EQ(result.v_det_mps, 6.0);
-  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(calls, 1 + 5);  // the cap, then the check speeds 5, 4, 3, 2, 1 m/s
+  EXPECT_EQ(result.check_evaluations, 5);
   const auto low = SearchSpeed(-3.0, 5.0, 6.0, Analytic([](double v) { return v; }));
   EXPECT_DOUBLE_EQ(low.v1_mps, 0.5);
   const auto nan_guess = SearchSpeed(std::nan(""), 5.0, 6.0, Analytic([](double v) { return v; }));

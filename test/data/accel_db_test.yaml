@@ -5,9 +5,9 @@ format: terrain_speed_arbiter/accel_database
 format_version: 1
 vehicle:
   name: vehicle_666
-  sha256: 740268611ddbb3f570bcfdfc2d44ba389c70c7518d9d3214191262ab2c67b38b
+  sha256: 822f3438a625fd3cf944c787c47a8c65faf675842bb37fed456e01c94964db05
 tool_version: 0.1.0
-build_date_utc: 2026-12-13T02:16:39Z
+build_date_utc: 2026-12-17T21:58:17Z
 base_seed: 20090101
 roads_per_level: 1
 shard: all
@@ -17,1610 +17,1620 @@ generator:
   length_m: 100
   ds_m: 0.050000000000000003
   min_frequency_cpm: 0.01
+  max_frequency_cpm: 0
   track_width_m: 1.6000000000000001
+  ammon_omega_p_radpm: 0.80000000000000004
+  ammon_p: 0.5
+  ammon_a: 1
+  ammon_w: 2
   fade_in_m: 5
 simulator:
   dt_s: 0.001
   newmark_beta: 0.25
   newmark_gamma: 0.5
-  newton_tolerance: 1.0000000000000001e-05
+  newton_tolerance: 0.001
+  newton_max_iterations: 50
   run_in_m: 5
+  max_tilt_rad: 1.0471975511965976
+  speed_control_kp: 0.5
+  speed_control_ki_per_s: 2
+  speed_control_max_correction_fraction: 0.5
 levels_s0: [2.244924096618746, 2.8284271247461903, 3.5635948725613571, 4.4898481932374921, 5.6568542494923806, 7.1271897451227142, 8.9796963864749841, 11.313708498984761, 14.254379490245428, 17.959392772949968, 22.627416997969522, 28.508758980490857, 35.918785545899937, 45.254833995939045, 57.017517960981714, 71.837571091799873, 90.509667991878089, 114.03503592196343, 143.67514218359975, 181.01933598375618, 228.07007184392685, 287.35028436719949, 362.03867196751236, 456.14014368785371, 574.70056873439898, 724.07734393502471, 912.28028737570742, 1149.401137468798, 1448.1546878700494, 1824.5605747514148, 2298.8022749375959, 2896.3093757400989, 3649.1211495028297, 4597.6045498751919, 5792.6187514801977, 7298.2422990056593, 9195.2090997503838, 11585.237502960395, 14596.484598011319, 18390.418199500768, 23170.475005920791, 29192.969196022637]
 speeds_mps: [1, 3, 5, 7, 9]
 levels:
   - s0: 2.244924096618746
-    fit: {intercept_mps2: 0.38605407638633132, slope_mps2_per_mps: 0.024697293993897196, max_abs_residual_mps2: 0.046433573661997019}
+    fit: {intercept_mps2: 0.39393709656469128, slope_mps2_per_mps: 0.022685951155923832, max_abs_residual_mps2: 0.033067990648028824}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.3643177967182315
+        mean_mps2: 0.44969103836864394
         stddev_mps2: 0
-        p90_mps2: 0.3643177967182315
-        max_mps2: 0.3643177967182315
+        p90_mps2: 0.44969103836864394
+        max_mps2: 0.44969103836864394
         failed_runs: 0
-        a_max_per_road_mps2: [0.3643177967182315]
+        a_max_per_road_mps2: [0.44969103836864394]
       - speed_mps: 3
-        mean_mps2: 0.47642294567553772
+        mean_mps2: 0.45595941641148707
         stddev_mps2: 0
-        p90_mps2: 0.47642294567553772
-        max_mps2: 0.47642294567553772
+        p90_mps2: 0.45595941641148707
+        max_mps2: 0.45595941641148707
         failed_runs: 0
-        a_max_per_road_mps2: [0.47642294567553772]
+        a_max_per_road_mps2: [0.45595941641148707]
       - speed_mps: 5
-        mean_mps2: 0.55597412001781432
+        mean_mps2: 0.48103209798162849
         stddev_mps2: 0
-        p90_mps2: 0.55597412001781432
-        max_mps2: 0.55597412001781432
+        p90_mps2: 0.48103209798162849
+        max_mps2: 0.48103209798162849
         failed_runs: 0
-        a_max_per_road_mps2: [0.55597412001781432]
+        a_max_per_road_mps2: [0.48103209798162849]
       - speed_mps: 7
-        mean_mps2: 0.51250156068161468
+        mean_mps2: 0.51967076400812928
         stddev_mps2: 0
-        p90_mps2: 0.51250156068161468
-        max_mps2: 0.51250156068161468
+        p90_mps2: 0.51967076400812928
+        max_mps2: 0.51967076400812928
         failed_runs: 0
-        a_max_per_road_mps2: [0.51250156068161468]
+        a_max_per_road_mps2: [0.51967076400812928]
       - speed_mps: 9
-        mean_mps2: 0.57587265741726512
+        mean_mps2: 0.63117864761603459
         stddev_mps2: 0
-        p90_mps2: 0.57587265741726512
-        max_mps2: 0.57587265741726512
+        p90_mps2: 0.63117864761603459
+        max_mps2: 0.63117864761603459
         failed_runs: 0
-        a_max_per_road_mps2: [0.57587265741726512]
+        a_max_per_road_mps2: [0.63117864761603459]
   - s0: 2.8284271247461903
-    fit: {intercept_mps2: 0.4385901359670204, slope_mps2_per_mps: 0.028708562693892693, max_abs_residual_mps2: 0.061941575409103111}
+    fit: {intercept_mps2: 0.47285794754531929, slope_mps2_per_mps: 0.024221559127435038, max_abs_residual_mps2: 0.047764341987504594}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.40535712325181
+        mean_mps2: 0.44931516468524979
         stddev_mps2: 0
-        p90_mps2: 0.40535712325181
-        max_mps2: 0.40535712325181
+        p90_mps2: 0.44931516468524979
+        max_mps2: 0.44931516468524979
         failed_runs: 0
-        a_max_per_road_mps2: [0.40535712325181]
+        a_max_per_road_mps2: [0.44931516468524979]
       - speed_mps: 3
-        mean_mps2: 0.5866573994578016
+        mean_mps2: 0.58410499823816109
         stddev_mps2: 0
-        p90_mps2: 0.5866573994578016
-        max_mps2: 0.5866573994578016
+        p90_mps2: 0.58410499823816109
+        max_mps2: 0.58410499823816109
         failed_runs: 0
-        a_max_per_road_mps2: [0.5866573994578016]
+        a_max_per_road_mps2: [0.58410499823816109]
       - speed_mps: 5
-        mean_mps2: 0.61617157550891954
+        mean_mps2: 0.64173008516999908
         stddev_mps2: 0
-        p90_mps2: 0.61617157550891954
-        max_mps2: 0.61617157550891954
+        p90_mps2: 0.64173008516999908
+        max_mps2: 0.64173008516999908
         failed_runs: 0
-        a_max_per_road_mps2: [0.61617157550891954]
+        a_max_per_road_mps2: [0.64173008516999908]
       - speed_mps: 7
-        mean_mps2: 0.64791233522152292
+        mean_mps2: 0.67768118562403945
         stddev_mps2: 0
-        p90_mps2: 0.64791233522152292
-        max_mps2: 0.64791233522152292
+        p90_mps2: 0.67768118562403945
+        max_mps2: 0.67768118562403945
         failed_runs: 0
-        a_max_per_road_mps2: [0.64791233522152292]
+        a_max_per_road_mps2: [0.67768118562403945]
       - speed_mps: 9
-        mean_mps2: 0.63502562480295155
+        mean_mps2: 0.6430876377047301
         stddev_mps2: 0
-        p90_mps2: 0.63502562480295155
-        max_mps2: 0.63502562480295155
+        p90_mps2: 0.6430876377047301
+        max_mps2: 0.6430876377047301
         failed_runs: 0
-        a_max_per_road_mps2: [0.63502562480295155]
+        a_max_per_road_mps2: [0.6430876377047301]
   - s0: 3.5635948725613571
-    fit: {intercept_mps2: 0.57037608623439584, slope_mps2_per_mps: 0.018791379811117708, max_abs_residual_mps2: 0.062483724459338252}
+    fit: {intercept_mps2: 0.53165416973030544, slope_mps2_per_mps: 0.03413004457431449, max_abs_residual_mps2: 0.10941815220133233}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.52668374158617537
+        mean_mps2: 0.45636606210328767
         stddev_mps2: 0
-        p90_mps2: 0.52668374158617537
-        max_mps2: 0.52668374158617537
+        p90_mps2: 0.45636606210328767
+        max_mps2: 0.45636606210328767
         failed_runs: 0
-        a_max_per_road_mps2: [0.52668374158617537]
+        a_max_per_road_mps2: [0.45636606210328767]
       - speed_mps: 3
-        mean_mps2: 0.68923395012708721
+        mean_mps2: 0.74346245565458124
         stddev_mps2: 0
-        p90_mps2: 0.68923395012708721
-        max_mps2: 0.68923395012708721
+        p90_mps2: 0.74346245565458124
+        max_mps2: 0.74346245565458124
         failed_runs: 0
-        a_max_per_road_mps2: [0.68923395012708721]
+        a_max_per_road_mps2: [0.74346245565458124]
       - speed_mps: 5
-        mean_mps2: 0.60998336134787523
+        mean_mps2: 0.71091625949126858
         stddev_mps2: 0
-        p90_mps2: 0.60998336134787523
-        max_mps2: 0.60998336134787523
+        p90_mps2: 0.71091625949126858
+        max_mps2: 0.71091625949126858
         failed_runs: 0
-        a_max_per_road_mps2: [0.60998336134787523]
+        a_max_per_road_mps2: [0.71091625949126858]
       - speed_mps: 7
-        mean_mps2: 0.63943202045288161
+        mean_mps2: 0.66114632954917463
         stddev_mps2: 0
-        p90_mps2: 0.63943202045288161
-        max_mps2: 0.63943202045288161
+        p90_mps2: 0.66114632954917463
+        max_mps2: 0.66114632954917463
         failed_runs: 0
-        a_max_per_road_mps2: [0.63943202045288161]
+        a_max_per_road_mps2: [0.66114632954917463]
       - speed_mps: 9
-        mean_mps2: 0.72693169596882301
+        mean_mps2: 0.77567359383568513
         stddev_mps2: 0
-        p90_mps2: 0.72693169596882301
-        max_mps2: 0.72693169596882301
+        p90_mps2: 0.77567359383568513
+        max_mps2: 0.77567359383568513
         failed_runs: 0
-        a_max_per_road_mps2: [0.72693169596882301]
+        a_max_per_road_mps2: [0.77567359383568513]
   - s0: 4.4898481932374921
-    fit: {intercept_mps2: 0.67641667410316386, slope_mps2_per_mps: 0.026369123286383161, max_abs_residual_mps2: 0.087603928784085933}
+    fit: {intercept_mps2: 0.74046415129403231, slope_mps2_per_mps: 0.014018200656558621, max_abs_residual_mps2: 0.11148067805764478}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.61518186860546109
+        mean_mps2: 0.64300167389294616
         stddev_mps2: 0
-        p90_mps2: 0.61518186860546109
-        max_mps2: 0.61518186860546109
+        p90_mps2: 0.64300167389294616
+        max_mps2: 0.64300167389294616
         failed_runs: 0
-        a_max_per_road_mps2: [0.61518186860546109]
+        a_max_per_road_mps2: [0.64300167389294616]
       - speed_mps: 3
-        mean_mps2: 0.82797427556317393
+        mean_mps2: 0.73796132267249293
         stddev_mps2: 0
-        p90_mps2: 0.82797427556317393
-        max_mps2: 0.82797427556317393
+        p90_mps2: 0.73796132267249293
+        max_mps2: 0.73796132267249293
         failed_runs: 0
-        a_max_per_road_mps2: [0.82797427556317393]
+        a_max_per_road_mps2: [0.73796132267249293]
       - speed_mps: 5
-        mean_mps2: 0.89586621931916555
+        mean_mps2: 0.9220358326344702
         stddev_mps2: 0
-        p90_mps2: 0.89586621931916555
-        max_mps2: 0.89586621931916555
+        p90_mps2: 0.9220358326344702
+        max_mps2: 0.9220358326344702
         failed_runs: 0
-        a_max_per_road_mps2: [0.89586621931916555]
+        a_max_per_road_mps2: [0.9220358326344702]
       - speed_mps: 7
-        mean_mps2: 0.79926759408524028
+        mean_mps2: 0.81647191991789181
         stddev_mps2: 0
-        p90_mps2: 0.79926759408524028
-        max_mps2: 0.79926759408524028
+        p90_mps2: 0.81647191991789181
+        max_mps2: 0.81647191991789181
         failed_runs: 0
-        a_max_per_road_mps2: [0.79926759408524028]
+        a_max_per_road_mps2: [0.81647191991789181]
       - speed_mps: 9
-        mean_mps2: 0.82613485489652638
+        mean_mps2: 0.75514727914541513
         stddev_mps2: 0
-        p90_mps2: 0.82613485489652638
-        max_mps2: 0.82613485489652638
+        p90_mps2: 0.75514727914541513
+        max_mps2: 0.75514727914541513
         failed_runs: 0
-        a_max_per_road_mps2: [0.82613485489652638]
+        a_max_per_road_mps2: [0.75514727914541513]
   - s0: 5.6568542494923806
-    fit: {intercept_mps2: 0.66336021992207173, slope_mps2_per_mps: 0.039777999112472207, max_abs_residual_mps2: 0.046133031949427916}
+    fit: {intercept_mps2: 0.59338775518681131, slope_mps2_per_mps: 0.038883025172605279, max_abs_residual_mps2: 0.056753392082360354}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.65700518708511613
+        mean_mps2: 0.57551738827705623
         stddev_mps2: 0
-        p90_mps2: 0.65700518708511613
-        max_mps2: 0.65700518708511613
+        p90_mps2: 0.57551738827705623
+        max_mps2: 0.57551738827705623
         failed_runs: 0
-        a_max_per_road_mps2: [0.65700518708511613]
+        a_max_per_road_mps2: [0.57551738827705623]
       - speed_mps: 3
-        mean_mps2: 0.82882724920891626
+        mean_mps2: 0.7667902227869875
         stddev_mps2: 0
-        p90_mps2: 0.82882724920891626
-        max_mps2: 0.82882724920891626
+        p90_mps2: 0.7667902227869875
+        max_mps2: 0.7667902227869875
         failed_runs: 0
-        a_max_per_road_mps2: [0.82882724920891626]
+        a_max_per_road_mps2: [0.7667902227869875]
       - speed_mps: 5
-        mean_mps2: 0.81611718353500495
+        mean_mps2: 0.73104948896747735
         stddev_mps2: 0
-        p90_mps2: 0.81611718353500495
-        max_mps2: 0.81611718353500495
+        p90_mps2: 0.73104948896747735
+        max_mps2: 0.73104948896747735
         failed_runs: 0
-        a_max_per_road_mps2: [0.81611718353500495]
+        a_max_per_road_mps2: [0.73104948896747735]
       - speed_mps: 7
-        mean_mps2: 0.90354038478070742
+        mean_mps2: 0.83868634169315237
         stddev_mps2: 0
-        p90_mps2: 0.90354038478070742
-        max_mps2: 0.90354038478070742
+        p90_mps2: 0.83868634169315237
+        max_mps2: 0.83868634169315237
         failed_runs: 0
-        a_max_per_road_mps2: [0.90354038478070742]
+        a_max_per_road_mps2: [0.83868634169315237]
       - speed_mps: 9
-        mean_mps2: 1.0564575170426382
+        mean_mps2: 0.99518047479176808
         stddev_mps2: 0
-        p90_mps2: 1.0564575170426382
-        max_mps2: 1.0564575170426382
+        p90_mps2: 0.99518047479176808
+        max_mps2: 0.99518047479176808
         failed_runs: 0
-        a_max_per_road_mps2: [1.0564575170426382]
+        a_max_per_road_mps2: [0.99518047479176808]
   - s0: 7.1271897451227142
-    fit: {intercept_mps2: 0.79385912846991979, slope_mps2_per_mps: 0.043467290348419049, max_abs_residual_mps2: 0.13994862989921592}
+    fit: {intercept_mps2: 0.77989660591491861, slope_mps2_per_mps: 0.052167396266716945, max_abs_residual_mps2: 0.10869806684666528}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.69737778891912294
+        mean_mps2: 0.72336593533497029
         stddev_mps2: 0
-        p90_mps2: 0.69737778891912294
-        max_mps2: 0.69737778891912294
+        p90_mps2: 0.72336593533497029
+        max_mps2: 0.72336593533497029
         failed_runs: 0
-        a_max_per_road_mps2: [0.69737778891912294]
+        a_max_per_road_mps2: [0.72336593533497029]
       - speed_mps: 3
-        mean_mps2: 1.0642096294143928
+        mean_mps2: 1.0450968615617346
         stddev_mps2: 0
-        p90_mps2: 1.0642096294143928
-        max_mps2: 1.0642096294143928
+        p90_mps2: 1.0450968615617346
+        max_mps2: 1.0450968615617346
         failed_runs: 0
-        a_max_per_road_mps2: [1.0642096294143928]
+        a_max_per_road_mps2: [1.0450968615617346]
       - speed_mps: 5
-        mean_mps2: 1.0671918355672259
+        mean_mps2: 0.93326556823849205
         stddev_mps2: 0
-        p90_mps2: 1.0671918355672259
-        max_mps2: 1.0671918355672259
+        p90_mps2: 0.93326556823849205
+        max_mps2: 0.93326556823849205
         failed_runs: 0
-        a_max_per_road_mps2: [1.0671918355672259]
+        a_max_per_road_mps2: [0.93326556823849205]
       - speed_mps: 7
-        mean_mps2: 0.99318088799931958
+        mean_mps2: 1.0464191387576729
         stddev_mps2: 0
-        p90_mps2: 0.99318088799931958
-        max_mps2: 0.99318088799931958
+        p90_mps2: 1.0464191387576729
+        max_mps2: 1.0464191387576729
         failed_runs: 0
-        a_max_per_road_mps2: [0.99318088799931958]
+        a_max_per_road_mps2: [1.0464191387576729]
       - speed_mps: 9
-        mean_mps2: 1.0451161117064753
+        mean_mps2: 1.1407051054687058
         stddev_mps2: 0
-        p90_mps2: 1.0451161117064753
-        max_mps2: 1.0451161117064753
+        p90_mps2: 1.1407051054687058
+        max_mps2: 1.1407051054687058
         failed_runs: 0
-        a_max_per_road_mps2: [1.0451161117064753]
+        a_max_per_road_mps2: [1.1407051054687058]
   - s0: 8.9796963864749841
-    fit: {intercept_mps2: 0.70323573716339394, slope_mps2_per_mps: 0.080434191470720964, max_abs_residual_mps2: 0.10983458342796454}
+    fit: {intercept_mps2: 0.74911070565028415, slope_mps2_per_mps: 0.0777270553462798, max_abs_residual_mps2: 0.038961397414419841}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.6738353452061504
+        mean_mps2: 0.78787636358214419
         stddev_mps2: 0
-        p90_mps2: 0.6738353452061504
-        max_mps2: 0.6738353452061504
+        p90_mps2: 0.78787636358214419
+        max_mps2: 0.78787636358214419
         failed_runs: 0
-        a_max_per_road_mps2: [0.6738353452061504]
+        a_max_per_road_mps2: [0.78787636358214419]
       - speed_mps: 3
-        mean_mps2: 1.0448092593460041
+        mean_mps2: 1.0075503444208576
         stddev_mps2: 0
-        p90_mps2: 1.0448092593460041
-        max_mps2: 1.0448092593460041
+        p90_mps2: 1.0075503444208576
+        max_mps2: 1.0075503444208576
         failed_runs: 0
-        a_max_per_road_mps2: [1.0448092593460041]
+        a_max_per_road_mps2: [1.0075503444208576]
       - speed_mps: 5
-        mean_mps2: 1.2152412779449633
+        mean_mps2: 1.176707379796103
         stddev_mps2: 0
-        p90_mps2: 1.2152412779449633
-        max_mps2: 1.2152412779449633
+        p90_mps2: 1.176707379796103
+        max_mps2: 1.176707379796103
         failed_runs: 0
-        a_max_per_road_mps2: [1.2152412779449633]
+        a_max_per_road_mps2: [1.176707379796103]
       - speed_mps: 7
-        mean_mps2: 1.3133676387765043
+        mean_mps2: 1.2966806369203674
         stddev_mps2: 0
-        p90_mps2: 1.3133676387765043
-        max_mps2: 1.3133676387765043
+        p90_mps2: 1.2966806369203674
+        max_mps2: 1.2966806369203674
         failed_runs: 0
-        a_max_per_road_mps2: [1.3133676387765043]
+        a_max_per_road_mps2: [1.2966806369203674]
       - speed_mps: 9
-        mean_mps2: 1.3173088769719181
+        mean_mps2: 1.4096928063523826
         stddev_mps2: 0
-        p90_mps2: 1.3173088769719181
-        max_mps2: 1.3173088769719181
+        p90_mps2: 1.4096928063523826
+        max_mps2: 1.4096928063523826
         failed_runs: 0
-        a_max_per_road_mps2: [1.3173088769719181]
+        a_max_per_road_mps2: [1.4096928063523826]
   - s0: 11.313708498984761
-    fit: {intercept_mps2: 0.75626536667781652, slope_mps2_per_mps: 0.11359993934063022, max_abs_residual_mps2: 0.086274022619687862}
+    fit: {intercept_mps2: 0.78240709972206435, slope_mps2_per_mps: 0.11361762758156874, max_abs_residual_mps2: 0.22209108518821929}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.78359128339875894
+        mean_mps2: 0.67393364211541384
         stddev_mps2: 0
-        p90_mps2: 0.78359128339875894
-        max_mps2: 0.78359128339875894
+        p90_mps2: 0.67393364211541384
+        max_mps2: 0.67393364211541384
         failed_runs: 0
-        a_max_per_road_mps2: [0.78359128339875894]
+        a_max_per_road_mps2: [0.67393364211541384]
       - speed_mps: 3
-        mean_mps2: 1.1833392073193949
+        mean_mps2: 1.3453510676549898
         stddev_mps2: 0
-        p90_mps2: 1.1833392073193949
-        max_mps2: 1.1833392073193949
+        p90_mps2: 1.3453510676549898
+        max_mps2: 1.3453510676549898
         failed_runs: 0
-        a_max_per_road_mps2: [1.1833392073193949]
+        a_max_per_road_mps2: [1.3453510676549898]
       - speed_mps: 5
-        mean_mps2: 1.3473705510100715
+        mean_mps2: 1.3288071114366724
         stddev_mps2: 0
-        p90_mps2: 1.3473705510100715
-        max_mps2: 1.3473705510100715
+        p90_mps2: 1.3288071114366724
+        max_mps2: 1.3288071114366724
         failed_runs: 0
-        a_max_per_road_mps2: [1.3473705510100715]
+        a_max_per_road_mps2: [1.3288071114366724]
       - speed_mps: 7
-        mean_mps2: 1.5590141016321335
+        mean_mps2: 1.5379038525092439
         stddev_mps2: 0
-        p90_mps2: 1.5590141016321335
-        max_mps2: 1.5590141016321335
+        p90_mps2: 1.5379038525092439
+        max_mps2: 1.5379038525092439
         failed_runs: 0
-        a_max_per_road_mps2: [1.5590141016321335]
+        a_max_per_road_mps2: [1.5379038525092439]
       - speed_mps: 9
-        mean_mps2: 1.6923907981238007
+        mean_mps2: 1.5828746627679637
         stddev_mps2: 0
-        p90_mps2: 1.6923907981238007
-        max_mps2: 1.6923907981238007
+        p90_mps2: 1.5828746627679637
+        max_mps2: 1.5828746627679637
         failed_runs: 0
-        a_max_per_road_mps2: [1.6923907981238007]
+        a_max_per_road_mps2: [1.5828746627679637]
   - s0: 14.254379490245428
-    fit: {intercept_mps2: 1.1160341219754106, slope_mps2_per_mps: 0.060935425044721034, max_abs_residual_mps2: 0.343826406687054}
+    fit: {intercept_mps2: 1.1653530411187552, slope_mps2_per_mps: 0.065624553502962327, max_abs_residual_mps2: 0.31647102370549174}
     cells:
       - speed_mps: 1
-        mean_mps2: 0.83314314033307768
+        mean_mps2: 0.914506570916226
         stddev_mps2: 0
-        p90_mps2: 0.83314314033307768
-        max_mps2: 0.83314314033307768
+        p90_mps2: 0.914506570916226
+        max_mps2: 0.914506570916226
         failed_runs: 0
-        a_max_per_road_mps2: [0.83314314033307768]
+        a_max_per_road_mps2: [0.914506570916226]
       - speed_mps: 3
-        mean_mps2: 1.6426668037966277
+        mean_mps2: 1.6786977253331339
         stddev_mps2: 0
-        p90_mps2: 1.6426668037966277
-        max_mps2: 1.6426668037966277
+        p90_mps2: 1.6786977253331339
+        max_mps2: 1.6786977253331339
         failed_runs: 0
-        a_max_per_road_mps2: [1.6426668037966277]
+        a_max_per_road_mps2: [1.6786977253331339]
       - speed_mps: 5
-        mean_mps2: 1.6275359929620747
+        mean_mps2: 1.7001558693556367
         stddev_mps2: 0
-        p90_mps2: 1.6275359929620747
-        max_mps2: 1.6275359929620747
+        p90_mps2: 1.7001558693556367
+        max_mps2: 1.7001558693556367
         failed_runs: 0
-        a_max_per_road_mps2: [1.6275359929620747]
+        a_max_per_road_mps2: [1.7001558693556367]
       - speed_mps: 7
-        mean_mps2: 1.4511385076801324
+        mean_mps2: 1.409214431750258
         stddev_mps2: 0
-        p90_mps2: 1.4511385076801324
-        max_mps2: 1.4511385076801324
+        p90_mps2: 1.409214431750258
+        max_mps2: 1.409214431750258
         failed_runs: 0
-        a_max_per_road_mps2: [1.4511385076801324]
+        a_max_per_road_mps2: [1.409214431750258]
       - speed_mps: 9
-        mean_mps2: 1.320626540690846
+        mean_mps2: 1.4395029989399246
         stddev_mps2: 0
-        p90_mps2: 1.320626540690846
-        max_mps2: 1.320626540690846
+        p90_mps2: 1.4395029989399246
+        max_mps2: 1.4395029989399246
         failed_runs: 0
-        a_max_per_road_mps2: [1.320626540690846]
+        a_max_per_road_mps2: [1.4395029989399246]
   - s0: 17.959392772949968
-    fit: {intercept_mps2: 1.2045723305379381, slope_mps2_per_mps: 0.095814482824235853, max_abs_residual_mps2: 0.1034270971743233}
+    fit: {intercept_mps2: 1.0133353108401142, slope_mps2_per_mps: 0.11198789999338775, max_abs_residual_mps2: 0.16329559861835463}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.1969597161878509
+        mean_mps2: 0.96202761221514732
         stddev_mps2: 0
-        p90_mps2: 1.1969597161878509
-        max_mps2: 1.1969597161878509
+        p90_mps2: 0.96202761221514732
+        max_mps2: 0.96202761221514732
         failed_runs: 0
-        a_max_per_road_mps2: [1.1969597161878509]
+        a_max_per_road_mps2: [0.96202761221514732]
       - speed_mps: 3
-        mean_mps2: 1.4665619850446219
+        mean_mps2: 1.512594609438632
         stddev_mps2: 0
-        p90_mps2: 1.4665619850446219
-        max_mps2: 1.4665619850446219
+        p90_mps2: 1.512594609438632
+        max_mps2: 1.512594609438632
         failed_runs: 0
-        a_max_per_road_mps2: [1.4665619850446219]
+        a_max_per_road_mps2: [1.512594609438632]
       - speed_mps: 5
-        mean_mps2: 1.7296059397080621
+        mean_mps2: 1.5652345619985579
         stddev_mps2: 0
-        p90_mps2: 1.7296059397080621
-        max_mps2: 1.7296059397080621
+        p90_mps2: 1.5652345619985579
+        max_mps2: 1.5652345619985579
         failed_runs: 0
-        a_max_per_road_mps2: [1.7296059397080621]
+        a_max_per_road_mps2: [1.5652345619985579]
       - speed_mps: 7
-        mean_mps2: 1.9787008074819123
+        mean_mps2: 1.6950426867712711
         stddev_mps2: 0
-        p90_mps2: 1.9787008074819123
-        max_mps2: 1.9787008074819123
+        p90_mps2: 1.6950426867712711
+        max_mps2: 1.6950426867712711
         failed_runs: 0
-        a_max_per_road_mps2: [1.9787008074819123]
+        a_max_per_road_mps2: [1.6950426867712711]
       - speed_mps: 9
-        mean_mps2: 1.9634755787817377
+        mean_mps2: 1.8579308121622493
         stddev_mps2: 0
-        p90_mps2: 1.9634755787817377
-        max_mps2: 1.9634755787817377
+        p90_mps2: 1.8579308121622493
+        max_mps2: 1.8579308121622493
         failed_runs: 0
-        a_max_per_road_mps2: [1.9634755787817377]
+        a_max_per_road_mps2: [1.8579308121622493]
   - s0: 22.627416997969522
-    fit: {intercept_mps2: 1.2479187088099986, slope_mps2_per_mps: 0.091028332792713634, max_abs_residual_mps2: 0.17672959103217845}
+    fit: {intercept_mps2: 1.2182712810228618, slope_mps2_per_mps: 0.098988202650185125, max_abs_residual_mps2: 0.23014965012060074}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.1622174505705338
+        mean_mps2: 1.0871098335524463
         stddev_mps2: 0
-        p90_mps2: 1.1622174505705338
-        max_mps2: 1.1622174505705338
+        p90_mps2: 1.0871098335524463
+        max_mps2: 1.0871098335524463
         failed_runs: 0
-        a_max_per_road_mps2: [1.1622174505705338]
+        a_max_per_road_mps2: [1.0871098335524463]
       - speed_mps: 3
-        mean_mps2: 1.6977332982203179
+        mean_mps2: 1.7453855390940178
         stddev_mps2: 0
-        p90_mps2: 1.6977332982203179
-        max_mps2: 1.6977332982203179
+        p90_mps2: 1.7453855390940178
+        max_mps2: 1.7453855390940178
         failed_runs: 0
-        a_max_per_road_mps2: [1.6977332982203179]
+        a_max_per_road_mps2: [1.7453855390940178]
       - speed_mps: 5
-        mean_mps2: 1.6880430477571302
+        mean_mps2: 1.6016669100869294
         stddev_mps2: 0
-        p90_mps2: 1.6880430477571302
-        max_mps2: 1.6880430477571302
+        p90_mps2: 1.6016669100869294
+        max_mps2: 1.6016669100869294
         failed_runs: 0
-        a_max_per_road_mps2: [1.6880430477571302]
+        a_max_per_road_mps2: [1.6016669100869294]
       - speed_mps: 7
-        mean_mps2: 1.8278087500490654
+        mean_mps2: 1.8680132027923064
         stddev_mps2: 0
-        p90_mps2: 1.8278087500490654
-        max_mps2: 1.8278087500490654
+        p90_mps2: 1.8680132027923064
+        max_mps2: 1.8680132027923064
         failed_runs: 0
-        a_max_per_road_mps2: [1.8278087500490654]
+        a_max_per_road_mps2: [1.8680132027923064]
       - speed_mps: 9
-        mean_mps2: 1.8904441129122429
+        mean_mps2: 1.8790154547539273
         stddev_mps2: 0
-        p90_mps2: 1.8904441129122429
-        max_mps2: 1.8904441129122429
+        p90_mps2: 1.8790154547539273
+        max_mps2: 1.8790154547539273
         failed_runs: 0
-        a_max_per_road_mps2: [1.8904441129122429]
+        a_max_per_road_mps2: [1.8790154547539273]
   - s0: 28.508758980490857
-    fit: {intercept_mps2: 1.501943113676385, slope_mps2_per_mps: 0.052211342963081192, max_abs_residual_mps2: 0.19757073431610439}
+    fit: {intercept_mps2: 1.4376246943204087, slope_mps2_per_mps: 0.049996568840997235, max_abs_residual_mps2: 0.10140325578786291}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.3565837223233621
+        mean_mps2: 1.3862180073735431
         stddev_mps2: 0
-        p90_mps2: 1.3565837223233621
-        max_mps2: 1.3565837223233621
+        p90_mps2: 1.3862180073735431
+        max_mps2: 1.3862180073735431
         failed_runs: 0
-        a_max_per_road_mps2: [1.3565837223233621]
+        a_max_per_road_mps2: [1.3862180073735431]
       - speed_mps: 3
-        mean_mps2: 1.7980005014394107
+        mean_mps2: 1.6280156051833816
         stddev_mps2: 0
-        p90_mps2: 1.7980005014394107
-        max_mps2: 1.7980005014394107
+        p90_mps2: 1.6280156051833816
+        max_mps2: 1.6280156051833816
         failed_runs: 0
-        a_max_per_road_mps2: [1.7980005014394107]
+        a_max_per_road_mps2: [1.6280156051833816]
       - speed_mps: 5
-        mean_mps2: 1.9605705628078953
+        mean_mps2: 1.7890107943132576
         stddev_mps2: 0
-        p90_mps2: 1.9605705628078953
-        max_mps2: 1.9605705628078953
+        p90_mps2: 1.7890107943132576
+        max_mps2: 1.7890107943132576
         failed_runs: 0
-        a_max_per_road_mps2: [1.9605705628078953]
+        a_max_per_road_mps2: [1.7890107943132576]
       - speed_mps: 7
-        mean_mps2: 1.9190119240643244
+        mean_mps2: 1.8087279973289092
         stddev_mps2: 0
-        p90_mps2: 1.9190119240643244
-        max_mps2: 1.9190119240643244
+        p90_mps2: 1.8087279973289092
+        max_mps2: 1.8087279973289092
         failed_runs: 0
-        a_max_per_road_mps2: [1.9190119240643244]
+        a_max_per_road_mps2: [1.8087279973289092]
       - speed_mps: 9
-        mean_mps2: 1.7742744660280116
+        mean_mps2: 1.7861905581015209
         stddev_mps2: 0
-        p90_mps2: 1.7742744660280116
-        max_mps2: 1.7742744660280116
+        p90_mps2: 1.7861905581015209
+        max_mps2: 1.7861905581015209
         failed_runs: 0
-        a_max_per_road_mps2: [1.7742744660280116]
+        a_max_per_road_mps2: [1.7861905581015209]
   - s0: 35.918785545899937
-    fit: {intercept_mps2: 1.5680408731176891, slope_mps2_per_mps: 0.10994564802531193, max_abs_residual_mps2: 0.17719025063182203}
+    fit: {intercept_mps2: 1.5303002531367245, slope_mps2_per_mps: 0.10787373403162141, max_abs_residual_mps2: 0.26681834217613554}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.500796270511179
+        mean_mps2: 1.3713556449922104
         stddev_mps2: 0
-        p90_mps2: 1.500796270511179
-        max_mps2: 1.500796270511179
+        p90_mps2: 1.3713556449922104
+        max_mps2: 1.3713556449922104
         failed_runs: 0
-        a_max_per_road_mps2: [1.500796270511179]
+        a_max_per_road_mps2: [1.3713556449922104]
       - speed_mps: 3
-        mean_mps2: 2.0750680678254469
+        mean_mps2: 2.1207397974077242
         stddev_mps2: 0
-        p90_mps2: 2.0750680678254469
-        max_mps2: 2.0750680678254469
+        p90_mps2: 2.1207397974077242
+        max_mps2: 2.1207397974077242
         failed_runs: 0
-        a_max_per_road_mps2: [2.0750680678254469]
+        a_max_per_road_mps2: [2.1207397974077242]
       - speed_mps: 5
-        mean_mps2: 1.9405788626124267
+        mean_mps2: 2.0853079207747585
         stddev_mps2: 0
-        p90_mps2: 1.9405788626124267
-        max_mps2: 1.9405788626124267
+        p90_mps2: 2.0853079207747585
+        max_mps2: 2.0853079207747585
         failed_runs: 0
-        a_max_per_road_mps2: [1.9405788626124267]
+        a_max_per_road_mps2: [2.0853079207747585]
       - speed_mps: 7
-        mean_mps2: 2.2157895710208715
+        mean_mps2: 2.0185980491819389
         stddev_mps2: 0
-        p90_mps2: 2.2157895710208715
-        max_mps2: 2.2157895710208715
+        p90_mps2: 2.0185980491819389
+        max_mps2: 2.0185980491819389
         failed_runs: 0
-        a_max_per_road_mps2: [2.2157895710208715]
+        a_max_per_road_mps2: [2.0185980491819389]
       - speed_mps: 9
-        mean_mps2: 2.5209707487860342
+        mean_mps2: 2.2743727264705007
         stddev_mps2: 0
-        p90_mps2: 2.5209707487860342
-        max_mps2: 2.5209707487860342
+        p90_mps2: 2.2743727264705007
+        max_mps2: 2.2743727264705007
         failed_runs: 0
-        a_max_per_road_mps2: [2.5209707487860342]
+        a_max_per_road_mps2: [2.2743727264705007]
   - s0: 45.254833995939045
-    fit: {intercept_mps2: 1.874772325731743, slope_mps2_per_mps: 0.12971069750498401, max_abs_residual_mps2: 0.25107323263032832}
+    fit: {intercept_mps2: 1.7832171238172512, slope_mps2_per_mps: 0.12707734198075124, max_abs_residual_mps2: 0.30477666304083795}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.7534097906063988
+        mean_mps2: 1.6055178027571646
         stddev_mps2: 0
-        p90_mps2: 1.7534097906063988
-        max_mps2: 1.7534097906063988
+        p90_mps2: 1.6055178027571646
+        max_mps2: 1.6055178027571646
         failed_runs: 0
-        a_max_per_road_mps2: [1.7534097906063988]
+        a_max_per_road_mps2: [1.6055178027571646]
       - speed_mps: 3
-        mean_mps2: 2.5061369363874961
+        mean_mps2: 2.4692258128003428
         stddev_mps2: 0
-        p90_mps2: 2.5061369363874961
-        max_mps2: 2.5061369363874961
+        p90_mps2: 2.4692258128003428
+        max_mps2: 2.4692258128003428
         failed_runs: 0
-        a_max_per_road_mps2: [2.5061369363874961]
+        a_max_per_road_mps2: [2.4692258128003428]
       - speed_mps: 5
-        mean_mps2: 2.7743990458869914
+        mean_mps2: 2.4658404241065508
         stddev_mps2: 0
-        p90_mps2: 2.7743990458869914
-        max_mps2: 2.7743990458869914
+        p90_mps2: 2.4658404241065508
+        max_mps2: 2.4658404241065508
         failed_runs: 0
-        a_max_per_road_mps2: [2.7743990458869914]
+        a_max_per_road_mps2: [2.4658404241065508]
       - speed_mps: 7
-        mean_mps2: 2.5316739756363029
+        mean_mps2: 2.367981854641672
         stddev_mps2: 0
-        p90_mps2: 2.5316739756363029
-        max_mps2: 2.5316739756363029
+        p90_mps2: 2.367981854641672
+        max_mps2: 2.367981854641672
         failed_runs: 0
-        a_max_per_road_mps2: [2.5316739756363029]
+        a_max_per_road_mps2: [2.367981854641672]
       - speed_mps: 9
-        mean_mps2: 2.8812937792729518
+        mean_mps2: 2.8374166675719259
         stddev_mps2: 0
-        p90_mps2: 2.8812937792729518
-        max_mps2: 2.8812937792729518
+        p90_mps2: 2.8374166675719259
+        max_mps2: 2.8374166675719259
         failed_runs: 0
-        a_max_per_road_mps2: [2.8812937792729518]
+        a_max_per_road_mps2: [2.8374166675719259]
   - s0: 57.017517960981714
-    fit: {intercept_mps2: 1.8339482968406933, slope_mps2_per_mps: 0.075736776160932814, max_abs_residual_mps2: 0.24343725000420835}
+    fit: {intercept_mps2: 1.8495611823635909, slope_mps2_per_mps: 0.10960073045674484, max_abs_residual_mps2: 0.36771173939317064}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.666247822997418
+        mean_mps2: 1.5914501734271651
         stddev_mps2: 0
-        p90_mps2: 1.666247822997418
-        max_mps2: 1.666247822997418
+        p90_mps2: 1.5914501734271651
+        max_mps2: 1.5914501734271651
         failed_runs: 0
-        a_max_per_road_mps2: [1.666247822997418]
+        a_max_per_road_mps2: [1.5914501734271651]
       - speed_mps: 3
-        mean_mps2: 2.3045958753277
+        mean_mps2: 2.5460751131269959
         stddev_mps2: 0
-        p90_mps2: 2.3045958753277
-        max_mps2: 2.3045958753277
+        p90_mps2: 2.5460751131269959
+        max_mps2: 2.5460751131269959
         failed_runs: 0
-        a_max_per_road_mps2: [2.3045958753277]
+        a_max_per_road_mps2: [2.5460751131269959]
       - speed_mps: 5
-        mean_mps2: 2.3186214265898824
+        mean_mps2: 2.3241091641100553
         stddev_mps2: 0
-        p90_mps2: 2.3186214265898824
-        max_mps2: 2.3186214265898824
+        p90_mps2: 2.3241091641100553
+        max_mps2: 2.3241091641100553
         failed_runs: 0
-        a_max_per_road_mps2: [2.3186214265898824]
+        a_max_per_road_mps2: [2.3241091641100553]
       - speed_mps: 7
-        mean_mps2: 2.1206684799630149
+        mean_mps2: 2.4321225334003516
         stddev_mps2: 0
-        p90_mps2: 2.1206684799630149
-        max_mps2: 2.1206684799630149
+        p90_mps2: 2.4321225334003516
+        max_mps2: 2.4321225334003516
         failed_runs: 0
-        a_max_per_road_mps2: [2.1206684799630149]
+        a_max_per_road_mps2: [2.4321225334003516]
       - speed_mps: 9
-        mean_mps2: 2.3761152235278882
+        mean_mps2: 2.4682560170811239
         stddev_mps2: 0
-        p90_mps2: 2.3761152235278882
-        max_mps2: 2.3761152235278882
+        p90_mps2: 2.4682560170811239
+        max_mps2: 2.4682560170811239
         failed_runs: 0
-        a_max_per_road_mps2: [2.3761152235278882]
+        a_max_per_road_mps2: [2.4682560170811239]
   - s0: 71.837571091799873
-    fit: {intercept_mps2: 2.131914452681916, slope_mps2_per_mps: 0.16204555605387527, max_abs_residual_mps2: 0.48404115341949527}
+    fit: {intercept_mps2: 1.9271680184797311, slope_mps2_per_mps: 0.17922693569248968, max_abs_residual_mps2: 0.36229561919454045}
     cells:
       - speed_mps: 1
-        mean_mps2: 1.8099188553162961
+        mean_mps2: 1.7440993349776803
         stddev_mps2: 0
-        p90_mps2: 1.8099188553162961
-        max_mps2: 1.8099188553162961
+        p90_mps2: 1.7440993349776803
+        max_mps2: 1.7440993349776803
         failed_runs: 0
-        a_max_per_road_mps2: [1.8099188553162961]
+        a_max_per_road_mps2: [1.7440993349776803]
       - speed_mps: 3
-        mean_mps2: 2.6471275681417894
+        mean_mps2: 2.7202055312481077
         stddev_mps2: 0
-        p90_mps2: 2.6471275681417894
-        max_mps2: 2.6471275681417894
+        p90_mps2: 2.7202055312481077
+        max_mps2: 2.7202055312481077
         failed_runs: 0
-        a_max_per_road_mps2: [2.6471275681417894]
+        a_max_per_road_mps2: [2.7202055312481077]
       - speed_mps: 5
-        mean_mps2: 3.4261833863707873
+        mean_mps2: 3.1855983161367196
         stddev_mps2: 0
-        p90_mps2: 3.4261833863707873
-        max_mps2: 3.4261833863707873
+        p90_mps2: 3.1855983161367196
+        max_mps2: 3.1855983161367196
         failed_runs: 0
-        a_max_per_road_mps2: [3.4261833863707873]
+        a_max_per_road_mps2: [3.1855983161367196]
       - speed_mps: 7
-        mean_mps2: 3.2462685067084083
+        mean_mps2: 3.0177266189889873
         stddev_mps2: 0
-        p90_mps2: 3.2462685067084083
-        max_mps2: 3.2462685067084083
+        p90_mps2: 3.0177266189889873
+        max_mps2: 3.0177266189889873
         failed_runs: 0
-        a_max_per_road_mps2: [3.2462685067084083]
+        a_max_per_road_mps2: [3.0177266189889873]
       - speed_mps: 9
-        mean_mps2: 3.1062833037472983
+        mean_mps2: 3.1779148205175978
         stddev_mps2: 0
-        p90_mps2: 3.1062833037472983
-        max_mps2: 3.1062833037472983
+        p90_mps2: 3.1779148205175978
+        max_mps2: 3.1779148205175978
         failed_runs: 0
-        a_max_per_road_mps2: [3.1062833037472983]
+        a_max_per_road_mps2: [3.1779148205175978]
   - s0: 90.509667991878089
-    fit: {intercept_mps2: 2.585511860996605, slope_mps2_per_mps: 0.10674909484174748, max_abs_residual_mps2: 0.55510401427058964}
+    fit: {intercept_mps2: 2.454399617908269, slope_mps2_per_mps: 0.11444312481162652, max_abs_residual_mps2: 0.62251379396297224}
     cells:
       - speed_mps: 1
-        mean_mps2: 2.1371569415677629
+        mean_mps2: 1.9463289487569233
         stddev_mps2: 0
-        p90_mps2: 2.1371569415677629
-        max_mps2: 2.1371569415677629
+        p90_mps2: 1.9463289487569233
+        max_mps2: 1.9463289487569233
         failed_runs: 0
-        a_max_per_road_mps2: [2.1371569415677629]
+        a_max_per_road_mps2: [1.9463289487569233]
       - speed_mps: 3
-        mean_mps2: 3.4608631597924364
+        mean_mps2: 3.4202427863061207
         stddev_mps2: 0
-        p90_mps2: 3.4608631597924364
-        max_mps2: 3.4608631597924364
+        p90_mps2: 3.4202427863061207
+        max_mps2: 3.4202427863061207
         failed_runs: 0
-        a_max_per_road_mps2: [3.4608631597924364]
+        a_max_per_road_mps2: [3.4202427863061207]
       - speed_mps: 5
-        mean_mps2: 3.2972492228737535
+        mean_mps2: 3.244925172319066
         stddev_mps2: 0
-        p90_mps2: 3.2972492228737535
-        max_mps2: 3.2972492228737535
+        p90_mps2: 3.244925172319066
+        max_mps2: 3.244925172319066
         failed_runs: 0
-        a_max_per_road_mps2: [3.2972492228737535]
+        a_max_per_road_mps2: [3.244925172319066]
       - speed_mps: 7
-        mean_mps2: 2.7776515106182478
+        mean_mps2: 2.8895830536667244
         stddev_mps2: 0
-        p90_mps2: 2.7776515106182478
-        max_mps2: 2.7776515106182478
+        p90_mps2: 2.8895830536667244
+        max_mps2: 2.8895830536667244
         failed_runs: 0
-        a_max_per_road_mps2: [2.7776515106182478]
+        a_max_per_road_mps2: [2.8895830536667244]
       - speed_mps: 9
-        mean_mps2: 3.0045235220687352
+        mean_mps2: 2.8618739472499355
         stddev_mps2: 0
-        p90_mps2: 3.0045235220687352
-        max_mps2: 3.0045235220687352
+        p90_mps2: 2.8618739472499355
+        max_mps2: 2.8618739472499355
         failed_runs: 0
-        a_max_per_road_mps2: [3.0045235220687352]
+        a_max_per_road_mps2: [2.8618739472499355]
   - s0: 114.03503592196343
-    fit: {intercept_mps2: 2.7538272573751863, slope_mps2_per_mps: 0.3369992363105816, max_abs_residual_mps2: 0.56638486382418329}
+    fit: {intercept_mps2: 2.5482887582215596, slope_mps2_per_mps: 0.29942653589634172, max_abs_residual_mps2: 0.33365428342249115}
     cells:
       - speed_mps: 1
-        mean_mps2: 2.5244416298615846
+        mean_mps2: 2.5140610106954107
         stddev_mps2: 0
-        p90_mps2: 2.5244416298615846
-        max_mps2: 2.5244416298615846
+        p90_mps2: 2.5140610106954107
+        max_mps2: 2.5140610106954107
         failed_runs: 0
-        a_max_per_road_mps2: [2.5244416298615846]
+        a_max_per_road_mps2: [2.5140610106954107]
       - speed_mps: 3
-        mean_mps2: 3.6942205503730725
+        mean_mps2: 3.6895054462809633
         stddev_mps2: 0
-        p90_mps2: 3.6942205503730725
-        max_mps2: 3.6942205503730725
+        p90_mps2: 3.6895054462809633
+        max_mps2: 3.6895054462809633
         failed_runs: 0
-        a_max_per_road_mps2: [3.6942205503730725]
+        a_max_per_road_mps2: [3.6895054462809633]
       - speed_mps: 5
-        mean_mps2: 5.0052083027522771
+        mean_mps2: 4.3790757211257594
         stddev_mps2: 0
-        p90_mps2: 5.0052083027522771
-        max_mps2: 5.0052083027522771
+        p90_mps2: 4.3790757211257594
+        max_mps2: 4.3790757211257594
         failed_runs: 0
-        a_max_per_road_mps2: [5.0052083027522771]
+        a_max_per_road_mps2: [4.3790757211257594]
       - speed_mps: 7
-        mean_mps2: 4.9074451035976887
+        mean_mps2: 4.4922014799377834
         stddev_mps2: 0
-        p90_mps2: 4.9074451035976887
-        max_mps2: 4.9074451035976887
+        p90_mps2: 4.4922014799377834
+        max_mps2: 4.4922014799377834
         failed_runs: 0
-        a_max_per_road_mps2: [4.9074451035976887]
+        a_max_per_road_mps2: [4.4922014799377834]
       - speed_mps: 9
-        mean_mps2: 5.2204355203462374
+        mean_mps2: 4.9094732978661444
         stddev_mps2: 0
-        p90_mps2: 5.2204355203462374
-        max_mps2: 5.2204355203462374
+        p90_mps2: 4.9094732978661444
+        max_mps2: 4.9094732978661444
         failed_runs: 0
-        a_max_per_road_mps2: [5.2204355203462374]
+        a_max_per_road_mps2: [4.9094732978661444]
   - s0: 143.67514218359975
-    fit: {intercept_mps2: 3.2852242454098519, slope_mps2_per_mps: 0.10430321951431182, max_abs_residual_mps2: 0.33741220864205124}
+    fit: {intercept_mps2: 3.1657638771485743, slope_mps2_per_mps: 0.17609793127418683, max_abs_residual_mps2: 0.6804964881170894}
     cells:
       - speed_mps: 1
-        mean_mps2: 3.0521152562821126
+        mean_mps2: 2.6613653203056717
         stddev_mps2: 0
-        p90_mps2: 3.0521152562821126
-        max_mps2: 3.0521152562821126
+        p90_mps2: 2.6613653203056717
+        max_mps2: 2.6613653203056717
         failed_runs: 0
-        a_max_per_road_mps2: [3.0521152562821126]
+        a_max_per_road_mps2: [2.6613653203056717]
       - speed_mps: 3
-        mean_mps2: 3.9355461125948383
+        mean_mps2: 4.3745541590882242
         stddev_mps2: 0
-        p90_mps2: 3.9355461125948383
-        max_mps2: 3.9355461125948383
+        p90_mps2: 4.3745541590882242
+        max_mps2: 4.3745541590882242
         failed_runs: 0
-        a_max_per_road_mps2: [3.9355461125948383]
+        a_max_per_road_mps2: [4.3745541590882242]
       - speed_mps: 5
-        mean_mps2: 3.6024277266054292
+        mean_mps2: 3.9332967425326126
         stddev_mps2: 0
-        p90_mps2: 3.6024277266054292
-        max_mps2: 3.6024277266054292
+        p90_mps2: 3.9332967425326126
+        max_mps2: 3.9332967425326126
         failed_runs: 0
-        a_max_per_road_mps2: [3.6024277266054292]
+        a_max_per_road_mps2: [3.9332967425326126]
       - speed_mps: 7
-        mean_mps2: 3.7832349166151582
+        mean_mps2: 3.9757546718575867
         stddev_mps2: 0
-        p90_mps2: 3.7832349166151582
-        max_mps2: 3.7832349166151582
+        p90_mps2: 3.9757546718575867
+        max_mps2: 3.9757546718575867
         failed_runs: 0
-        a_max_per_road_mps2: [3.7832349166151582]
+        a_max_per_road_mps2: [3.9757546718575867]
       - speed_mps: 9
-        mean_mps2: 3.8865410123966071
+        mean_mps2: 4.0701487704991663
         stddev_mps2: 0
-        p90_mps2: 3.8865410123966071
-        max_mps2: 3.8865410123966071
+        p90_mps2: 4.0701487704991663
+        max_mps2: 4.0701487704991663
         failed_runs: 0
-        a_max_per_road_mps2: [3.8865410123966071]
+        a_max_per_road_mps2: [4.0701487704991663]
   - s0: 181.01933598375618
-    fit: {intercept_mps2: 2.901814001270159, slope_mps2_per_mps: 0.41412738364137497, max_abs_residual_mps2: 0.31984692538093107}
+    fit: {intercept_mps2: 3.213625664129856, slope_mps2_per_mps: 0.40230810130461081, max_abs_residual_mps2: 0.7999540958003839}
     cells:
       - speed_mps: 1
-        mean_mps2: 2.9960944595306032
+        mean_mps2: 2.8159796696340829
         stddev_mps2: 0
-        p90_mps2: 2.9960944595306032
-        max_mps2: 2.9960944595306032
+        p90_mps2: 2.8159796696340829
+        max_mps2: 2.8159796696340829
         failed_runs: 0
-        a_max_per_road_mps2: [2.9960944595306032]
+        a_max_per_road_mps2: [2.8159796696340829]
       - speed_mps: 3
-        mean_mps2: 4.4640430775752149
+        mean_mps2: 5.2205040638440723
         stddev_mps2: 0
-        p90_mps2: 4.4640430775752149
-        max_mps2: 4.4640430775752149
+        p90_mps2: 5.2205040638440723
+        max_mps2: 5.2205040638440723
         failed_runs: 0
-        a_max_per_road_mps2: [4.4640430775752149]
+        a_max_per_road_mps2: [5.2205040638440723]
       - speed_mps: 5
-        mean_mps2: 4.8233531618629479
+        mean_mps2: 5.4259752587567309
         stddev_mps2: 0
-        p90_mps2: 4.8233531618629479
-        max_mps2: 4.8233531618629479
+        p90_mps2: 5.4259752587567309
+        max_mps2: 5.4259752587567309
         failed_runs: 0
-        a_max_per_road_mps2: [4.8233531618629479]
+        a_max_per_road_mps2: [5.4259752587567309]
       - speed_mps: 7
-        mean_mps2: 5.4808587613788529
+        mean_mps2: 5.5037977254314097
         stddev_mps2: 0
-        p90_mps2: 5.4808587613788529
-        max_mps2: 5.4808587613788529
+        p90_mps2: 5.5037977254314097
+        max_mps2: 5.5037977254314097
         failed_runs: 0
-        a_max_per_road_mps2: [5.4808587613788529]
+        a_max_per_road_mps2: [5.5037977254314097]
       - speed_mps: 9
-        mean_mps2: 6.4497694588053633
+        mean_mps2: 6.0344444800709693
         stddev_mps2: 0
-        p90_mps2: 6.4497694588053633
-        max_mps2: 6.4497694588053633
+        p90_mps2: 6.0344444800709693
+        max_mps2: 6.0344444800709693
         failed_runs: 0
-        a_max_per_road_mps2: [6.4497694588053633]
+        a_max_per_road_mps2: [6.0344444800709693]
   - s0: 228.07007184392685
-    fit: {intercept_mps2: 3.1441121543481647, slope_mps2_per_mps: 0.37709638567387899, max_abs_residual_mps2: 0.62859418752652441}
+    fit: {intercept_mps2: 3.4401265028136807, slope_mps2_per_mps: 0.2988043068550626, max_abs_residual_mps2: 0.57433387331658059}
     cells:
       - speed_mps: 1
-        mean_mps2: 2.8926143524955195
+        mean_mps2: 3.1645969363521629
         stddev_mps2: 0
-        p90_mps2: 2.8926143524955195
-        max_mps2: 2.8926143524955195
+        p90_mps2: 3.1645969363521629
+        max_mps2: 3.1645969363521629
         failed_runs: 0
-        a_max_per_road_mps2: [2.8926143524955195]
+        a_max_per_road_mps2: [3.1645969363521629]
       - speed_mps: 3
-        mean_mps2: 4.9039954988963261
+        mean_mps2: 4.9108732966954491
         stddev_mps2: 0
-        p90_mps2: 4.9039954988963261
-        max_mps2: 4.9039954988963261
+        p90_mps2: 4.9108732966954491
+        max_mps2: 4.9108732966954491
         failed_runs: 0
-        a_max_per_road_mps2: [4.9039954988963261]
+        a_max_per_road_mps2: [4.9108732966954491]
       - speed_mps: 5
-        mean_mps2: 5.3574558427786947
+        mean_mps2: 5.4293119571734962
         stddev_mps2: 0
-        p90_mps2: 5.3574558427786947
-        max_mps2: 5.3574558427786947
+        p90_mps2: 5.4293119571734962
+        max_mps2: 5.4293119571734962
         failed_runs: 0
-        a_max_per_road_mps2: [5.3574558427786947]
+        a_max_per_road_mps2: [5.4293119571734962]
       - speed_mps: 7
-        mean_mps2: 5.3830977642581406
+        mean_mps2: 5.0420493984558128
         stddev_mps2: 0
-        p90_mps2: 5.3830977642581406
-        max_mps2: 5.3830977642581406
+        p90_mps2: 5.0420493984558128
+        max_mps2: 5.0420493984558128
         failed_runs: 0
-        a_max_per_road_mps2: [5.3830977642581406]
+        a_max_per_road_mps2: [5.0420493984558128]
       - speed_mps: 9
-        mean_mps2: 5.9093854378865514
+        mean_mps2: 5.5550313911926636
         stddev_mps2: 0
-        p90_mps2: 5.9093854378865514
-        max_mps2: 5.9093854378865514
+        p90_mps2: 5.5550313911926636
+        max_mps2: 5.5550313911926636
         failed_runs: 0
-        a_max_per_road_mps2: [5.9093854378865514]
+        a_max_per_road_mps2: [5.5550313911926636]
   - s0: 287.35028436719949
-    fit: {intercept_mps2: 3.4993606294951607, slope_mps2_per_mps: 0.23170727715745648, max_abs_residual_mps2: 0.50026119368297861}
+    fit: {intercept_mps2: 3.184557214347298, slope_mps2_per_mps: 0.31870634687454408, max_abs_residual_mps2: 0.56387742050812029}
     cells:
       - speed_mps: 1
-        mean_mps2: 3.2308067129696387
+        mean_mps2: 2.9393861407137218
         stddev_mps2: 0
-        p90_mps2: 3.2308067129696387
-        max_mps2: 3.2308067129696387
+        p90_mps2: 2.9393861407137218
+        max_mps2: 2.9393861407137218
         failed_runs: 0
-        a_max_per_road_mps2: [3.2308067129696387]
+        a_max_per_road_mps2: [2.9393861407137218]
       - speed_mps: 3
-        mean_mps2: 4.6947436546505088
+        mean_mps2: 4.685560986888933
         stddev_mps2: 0
-        p90_mps2: 4.6947436546505088
-        max_mps2: 4.6947436546505088
+        p90_mps2: 4.685560986888933
+        max_mps2: 4.685560986888933
         failed_runs: 0
-        a_max_per_road_mps2: [4.6947436546505088]
+        a_max_per_road_mps2: [4.685560986888933]
       - speed_mps: 5
-        mean_mps2: 4.8990497568325289
+        mean_mps2: 5.3419663692281381
         stddev_mps2: 0
-        p90_mps2: 4.8990497568325289
-        max_mps2: 4.8990497568325289
+        p90_mps2: 5.3419663692281381
+        max_mps2: 5.3419663692281381
         failed_runs: 0
-        a_max_per_road_mps2: [4.8990497568325289]
+        a_max_per_road_mps2: [5.3419663692281381]
       - speed_mps: 7
-        mean_mps2: 4.9161031074052648
+        mean_mps2: 4.9169495962858596
         stddev_mps2: 0
-        p90_mps2: 4.9161031074052648
-        max_mps2: 4.9161031074052648
+        p90_mps2: 4.9169495962858596
+        max_mps2: 4.9169495962858596
         failed_runs: 0
-        a_max_per_road_mps2: [4.9161031074052648]
+        a_max_per_road_mps2: [4.9169495962858596]
       - speed_mps: 9
-        mean_mps2: 5.0844649302292906
+        mean_mps2: 5.4890369157100745
         stddev_mps2: 0
-        p90_mps2: 5.0844649302292906
-        max_mps2: 5.0844649302292906
+        p90_mps2: 5.4890369157100745
+        max_mps2: 5.4890369157100745
         failed_runs: 0
-        a_max_per_road_mps2: [5.0844649302292906]
+        a_max_per_road_mps2: [5.4890369157100745]
   - s0: 362.03867196751236
-    fit: {intercept_mps2: 4.7649345648316492, slope_mps2_per_mps: 0.4040566719531572, max_abs_residual_mps2: 0.96812400620056271}
+    fit: {intercept_mps2: 4.0119747998868593, slope_mps2_per_mps: 0.46671944871753135, max_abs_residual_mps2: 0.76643921579521235}
     cells:
       - speed_mps: 1
-        mean_mps2: 4.2008672305842438
+        mean_mps2: 3.7122550328091783
         stddev_mps2: 0
-        p90_mps2: 4.2008672305842438
-        max_mps2: 4.2008672305842438
+        p90_mps2: 3.7122550328091783
+        max_mps2: 3.7122550328091783
         failed_runs: 0
-        a_max_per_road_mps2: [4.2008672305842438]
+        a_max_per_road_mps2: [3.7122550328091783]
       - speed_mps: 3
-        mean_mps2: 6.2576012083924422
+        mean_mps2: 5.6821263065222629
         stddev_mps2: 0
-        p90_mps2: 6.2576012083924422
-        max_mps2: 6.2576012083924422
+        p90_mps2: 5.6821263065222629
+        max_mps2: 5.6821263065222629
         failed_runs: 0
-        a_max_per_road_mps2: [6.2576012083924422]
+        a_max_per_road_mps2: [5.6821263065222629]
       - speed_mps: 5
-        mean_mps2: 7.7533419307979976
+        mean_mps2: 7.1120112592697282
         stddev_mps2: 0
-        p90_mps2: 7.7533419307979976
-        max_mps2: 7.7533419307979976
+        p90_mps2: 7.1120112592697282
+        max_mps2: 7.1120112592697282
         failed_runs: 0
-        a_max_per_road_mps2: [7.7533419307979976]
+        a_max_per_road_mps2: [7.1120112592697282]
       - speed_mps: 7
-        mean_mps2: 7.049917761468544
+        mean_mps2: 7.6331596109745021
         stddev_mps2: 0
-        p90_mps2: 7.049917761468544
-        max_mps2: 7.049917761468544
+        p90_mps2: 7.6331596109745021
+        max_mps2: 7.6331596109745021
         failed_runs: 0
-        a_max_per_road_mps2: [7.049917761468544]
+        a_max_per_road_mps2: [7.6331596109745021]
       - speed_mps: 9
-        mean_mps2: 7.4333206062095014
+        mean_mps2: 7.4460106225494291
         stddev_mps2: 0
-        p90_mps2: 7.4333206062095014
-        max_mps2: 7.4333206062095014
+        p90_mps2: 7.4460106225494291
+        max_mps2: 7.4460106225494291
         failed_runs: 0
-        a_max_per_road_mps2: [7.4333206062095014]
+        a_max_per_road_mps2: [7.4460106225494291]
   - s0: 456.14014368785371
-    fit: {intercept_mps2: 5.394375058233126, slope_mps2_per_mps: 0.58021701487474342, max_abs_residual_mps2: 1.5467069853657929}
+    fit: {intercept_mps2: 4.4425725552411794, slope_mps2_per_mps: 0.66311924924019761, max_abs_residual_mps2: 1.3193855916796853}
     cells:
       - speed_mps: 1
-        mean_mps2: 4.4278850877420766
+        mean_mps2: 3.7863062128016929
         stddev_mps2: 0
-        p90_mps2: 4.4278850877420766
-        max_mps2: 4.4278850877420766
+        p90_mps2: 3.7863062128016929
+        max_mps2: 3.7863062128016929
         failed_runs: 0
-        a_max_per_road_mps2: [4.4278850877420766]
+        a_max_per_road_mps2: [3.7863062128016929]
       - speed_mps: 3
-        mean_mps2: 8.6817330882231492
+        mean_mps2: 7.3000088530187481
         stddev_mps2: 0
-        p90_mps2: 8.6817330882231492
-        max_mps2: 8.6817330882231492
+        p90_mps2: 7.3000088530187481
+        max_mps2: 7.3000088530187481
         failed_runs: 0
-        a_max_per_road_mps2: [8.6817330882231492]
+        a_max_per_road_mps2: [7.3000088530187481]
       - speed_mps: 5
-        mean_mps2: 8.5301725895507268
+        mean_mps2: 9.0775543931218525
         stddev_mps2: 0
-        p90_mps2: 8.5301725895507268
-        max_mps2: 8.5301725895507268
+        p90_mps2: 9.0775543931218525
+        max_mps2: 9.0775543931218525
         failed_runs: 0
-        a_max_per_road_mps2: [8.5301725895507268]
+        a_max_per_road_mps2: [9.0775543931218525]
       - speed_mps: 7
-        mean_mps2: 9.038339206013756
+        mean_mps2: 9.4288643966937968
         stddev_mps2: 0
-        p90_mps2: 9.038339206013756
-        max_mps2: 9.038339206013756
+        p90_mps2: 9.4288643966937968
+        max_mps2: 9.4288643966937968
         failed_runs: 0
-        a_max_per_road_mps2: [9.038339206013756]
+        a_max_per_road_mps2: [9.4288643966937968]
       - speed_mps: 9
-        mean_mps2: 9.0696212067400239
+        mean_mps2: 9.0912602067232733
         stddev_mps2: 0
-        p90_mps2: 9.0696212067400239
-        max_mps2: 9.0696212067400239
+        p90_mps2: 9.0912602067232733
+        max_mps2: 9.0912602067232733
         failed_runs: 0
-        a_max_per_road_mps2: [9.0696212067400239]
+        a_max_per_road_mps2: [9.0912602067232733]
   - s0: 574.70056873439898
-    fit: {intercept_mps2: 6.00947497868429, slope_mps2_per_mps: 0.50246167657404761, max_abs_residual_mps2: 0.75059714872675976}
+    fit: {intercept_mps2: 5.964258233239665, slope_mps2_per_mps: 0.42200784225107163, max_abs_residual_mps2: 0.9969292429850356}
     cells:
       - speed_mps: 1
-        mean_mps2: 5.761339506531578
+        mean_mps2: 5.3893368325057009
         stddev_mps2: 0
-        p90_mps2: 5.761339506531578
-        max_mps2: 5.761339506531578
+        p90_mps2: 5.3893368325057009
+        max_mps2: 5.3893368325057009
         failed_runs: 0
-        a_max_per_road_mps2: [5.761339506531578]
+        a_max_per_road_mps2: [5.3893368325057009]
       - speed_mps: 3
-        mean_mps2: 8.2674571571331921
+        mean_mps2: 8.2272110029779153
         stddev_mps2: 0
-        p90_mps2: 8.2674571571331921
-        max_mps2: 8.2674571571331921
+        p90_mps2: 8.2272110029779153
+        max_mps2: 8.2272110029779153
         failed_runs: 0
-        a_max_per_road_mps2: [8.2674571571331921]
+        a_max_per_road_mps2: [8.2272110029779153]
       - speed_mps: 5
-        mean_mps2: 8.1667726895738486
+        mean_mps2: 7.6023562826304536
         stddev_mps2: 0
-        p90_mps2: 8.1667726895738486
-        max_mps2: 8.1667726895738486
+        p90_mps2: 7.6023562826304536
+        max_mps2: 7.6023562826304536
         failed_runs: 0
-        a_max_per_road_mps2: [8.1667726895738486]
+        a_max_per_road_mps2: [7.6023562826304536]
       - speed_mps: 7
-        mean_mps2: 8.7761095659758634
+        mean_mps2: 7.9213838860121308
         stddev_mps2: 0
-        p90_mps2: 8.7761095659758634
-        max_mps2: 8.7761095659758634
+        p90_mps2: 7.9213838860121308
+        max_mps2: 7.9213838860121308
         failed_runs: 0
-        a_max_per_road_mps2: [8.7761095659758634]
+        a_max_per_road_mps2: [7.9213838860121308]
       - speed_mps: 9
-        mean_mps2: 10.721495124931923
+        mean_mps2: 9.9142487567857778
         stddev_mps2: 0
-        p90_mps2: 10.721495124931923
-        max_mps2: 10.721495124931923
+        p90_mps2: 9.9142487567857778
+        max_mps2: 9.9142487567857778
         failed_runs: 0
-        a_max_per_road_mps2: [10.721495124931923]
+        a_max_per_road_mps2: [9.9142487567857778]
   - s0: 724.07734393502471
-    fit: {intercept_mps2: 5.3100075026277906, slope_mps2_per_mps: 0.44935340010769331, max_abs_residual_mps2: 1.1578103352085576}
+    fit: {intercept_mps2: 5.6267613047315752, slope_mps2_per_mps: 0.43542853508567148, max_abs_residual_mps2: 1.1530933052559114}
     cells:
       - speed_mps: 1
-        mean_mps2: 4.6015505675269264
+        mean_mps2: 4.9090965345613355
         stddev_mps2: 0
-        p90_mps2: 4.6015505675269264
-        max_mps2: 4.6015505675269264
+        p90_mps2: 4.9090965345613355
+        max_mps2: 4.9090965345613355
         failed_runs: 0
-        a_max_per_road_mps2: [4.6015505675269264]
+        a_max_per_road_mps2: [4.9090965345613355]
       - speed_mps: 3
-        mean_mps2: 7.8158780381594282
+        mean_mps2: 8.0516254509924234
         stddev_mps2: 0
-        p90_mps2: 7.8158780381594282
-        max_mps2: 7.8158780381594282
+        p90_mps2: 8.0516254509924234
+        max_mps2: 8.0516254509924234
         failed_runs: 0
-        a_max_per_road_mps2: [7.8158780381594282]
+        a_max_per_road_mps2: [8.0516254509924234]
       - speed_mps: 5
-        mean_mps2: 7.7455560151292895
+        mean_mps2: 8.9569972854158433
         stddev_mps2: 0
-        p90_mps2: 7.7455560151292895
-        max_mps2: 7.7455560151292895
+        p90_mps2: 8.9569972854158433
+        max_mps2: 8.9569972854158433
         failed_runs: 0
-        a_max_per_road_mps2: [7.7455560151292895]
+        a_max_per_road_mps2: [8.9569972854158433]
       - speed_mps: 7
-        mean_mps2: 9.197019233391126
+        mean_mps2: 8.7162070467688899
         stddev_mps2: 0
-        p90_mps2: 9.197019233391126
-        max_mps2: 9.197019233391126
+        p90_mps2: 8.7162070467688899
+        max_mps2: 8.7162070467688899
         failed_runs: 0
-        a_max_per_road_mps2: [9.197019233391126]
+        a_max_per_road_mps2: [8.7162070467688899]
       - speed_mps: 9
-        mean_mps2: 8.1963777683884729
+        mean_mps2: 8.3925248152467073
         stddev_mps2: 0
-        p90_mps2: 8.1963777683884729
-        max_mps2: 8.1963777683884729
+        p90_mps2: 8.3925248152467073
+        max_mps2: 8.3925248152467073
         failed_runs: 0
-        a_max_per_road_mps2: [8.1963777683884729]
+        a_max_per_road_mps2: [8.3925248152467073]
   - s0: 912.28028737570742
-    fit: {intercept_mps2: 6.0768526218824945, slope_mps2_per_mps: 0.80226094532370484, max_abs_residual_mps2: 2.2138703231149783}
+    fit: {intercept_mps2: 6.4827103607593113, slope_mps2_per_mps: 0.6382208284458436, max_abs_residual_mps2: 2.2751558333718327}
     cells:
       - speed_mps: 1
-        mean_mps2: 4.6652432440912222
+        mean_mps2: 4.8457753558333225
         stddev_mps2: 0
-        p90_mps2: 4.6652432440912222
-        max_mps2: 4.6652432440912222
+        p90_mps2: 4.8457753558333225
+        max_mps2: 4.8457753558333225
         failed_runs: 0
-        a_max_per_road_mps2: [4.6652432440912222]
+        a_max_per_road_mps2: [4.8457753558333225]
       - speed_mps: 3
-        mean_mps2: 9.4217735315069735
+        mean_mps2: 8.384671131768668
         stddev_mps2: 0
-        p90_mps2: 9.4217735315069735
-        max_mps2: 9.4217735315069735
+        p90_mps2: 8.384671131768668
+        max_mps2: 8.384671131768668
         failed_runs: 0
-        a_max_per_road_mps2: [9.4217735315069735]
+        a_max_per_road_mps2: [8.384671131768668]
       - speed_mps: 5
-        mean_mps2: 12.302027671615997
+        mean_mps2: 10.606644198379191
         stddev_mps2: 0
-        p90_mps2: 12.302027671615997
-        max_mps2: 12.302027671615997
+        p90_mps2: 10.606644198379191
+        max_mps2: 10.606644198379191
         failed_runs: 0
-        a_max_per_road_mps2: [12.302027671615997]
+        a_max_per_road_mps2: [10.606644198379191]
       - speed_mps: 7
-        mean_mps2: 12.638746935518046
+        mean_mps2: 13.225411993252047
         stddev_mps2: 0
-        p90_mps2: 12.638746935518046
-        max_mps2: 12.638746935518046
+        p90_mps2: 13.225411993252047
+        max_mps2: 13.225411993252047
         failed_runs: 0
-        a_max_per_road_mps2: [12.638746935518046]
+        a_max_per_road_mps2: [13.225411993252047]
       - speed_mps: 9
-        mean_mps2: 11.083330806680861
+        mean_mps2: 9.9515419834000713
         stddev_mps2: 0
-        p90_mps2: 11.083330806680861
-        max_mps2: 11.083330806680861
+        p90_mps2: 9.9515419834000713
+        max_mps2: 9.9515419834000713
         failed_runs: 0
-        a_max_per_road_mps2: [11.083330806680861]
+        a_max_per_road_mps2: [9.9515419834000713]
   - s0: 1149.401137468798
-    fit: {intercept_mps2: 5.5028640780080327, slope_mps2_per_mps: 0.86079433426052365, max_abs_residual_mps2: 0.92891030520666995}
+    fit: {intercept_mps2: 5.7904599878545007, slope_mps2_per_mps: 0.69850766432106925, max_abs_residual_mps2: 1.4317576908433027}
     cells:
       - speed_mps: 1
-        mean_mps2: 5.4347481070618864
+        mean_mps2: 5.0572099613322674
         stddev_mps2: 0
-        p90_mps2: 5.4347481070618864
-        max_mps2: 5.4347481070618864
+        p90_mps2: 5.0572099613322674
+        max_mps2: 5.0572099613322674
         failed_runs: 0
-        a_max_per_road_mps2: [5.4347481070618864]
+        a_max_per_road_mps2: [5.0572099613322674]
       - speed_mps: 3
-        mean_mps2: 9.0141573859962723
+        mean_mps2: 8.9853541979378111
         stddev_mps2: 0
-        p90_mps2: 9.0141573859962723
-        max_mps2: 9.0141573859962723
+        p90_mps2: 8.9853541979378111
+        max_mps2: 8.9853541979378111
         failed_runs: 0
-        a_max_per_road_mps2: [9.0141573859962723]
+        a_max_per_road_mps2: [8.9853541979378111]
       - speed_mps: 5
-        mean_mps2: 9.5828788663458493
+        mean_mps2: 10.714756000303149
         stddev_mps2: 0
-        p90_mps2: 9.5828788663458493
-        max_mps2: 9.5828788663458493
+        p90_mps2: 10.714756000303149
+        max_mps2: 10.714756000303149
         failed_runs: 0
-        a_max_per_road_mps2: [9.5828788663458493]
+        a_max_per_road_mps2: [10.714756000303149]
       - speed_mps: 7
-        mean_mps2: 10.806838130251604
+        mean_mps2: 10.577947924900606
         stddev_mps2: 0
-        p90_mps2: 10.806838130251604
-        max_mps2: 10.806838130251604
+        p90_mps2: 10.577947924900606
+        max_mps2: 10.577947924900606
         failed_runs: 0
-        a_max_per_road_mps2: [10.806838130251604]
+        a_max_per_road_mps2: [10.577947924900606]
       - speed_mps: 9
-        mean_mps2: 12.321102781146076
+        mean_mps2: 10.645271275900821
         stddev_mps2: 0
-        p90_mps2: 12.321102781146076
-        max_mps2: 12.321102781146076
+        p90_mps2: 10.645271275900821
+        max_mps2: 10.645271275900821
         failed_runs: 0
-        a_max_per_road_mps2: [12.321102781146076]
+        a_max_per_road_mps2: [10.645271275900821]
   - s0: 1448.1546878700494
-    fit: {intercept_mps2: 5.3367878326410576, slope_mps2_per_mps: 0.98978531534371694, max_abs_residual_mps2: 1.3019146979967271}
+    fit: {intercept_mps2: 5.38224678013116, slope_mps2_per_mps: 1.0044896751064878, max_abs_residual_mps2: 0.6634799022064517}
     cells:
       - speed_mps: 1
-        mean_mps2: 5.0246584499880482
+        mean_mps2: 5.7232565530311961
         stddev_mps2: 0
-        p90_mps2: 5.0246584499880482
-        max_mps2: 5.0246584499880482
+        p90_mps2: 5.7232565530311961
+        max_mps2: 5.7232565530311961
         failed_runs: 0
-        a_max_per_road_mps2: [5.0246584499880482]
+        a_max_per_road_mps2: [5.7232565530311961]
       - speed_mps: 3
-        mean_mps2: 9.6080584766689334
+        mean_mps2: 9.059195707657075
         stddev_mps2: 0
-        p90_mps2: 9.6080584766689334
-        max_mps2: 9.6080584766689334
+        p90_mps2: 9.059195707657075
+        max_mps2: 9.059195707657075
         failed_runs: 0
-        a_max_per_road_mps2: [9.6080584766689334]
+        a_max_per_road_mps2: [9.059195707657075]
       - speed_mps: 5
-        mean_mps2: 9.5368433629078204
+        mean_mps2: 9.7412152534571472
         stddev_mps2: 0
-        p90_mps2: 9.5368433629078204
-        max_mps2: 9.5368433629078204
+        p90_mps2: 9.7412152534571472
+        max_mps2: 9.7412152534571472
         failed_runs: 0
-        a_max_per_road_mps2: [9.5368433629078204]
+        a_max_per_road_mps2: [9.7412152534571472]
       - speed_mps: 7
-        mean_mps2: 12.818956040007892
+        mean_mps2: 11.956274101118259
         stddev_mps2: 0
-        p90_mps2: 12.818956040007892
-        max_mps2: 12.818956040007892
+        p90_mps2: 11.956274101118259
+        max_mps2: 11.956274101118259
         failed_runs: 0
-        a_max_per_road_mps2: [12.818956040007892]
+        a_max_per_road_mps2: [11.956274101118259]
       - speed_mps: 9
-        mean_mps2: 12.942940972737784
+        mean_mps2: 14.357813994645394
         stddev_mps2: 0
-        p90_mps2: 12.942940972737784
-        max_mps2: 12.942940972737784
+        p90_mps2: 14.357813994645394
+        max_mps2: 14.357813994645394
         failed_runs: 0
-        a_max_per_road_mps2: [12.942940972737784]
+        a_max_per_road_mps2: [14.357813994645394]
   - s0: 1824.5605747514148
-    fit: {intercept_mps2: 6.6817735141337442, slope_mps2_per_mps: 0.77416121854319286, max_abs_residual_mps2: 2.413631086034687}
+    fit: {intercept_mps2: 6.8334721325345571, slope_mps2_per_mps: 0.72023821757228168, max_abs_residual_mps2: 1.5359174884923958}
     cells:
       - speed_mps: 1
-        mean_mps2: 5.0423036466422504
+        mean_mps2: 6.0177928616144438
         stddev_mps2: 0
-        p90_mps2: 5.0423036466422504
-        max_mps2: 5.0423036466422504
+        p90_mps2: 6.0177928616144438
+        max_mps2: 6.0177928616144438
         failed_runs: 0
-        a_max_per_road_mps2: [5.0423036466422504]
+        a_max_per_road_mps2: [6.0177928616144438]
       - speed_mps: 3
-        mean_mps2: 10.4551971115615
+        mean_mps2: 9.8727764698100113
         stddev_mps2: 0
-        p90_mps2: 10.4551971115615
-        max_mps2: 10.4551971115615
+        p90_mps2: 9.8727764698100113
+        max_mps2: 9.8727764698100113
         failed_runs: 0
-        a_max_per_road_mps2: [10.4551971115615]
+        a_max_per_road_mps2: [9.8727764698100113]
       - speed_mps: 5
-        mean_mps2: 12.966210692884395
+        mean_mps2: 11.970580708888361
         stddev_mps2: 0
-        p90_mps2: 12.966210692884395
-        max_mps2: 12.966210692884395
+        p90_mps2: 11.970580708888361
+        max_mps2: 11.970580708888361
         failed_runs: 0
-        a_max_per_road_mps2: [12.966210692884395]
+        a_max_per_road_mps2: [11.970580708888361]
       - speed_mps: 7
-        mean_mps2: 12.420788292783467
+        mean_mps2: 11.721619883888582
         stddev_mps2: 0
-        p90_mps2: 12.420788292783467
-        max_mps2: 12.420788292783467
+        p90_mps2: 11.721619883888582
+        max_mps2: 11.721619883888582
         failed_runs: 0
-        a_max_per_road_mps2: [12.420788292783467]
+        a_max_per_road_mps2: [11.721619883888582]
       - speed_mps: 9
-        mean_mps2: 11.235593394987793
+        mean_mps2: 11.779698602192697
         stddev_mps2: 0
-        p90_mps2: 11.235593394987793
-        max_mps2: 11.235593394987793
+        p90_mps2: 11.779698602192697
+        max_mps2: 11.779698602192697
         failed_runs: 0
-        a_max_per_road_mps2: [11.235593394987793]
+        a_max_per_road_mps2: [11.779698602192697]
   - s0: 2298.8022749375959
-    fit: {intercept_mps2: 7.0863950361277883, slope_mps2_per_mps: 1.062615733921191, max_abs_residual_mps2: 1.4348458292870578}
+    fit: {intercept_mps2: 6.1046169090504279, slope_mps2_per_mps: 1.3224328679167761, max_abs_residual_mps2: 1.5494439979990711}
     cells:
       - speed_mps: 1
-        mean_mps2: 6.7141649407619219
+        mean_mps2: 5.8776057789681335
         stddev_mps2: 0
-        p90_mps2: 6.7141649407619219
-        max_mps2: 6.7141649407619219
+        p90_mps2: 5.8776057789681335
+        max_mps2: 5.8776057789681335
         failed_runs: 0
-        a_max_per_road_mps2: [6.7141649407619219]
+        a_max_per_road_mps2: [5.8776057789681335]
       - speed_mps: 3
-        mean_mps2: 11.353127786062606
+        mean_mps2: 11.621359510799827
         stddev_mps2: 0
-        p90_mps2: 11.353127786062606
-        max_mps2: 11.353127786062606
+        p90_mps2: 11.621359510799827
+        max_mps2: 11.621359510799827
         failed_runs: 0
-        a_max_per_road_mps2: [11.353127786062606]
+        a_max_per_road_mps2: [11.621359510799827]
       - speed_mps: 5
-        mean_mps2: 12.610728607897947
+        mean_mps2: 13.146699634451874
         stddev_mps2: 0
-        p90_mps2: 12.610728607897947
-        max_mps2: 12.610728607897947
+        p90_mps2: 13.146699634451874
+        max_mps2: 13.146699634451874
         failed_runs: 0
-        a_max_per_road_mps2: [12.610728607897947]
+        a_max_per_road_mps2: [13.146699634451874]
       - speed_mps: 7
-        mean_mps2: 15.959551002863183
+        mean_mps2: 15.429414598305623
         stddev_mps2: 0
-        p90_mps2: 15.959551002863183
-        max_mps2: 15.959551002863183
+        p90_mps2: 15.429414598305623
+        max_mps2: 15.429414598305623
         failed_runs: 0
-        a_max_per_road_mps2: [15.959551002863183]
+        a_max_per_road_mps2: [15.429414598305623]
       - speed_mps: 9
-        mean_mps2: 15.21509081213145
+        mean_mps2: 16.457068722302342
         stddev_mps2: 0
-        p90_mps2: 15.21509081213145
-        max_mps2: 15.21509081213145
+        p90_mps2: 16.457068722302342
+        max_mps2: 16.457068722302342
         failed_runs: 0
-        a_max_per_road_mps2: [15.21509081213145]
+        a_max_per_road_mps2: [16.457068722302342]
   - s0: 2896.3093757400989
-    fit: {intercept_mps2: 9.764200705912188, slope_mps2_per_mps: 0.74879870774884216, max_abs_residual_mps2: 1.9567216233775016}
+    fit: {intercept_mps2: 7.3554432900757094, slope_mps2_per_mps: 1.2641559506367459, max_abs_residual_mps2: 2.0814753025264734}
     cells:
       - speed_mps: 1
-        mean_mps2: 8.556277790283529
+        mean_mps2: 6.5381239381859819
         stddev_mps2: 0
-        p90_mps2: 8.556277790283529
-        max_mps2: 8.556277790283529
+        p90_mps2: 6.5381239381859819
+        max_mps2: 6.5381239381859819
         failed_runs: 0
-        a_max_per_road_mps2: [8.556277790283529]
+        a_max_per_road_mps2: [6.5381239381859819]
       - speed_mps: 3
-        mean_mps2: 12.588169020242384
+        mean_mps2: 13.22938644451242
         stddev_mps2: 0
-        p90_mps2: 12.588169020242384
-        max_mps2: 12.588169020242384
+        p90_mps2: 13.22938644451242
+        max_mps2: 13.22938644451242
         failed_runs: 0
-        a_max_per_road_mps2: [12.588169020242384]
+        a_max_per_road_mps2: [13.22938644451242]
       - speed_mps: 5
-        mean_mps2: 15.4649158680339
+        mean_mps2: 14.972066696042074
         stddev_mps2: 0
-        p90_mps2: 15.4649158680339
-        max_mps2: 15.4649158680339
+        p90_mps2: 14.972066696042074
+        max_mps2: 14.972066696042074
         failed_runs: 0
-        a_max_per_road_mps2: [15.4649158680339]
+        a_max_per_road_mps2: [14.972066696042074]
       - speed_mps: 7
-        mean_mps2: 13.049070036776582
+        mean_mps2: 17.410630044614379
         stddev_mps2: 0
-        p90_mps2: 13.049070036776582
-        max_mps2: 13.049070036776582
+        p90_mps2: 17.410630044614379
+        max_mps2: 17.410630044614379
         failed_runs: 0
-        a_max_per_road_mps2: [13.049070036776582]
+        a_max_per_road_mps2: [17.410630044614379]
       - speed_mps: 9
-        mean_mps2: 14.656584902934886
+        mean_mps2: 16.65137154327995
         stddev_mps2: 0
-        p90_mps2: 14.656584902934886
-        max_mps2: 14.656584902934886
+        p90_mps2: 16.65137154327995
+        max_mps2: 16.65137154327995
         failed_runs: 0
-        a_max_per_road_mps2: [14.656584902934886]
+        a_max_per_road_mps2: [16.65137154327995]
   - s0: 3649.1211495028297
-    fit: {intercept_mps2: 7.5446897915703985, slope_mps2_per_mps: 1.7551664103560463, max_abs_residual_mps2: 0.88857635485094733}
+    fit: {intercept_mps2: 8.4375924955118116, slope_mps2_per_mps: 1.3284880159276282, max_abs_residual_mps2: 1.4318329594572532}
     cells:
       - speed_mps: 1
-        mean_mps2: 8.4112798470754981
+        mean_mps2: 8.3342475519821875
         stddev_mps2: 0
-        p90_mps2: 8.4112798470754981
-        max_mps2: 8.4112798470754981
+        p90_mps2: 8.3342475519821875
+        max_mps2: 8.3342475519821875
         failed_runs: 0
-        a_max_per_road_mps2: [8.4112798470754981]
+        a_max_per_road_mps2: [8.3342475519821875]
       - speed_mps: 3
-        mean_mps2: 13.698765377489485
+        mean_mps2: 12.528138013850091
         stddev_mps2: 0
-        p90_mps2: 13.698765377489485
-        max_mps2: 13.698765377489485
+        p90_mps2: 12.528138013850091
+        max_mps2: 12.528138013850091
         failed_runs: 0
-        a_max_per_road_mps2: [13.698765377489485]
+        a_max_per_road_mps2: [12.528138013850091]
       - speed_mps: 5
-        mean_mps2: 16.158227077395907
+        mean_mps2: 15.099298844621103
         stddev_mps2: 0
-        p90_mps2: 16.158227077395907
-        max_mps2: 16.158227077395907
+        p90_mps2: 15.099298844621103
+        max_mps2: 15.099298844621103
         failed_runs: 0
-        a_max_per_road_mps2: [16.158227077395907]
+        a_max_per_road_mps2: [15.099298844621103]
       - speed_mps: 7
-        mean_mps2: 18.942278309211776
+        mean_mps2: 19.168841566462461
         stddev_mps2: 0
-        p90_mps2: 18.942278309211776
-        max_mps2: 18.942278309211776
+        p90_mps2: 19.168841566462461
+        max_mps2: 19.168841566462461
         failed_runs: 0
-        a_max_per_road_mps2: [18.942278309211776]
+        a_max_per_road_mps2: [19.168841566462461]
       - speed_mps: 9
-        mean_mps2: 22.808268445662421
+        mean_mps2: 18.962151679403213
         stddev_mps2: 0
-        p90_mps2: 22.808268445662421
-        max_mps2: 22.808268445662421
+        p90_mps2: 18.962151679403213
+        max_mps2: 18.962151679403213
         failed_runs: 0
-        a_max_per_road_mps2: [22.808268445662421]
+        a_max_per_road_mps2: [18.962151679403213]
   - s0: 4597.6045498751919
-    fit: {intercept_mps2: 9.9575527854446033, slope_mps2_per_mps: 0.95945773599014628, max_abs_residual_mps2: 2.1127809519283849}
+    fit: {intercept_mps2: 8.7452885044015396, slope_mps2_per_mps: 1.0871493445515223, max_abs_residual_mps2: 2.4729874378673404}
     cells:
       - speed_mps: 1
-        mean_mps2: 8.804229569506365
+        mean_mps2: 7.3594504110857226
         stddev_mps2: 0
-        p90_mps2: 8.804229569506365
-        max_mps2: 8.804229569506365
+        p90_mps2: 7.3594504110857226
+        max_mps2: 7.3594504110857226
         failed_runs: 0
-        a_max_per_road_mps2: [8.804229569506365]
+        a_max_per_road_mps2: [7.3594504110857226]
       - speed_mps: 3
-        mean_mps2: 14.219840080340303
+        mean_mps2: 12.862373569747215
         stddev_mps2: 0
-        p90_mps2: 14.219840080340303
-        max_mps2: 14.219840080340303
+        p90_mps2: 12.862373569747215
+        max_mps2: 12.862373569747215
         failed_runs: 0
-        a_max_per_road_mps2: [14.219840080340303]
+        a_max_per_road_mps2: [12.862373569747215]
       - speed_mps: 5
-        mean_mps2: 16.867622417323719
+        mean_mps2: 16.654022665026492
         stddev_mps2: 0
-        p90_mps2: 16.867622417323719
-        max_mps2: 16.867622417323719
+        p90_mps2: 16.654022665026492
+        max_mps2: 16.654022665026492
         failed_runs: 0
-        a_max_per_road_mps2: [16.867622417323719]
+        a_max_per_road_mps2: [16.654022665026492]
       - speed_mps: 7
-        mean_mps2: 14.560975985447243
+        mean_mps2: 14.34494460604148
         stddev_mps2: 0
-        p90_mps2: 14.560975985447243
-        max_mps2: 14.560975985447243
+        p90_mps2: 14.34494460604148
+        max_mps2: 14.34494460604148
         failed_runs: 0
-        a_max_per_road_mps2: [14.560975985447243]
+        a_max_per_road_mps2: [14.34494460604148]
       - speed_mps: 9
-        mean_mps2: 17.897929240139728
+        mean_mps2: 16.056645167497901
         stddev_mps2: 0
-        p90_mps2: 17.897929240139728
-        max_mps2: 17.897929240139728
+        p90_mps2: 16.056645167497901
+        max_mps2: 16.056645167497901
         failed_runs: 0
-        a_max_per_road_mps2: [17.897929240139728]
+        a_max_per_road_mps2: [16.056645167497901]
   - s0: 5792.6187514801977
-    fit: {intercept_mps2: 12.028391058959595, slope_mps2_per_mps: 1.3802717040608061, max_abs_residual_mps2: 3.2601994180634311}
+    fit: {intercept_mps2: 9.1583206038613785, slope_mps2_per_mps: 1.4259571744740089, max_abs_residual_mps2: 3.1655409164207917}
     cells:
       - speed_mps: 1
-        mean_mps2: 10.148463344956973
+        mean_mps2: 7.4187368619145957
         stddev_mps2: 0
-        p90_mps2: 10.148463344956973
-        max_mps2: 10.148463344956973
+        p90_mps2: 7.4187368619145957
+        max_mps2: 7.4187368619145957
         failed_runs: 0
-        a_max_per_road_mps2: [10.148463344956973]
+        a_max_per_road_mps2: [7.4187368619145957]
       - speed_mps: 3
-        mean_mps2: 19.429405589205444
+        mean_mps2: 16.601733043704197
         stddev_mps2: 0
-        p90_mps2: 19.429405589205444
-        max_mps2: 19.429405589205444
+        p90_mps2: 16.601733043704197
+        max_mps2: 16.601733043704197
         failed_runs: 0
-        a_max_per_road_mps2: [19.429405589205444]
+        a_max_per_road_mps2: [16.601733043704197]
       - speed_mps: 5
-        mean_mps2: 17.080980482082875
+        mean_mps2: 18.515948818773296
         stddev_mps2: 0
-        p90_mps2: 17.080980482082875
-        max_mps2: 17.080980482082875
+        p90_mps2: 18.515948818773296
+        max_mps2: 18.515948818773296
         failed_runs: 0
-        a_max_per_road_mps2: [17.080980482082875]
+        a_max_per_road_mps2: [18.515948818773296]
       - speed_mps: 7
-        mean_mps2: 21.917597612556332
+        mean_mps2: 15.974479908758649
         stddev_mps2: 0
-        p90_mps2: 21.917597612556332
-        max_mps2: 21.917597612556332
+        p90_mps2: 15.974479908758649
+        max_mps2: 15.974479908758649
         failed_runs: 0
-        a_max_per_road_mps2: [21.917597612556332]
+        a_max_per_road_mps2: [15.974479908758649]
       - speed_mps: 9
-        mean_mps2: 21.190636977443422
+        mean_mps2: 18.991495938623377
         stddev_mps2: 0
-        p90_mps2: 21.190636977443422
-        max_mps2: 21.190636977443422
+        p90_mps2: 18.991495938623377
+        max_mps2: 18.991495938623377
         failed_runs: 0
-        a_max_per_road_mps2: [21.190636977443422]
+        a_max_per_road_mps2: [18.991495938623377]
   - s0: 7298.2422990056593
-    fit: {intercept_mps2: 9.3611149416511239, slope_mps2_per_mps: 1.8972400262577671, max_abs_residual_mps2: 2.5661953660495853}
+    fit: {intercept_mps2: 9.0820250400563083, slope_mps2_per_mps: 1.6318678413842926, max_abs_residual_mps2: 2.8234541901829964}
     cells:
       - speed_mps: 1
-        mean_mps2: 8.6921596018593057
+        mean_mps2: 7.8904386912576063
         stddev_mps2: 0
-        p90_mps2: 8.6921596018593057
-        max_mps2: 8.6921596018593057
+        p90_mps2: 7.8904386912576063
+        max_mps2: 7.8904386912576063
         failed_runs: 0
-        a_max_per_road_mps2: [8.6921596018593057]
+        a_max_per_road_mps2: [7.8904386912576063]
       - speed_mps: 3
-        mean_mps2: 17.619030386474009
+        mean_mps2: 16.688687883589562
         stddev_mps2: 0
-        p90_mps2: 17.619030386474009
-        max_mps2: 17.619030386474009
+        p90_mps2: 16.688687883589562
+        max_mps2: 16.688687883589562
         failed_runs: 0
-        a_max_per_road_mps2: [17.619030386474009]
+        a_max_per_road_mps2: [16.688687883589562]
       - speed_mps: 5
-        mean_mps2: 19.627033292009127
+        mean_mps2: 20.064818437160767
         stddev_mps2: 0
-        p90_mps2: 19.627033292009127
-        max_mps2: 19.627033292009127
+        p90_mps2: 20.064818437160767
+        max_mps2: 20.064818437160767
         failed_runs: 0
-        a_max_per_road_mps2: [19.627033292009127]
+        a_max_per_road_mps2: [20.064818437160767]
       - speed_mps: 7
-        mean_mps2: 24.669224127916795
+        mean_mps2: 22.870025529273345
         stddev_mps2: 0
-        p90_mps2: 24.669224127916795
-        max_mps2: 24.669224127916795
+        p90_mps2: 22.870025529273345
+        max_mps2: 22.870025529273345
         failed_runs: 0
-        a_max_per_road_mps2: [24.669224127916795]
+        a_max_per_road_mps2: [22.870025529273345]
       - speed_mps: 9
-        mean_mps2: 23.870079811921443
+        mean_mps2: 20.945381422331948
         stddev_mps2: 0
-        p90_mps2: 23.870079811921443
-        max_mps2: 23.870079811921443
+        p90_mps2: 20.945381422331948
+        max_mps2: 20.945381422331948
         failed_runs: 0
-        a_max_per_road_mps2: [23.870079811921443]
+        a_max_per_road_mps2: [20.945381422331948]
   - s0: 9195.2090997503838
-    fit: {intercept_mps2: 10.839031197929206, slope_mps2_per_mps: 1.8380213137739394, max_abs_residual_mps2: 2.8296059464302044}
+    fit: {intercept_mps2: 10.510630741506962, slope_mps2_per_mps: 1.5805867502732971, max_abs_residual_mps2: 2.3741994859991324}
     cells:
       - speed_mps: 1
-        mean_mps2: 9.847446565272941
+        mean_mps2: 9.7170180057811262
         stddev_mps2: 0
-        p90_mps2: 9.847446565272941
-        max_mps2: 9.847446565272941
+        p90_mps2: 9.7170180057811262
+        max_mps2: 9.7170180057811262
         failed_runs: 0
-        a_max_per_road_mps2: [9.847446565272941]
+        a_max_per_road_mps2: [9.7170180057811262]
       - speed_mps: 3
-        mean_mps2: 19.182701085681227
+        mean_mps2: 17.626590478325983
         stddev_mps2: 0
-        p90_mps2: 19.182701085681227
-        max_mps2: 19.182701085681227
+        p90_mps2: 17.626590478325983
+        max_mps2: 17.626590478325983
         failed_runs: 0
-        a_max_per_road_mps2: [19.182701085681227]
+        a_max_per_road_mps2: [17.626590478325983]
       - speed_mps: 5
-        mean_mps2: 19.221863280835578
+        mean_mps2: 19.631731196555183
         stddev_mps2: 0
-        p90_mps2: 19.221863280835578
-        max_mps2: 19.221863280835578
+        p90_mps2: 19.631731196555183
+        max_mps2: 19.631731196555183
         failed_runs: 0
-        a_max_per_road_mps2: [19.221863280835578]
+        a_max_per_road_mps2: [19.631731196555183]
       - speed_mps: 7
-        mean_mps2: 20.875574447916577
+        mean_mps2: 19.200538507420909
         stddev_mps2: 0
-        p90_mps2: 20.875574447916577
-        max_mps2: 20.875574447916577
+        p90_mps2: 19.200538507420909
+        max_mps2: 19.200538507420909
         failed_runs: 0
-        a_max_per_road_mps2: [20.875574447916577]
+        a_max_per_road_mps2: [19.200538507420909]
       - speed_mps: 9
-        mean_mps2: 25.540707707072173
+        mean_mps2: 24.088923543270099
         stddev_mps2: 0
-        p90_mps2: 25.540707707072173
-        max_mps2: 25.540707707072173
+        p90_mps2: 24.088923543270099
+        max_mps2: 24.088923543270099
         failed_runs: 0
-        a_max_per_road_mps2: [25.540707707072173]
+        a_max_per_road_mps2: [24.088923543270099]
   - s0: 11585.237502960395
-    fit: {intercept_mps2: 12.079748623393989, slope_mps2_per_mps: 2.4797690665352037, max_abs_residual_mps2: 2.5646289288963153}
+    fit: {intercept_mps2: 14.210684754607598, slope_mps2_per_mps: 1.8036996433386427, max_abs_residual_mps2: 3.3402299001818569}
     cells:
       - speed_mps: 1
-        mean_mps2: 11.994888761032879
+        mean_mps2: 12.674154497764384
         stddev_mps2: 0
-        p90_mps2: 11.994888761032879
-        max_mps2: 11.994888761032879
+        p90_mps2: 12.674154497764384
+        max_mps2: 12.674154497764384
         failed_runs: 0
-        a_max_per_road_mps2: [11.994888761032879]
+        a_max_per_road_mps2: [12.674154497764384]
       - speed_mps: 3
-        mean_mps2: 20.871731924781923
+        mean_mps2: 18.503528882190867
         stddev_mps2: 0
-        p90_mps2: 20.871731924781923
-        max_mps2: 20.871731924781923
+        p90_mps2: 18.503528882190867
+        max_mps2: 18.503528882190867
         failed_runs: 0
-        a_max_per_road_mps2: [20.871731924781923]
+        a_max_per_road_mps2: [18.503528882190867]
       - speed_mps: 5
-        mean_mps2: 27.043222884966323
+        mean_mps2: 26.569412871482669
         stddev_mps2: 0
-        p90_mps2: 27.043222884966323
-        max_mps2: 27.043222884966323
+        p90_mps2: 26.569412871482669
+        max_mps2: 26.569412871482669
         failed_runs: 0
-        a_max_per_road_mps2: [27.043222884966323]
+        a_max_per_road_mps2: [26.569412871482669]
       - speed_mps: 7
-        mean_mps2: 27.028857179031142
+        mean_mps2: 25.514457270843454
         stddev_mps2: 0
-        p90_mps2: 27.028857179031142
-        max_mps2: 27.028857179031142
+        p90_mps2: 25.514457270843454
+        max_mps2: 25.514457270843454
         failed_runs: 0
-        a_max_per_road_mps2: [27.028857179031142]
+        a_max_per_road_mps2: [25.514457270843454]
       - speed_mps: 9
-        mean_mps2: 31.833041293314508
+        mean_mps2: 27.103751644473526
         stddev_mps2: 0
-        p90_mps2: 31.833041293314508
-        max_mps2: 31.833041293314508
+        p90_mps2: 27.103751644473526
+        max_mps2: 27.103751644473526
         failed_runs: 0
-        a_max_per_road_mps2: [31.833041293314508]
+        a_max_per_road_mps2: [27.103751644473526]
   - s0: 14596.484598011319
-    fit: {intercept_mps2: 10.519730610729406, slope_mps2_per_mps: 2.6560441178287837, max_abs_residual_mps2: 3.7005057624281861}
+    fit: {intercept_mps2: 10.432287038731202, slope_mps2_per_mps: 2.4123414348527072, max_abs_residual_mps2: 2.4359510054213089}
     cells:
       - speed_mps: 1
-        mean_mps2: 9.4752689661300042
+        mean_mps2: 10.408677468162603
         stddev_mps2: 0
-        p90_mps2: 9.4752689661300042
-        max_mps2: 9.4752689661300042
+        p90_mps2: 10.408677468162603
+        max_mps2: 10.408677468162603
         failed_runs: 0
-        a_max_per_road_mps2: [9.4752689661300042]
+        a_max_per_road_mps2: [10.408677468162603]
       - speed_mps: 3
-        mean_mps2: 18.922323051011837
+        mean_mps2: 19.457824457740671
         stddev_mps2: 0
-        p90_mps2: 18.922323051011837
-        max_mps2: 18.922323051011837
+        p90_mps2: 19.457824457740671
+        max_mps2: 19.457824457740671
         failed_runs: 0
-        a_max_per_road_mps2: [18.922323051011837]
+        a_max_per_road_mps2: [19.457824457740671]
       - speed_mps: 5
-        mean_mps2: 27.500456962301509
+        mean_mps2: 24.929945218416044
         stddev_mps2: 0
-        p90_mps2: 27.500456962301509
-        max_mps2: 27.500456962301509
+        p90_mps2: 24.929945218416044
+        max_mps2: 24.929945218416044
         failed_runs: 0
-        a_max_per_road_mps2: [27.500456962301509]
+        a_max_per_road_mps2: [24.929945218416044]
       - speed_mps: 7
-        mean_mps2: 27.047834232598113
+        mean_mps2: 27.054239310421945
         stddev_mps2: 0
-        p90_mps2: 27.047834232598113
-        max_mps2: 27.047834232598113
+        p90_mps2: 27.054239310421945
+        max_mps2: 27.054239310421945
         failed_runs: 0
-        a_max_per_road_mps2: [27.047834232598113]
+        a_max_per_road_mps2: [27.054239310421945]
       - speed_mps: 9
-        mean_mps2: 30.723621908760276
+        mean_mps2: 29.707408946984259
         stddev_mps2: 0
-        p90_mps2: 30.723621908760276
-        max_mps2: 30.723621908760276
+        p90_mps2: 29.707408946984259
+        max_mps2: 29.707408946984259
         failed_runs: 0
-        a_max_per_road_mps2: [30.723621908760276]
+        a_max_per_road_mps2: [29.707408946984259]
   - s0: 18390.418199500768
-    fit: {intercept_mps2: 8.455831891797704, slope_mps2_per_mps: 3.3105653491432974, max_abs_residual_mps2: 2.3386857933326262}
+    fit: {intercept_mps2: 5.8634057954626915, slope_mps2_per_mps: 3.5419704030926806, max_abs_residual_mps2: 3.4262332179043753}
     cells:
       - speed_mps: 1
-        mean_mps2: 13.418329792893735
+        mean_mps2: 12.831609416459745
         stddev_mps2: 0
-        p90_mps2: 13.418329792893735
-        max_mps2: 13.418329792893735
+        p90_mps2: 12.831609416459745
+        max_mps2: 12.831609416459745
         failed_runs: 0
-        a_max_per_road_mps2: [13.418329792893735]
+        a_max_per_road_mps2: [12.831609416459745]
       - speed_mps: 3
-        mean_mps2: 20.726213732560218
+        mean_mps2: 18.798439388033401
         stddev_mps2: 0
-        p90_mps2: 20.726213732560218
-        max_mps2: 20.726213732560218
+        p90_mps2: 18.798439388033401
+        max_mps2: 18.798439388033401
         failed_runs: 0
-        a_max_per_road_mps2: [20.726213732560218]
+        a_max_per_road_mps2: [18.798439388033401]
       - speed_mps: 5
-        mean_mps2: 22.669972844181569
+        mean_mps2: 20.147024593021722
         stddev_mps2: 0
-        p90_mps2: 22.669972844181569
-        max_mps2: 22.669972844181569
+        p90_mps2: 20.147024593021722
+        max_mps2: 20.147024593021722
         failed_runs: 0
-        a_max_per_road_mps2: [22.669972844181569]
+        a_max_per_road_mps2: [20.147024593021722]
       - speed_mps: 7
-        mean_mps2: 33.452842832140789
+        mean_mps2: 28.995656638735433
         stddev_mps2: 0
-        p90_mps2: 33.452842832140789
-        max_mps2: 33.452842832140789
+        p90_mps2: 28.995656638735433
+        max_mps2: 28.995656638735433
         failed_runs: 0
-        a_max_per_road_mps2: [33.452842832140789]
+        a_max_per_road_mps2: [28.995656638735433]
       - speed_mps: 9
-        mean_mps2: 40.589605827420002
+        mean_mps2: 41.16737264120119
         stddev_mps2: 0
-        p90_mps2: 40.589605827420002
-        max_mps2: 40.589605827420002
+        p90_mps2: 41.16737264120119
+        max_mps2: 41.16737264120119
         failed_runs: 0
-        a_max_per_road_mps2: [40.589605827420002]
+        a_max_per_road_mps2: [41.16737264120119]
   - s0: 23170.475005920791
-    fit: {intercept_mps2: 9.5223390718544376, slope_mps2_per_mps: 2.6200434243270312, max_abs_residual_mps2: 1.8804986399254915}
+    fit: {intercept_mps2: 14.923600368095126, slope_mps2_per_mps: 1.6272405477085774, max_abs_residual_mps2: 3.4640966927177548}
     cells:
       - speed_mps: 1
-        mean_mps2: 13.66280426715802
+        mean_mps2: 13.086744223085949
         stddev_mps2: 0
-        p90_mps2: 13.66280426715802
-        max_mps2: 13.66280426715802
+        p90_mps2: 13.086744223085949
+        max_mps2: 13.086744223085949
         failed_runs: 0
-        a_max_per_road_mps2: [13.66280426715802]
+        a_max_per_road_mps2: [13.086744223085949]
       - speed_mps: 3
-        mean_mps2: 19.262967984761023
+        mean_mps2: 23.269418703938612
         stddev_mps2: 0
-        p90_mps2: 19.262967984761023
-        max_mps2: 19.262967984761023
+        p90_mps2: 23.269418703938612
+        max_mps2: 23.269418703938612
         failed_runs: 0
-        a_max_per_road_mps2: [19.262967984761023]
+        a_max_per_road_mps2: [23.269418703938612]
       - speed_mps: 5
-        mean_mps2: 20.742057553564102
+        mean_mps2: 20.241347787368547
         stddev_mps2: 0
-        p90_mps2: 20.742057553564102
-        max_mps2: 20.742057553564102
+        p90_mps2: 20.241347787368547
+        max_mps2: 20.241347787368547
         failed_runs: 0
-        a_max_per_road_mps2: [20.742057553564102]
+        a_max_per_road_mps2: [20.241347787368547]
       - speed_mps: 7
-        mean_mps2: 29.743141682069147
+        mean_mps2: 22.850187509337413
         stddev_mps2: 0
-        p90_mps2: 29.743141682069147
-        max_mps2: 29.743141682069147
+        p90_mps2: 22.850187509337413
+        max_mps2: 22.850187509337413
         failed_runs: 0
-        a_max_per_road_mps2: [29.743141682069147]
+        a_max_per_road_mps2: [22.850187509337413]
       - speed_mps: 9
-        mean_mps2: 31.496626980708015
+        mean_mps2: 29.694051489234408
         stddev_mps2: 0
-        p90_mps2: 31.496626980708015
-        max_mps2: 31.496626980708015
+        p90_mps2: 29.694051489234408
+        max_mps2: 29.694051489234408
         failed_runs: 0
-        a_max_per_road_mps2: [31.496626980708015]
+        a_max_per_road_mps2: [29.694051489234408]
   - s0: 29192.969196022637
-    fit: {intercept_mps2: 13.194581353741359, slope_mps2_per_mps: 2.9090701057216837, max_abs_residual_mps2: 2.7678337691526202}
+    fit: {intercept_mps2: 12.247312505465114, slope_mps2_per_mps: 2.9662193438232887, max_abs_residual_mps2: 2.5434505351195504}
     cells:
       - speed_mps: 1
-        mean_mps2: 13.335817690310423
+        mean_mps2: 12.670081314168854
         stddev_mps2: 0
-        p90_mps2: 13.335817690310423
-        max_mps2: 13.335817690310423
+        p90_mps2: 12.670081314168854
+        max_mps2: 12.670081314168854
         failed_runs: 0
-        a_max_per_road_mps2: [13.335817690310423]
+        a_max_per_road_mps2: [12.670081314168854]
       - speed_mps: 3
-        mean_mps2: 24.689625440059029
+        mean_mps2: 22.036941552869184
         stddev_mps2: 0
-        p90_mps2: 24.689625440059029
-        max_mps2: 24.689625440059029
+        p90_mps2: 22.036941552869184
+        max_mps2: 22.036941552869184
         failed_runs: 0
-        a_max_per_road_mps2: [24.689625440059029]
+        a_max_per_road_mps2: [22.036941552869184]
       - speed_mps: 5
-        mean_mps2: 25.931140101500144
+        mean_mps2: 26.153689767950532
         stddev_mps2: 0
-        p90_mps2: 25.931140101500144
-        max_mps2: 25.931140101500144
+        p90_mps2: 26.153689767950532
+        max_mps2: 26.153689767950532
         failed_runs: 0
-        a_max_per_road_mps2: [25.931140101500144]
+        a_max_per_road_mps2: [26.153689767950532]
       - speed_mps: 7
-        mean_mps2: 33.272569614205899
+        mean_mps2: 35.554298447347684
         stddev_mps2: 0
-        p90_mps2: 33.272569614205899
-        max_mps2: 33.272569614205899
+        p90_mps2: 35.554298447347684
+        max_mps2: 35.554298447347684
         failed_runs: 0
-        a_max_per_road_mps2: [33.272569614205899]
+        a_max_per_road_mps2: [35.554298447347684]
       - speed_mps: 9
-        mean_mps2: 36.60837853608389
+        mean_mps2: 36.399836064755164
         stddev_mps2: 0
-        p90_mps2: 36.60837853608389
-        max_mps2: 36.60837853608389
+        p90_mps2: 36.399836064755164
+        max_mps2: 36.399836064755164
         failed_runs: 0
-        a_max_per_road_mps2: [36.60837853608389]
+        a_max_per_road_mps2: [36.399836064755164]

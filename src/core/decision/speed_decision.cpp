@@ -281,6 +281,12 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       preview_source = LimitSource::kSimulation;
       decision.verified = true;
       if (decision.search.deadline_hit) decision.reason = "simulation search stopped at the time budget";
+      if (!decision.search.checked_below) {
+        // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
+        decision.degraded = true;
+        decision.reason = "simulation search stopped at the time budget before every speed below " +
+                          DescribeValue(decision.search.v_det_mps) + " m/s was simulated";
+      }
     } else if (!has_feature) {
       // Verification could not finish: the database answer for a reduced limit, marked unverified.
       const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1);

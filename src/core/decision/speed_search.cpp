@@ -37,9 +37,23 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
   SpeedSearchResult result;
   result.a_lim_mps2 = a_lim_mps2;
   const double v_min = options.min_speed_mps;
-  // Bracket: highest evaluated speed within the limit, lowest evaluated speed above it.
+  // Bracket: the lowest evaluated speed above the limit, and the highest evaluated speed within it below that.
   double safe_v = std::numeric_limits<double>::quiet_NaN(), safe_a = safe_v;
   double unsafe_v = std::numeric_limits<double>::quiet_NaN();
+  auto update_bracket = [&] {
+    unsafe_v = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = 0; k < result.speeds_mps.size(); ++k) {
+      if (result.accels_mps2[k] > a_lim_mps2 && !(result.speeds_mps[k] >= unsafe_v)) unsafe_v = result.speeds_mps[k];
+    }
+    safe_v = safe_a = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = 0; k < result.speeds_mps.size(); ++k) {
+      const double v = result.speeds_mps[k];
+      if (result.accels_mps2[k] <= a_lim_mps2 && !(v >= unsafe_v) && !(v <= safe_v)) {
+        safe_v = v;
+        safe_a = result.accels_mps2[k];
+      }
+    }
+  };
 
   auto evaluate = [&](double v) -> bool {
     const double before_s = clock();
@@ -60,14 +74,7 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
                                       (sample.status.ok ? std::string("not finite") : sample.status.reason));
       return false;
     }
-    if (sample.a_max_mps2 <= a_lim_mps2) {
-      if (!(v <= safe_v)) {
-        safe_v = v;
-        safe_a = sample.a_max_mps2;
-      }
-    } else if (!(v >= unsafe_v)) {
-      unsafe_v = v;
-    }
+    update_bracket();
     return true;
   };
   auto finish = [&](bool converged, const std::string& note) {
@@ -81,6 +88,9 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
     }
     result.status = Status::Ok(note);
     return result;
+  };
+  auto evaluated = [&](double v) {
+    return std::find(result.speeds_mps.begin(), result.speeds_mps.end(), v) != result.speeds_mps.end();
   };
 
   // No evaluation starts that would end past the budget.
@@ -96,57 +106,95 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
     return result;
   }
   if (!evaluate(v_first)) return result;
+  int search_evaluations = 1;
   while (true) {
-    const double v_last = result.speeds_mps.back(), a_last = result.accels_mps2.back();
-    if (a_last <= a_lim_mps2 && a_last >= a_lim_mps2 - options.tolerance_mps2 && v_last == safe_v) {
-      return finish(true, "within tolerance of the limit");
-    }
-    if (safe_v == v_cap_mps) return finish(true, "within the limit at the speed cap");
-    if (unsafe_v == v_min) return finish(true, "limit exceeded at the lowest speed: cannot traverse");
-    const double low = std::isnan(safe_v) ? v_min : safe_v;
-    const double high = std::isnan(unsafe_v) ? v_cap_mps : unsafe_v;
-    if (!std::isnan(safe_v) && !std::isnan(unsafe_v) && unsafe_v - safe_v < options.speed_resolution_mps) {
-      return finish(true, "bracket narrower than the speed resolution");
-    }
-    if (result.evaluations >= options.max_evaluations) {
-      return finish(false, "evaluation budget spent; highest safe speed found is used");
-    }
-    // Next speed: the secant through the last two points (the paper's interpolation), or for the
-    // second point the proportional guess a ~ V; clamped to [v_min, v_cap]. It must fall strictly inside
-    // the bracket, else bisect (both ends known) or try the open end (v_min or v_cap).
-    double next = std::numeric_limits<double>::quiet_NaN();
-    const std::size_t n = result.speeds_mps.size();
-    if (n >= 2) {
-      const double v_a = result.speeds_mps[n - 2], a_a = result.accels_mps2[n - 2];
-      if (a_last != a_a) next = v_last + (a_lim_mps2 - a_last) * (v_last - v_a) / (a_last - a_a);
-    } else if (a_last > 0.0) {
-      next = v_last * a_lim_mps2 / a_last;
-    } else {
-      next = v_cap_mps;
-    }
-    if (std::isfinite(next)) next = std::clamp(next, v_min, v_cap_mps);
-    const bool low_open = std::isnan(safe_v), high_open = std::isnan(unsafe_v);
-    const bool inside = std::isfinite(next) && (low_open ? next >= low : next > low) && (high_open ? next <= high : next < high);
-    const bool already_tried = std::find(result.speeds_mps.begin(), result.speeds_mps.end(), next) != result.speeds_mps.end();
-    if (!inside || already_tried) {
-      if (!low_open && !high_open) {
-        next = 0.5 * (low + high);
-      } else if (low_open) {
-        next = v_min;
+    // The search: until its answer is found, or its evaluations or the budget are spent.
+    bool converged = false;
+    std::string note;
+    while (true) {
+      const double v_last = result.speeds_mps.back(), a_last = result.accels_mps2.back();
+      if (a_last <= a_lim_mps2 && a_last >= a_lim_mps2 - options.tolerance_mps2 && v_last == safe_v) {
+        converged = true;
+        note = "within tolerance of the limit";
+        break;
+      }
+      if (safe_v == v_cap_mps) {
+        converged = true;
+        note = "within the limit at the speed cap";
+        break;
+      }
+      if (unsafe_v == v_min) return finish(true, "limit exceeded at the lowest speed: cannot traverse");
+      const double low = std::isnan(safe_v) ? v_min : safe_v;
+      const double high = std::isnan(unsafe_v) ? v_cap_mps : unsafe_v;
+      if (!std::isnan(safe_v) && !std::isnan(unsafe_v) && unsafe_v - safe_v < options.speed_resolution_mps) {
+        converged = true;
+        note = "bracket narrower than the speed resolution";
+        break;
+      }
+      if (search_evaluations >= options.max_evaluations) {
+        note = "evaluation budget spent; highest safe speed found is used";
+        break;
+      }
+      // Next speed: the secant through the last two points (the paper's interpolation), or for the
+      // second point the proportional guess a ~ V; clamped to [v_min, v_cap]. It must fall strictly inside
+      // the bracket, else bisect (both ends known) or try the open end (v_min or v_cap).
+      double next = std::numeric_limits<double>::quiet_NaN();
+      const std::size_t n = result.speeds_mps.size();
+      if (n >= 2) {
+        const double v_a = result.speeds_mps[n - 2], a_a = result.accels_mps2[n - 2];
+        if (a_last != a_a) next = v_last + (a_lim_mps2 - a_last) * (v_last - v_a) / (a_last - a_a);
+      } else if (a_last > 0.0) {
+        next = v_last * a_lim_mps2 / a_last;
       } else {
         next = v_cap_mps;
       }
-    }
-    if (over_budget(next)) {
-      result.deadline_hit = true;
-      if (std::isnan(safe_v)) {
-        result.status = Status::Failure("time budget spent before any speed within the limit was found");
-        result.v_det_mps = 0.0;
-        return result;
+      if (std::isfinite(next)) next = std::clamp(next, v_min, v_cap_mps);
+      const bool low_open = std::isnan(safe_v), high_open = std::isnan(unsafe_v);
+      const bool inside = std::isfinite(next) && (low_open ? next >= low : next > low) && (high_open ? next <= high : next < high);
+      if (!inside || evaluated(next)) {
+        if (!low_open && !high_open) {
+          next = 0.5 * (low + high);
+        } else if (low_open) {
+          next = v_min;
+        } else {
+          next = v_cap_mps;
+        }
       }
-      return finish(false, "time budget spent; highest safe speed found is used");
+      if (over_budget(next)) {
+        result.deadline_hit = true;
+        if (std::isnan(safe_v)) {
+          result.status = Status::Failure("time budget spent before any speed within the limit was found");
+          result.v_det_mps = 0.0;
+          return result;
+        }
+        return finish(false, "time budget spent; highest safe speed found is used");
+      }
+      if (!evaluate(next)) return result;
+      ++search_evaluations;
     }
-    if (!evaluate(next)) return result;
+    // The check below the answer, highest check speed first (the cheapest to simulate, and the likeliest to
+    // share the answer's resonance). One above the limit caps the bracket, and the search goes on below it.
+    if (std::isnan(safe_v) || !(options.check_step_mps > 0.0)) {
+      result.checked_below = options.check_step_mps > 0.0;
+      return finish(converged, note);
+    }
+    bool capped = false;
+    for (int k = static_cast<int>(std::ceil(safe_v / options.check_step_mps)) - 1; k >= 1 && !capped; --k) {
+      const double v = k * options.check_step_mps;
+      if (v < v_min || v >= safe_v || evaluated(v)) continue;
+      if (over_budget(v)) {
+        result.deadline_hit = true;
+        return finish(false, note + "; time budget spent before every speed below was checked");
+      }
+      if (!evaluate(v)) return result;
+      ++result.check_evaluations;
+      capped = !std::isnan(unsafe_v) && unsafe_v == v;
+    }
+    if (!capped) {
+      result.checked_below = true;
+      return finish(converged, note);
+    }
+    search_evaluations = 0;  // a new search inside the narrower bracket
   }
 }
 
