@@ -1,5 +1,6 @@
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 
+#include "terrain_speed_arbiter/core/common/sha256.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,9 @@ TEST(VehicleParams, LoadsTheReferenceVehicle) {
   EXPECT_DOUBLE_EQ(p.chassis_inertia_kgm2(1, 1), 1250.0);
   EXPECT_DOUBLE_EQ(p.arm_length_m, 0.45);
   EXPECT_NEAR(p.arm_nominal_angle_rad, 20.0 * 3.14159265358979323846 / 180.0, 1e-15);
-  EXPECT_DOUBLE_EQ(p.pivot_m[5].x(), -1.10);
+  EXPECT_DOUBLE_EQ(p.pivot_m[0].x(), 1.559862);  // the pivots stand 0.459862 m ahead of x = 1.10, 0, -1.10
+  EXPECT_DOUBLE_EQ(p.pivot_m[1].x(), 0.459862);
+  EXPECT_DOUBLE_EQ(p.pivot_m[5].x(), -0.640138);
   EXPECT_DOUBLE_EQ(p.pivot_m[5].y(), -0.80);
   EXPECT_DOUBLE_EQ(p.wheel_radius_m, 0.40);
   EXPECT_DOUBLE_EQ(p.chassis_mount_from_pivot_m.z(), 0.30);
@@ -51,6 +54,13 @@ TEST(VehicleParams, LoadsTheReferenceVehicle) {
   EXPECT_DOUBLE_EQ(p.speed_limit_mps, 9.0);
   std::string why;
   EXPECT_TRUE(p.IsValid(&why)) << why;
+}
+
+// config/vehicle_666.yaml is the project's reference vehicle, byte for byte: the SHA-256 of the file as
+// released (the pivots that make it rest level). Every database, test and benchmark follows it; a changed
+// copy must come with a rebuilt database.
+TEST(VehicleParams, TheConfigCopyIsTheReferenceVehicleByteForByte) {
+  EXPECT_EQ(Sha256Hex(ReferenceText()), "4757b4ee3dc6a1f6a06752f7edc034e3ff435e11702f363f0bcb49a717531e4d");
 }
 
 TEST(VehicleParams, ErrorsNameTheField) {
@@ -66,7 +76,7 @@ TEST(VehicleParams, ErrorsNameTheField) {
       {Edited("ixx: 0.4, iyy: 0.9, izz: 0.9", "ixx: 0.1, iyy: 0.9, izz: 5.0"), "arm.inertia: expected principal moments satisfying the triangle inequality"},
       {Edited("ixy: 0.0, ixz: 0.0, iyz: 0.0}           # [kg m^2]\n  radius", "ixy: 5.0, ixz: 0.0, iyz: 0.0}           # [kg m^2]\n  radius"), "wheel.inertia: expected a positive-definite"},
       {Edited("  friction: 0.8", "  friction_typo: 0.8"), "tyre.friction: missing field"},
-      {Edited("    rear_right:   [-1.10, -0.80, -0.25]", "    rear_right:   [-1.10, -0.80]"), "arm.pivots.rear_right: expected a list of 3 numbers"},
+      {Edited("    rear_right:   [-0.640138, -0.80, -0.25]", "    rear_right:   [-0.640138, -0.80]"), "arm.pivots.rear_right: expected a list of 3 numbers"},
       {Edited("speed_limit: 9.0", "speed_limit: .nan"), "speed_limit: expected a finite value > 0"},
       {Edited("  com_fraction: 0.5", "  com_fraction: 1.5"), "arm.com_fraction: expected a value in [0, 1], got 1.5"},
       {"chassis: [1, 2", "expected valid YAML"},
@@ -88,7 +98,7 @@ TEST(VehicleParams, ImplausibleMagnitudesAreRefused) {
       {Edited("ixx: 450.0, iyy: 1250.0, izz: 1500.0", "ixx: 4.5e8, iyy: 1.25e9, izz: 1.5e9"), "chassis.inertia: expected principal moments in"},
       {Edited("ixx: 1.9, iyy: 3.2, izz: 1.9", "ixx: 1.9e-9, iyy: 3.2e-9, izz: 1.9e-9"), "wheel.inertia: expected principal moments in"},
       {Edited("length: 0.45", "length: 1e200"), "arm.length: expected a plausible value in"},
-      {Edited("front_left:   [ 1.10,  0.80, -0.25]", "front_left:   [ 1.10e200,  0.80, -0.25]"), "arm.pivots.front_left: expected coordinates within +-50 m"},
+      {Edited("front_left:   [ 1.559862,  0.80, -0.25]", "front_left:   [ 1.10e200,  0.80, -0.25]"), "arm.pivots.front_left: expected coordinates within +-50 m"},
       {Edited("chassis_mount_from_pivot: [-0.28, 0.0, 0.30]", "chassis_mount_from_pivot: [-0.28, 0.0, 3e100]"), "suspension.chassis_mount_from_pivot: expected coordinates within"},
       {Edited("gravity: 9.80665", "gravity: 1e300"), "gravity: expected a value in [0, 100]"},
       {Edited("speed_limit: 9.0", "speed_limit: 1e6"), "speed_limit: expected a plausible value in"},
