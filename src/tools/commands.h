@@ -26,7 +26,7 @@ int RunDbMerge(const CommandLine& args);
 int RunEomCommand(const CommandLine& args);
 /// `tsa rest --vehicle FILE [--json]`: the static equilibrium on flat ground; exit 1 when there is none.
 int RunRestCommand(const CommandLine& args);
-/// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--trace OUT.csv] [--json]`.
+/// `tsa simulate --vehicle FILE --profile FILE.csv --speed V [--dt S] [--tolerance T] [--trace OUT.csv] [--json]`.
 int RunSimulateCommand(const CommandLine& args);
 /// `tsa roughness --profile FILE.csv [--json]`: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes.
 int RunRoughness(const CommandLine& args);

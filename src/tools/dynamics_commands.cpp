@@ -120,12 +120,13 @@ int RunRestCommand(const CommandLine& args) {
 }
 
 int RunSimulateCommand(const CommandLine& args) {
-  args.RejectUnknown({"vehicle", "profile", "speed", "dt", "trace", "json"});
+  args.RejectUnknown({"vehicle", "profile", "speed", "dt", "tolerance", "trace", "json"});
   const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
   const ProfileReadResult read = ReadProfileCsv(args.String("profile"));
   if (!read.status.ok) throw std::invalid_argument("--profile " + args.String("profile") + ": " + read.status.reason);
   SimulatorOptions options;
   options.newmark.time_step_s = args.Number("dt", options.newmark.time_step_s);
+  options.newmark.tolerance = args.Number("tolerance", options.newmark.tolerance);
   options.record_trace = args.Has("trace");
   const Simulator simulator(model, options);
   SimulationWorkspace workspace;

@@ -75,8 +75,8 @@ const Command kCommands[] = {
      "front_left, middle_left, rear_left, front_right, middle_right, rear_right.",
      RunRestCommand, "json"},
     {"simulate", "drive the vehicle over a profile pair at a speed; a_max, a_rms, timing",
-     "tsa simulate --vehicle FILE.yaml --profile FILE.csv --speed V [--dt S (default 0.001)] [--trace OUT.csv] "
-     "[--json]",
+     "tsa simulate --vehicle FILE.yaml --profile FILE.csv --speed V [--dt S (default 0.001)] [--tolerance T (default\n"
+     "       0.001, the Newton iterations' relative tolerance)] [--trace OUT.csv] [--json]",
      RunSimulateCommand, "json"},
     {"roughness", "road roughness of a profile CSV: S(Omega0), class, ISO 8608 Gd(n0), steps, slopes",
      "tsa roughness --profile FILE.csv [--json] [--segment-length M] [--max-frequency CPM] [--wheel-diameter M] "

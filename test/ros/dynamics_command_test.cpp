@@ -158,7 +158,8 @@ TEST_F(DynamicsCommand, DecideAcceptsTheCommittedDatabaseOnlyWithTheReferenceVeh
   const std::string decide = " --db " + kDatabase + " --profile " + Path("e.csv") + " --mode driving --json";
   ASSERT_EQ(Run("decide --vehicle " + kVehicle + decide), 0) << Err();
   EXPECT_GT(Json()["max_speed_mps"].as<double>(), 0.0);
-  // The vehicle before its pivots were moved forward (symmetric layout x = 1.10, 0, -1.10): refused.
+  // The same vehicle with its pivots at the symmetric layout x = 1.10, 0, -1.10 m (which does not rest
+  // level): another vehicle for the database, refused.
   std::string old_text = ReadFile(kVehicle);
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"1.559862,", "1.10,"},
                                  {"0.459862,", "0.00,"}, {"-0.640138,", "-1.10,"}}) {
