@@ -285,6 +285,7 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
   if (s0 > levels_s0_.back()) {
     result.status = Status::Failure("S(Omega0) " + DescribeValue(s0) + " is above the database's roughest level " +
                                     DescribeValue(levels_s0_.back()));
+    result.beyond_vehicle = true;
     return result;
   }
   const Bracket in_level = Locate(levels_s0_, std::max(s0, levels_s0_.front()), true);
@@ -302,6 +303,7 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
         result.status = Status::Failure("cell S(Omega0) " + DescribeValue(levels_s0_[level]) + " at " +
                                         DescribeValue(speeds_mps_[speed]) + " m/s has " +
                                         std::to_string(c.failed_runs) + " failed runs: treated as unsafe");
+        result.beyond_vehicle = true;
         return result;
       }
       value += wl * ws * Statistic(c, options);

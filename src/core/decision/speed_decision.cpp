@@ -75,6 +75,9 @@ SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& data
       options_(options),
       feature_extractor_((RequireValid(options, "SpeedDecider options"), options.features)) {
   Require(!database_.empty(), "SpeedDecider database", "a loaded database", "an empty one");
+  const PassabilityLimitsResult passability = DerivePassabilityLimits(simulator_.model());
+  Require(passability.status.ok, "SpeedDecider vehicle", "a vehicle that rests on flat ground", passability.status.reason);
+  passability_ = passability.limits;
   // Calibrate the cost of simulation once (a short flat run), so the time budget can be kept from
   // the first decision on.
   TrackProfiles flat;
@@ -120,11 +123,32 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
       return road;
     }
   }
-  preview_estimator_->Estimate(preview, &road.psd);
   feature_extractor_.Extract(preview, &road.features);
   road.max_step_height_m = road.features.max_step_m;
   road.max_grade_rad = road.features.max_grade_rad;
   road.max_cross_slope_rad = road.features.max_cross_slope_rad;
+  road.stop_s_m = preview.s_m(preview.size() - 1);
+  const TrackProfiles* assessed = &preview;
+  if (road.features.status.ok) road.impassable = FindImpassableStretches(preview, road.features, passability_);
+  if (!road.impassable.empty()) {
+    // The roughness of the ground the vehicle can drive, not of the wall ahead of it.
+    road.stop_s_m = road.impassable.front().s_start_m - passability_.front_axle_ahead_m;
+    passable_preview_.s_start_m = preview.s_start_m;
+    passable_preview_.ds_m = preview.ds_m;
+    passable_preview_.single_track = preview.single_track;
+    passable_preview_.z_left_m.clear();
+    passable_preview_.z_right_m.clear();
+    for (std::size_t i = 0; i < preview.size() && preview.s_m(i) <= road.stop_s_m; ++i) {
+      passable_preview_.z_left_m.push_back(preview.z_left_m[i]);
+      passable_preview_.z_right_m.push_back(preview.z_right_m[i]);
+    }
+    assessed = &passable_preview_;
+    if (passable_preview_.size() < 2) {
+      road.status = Status::Failure("insufficient data: an impassable stretch lies at the vehicle");
+      return road;
+    }
+  }
+  preview_estimator_->Estimate(*assessed, &road.psd);
   if (!road.psd.status.ok) {
     road.status = road.psd.status;
     return road;
@@ -149,8 +173,8 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
 }
 
 double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const {
-  for (const auto& cached : simulation_cache_) {
-    if (cached.first == speed_mps) return 0.0;
+  for (const CachedSimulation& cached : simulation_cache_) {
+    if (cached.speed_mps == speed_mps) return 0.0;
   }
   const VehicleParams& p = simulator_.model().params();
   const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x()) + 2.0 * p.wheel_radius_m;
@@ -159,8 +183,10 @@ double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double s
 }
 
 AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps) {
-  for (const auto& cached : simulation_cache_) {
-    if (cached.first == speed_mps) return cached.second;
+  for (const CachedSimulation& cached : simulation_cache_) {
+    if (cached.speed_mps != speed_mps) continue;
+    if (!cached.failure.empty()) simulation_failure_ = cached.failure;
+    return cached.sample;
   }
   AccelSample sample;
   const SimulationResult run = simulator_.Run(preview, speed_mps, &workspace_);
@@ -170,14 +196,31 @@ AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double sp
     wall_per_simulated_s_ = std::max(measured, 0.8 * wall_per_simulated_s_ + 0.2 * measured);
   }
   sample.status = run.status;
-  if (run.status.ok) sample.a_max_mps2 = run.a_max_mps2;
-  simulation_cache_.emplace_back(speed_mps, sample);
+  if (run.status.ok) {
+    sample.a_max_mps2 = run.a_max_mps2;
+  } else if (run.status.reason.rfind("profile:", 0) != 0) {
+    // The vehicle's run failed on the ground itself (diverged, overturned, did not hold its speed, Newton
+    // did not converge): beyond every limit at this speed. A bad profile stays a failure.
+    simulation_failure_ = run.status.reason + " at " + DescribeValue(speed_mps) + " m/s";
+    sample.status = Status::Ok();
+    sample.a_max_mps2 = std::numeric_limits<double>::infinity();
+    simulation_cache_.push_back({speed_mps, sample, simulation_failure_});
+    return sample;
+  }
+  simulation_cache_.push_back({speed_mps, sample, {}});
   return sample;
 }
 
-SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps) const {
-  const AccelAtSpeed lookup = [this, s0](double speed_mps) {
+SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
+                                               std::string* beyond) const {
+  // Where the database knows the vehicle cannot go (rougher than its roughest level, or its runs failed
+  // there), a_max is beyond every limit: the search goes below it, to 0 when nothing is left.
+  const AccelAtSpeed lookup = [this, s0, beyond](double speed_mps) {
     const AccelLookupResult found = database_.Lookup(speed_mps, s0, options_.lookup);
+    if (!found.status.ok && found.beyond_vehicle) {
+      if (beyond != nullptr) *beyond = found.status.reason;
+      return AccelSample{Status::Ok(), std::numeric_limits<double>::infinity()};
+    }
     return AccelSample{found.status, found.a_mps2};
   };
   SpeedSearchOptions search = options_.search;
@@ -207,7 +250,7 @@ double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWi
   return window_estimate_.status.ok ? window_estimate_.s0_micro_m3 : fallback_s0;
 }
 
-ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
+ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
   const double start_s = NowS();
   ModeDecision decision;
   decision.mode = mode.name;
@@ -216,7 +259,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
   const double a_lim = mode.accel_limit_mps2;
   const double cap = decision.speed_cap_mps;
   const double db_cap = std::min(cap, database_.speeds_mps().back());
-  const double unknown_speed = std::min(options_.unknown_terrain_speed_mps, cap);
+  const double unknown_speed = UnknownTerrainSpeedMps(mode);
   auto finish = [&]() {
     decision.solve_time_s = NowS() - start_s;
     decision.status = Status::Ok();
@@ -252,13 +295,19 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
 
   // The whole preview by the database, then by simulation where it is needed.
   SpeedSearchResult by_database;
+  std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
   if (db_cap >= options_.search.min_speed_mps) {
-    by_database = DatabaseSearch(a_lim, db_cap, s0, v1);
+    by_database = DatabaseSearch(a_lim, db_cap, s0, v1, &beyond_database);
   } else {
     by_database.status = Status::Failure("database top speed below the minimum speed");
   }
   const double discrete_height_m = DiscreteFeatureHeightM(road);
-  const bool has_feature = road.max_step_height_m >= discrete_height_m;
+  // Features on this preview only (it ends before an impassable stretch, which has its own speed).
+  const double preview_end_m = preview.s_m(preview.size() - 1);
+  bool has_feature = false;
+  for (const RoadFeature& feature : road.features.features) {
+    if (feature.s_m <= preview_end_m && feature.height_m >= discrete_height_m) has_feature = true;
+  }
   const bool simulate = options_.verify || has_feature;
   double preview_speed = 0.0;
   double preview_accel = std::numeric_limits<double>::quiet_NaN();
@@ -269,6 +318,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
     search.predicted_evaluation_s = [this, &preview](double speed_mps) { return PredictedSimulationS(preview, speed_mps); };
     const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : v1;
     const AccelAtSpeed simulated = [this, &preview](double speed_mps) { return SimulatedAccel(preview, speed_mps); };
+    simulation_failure_.clear();
     decision.search = SearchSpeed(v1_sim, a_lim, cap, simulated, search);
     if (decision.search.deadline_hit && decision.search.evaluations == 0) {
       // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
@@ -280,6 +330,14 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       preview_accel = decision.search.a_max_mps2;
       preview_source = LimitSource::kSimulation;
       decision.verified = true;
+      if (!simulation_failure_.empty()) {
+        // A speed whose run failed (diverged, overturned, stuck) counts as beyond the limit there; never
+        // more than the database gives for the road around the feature.
+        decision.reason = (preview_speed > 0.0 ? "simulation failed above " + DescribeValue(preview_speed) + " m/s: "
+                                               : "cannot traverse: the simulation failed at every speed tried: ") +
+                          simulation_failure_;
+        if (by_database.status.ok) preview_speed = std::min(preview_speed, by_database.v_det_mps);
+      }
       if (decision.search.deadline_hit) decision.reason = "simulation search stopped at the time budget";
       if (!decision.search.checked_below) {
         // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
@@ -289,7 +347,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       }
     } else if (!has_feature) {
       // Verification could not finish: the database answer for a reduced limit, marked unverified.
-      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1);
+      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1, nullptr);
       if (!margin.status.ok) return fall_back("verification failed (" + decision.search.status.reason + ") and database: " + margin.status.reason);
       preview_speed = margin.v_det_mps;
       preview_accel = margin.a_max_mps2;
@@ -297,7 +355,11 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       decision.reason = "unverified (" + decision.search.status.reason + "): database answer with margin " +
                         DescribeValue(options_.unverified_margin);
     } else {
-      const double ceiling = by_database.status.ok ? by_database.v_det_mps : std::numeric_limits<double>::infinity();
+      // Nothing is known of the feature's response (its simulation did not finish): the database's answer
+      // with margin for the road around it, and no more than the unknown-terrain speed; 0 where the
+      // database has no answer.
+      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1, nullptr);
+      const double ceiling = margin.status.ok ? margin.v_det_mps : 0.0;
       return fall_back("bump or step in the preview and its simulation failed: " + decision.search.status.reason, ceiling);
     }
   } else {
@@ -305,6 +367,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
     if (!by_database.status.ok) return fall_back("database: " + by_database.status.reason);
     preview_speed = by_database.v_det_mps;
     preview_accel = by_database.a_max_mps2;
+    if (preview_speed == 0.0 && !beyond_database.empty()) decision.reason = "cannot traverse: " + beyond_database;
   }
 
   // Windows: each by the database at its own roughness, capped by the simulated answer where the
@@ -329,7 +392,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
       source = LimitSource::kFallback;
     } else if (!window_has_feature && !decision.degraded) {
       window_s0 = WindowRoughness(preview, window, s0);
-      const SpeedSearchResult window_db = DatabaseSearch(a_lim, db_cap, window_s0, preview_speed);
+      const SpeedSearchResult window_db = DatabaseSearch(a_lim, db_cap, window_s0, preview_speed, nullptr);
       if (window_db.status.ok) {
         if (preview_source == LimitSource::kSimulation) {
           speed = std::min(window_db.v_det_mps, preview_speed);
@@ -359,6 +422,64 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
     decision.predicted_accel_mps2 = preview_accel;
   }
   return finish();
+}
+
+ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
+  if (road.impassable.empty()) return DecidePassable(mode, preview, road);
+  const double start_s = NowS();
+  // The ground before the stop by itself; then speed 0 from the stop to the end of the preview, and the
+  // braking envelope brings the vehicle to rest before it.
+  const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
+  const double s_stop = std::max(s_first, road.stop_s_m);
+  ModeDecision decision;
+  if (s_stop > s_first && passable_preview_.size() >= 2) {
+    decision = DecidePassable(mode, passable_preview_, road);
+  } else {
+    decision.mode = mode.name;
+    decision.accel_limit_mps2 = mode.accel_limit_mps2;
+    decision.speed_cap_mps = std::min(mode.speed_cap_mps, simulator_.model().params().speed_limit_mps);
+    decision.source = LimitSource::kFallback;
+  }
+  if (decision.windows.speed_mps.empty() && s_stop > s_first) {  // the passable part fell back to one speed
+    decision.windows.s_start_m.push_back(s_first);
+    decision.windows.s_end_m.push_back(s_stop);
+    decision.windows.speed_mps.push_back(decision.max_speed_mps);
+  }
+  decision.windows.s_start_m.push_back(s_stop);
+  decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
+  decision.windows.speed_mps.push_back(0.0);
+  decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
+  decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
+  std::string reason = "impassable: " + road.impassable.front().Describe();
+  if (road.impassable.size() > 1) reason += " (and " + std::to_string(road.impassable.size() - 1) + " more stretches)";
+  reason += "; stop before s = " + DescribeValue(s_stop) + " m";
+  decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
+  decision.solve_time_s = NowS() - start_s;
+  decision.status = Status::Ok();
+  return decision;
+}
+
+double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::string* note) const {
+  const double speed = std::min({options_.unknown_terrain_speed_mps, mode.speed_cap_mps,
+                                 simulator_.model().params().speed_limit_mps, database_.speeds_mps().back()});
+  if (!(speed > 0.0)) return 0.0;
+  const std::vector<double>& levels = database_.levels_s0();
+  for (std::size_t l = levels.size(); l-- > 0;) {
+    const AccelLookupResult found = database_.Lookup(speed, levels[l], options_.lookup);
+    if (!found.status.ok) continue;
+    if (found.a_mps2 <= mode.accel_limit_mps2) return speed;
+    const SpeedForLimitResult within = database_.MaxSpeedWithin(mode.accel_limit_mps2, levels[l], options_.lookup);
+    const double lowered = within.status.ok ? std::min(speed, within.speed_mps) : 0.0;
+    if (note != nullptr) {
+      *note = "unknown_terrain_speed " + DescribeValue(speed) + " m/s gives a_max " + DescribeValue(found.a_mps2) +
+              " m/s^2 on the database's roughest level with an answer (S(Omega0) " + DescribeValue(levels[l]) +
+              "), above mode " + mode.name + "'s limit " + DescribeValue(mode.accel_limit_mps2) + " m/s^2: " +
+              DescribeValue(lowered) + " m/s used";
+    }
+    return lowered;
+  }
+  if (note != nullptr) *note = "no level of the database has an answer at the unknown-terrain speed: 0 m/s used";
+  return 0.0;
 }
 
 SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview) {

@@ -152,6 +152,21 @@ bool VehicleParams::IsValid(std::string* why) const {
   if (!CheckNonNegative(drive_ki_nm, "drive.ki", why)) return false;
   if (!CheckPositive(drive_torque_limit_nm, "drive.torque_limit", why)) return false;
   if (!CheckPlausible(speed_limit_mps, 0.0, kMaxVehicleSpeed_mps, "speed_limit", why)) return false;
+  const struct {
+    double value, maximum;
+    const char* field;
+  } stated[] = {{passability.max_step_up_m, kMaxBodyLength_m, "passability.max_step_up_m"},
+                {passability.max_step_down_m, kMaxBodyLength_m, "passability.max_step_down_m"},
+                {passability.max_grade_rad, 0.5 * kPi, "passability.max_grade_deg"},
+                {passability.max_cross_slope_rad, 0.5 * kPi, "passability.max_cross_slope_deg"},
+                {passability.ground_clearance_m, kMaxBodyLength_m, "passability.ground_clearance_m"}};
+  for (const auto& field : stated) {
+    if (std::isnan(field.value)) continue;  // not stated: derived
+    if (!(field.value > 0.0 && field.value < field.maximum)) {
+      return Invalid(why, std::string(field.field) + ": expected a value > 0 and below " +
+                              DescribeValue(field.maximum) + ", got " + DescribeValue(field.value));
+    }
+  }
   // The spring must not start at zero length at the design configuration (its direction is undefined there).
   const Eigen::Vector3d axle(-arm_length_m * std::cos(arm_nominal_angle_rad), 0.0,
                              -arm_length_m * std::sin(arm_nominal_angle_rad));
@@ -213,6 +228,31 @@ VehicleParams ParseVehicleParams(const std::string& yaml_text) {
   p.drive_torque_limit_nm = Number(drive, "torque_limit", "drive");
 
   p.speed_limit_mps = Number(root, "speed_limit", "");
+  if (const YAML::Node passability = root["passability"]) {
+    if (!passability.IsMap()) throw std::invalid_argument("passability: expected a mapping");
+    // A stated field must be a number (not NaN: NaN means "not stated" inside the program).
+    const auto stated = [&](const char* key, double scale, double* out) {
+      if (!passability[key]) return;
+      const double value = Number(passability, key, "passability");
+      if (!std::isfinite(value)) {
+        throw std::invalid_argument(std::string("passability.") + key + ": expected a finite value, got " + DescribeValue(value));
+      }
+      *out = value * scale;
+    };
+    stated("max_step_up_m", 1.0, &p.passability.max_step_up_m);
+    stated("max_step_down_m", 1.0, &p.passability.max_step_down_m);
+    stated("max_grade_deg", kPi / 180.0, &p.passability.max_grade_rad);
+    stated("max_cross_slope_deg", kPi / 180.0, &p.passability.max_cross_slope_rad);
+    stated("ground_clearance_m", 1.0, &p.passability.ground_clearance_m);
+    for (const auto& entry : passability) {
+      const std::string key = entry.first.as<std::string>("");
+      if (key != "max_step_up_m" && key != "max_step_down_m" && key != "max_grade_deg" && key != "max_cross_slope_deg" &&
+          key != "ground_clearance_m") {
+        throw std::invalid_argument("passability." + key + ": unknown field (expected max_step_up_m, max_step_down_m, "
+                                    "max_grade_deg, max_cross_slope_deg, ground_clearance_m)");
+      }
+    }
+  }
   RequireValid(p, "vehicle YAML");
   return p;
 }

@@ -131,11 +131,16 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
   const std::string inconsistency = profiles.Inconsistency();
   if (!inconsistency.empty()) throw std::invalid_argument("RoadFeatureExtractor::Extract profiles: " + inconsistency);
   std::vector<RoadFeature> features = std::move(result->features);
+  std::vector<double> grade = std::move(result->grade_rad), cross_slope = std::move(result->cross_slope_rad);
   *result = RoadFeatures{};
   features.clear();
   result->features = std::move(features);
-
   const std::size_t n = profiles.size();
+  grade.assign(n, std::numeric_limits<double>::quiet_NaN());
+  cross_slope.assign(n, std::numeric_limits<double>::quiet_NaN());
+  result->grade_rad = std::move(grade);
+  result->cross_slope_rad = std::move(cross_slope);
+
   const double ds = profiles.ds_m;
   const std::size_t needed =
       n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 1;
@@ -166,7 +171,11 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
     i = end;
   }
   if (!any) {
+    result->features.clear();
+    std::vector<double> grade = std::move(result->grade_rad), cross_slope = std::move(result->cross_slope_rad);
     *result = RoadFeatures{};
+    result->grade_rad = std::move(grade);
+    result->cross_slope_rad = std::move(cross_slope);
     result->status = Status::Failure("insufficient data: longest known stretch " + std::to_string(longest) +
                                      " samples; the feature detectors need " + std::to_string(needed) +
                                      " (two wheel diameters)");
@@ -194,25 +203,37 @@ void RoadFeatureExtractor::ProcessStretch(const TrackProfiles& profiles, std::si
   const std::size_t first_centre = whole ? n / 2 : half;
   const std::size_t last_centre = whole ? n / 2 : n - 1 - half;
   // atan is monotone: track the largest |slope| and convert once.
+  // Samples before the first and after the last window centre take that centre's value.
+  const auto spread = [&](std::vector<double>* out, std::size_t i, double value) {
+    const std::size_t from = i == first_centre ? 0 : i, to = i == last_centre ? n - 1 : i;
+    for (std::size_t k = from; k <= to; ++k) (*out)[begin + k] = value;
+  };
   double max_slope = std::tan(result->max_grade_rad);
   for (std::size_t i = first_centre; i <= last_centre; ++i) {
     const std::size_t a = whole ? 0 : i - half;
     const std::size_t b = whole ? n - 1 : i + half;
-    const double slope = std::fabs(FitLine(prefix_z_.data(), prefix_iz_.data(), a, b).slope / ds);
+    const double signed_slope = FitLine(prefix_z_.data(), prefix_iz_.data(), a, b).slope / ds;
+    spread(&result->grade_rad, i, std::atan(signed_slope));
+    const double slope = std::fabs(signed_slope);
     if (slope > max_slope) {
       max_slope = slope;
       result->max_grade_s_m = profiles.s_m(begin + i);
     }
   }
   result->max_grade_rad = std::atan(max_slope);
-  if (profiles.single_track) return;
+  if (profiles.single_track) {
+    for (std::size_t k = 0; k < n; ++k) result->cross_slope_rad[begin + k] = 0.0;
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) work_a_[i] = zl[i] - zr[i];
   PrefixSums(work_a_.data(), n, 0.0, prefix_z_.data(), prefix_iz_.data());
   double max_difference = std::tan(result->max_cross_slope_rad) * options_.track_width_m;
   for (std::size_t i = first_centre; i <= last_centre; ++i) {
     const std::size_t a = whole ? 0 : i - half;
     const std::size_t b = whole ? n - 1 : i + half;
-    const double difference = std::fabs(prefix_z_[b + 1] - prefix_z_[a]) / static_cast<double>(b - a + 1);
+    const double signed_difference = (prefix_z_[b + 1] - prefix_z_[a]) / static_cast<double>(b - a + 1);
+    spread(&result->cross_slope_rad, i, std::atan(signed_difference / options_.track_width_m));
+    const double difference = std::fabs(signed_difference);
     if (difference > max_difference) {
       max_difference = difference;
       result->max_cross_slope_s_m = profiles.s_m(begin + i);

@@ -81,6 +81,9 @@ struct AccelLookupOptions {
 struct AccelLookupResult {
   Status status;                                            ///< failure outside the grid or on a failed cell
   double a_mps2 = std::numeric_limits<double>::quiet_NaN();  ///< interpolated statistic [m/s^2]
+  /// With a failure: true where the database knows the vehicle cannot traverse (S(Omega0) above its roughest
+  /// level, or a cell whose runs failed: overturned, stuck, diverged); false for other failures.
+  bool beyond_vehicle = false;
 };
 
 /// Result of MaxSpeedWithin.

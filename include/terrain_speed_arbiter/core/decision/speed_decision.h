@@ -1,4 +1,4 @@
-// The speed decision per operation mode (PAPER.md, section 3, Fig. 5; issue 7): from the previewed
+// The speed decision per operation mode (Cho et al. 2009, section 3, Fig. 5): from the previewed
 // wheel-track profiles, assess the road (roughness, steps, slope), then for each mode find the highest
 // speed whose predicted max vertical chassis acceleration stays within the mode's limit, from the
 // database on random roughness and from simulation of the actual preview when verification is on or
@@ -18,6 +18,7 @@
 #include "terrain_speed_arbiter/core/common/status.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
+#include "terrain_speed_arbiter/core/decision/passability.h"
 #include "terrain_speed_arbiter/core/decision/speed_profile.h"
 #include "terrain_speed_arbiter/core/decision/speed_search.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
@@ -61,7 +62,10 @@ struct SpeedDecisionOptions {
   double feature_height_m = 0.1;       ///< [m], > 0
   double feature_sigma_factor = 8.0;   ///< >= 0
   double min_valid_fraction = 0.98;    ///< preview or window with less known data gets the unknown-terrain speed, in (0, 1]
-  double unknown_terrain_speed_mps = 1.0;  ///< speed on previews or windows with unknown stretches [m/s], >= 0
+  /// Speed on previews or windows with unknown stretches, and on previews too short to assess [m/s], >= 0.
+  /// Per mode it is lowered where the database's roughest level with an answer there exceeds the mode's
+  /// limit at it (SpeedDecider::UnknownTerrainSpeedMps).
+  double unknown_terrain_speed_mps = 1.0;
   double a_brake_mps2 = 2.0;           ///< braking deceleration of the envelope [m/s^2], > 0
   double profile_ds_m = 0.5;           ///< spacing of the speed profile samples [m], > 0
 
@@ -81,8 +85,12 @@ struct RoadAssessment {
   double max_step_height_m = 0.0;   ///< largest step, bump or pothole [m]
   double max_grade_rad = 0.0;       ///< [rad]
   double max_cross_slope_rad = 0.0;  ///< [rad]
-  RoadPsdEstimate psd;              ///< the full estimate
+  RoadPsdEstimate psd;              ///< the full estimate (of the passable part when a stretch is impassable)
   RoadFeatures features;            ///< the full feature list
+  /// Stretches the vehicle cannot cross (passability.h), by increasing s. With any, the roughness is
+  /// assessed, and the modes decided, on the preview before stop_s_m only, and the vehicle stops there.
+  std::vector<ImpassableStretch> impassable;
+  double stop_s_m = 0.0;            ///< where the vehicle's reference point must stop: before the first stretch, by the front axle [m]
 };
 
 /// The decision for one mode.
@@ -121,12 +129,22 @@ class SpeedDecider {
   const std::vector<OperationMode>& modes() const { return modes_; }
   const SpeedDecisionOptions& options() const { return options_; }
 
-  /// Roughness, steps and slopes of the preview.
+  /// Roughness, steps, slopes and impassable stretches of the preview.
   RoadAssessment Assess(const TrackProfiles& preview);
 
   /// One mode on a preview already assessed. Simulations of this preview are cached across calls
-  /// until the next Assess(), so modes share them.
+  /// until the next Assess(), so modes share them. An impassable stretch gets speed 0 and the braking
+  /// envelope stops the vehicle before it; the reason names it.
   ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road);
+
+  /// What the vehicle can cross (its file's passability section, or derived).
+  const PassabilityLimits& passability() const { return passability_; }
+
+  /// The unknown-terrain speed of a mode [m/s]: options' unknown_terrain_speed_mps (capped by the mode),
+  /// lowered to the database's highest speed within the mode's limit on the roughest level that has an
+  /// answer at that speed, where that level's a_max there exceeds the limit; 0 where no level has one.
+  /// `note` (optional) says why when it was lowered.
+  double UnknownTerrainSpeedMps(const OperationMode& mode, std::string* note = nullptr) const;
 
   /// Assess, then every mode.
   SpeedDecisions Decide(const TrackProfiles& preview);
@@ -142,10 +160,18 @@ class SpeedDecider {
   double DiscreteFeatureHeightM(const RoadAssessment& road) const;
 
  private:
+  ModeDecision DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road);
   AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps);
   double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0);
   double PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const;
-  SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps) const;
+  // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
+  SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
+                                   std::string* beyond) const;
+  struct CachedSimulation {
+    double speed_mps;
+    AccelSample sample;
+    std::string failure;  // why the run failed (its a_max then +inf), empty when it did not
+  };
 
   const Simulator& simulator_;
   const AccelDatabase& database_;
@@ -155,7 +181,10 @@ class SpeedDecider {
   std::unique_ptr<RoadPsdEstimator> preview_estimator_;
   std::unique_ptr<RoadPsdEstimator> window_estimator_;
   RoadFeatureExtractor feature_extractor_;
-  std::vector<std::pair<double, AccelSample>> simulation_cache_;
+  std::vector<CachedSimulation> simulation_cache_;
+  std::string simulation_failure_;  // the last failed run's reason in the current search
+  PassabilityLimits passability_;
+  TrackProfiles passable_preview_;  // the preview before RoadAssessment::stop_s_m, when a stretch is impassable
   double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget
   double cost_floor_s_per_s_ = 0.0;    // the start-up calibration on CPU time: the estimate's floor
   TrackProfiles window_scratch_;

@@ -1,8 +1,9 @@
-// Physical parameters of the 6x6 vehicle (shared/reference/vehicle_666.yaml describes every field),
-// read from YAML and validated field by field.
+// Physical parameters of the 6x6 vehicle (config/vehicle_666.yaml describes every field), read from YAML
+// and validated field by field.
 #pragma once
 
 #include <array>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -69,6 +70,16 @@ struct VehicleParams {
   double drive_torque_limit_nm = 0.0;     ///< [N m] > 0, per wheel
 
   double speed_limit_mps = 0.0;           ///< [m/s] in (0, kMaxVehicleSpeed_mps], the vehicle's top speed
+
+  /// The optional `passability` section: what the vehicle can cross, as a team states it. NaN: not stated,
+  /// derived from the rest of the file (core/decision/passability.h says how). Stated values are finite > 0.
+  struct Passability {
+    double max_step_up_m = std::numeric_limits<double>::quiet_NaN();        ///< `max_step_up_m` [m]
+    double max_step_down_m = std::numeric_limits<double>::quiet_NaN();      ///< `max_step_down_m` [m]
+    double max_grade_rad = std::numeric_limits<double>::quiet_NaN();        ///< `max_grade_deg` [rad] < pi/2
+    double max_cross_slope_rad = std::numeric_limits<double>::quiet_NaN();  ///< `max_cross_slope_deg` [rad] < pi/2
+    double ground_clearance_m = std::numeric_limits<double>::quiet_NaN();   ///< `ground_clearance_m` [m]
+  } passability;
 
   /// Empty `why` and true when every field is in range; otherwise false and `why` names the field
   /// (as its YAML path, e.g. "arm.inertia"), what was expected and what was got.

@@ -70,6 +70,13 @@ struct RoadFeatures {
   double max_cross_slope_rad = 0.0;  ///< largest |cross slope| [rad], >= 0 (0 for a single track)
   double max_cross_slope_s_m = 0.0;  ///< where [m]
   std::vector<RoadFeature> features;  ///< listed features, by increasing s_m
+  /// dim profile samples: grade of the centre line at each sample (positive uphill along s) [rad], NaN on
+  /// unknown samples and known stretches too short for the detectors. Near the ends of a stretch the
+  /// value of the nearest window centre.
+  std::vector<double> grade_rad;
+  /// dim profile samples: cross slope atan((z_left - z_right) / track width) at each sample, as grade_rad
+  /// (positive: left side high; 0 for a single track) [rad].
+  std::vector<double> cross_slope_rad;
 };
 
 /// Feature extractor with reusable scratch space: Extract() allocates nothing once its buffers have
