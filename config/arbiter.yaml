@@ -14,6 +14,7 @@ grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap (
 cell_statistic: mean        # cell height from its points (cloud) or column tops (octomap): mean | max | min
 octomap_min_z: -100.0       # [m] octomap columns: occupied voxels below this are ignored
 octomap_max_z: 100.0        # [m] octomap columns: occupied voxels above this are ignored (overhangs, trees)
+map_max_height_above_base: 2.0  # [m] clouds and octomaps: points and voxels higher than this above base_frame are not the ground (ceilings, canopies); raise it where the preview climbs more than this
 verification: false         # simulate the previewed profiles to verify each decision
 time_budget: 0.03           # [s] wall time for one mode's simulation search; over it the database answer with margin stands
 map_timeout: 1.0            # [s] a map older than this (by receive time or header stamp) is stale: FAILSAFE

@@ -121,6 +121,7 @@ HeightGridResult TreeToGrid(const Tree& tree, const OctomapGridOptions& options,
     if (!tree.isNodeOccupied(*it)) continue;
     if (!in_band(it.getZ())) {
       ++result.skipped;
+      if (it.getZ() > options.z_max_m) ++result.above_band;
       continue;
     }
     ++result.used;

@@ -154,8 +154,9 @@ std::uint64_t ForEachFinitePoint(const CloudView& view, const XyzLayout& layout,
 }
 
 template <typename T, CellStatistic kStatistic>
-void Accumulate(const CloudView& view, const XyzLayout& layout, HeightAccumulator* accumulator) {
-  ForEachFinitePoint<T>(view, layout, [accumulator](T x, T y, T z) {
+void Accumulate(const CloudView& view, const XyzLayout& layout, double z_max_m, HeightAccumulator* accumulator) {
+  ForEachFinitePoint<T>(view, layout, [accumulator, z_max_m](T x, T y, T z) {
+    if (static_cast<double>(z) > z_max_m) return;
     accumulator->AddAs<kStatistic>(static_cast<double>(x), static_cast<double>(y), static_cast<float>(z));
   });
 }
@@ -170,8 +171,12 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
   T max_y = max_x;
   T min_z = min_x;
   T max_z = max_x;
-  std::uint64_t finite = 0;
+  std::uint64_t finite = 0, above = 0;
   const std::uint64_t skipped = ForEachFinitePoint<T>(view, layout, [&](T x, T y, T z) {
+    if (static_cast<double>(z) > options.z_max_m) {
+      ++above;
+      return;
+    }
     min_x = std::min(min_x, x);
     max_x = std::max(max_x, x);
     min_y = std::min(min_y, y);
@@ -181,7 +186,10 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
     ++finite;
   });
   if (finite == 0) {
-    result.status = Status::Failure("the cloud has no finite point (all " + std::to_string(skipped) + " are NaN or Inf)");
+    result.status = above > 0 ? Status::Failure("every finite point of the cloud (" + std::to_string(above) +
+                                                ") lies above the band's top z " + DescribeValue(options.z_max_m) + " m")
+                              : Status::Failure("the cloud has no finite point (all " + std::to_string(skipped) +
+                                                " are NaN or Inf)");
     return result;
   }
   const double highest_abs_z_m = std::max(std::abs(double(min_z)), std::abs(double(max_z)));
@@ -201,13 +209,14 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
   // Heights are accumulated relative to the middle of their range (float cells stay exact).
   HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(min_z) + double(max_z)));
   switch (options.statistic) {
-    case CellStatistic::kMean: Accumulate<T, CellStatistic::kMean>(view, layout, &accumulator); break;
-    case CellStatistic::kMax: Accumulate<T, CellStatistic::kMax>(view, layout, &accumulator); break;
-    case CellStatistic::kMin: Accumulate<T, CellStatistic::kMin>(view, layout, &accumulator); break;
+    case CellStatistic::kMean: Accumulate<T, CellStatistic::kMean>(view, layout, options.z_max_m, &accumulator); break;
+    case CellStatistic::kMax: Accumulate<T, CellStatistic::kMax>(view, layout, options.z_max_m, &accumulator); break;
+    case CellStatistic::kMin: Accumulate<T, CellStatistic::kMin>(view, layout, options.z_max_m, &accumulator); break;
   }
   result.grid = accumulator.Finish(frame_id);
   result.used = finite - accumulator.outside_count();
-  result.skipped = skipped;
+  result.skipped = skipped + above;
+  result.above_band = above;
   result.status = Status::Ok();
   return result;
 }
@@ -235,6 +244,7 @@ bool CloudGridOptions::IsValid(std::string* why) const {
     return Invalid(why, "resolution_m must be finite and > 0, got " + DescribeValue(resolution_m));
   }
   if (max_cells == 0) return Invalid(why, "max_cells must be >= 1");
+  if (std::isnan(z_max_m)) return Invalid(why, "z_max_m must not be NaN");
   return true;
 }
 

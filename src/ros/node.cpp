@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <std_msgs/Float64.h>
@@ -79,6 +80,12 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
     decision.a_brake_mps2 = options_.a_brake_mps2;
     decision.features.track_width_m = options_.track_width_m;
     decider_ = std::make_unique<SpeedDecider>(*simulator_, database_, modes_, decision);
+    ROS_INFO_STREAM("speed_arbiter: passability of " << vehicle_params_.name << ":\n" << decider_->passability().description);
+    for (const OperationMode& mode : modes_) {
+      std::string note;
+      decider_->UnknownTerrainSpeedMps(mode, &note);
+      if (!note.empty()) ROS_WARN_STREAM("speed_arbiter: " << note);
+    }
   } else {
     ROS_ERROR_STREAM("speed_arbiter: database unusable, publishing the fallback speed: " << loaded.status.reason);
   }
@@ -373,6 +380,21 @@ bool SpeedArbiterNode::DecideOnce() {
   }
   if (version == 0 || !path) return false;
   const bool new_map = version != converted_map_version_;
+  // Clouds and octrees keep the ground only: nothing higher than map_max_height_above_base above the
+  // vehicle (ceilings, canopies, overhangs). Where the vehicle stands comes from tf at the map's conversion.
+  double band_top_z_m = std::numeric_limits<double>::infinity();
+  if (!grid_map && new_map) {
+    const std::string frame = NormalizeFrameId(cloud ? cloud->header.frame_id : octomap->header.frame_id);
+    try {
+      const geometry_msgs::TransformStamped base = tf_buffer_.lookupTransform(frame, options_.base_frame, ros::Time(0));
+      band_top_z_m = base.transform.translation.z + options_.map_max_height_above_base_m;
+    } catch (const tf2::TransformException& error) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      tf_reason_ = error.what();
+      supervisor_.DecisionMade(Status::Failure(std::string("tf: ") + error.what()), 0.0, false, "", ros::Time::now().toSec());
+      return false;  // converted again once the vehicle's transform is there
+    }
+  }
   converted_map_version_ = version;
   // A map the worker rejects must fail the decision: the one made on the previous map must not stand
   // again when the next (equally bad) map refreshes the map's freshness.
@@ -391,6 +413,7 @@ bool SpeedArbiterNode::DecideOnce() {
       CloudGridOptions options;
       options.resolution_m = options_.grid_resolution_m;
       options.statistic = ParseCellStatistic(options_.cell_statistic);
+      options.z_max_m = band_top_z_m;
       converted = CloudToHeightGrid(*cloud, options);
     } else if (octomap) {
       OctomapGridOptions options;
@@ -400,8 +423,13 @@ bool SpeedArbiterNode::DecideOnce() {
       }
       options.statistic = ParseCellStatistic(options_.cell_statistic);
       options.z_min_m = options_.octomap_min_z_m;
-      options.z_max_m = options_.octomap_max_z_m;
+      options.z_max_m = std::min(options_.octomap_max_z_m, band_top_z_m);
+      if (!(options.z_min_m < options.z_max_m)) options.z_min_m = options.z_max_m - 1.0;  // the vehicle is below octomap_min_z
       converted = OctomapToHeightGrid(*octomap, options);
+    }
+    if (converted.status.ok && converted.above_band > 0) {
+      ROS_DEBUG_STREAM("speed_arbiter: " << converted.above_band << " points or voxels above z " << band_top_z_m
+                                         << " m (map_max_height_above_base over the vehicle) left out");
     }
     grid_valid_ = converted.status.ok;
     if (converted.status.ok) {

@@ -54,7 +54,7 @@ bool NodeOptions::IsValid(std::string* why) const {
       {"preview_length", preview_length_m}, {"track_width", track_width_m},   {"grid_resolution", grid_resolution_m},
       {"time_budget", time_budget_s},       {"map_timeout", map_timeout_s},   {"path_timeout", path_timeout_s},
       {"tf_timeout", tf_timeout_s},         {"rise_rate", rise_rate_mps2},    {"a_brake", a_brake_mps2},
-      {"cmd_vel_timeout", cmd_vel_timeout_s}};
+      {"cmd_vel_timeout", cmd_vel_timeout_s}, {"map_max_height_above_base", map_max_height_above_base_m}};
   for (const auto& entry : positives) {
     if (!Positive(entry.second)) return Invalid(why, std::string(entry.first) + ": expected a finite value > 0, got " + DescribeValue(entry.second));
   }
@@ -91,6 +91,7 @@ Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
       ReadString(nh, "cell_statistic", &options->cell_statistic, &why) &&
       ReadDouble(nh, "octomap_min_z", &options->octomap_min_z_m, &why) &&
       ReadDouble(nh, "octomap_max_z", &options->octomap_max_z_m, &why) &&
+      ReadDouble(nh, "map_max_height_above_base", &options->map_max_height_above_base_m, &why) &&
       ReadBool(nh, "verification", &options->verification, &why) &&
       ReadDouble(nh, "time_budget", &options->time_budget_s, &why) &&
       ReadDouble(nh, "map_timeout", &options->map_timeout_s, &why) &&

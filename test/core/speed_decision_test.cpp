@@ -145,18 +145,21 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   options.decision_budget_s = 1e-9;  // no simulation fits
   options.feature_sigma_factor = 0.0;  // any bump of 0.1 m counts (this test is not about the threshold)
   SpeedDecider decider = MakeDecider(options);
-  const TrackProfiles rough = RandomRoad(40000.0, 30.0, 21);
+  // Rough enough that patrol's database answer is below the unknown-terrain speed, passable (no step or
+  // bump above the vehicle's 0.36 m).
+  const TrackProfiles rough = RandomRoad(20000.0, 30.0, 21);
   TrackProfiles bumped = rough;
   for (std::size_t k = 0; k < bumped.size(); ++k) {
     if (std::abs(bumped.s_m(k) - 15.0) <= 0.25) {
-      bumped.z_left_m[k] += 0.3;
-      bumped.z_right_m[k] += 0.3;
+      bumped.z_left_m[k] += 0.2;
+      bumped.z_right_m[k] += 0.2;
     }
   }
   SpeedDecider database_decider = MakeDecider();  // the road alone, by the database
   const SpeedDecisions plain = database_decider.Decide(rough);
   const SpeedDecisions with_bump = decider.Decide(bumped);
   ASSERT_TRUE(with_bump.road.status.ok) << with_bump.road.status.reason;
+  ASSERT_TRUE(with_bump.road.impassable.empty()) << with_bump.road.impassable.front().Describe();
   ASSERT_GE(with_bump.road.max_step_height_m, decider.DiscreteFeatureHeightM(with_bump.road));
   const ModeDecision& patrol_plain = plain.modes[0];
   const ModeDecision& patrol = with_bump.modes[0];
@@ -203,17 +206,25 @@ TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
   EXPECT_LT(blocked, 40);
 }
 
-TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeed) {
+// Unknown stretches get the unknown-terrain speed, checked per mode: the database's roughest level has
+// a_max 16 m/s^2 at it (the 1 m/s cell of S(Omega0) 65536), above patrol's and driving's limits, which
+// therefore get the database's highest speed within their limit there: 0.
+TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeedCheckedPerMode) {
   SpeedDecisionOptions options;
   options.unknown_terrain_speed_mps = 0.7;
   SpeedDecider decider = MakeDecider(options);
   TrackProfiles preview = RandomRoad(16.0, 30.0, 3);
   for (std::size_t i = 200; i < 260; ++i) preview.z_left_m[i] = std::nan("");  // 3 m unknown
   const SpeedDecisions decisions = decider.Decide(preview);
-  for (const ModeDecision& mode : decisions.modes) {
+  const double expected[] = {0.0, 0.0, 0.7, 0.7};  // patrol, driving, attack, retreat
+  for (std::size_t m = 0; m < decisions.modes.size(); ++m) {
+    const ModeDecision& mode = decisions.modes[m];
     EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
-    EXPECT_DOUBLE_EQ(mode.max_speed_mps, 0.7) << mode.mode;
+    EXPECT_DOUBLE_EQ(mode.max_speed_mps, expected[m]) << mode.mode;
     EXPECT_NE(mode.reason.find("unknown"), std::string::npos) << mode.reason;
+    std::string note;
+    EXPECT_DOUBLE_EQ(decider.UnknownTerrainSpeedMps(decider.modes()[m], &note), expected[m]) << mode.mode;
+    EXPECT_EQ(note.empty(), expected[m] > 0.0) << note;
   }
 }
 
@@ -249,7 +260,8 @@ TEST_F(SpeedDeciderTest, VerificationOverBudgetGivesTheDatabaseAnswerWithMargin)
 // speed; Newton iterations not converging: one iteration allowed at a tolerance no step meets) is injected
 // through the real Simulator's options, no test seam needed. On a random road with verification on, every
 // mode gets the database answer for the reduced limit, marked unverified and never faster than the
-// database alone; with a bump (simulation required) every mode gets the unknown-terrain speed.
+// database alone; with a bump within the passability limits (simulation required) every mode gets the
+// database's answer with margin for the road around it, never more than the database.
 TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeedNeverMore) {
   SimulatorOptions diverging;
   diverging.newmark.max_speed = 0.5;
@@ -283,12 +295,19 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
     }
     SpeedDecider bump_decider(simulator, database_, PaperModes(), options);
     const SpeedDecisions bumpy = bump_decider.Decide(bump_road);
-    for (const ModeDecision& mode : bumpy.modes) {
+    for (std::size_t m = 0; m < bumpy.modes.size(); ++m) {
+      const ModeDecision& mode = bumpy.modes[m];
+      const OperationMode& limits = bump_decider.modes()[m];
+      const SpeedForLimitResult margin = database_.MaxSpeedWithin(0.8 * limits.accel_limit_mps2, bumpy.road.roughness_s0);
+      ASSERT_TRUE(margin.status.ok) << margin.status.reason;
       EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
+      EXPECT_TRUE(mode.degraded) << mode.mode;
       EXPECT_NE(mode.reason.find("simulation failed"), std::string::npos) << mode.reason;
       EXPECT_NE(mode.reason.find(failure), std::string::npos) << mode.reason;
-      EXPECT_LE(mode.max_speed_mps, SpeedDecisionOptions{}.unknown_terrain_speed_mps) << mode.mode;
-      for (const double v : mode.profile.speed_mps) EXPECT_LE(v, SpeedDecisionOptions{}.unknown_terrain_speed_mps);
+      EXPECT_NE(mode.reason.find("the database's answer with margin"), std::string::npos) << mode.reason;
+      EXPECT_LE(mode.max_speed_mps, std::min(margin.speed_mps, limits.speed_cap_mps) + 1e-9) << mode.mode;
+      EXPECT_GT(mode.max_speed_mps, 0.0) << mode.mode << ": the road around the bump has an answer";
+      for (const double v : mode.profile.speed_mps) EXPECT_LE(v, margin.speed_mps + 1e-9);
     }
   }
 }

@@ -119,6 +119,32 @@ TEST(OctomapToHeightGrid, TheZBandKeepsTheCanopyOut) {
   EXPECT_NE(none.status.reason.find("no occupied voxel has its centre in the z band"), std::string::npos);
 }
 
+// A corridor as a building scan gives it: a floor at 0 m and a ceiling 2.8 m up over every column. Each
+// column's highest voxel is the ceiling; with the band the node sets (2 m above a vehicle standing on the
+// floor, base frame 0.7 m up) the floor is the ground, and the ceiling's voxels are counted above the band.
+TEST(OctomapToHeightGrid, ACeilingAboveTheBandIsNotTheGround) {
+  octomap::OcTree tree(0.08);
+  for (int i = 0; i < 50; ++i) {
+    for (int j = 0; j < 25; ++j) {
+      const double x = 0.04 + 0.08 * i, y = 0.04 + 0.08 * j;
+      Occupy(&tree, x, y, -0.04);
+      Occupy(&tree, x, y, 2.84);
+    }
+  }
+  const auto everything = OctomapToHeightGrid(ToMessage(tree, true), OctomapGridOptions{});
+  ASSERT_TRUE(everything.status.ok) << everything.status.reason;
+  EXPECT_NEAR(everything.grid.height(10, 10), 2.88, 1e-5);  // without a band: the ceiling
+  OctomapGridOptions band;
+  band.z_max_m = 0.7 + 2.0;
+  const auto floor = OctomapToHeightGrid(ToMessage(tree, true), band);
+  ASSERT_TRUE(floor.status.ok) << floor.status.reason;
+  for (int ix = 0; ix < floor.grid.size_x(); ++ix) {
+    for (int iy = 0; iy < floor.grid.size_y(); ++iy) EXPECT_NEAR(floor.grid.height(ix, iy), 0.0, 1e-5) << ix << "," << iy;
+  }
+  EXPECT_EQ(floor.above_band, floor.skipped);
+  EXPECT_GE(floor.above_band, 1u);
+}
+
 TEST(OctomapToHeightGrid, ColorAndStampedTreesReadAsFullStreams) {
   octomap::ColorOcTree color(0.1);
   octomap::OcTreeStamped stamped(0.1);

@@ -87,6 +87,27 @@ TEST(CloudToHeightGrid, BinsPointsWithEachStatistic) {
   }
 }
 
+// Points of a ceiling above the band are left out and counted; a cloud of nothing but them fails with
+// the reason.
+TEST(CloudToHeightGrid, PointsAboveTheBandAreSkippedAndCounted) {
+  std::vector<Point> points = SamplePoints();
+  points.push_back({0.1f, 0.1f, 9.0f});
+  points.push_back({0.7f, 0.1f, 8.0f});
+  CloudGridOptions options = HalfMetre();
+  options.z_max_m = 6.0;
+  const HeightGridResult result = CloudToHeightGrid(MakeCloud(points, 8), options);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_EQ(result.used, 5u);
+  EXPECT_EQ(result.above_band, 2u);
+  EXPECT_EQ(result.skipped, 3u);  // the NaN point and the two above
+  EXPECT_FLOAT_EQ(result.grid.height(0, 0), 2.0f);
+  EXPECT_FLOAT_EQ(result.grid.height(1, 0), 5.0f);
+  options.z_max_m = -5.0;
+  const HeightGridResult none = CloudToHeightGrid(MakeCloud(points, 8), options);
+  EXPECT_FALSE(none.status.ok);
+  EXPECT_NE(none.status.reason.find("above the band's top"), std::string::npos) << none.status.reason;
+}
+
 TEST(CloudToHeightGrid, ReadsOrganizedCloudsWithRowPadding) {
   auto points = SamplePoints();
   const auto flat = CloudToHeightGrid(MakeCloud(points, 6), HalfMetre());

@@ -99,7 +99,11 @@ inline grid_map_msgs::GridMap MakeGridMap(const Terrain& terrain) {
   return map;
 }
 
-/// Points on a lattice of half the grid resolution (4 per cell), exact heights.
+/// Height of a ceiling over every map, as in a building or under a canopy [m]: the node keeps points
+/// and voxels more than map_max_height_above_base (2 m) above base_link (0.7 m up) out of the ground.
+constexpr double kCeilingZ = 2.8;
+
+/// Points on a lattice of half the grid resolution (4 per cell), exact heights, and the ceiling above.
 inline sensor_msgs::PointCloud2 MakeCloud(const Terrain& terrain) {
   const double step = 0.5 * kResolution;
   const int nx = static_cast<int>(std::lround((kMaxX - kMinX) / step));
@@ -115,7 +119,7 @@ inline sensor_msgs::PointCloud2 MakeCloud(const Terrain& terrain) {
     cloud.fields[i].count = 1;
   }
   cloud.point_step = 12;
-  cloud.width = static_cast<std::uint32_t>(nx * ny);
+  cloud.width = static_cast<std::uint32_t>(2 * nx * ny);
   cloud.height = 1;
   cloud.row_step = cloud.width * cloud.point_step;
   cloud.is_dense = true;
@@ -127,12 +131,15 @@ inline sensor_msgs::PointCloud2 MakeCloud(const Terrain& terrain) {
       const double y = kMinY + (j + 0.5) * step;
       const float xyz[3] = {static_cast<float>(x), static_cast<float>(y), static_cast<float>(terrain.Height(x, y))};
       std::memcpy(cloud.data.data() + k * cloud.point_step, xyz, sizeof(xyz));
+      const float ceiling[3] = {xyz[0], xyz[1], static_cast<float>(kCeilingZ)};
+      std::memcpy(cloud.data.data() + (k + static_cast<std::size_t>(nx * ny)) * cloud.point_step, ceiling, sizeof(ceiling));
     }
   }
   return cloud;
 }
 
-/// Solid ground as an OcTree of kVoxel: each column's top voxel and the one under it are occupied.
+/// Solid ground as an OcTree of kVoxel: each column's top voxel and the one under it are occupied, and the
+/// ceiling's voxel above.
 inline octomap_msgs::Octomap MakeOctomap(const Terrain& terrain) {
   octomap::OcTree tree(kVoxel);
   const long long kx0 = std::llround(kMinX / kVoxel), kx1 = std::llround(kMaxX / kVoxel);
@@ -146,6 +153,7 @@ inline octomap_msgs::Octomap MakeOctomap(const Terrain& terrain) {
         tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>((kz + 0.5) * kVoxel)),
                         true, true);
       }
+      tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(kCeilingZ)), true, true);
     }
   }
   tree.updateInnerOccupancy();

@@ -1,5 +1,5 @@
-// The result every map adapter returns (shared/DESIGN.md, habit 4: run-time outcomes in a result
-// struct whose status starts as failure). The ROS node calls an adapter per message and checks status.
+// The result every map adapter returns (run-time outcomes in a result struct whose status starts as
+// failure). The ROS node calls an adapter per message and checks status.
 #pragma once
 
 #include <cstddef>
@@ -17,7 +17,8 @@ struct HeightGridResult {
   Status status;       ///< failure with the reason on any malformed or unusable input
   HeightGrid grid;     ///< valid only when status.ok; frame id without a leading '/'
   std::size_t used = 0;     ///< inputs that went into the grid: points, cells or occupied voxels
-  std::size_t skipped = 0;  ///< inputs left out: non-finite points/cells, voxels outside the z band
+  std::size_t skipped = 0;  ///< inputs left out: non-finite points/cells, points and voxels outside the z band
+  std::size_t above_band = 0;  ///< of those, points or occupied voxels above the band's top (ceilings, canopies)
   bool outside_region = false;  ///< failed because the requested region of interest misses the map
 };
 

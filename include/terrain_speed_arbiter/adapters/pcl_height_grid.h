@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <string>
 
 #include <pcl/PCLPointCloud2.h>
@@ -23,6 +24,9 @@ struct CloudGridOptions {
   double resolution_m = 0.1;                        ///< cell side [m], finite > 0
   CellStatistic statistic = CellStatistic::kMean;   ///< cell height from its points
   std::size_t max_cells = kDefaultAdapterMaxCells;  ///< refuse clouds whose extent needs more cells, >= 1
+  /// Points above this height are left out and counted in HeightGridResult::above_band: ceilings, canopies
+  /// and overhangs are not the ground [m], not NaN.
+  double z_max_m = std::numeric_limits<double>::infinity();
 
   bool IsValid(std::string* why) const;
 };
@@ -32,7 +36,8 @@ struct CloudGridOptions {
 constexpr double kMaxCloudAbsHeight_m = 1e7;
 
 /// Bins a PointCloud2 into a height grid. Throws std::invalid_argument on invalid options only.
-/// `used` counts the finite points binned, `skipped` the NaN/Inf ones. A finite point with |z| above
+/// `used` counts the finite points binned, `skipped` the NaN/Inf ones and those above z_max_m
+/// (`above_band` those alone). A finite point with |z| above
 /// kMaxCloudAbsHeight_m fails the whole cloud (a corrupt message is not used in part).
 HeightGridResult CloudToHeightGrid(const sensor_msgs::PointCloud2& cloud, const CloudGridOptions& options);
 

@@ -1,4 +1,4 @@
-// The node's parameters: the only place that reads the parameter server (shared/DESIGN.md, habit 3).
+// The node's parameters: the only place that reads the parameter server.
 // They fill NodeOptions once at start; the node refuses to start on invalid values, saying which.
 #pragma once
 
@@ -27,6 +27,9 @@ struct NodeOptions {
   std::string cell_statistic = "mean";  ///< cloud cell height: mean | max | min
   double octomap_min_z_m = -100.0;      ///< octomap columns: lowest occupied voxel considered [m]
   double octomap_max_z_m = 100.0;       ///< octomap columns: highest occupied voxel considered [m]
+  /// clouds and octomaps: points and voxels higher than this above the base frame's origin are not the
+  /// ground (ceilings, canopies, overhangs) [m], > 0
+  double map_max_height_above_base_m = 2.0;
   bool verification = false;            ///< simulate the preview to verify every decision
   double time_budget_s = 0.03;          ///< wall time for one mode's simulation search [s], > 0
   double map_timeout_s = 1.0;           ///< map older than this is stale [s], > 0

@@ -173,8 +173,8 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
 }
 
 double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const {
-  for (const CachedSimulation& cached : simulation_cache_) {
-    if (cached.speed_mps == speed_mps) return 0.0;
+  for (const auto& cached : simulation_cache_) {
+    if (cached.first == speed_mps) return 0.0;
   }
   const VehicleParams& p = simulator_.model().params();
   const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x()) + 2.0 * p.wheel_radius_m;
@@ -183,10 +183,8 @@ double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double s
 }
 
 AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps) {
-  for (const CachedSimulation& cached : simulation_cache_) {
-    if (cached.speed_mps != speed_mps) continue;
-    if (!cached.failure.empty()) simulation_failure_ = cached.failure;
-    return cached.sample;
+  for (const auto& cached : simulation_cache_) {
+    if (cached.first == speed_mps) return cached.second;
   }
   AccelSample sample;
   const SimulationResult run = simulator_.Run(preview, speed_mps, &workspace_);
@@ -196,18 +194,8 @@ AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double sp
     wall_per_simulated_s_ = std::max(measured, 0.8 * wall_per_simulated_s_ + 0.2 * measured);
   }
   sample.status = run.status;
-  if (run.status.ok) {
-    sample.a_max_mps2 = run.a_max_mps2;
-  } else if (run.status.reason.rfind("profile:", 0) != 0) {
-    // The vehicle's run failed on the ground itself (diverged, overturned, did not hold its speed, Newton
-    // did not converge): beyond every limit at this speed. A bad profile stays a failure.
-    simulation_failure_ = run.status.reason + " at " + DescribeValue(speed_mps) + " m/s";
-    sample.status = Status::Ok();
-    sample.a_max_mps2 = std::numeric_limits<double>::infinity();
-    simulation_cache_.push_back({speed_mps, sample, simulation_failure_});
-    return sample;
-  }
-  simulation_cache_.push_back({speed_mps, sample, {}});
+  if (run.status.ok) sample.a_max_mps2 = run.a_max_mps2;
+  simulation_cache_.emplace_back(speed_mps, sample);
   return sample;
 }
 
@@ -318,7 +306,6 @@ ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const Track
     search.predicted_evaluation_s = [this, &preview](double speed_mps) { return PredictedSimulationS(preview, speed_mps); };
     const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : v1;
     const AccelAtSpeed simulated = [this, &preview](double speed_mps) { return SimulatedAccel(preview, speed_mps); };
-    simulation_failure_.clear();
     decision.search = SearchSpeed(v1_sim, a_lim, cap, simulated, search);
     if (decision.search.deadline_hit && decision.search.evaluations == 0) {
       // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
@@ -330,14 +317,6 @@ ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const Track
       preview_accel = decision.search.a_max_mps2;
       preview_source = LimitSource::kSimulation;
       decision.verified = true;
-      if (!simulation_failure_.empty()) {
-        // A speed whose run failed (diverged, overturned, stuck) counts as beyond the limit there; never
-        // more than the database gives for the road around the feature.
-        decision.reason = (preview_speed > 0.0 ? "simulation failed above " + DescribeValue(preview_speed) + " m/s: "
-                                               : "cannot traverse: the simulation failed at every speed tried: ") +
-                          simulation_failure_;
-        if (by_database.status.ok) preview_speed = std::min(preview_speed, by_database.v_det_mps);
-      }
       if (decision.search.deadline_hit) decision.reason = "simulation search stopped at the time budget";
       if (!decision.search.checked_below) {
         // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
@@ -355,12 +334,22 @@ ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const Track
       decision.reason = "unverified (" + decision.search.status.reason + "): database answer with margin " +
                         DescribeValue(options_.unverified_margin);
     } else {
-      // Nothing is known of the feature's response (its simulation did not finish): the database's answer
-      // with margin for the road around it, and no more than the unknown-terrain speed; 0 where the
-      // database has no answer.
+      // A feature within the passability limits whose simulation failed: the database's answer with margin
+      // for the road around it (0 where the database has none), never more than the database gives. When
+      // the simulation did not even run (the time budget), nothing is known of the feature's response:
+      // no more than the unknown-terrain speed either.
       const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1, nullptr);
-      const double ceiling = margin.status.ok ? margin.v_det_mps : 0.0;
-      return fall_back("bump or step in the preview and its simulation failed: " + decision.search.status.reason, ceiling);
+      double speed = margin.status.ok ? margin.v_det_mps : 0.0;
+      if (by_database.status.ok) speed = std::min(speed, by_database.v_det_mps);
+      if (decision.search.deadline_hit) speed = std::min(speed, unknown_speed);
+      decision.source = LimitSource::kFallback;
+      decision.max_speed_mps = speed;
+      decision.degraded = true;
+      decision.reason = "bump or step in the preview and its simulation failed (" + decision.search.status.reason +
+                        "): the database's answer with margin " + DescribeValue(options_.unverified_margin) +
+                        (decision.search.deadline_hit ? ", at most the unknown-terrain speed" : "");
+      decision.profile = SpeedProfile{{preview.s_start_m, preview.s_m(preview.size() - 1)}, {speed, speed}};
+      return finish();
     }
   } else {
     decision.search = by_database;

@@ -69,10 +69,10 @@ SpeedSearchResult SearchSpeed(double v1_guess_mps, double a_lim_mps2, double v_c
       result.v2_mps = v;
       result.a2_mps2 = sample.a_max_mps2;
     }
-    // +inf is an answer (beyond every limit at this speed); NaN or -inf is not.
-    if (!sample.status.ok || std::isnan(sample.a_max_mps2) || sample.a_max_mps2 < 0.0) {
+    // +inf is an answer (beyond every limit at this speed); NaN and -inf are not.
+    if (!sample.status.ok || std::isnan(sample.a_max_mps2) || sample.a_max_mps2 == -std::numeric_limits<double>::infinity()) {
       result.status = Status::Failure("a_max at " + DescribeValue(v) + " m/s: " +
-                                      (sample.status.ok ? std::string("not a number >= 0") : sample.status.reason));
+                                      (sample.status.ok ? std::string("not a number") : sample.status.reason));
       return false;
     }
     update_bracket();

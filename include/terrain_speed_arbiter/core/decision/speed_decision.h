@@ -167,11 +167,7 @@ class SpeedDecider {
   // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
   SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
                                    std::string* beyond) const;
-  struct CachedSimulation {
-    double speed_mps;
-    AccelSample sample;
-    std::string failure;  // why the run failed (its a_max then +inf), empty when it did not
-  };
+
 
   const Simulator& simulator_;
   const AccelDatabase& database_;
@@ -181,8 +177,7 @@ class SpeedDecider {
   std::unique_ptr<RoadPsdEstimator> preview_estimator_;
   std::unique_ptr<RoadPsdEstimator> window_estimator_;
   RoadFeatureExtractor feature_extractor_;
-  std::vector<CachedSimulation> simulation_cache_;
-  std::string simulation_failure_;  // the last failed run's reason in the current search
+  std::vector<std::pair<double, AccelSample>> simulation_cache_;
   PassabilityLimits passability_;
   TrackProfiles passable_preview_;  // the preview before RoadAssessment::stop_s_m, when a stretch is impassable
   double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget

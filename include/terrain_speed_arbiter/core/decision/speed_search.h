@@ -25,7 +25,7 @@ namespace tsa {
 /// One evaluation of the maximum vertical chassis acceleration at a speed.
 struct AccelSample {
   Status status;                                                 ///< failure ends the search with this reason
-  /// max |a_z| [m/s^2], gravity excluded, >= 0; +inf where the vehicle cannot go at this speed at all (a run
+  /// max |a_z| [m/s^2], gravity excluded; +inf where the vehicle cannot go at this speed at all (a run
   /// that failed, a road the database knows to be beyond the vehicle).
   double a_max_mps2 = std::numeric_limits<double>::quiet_NaN();
 };
