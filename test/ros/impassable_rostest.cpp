@@ -1,5 +1,5 @@
 // Impassable terrain is a stop: a wall (1.5 m, far beyond the 0.36 m the reference vehicle climbs)
-// appears in the preview of a smooth road. The first decision on that map stops the vehicle before it:
+// appears 20 m ahead in the preview of a smooth road. The first decision on that map stops the vehicle before it:
 // every mode's published profile is 0 from the stop on and the commanded speed is within the braking
 // envelope to it; with the wall right ahead of the front wheels the commanded speed is 0. The reason
 // names the stretch. When the wall goes, the limits come back.
@@ -45,7 +45,7 @@ TEST(Impassable, AWallAheadStopsTheVehicleBeforeItWithinOnePeriod) {
   SpeedLimits before;
   ASSERT_TRUE(node->WaitFor([](const SpeedLimits& x) { return IsOk(x) && x.commanded_speed > 2.0; }, 40.0, &before))
       << "no decided limit on the open road";
-  const double wall_x = 14.0;
+  const double wall_x = 22.0;  // 20 m ahead: the ground before it is long enough to assess
   const grid_map_msgs::GridMap wall = WithWall(wall_x);
   const double t0 = ros::WallTime::now().toSec();
   feeder->SetGridMapOverride(&wall);
@@ -63,13 +63,13 @@ TEST(Impassable, AWallAheadStopsTheVehicleBeforeItWithinOnePeriod) {
   EXPECT_DOUBLE_EQ(ProfileAt(stopped, wall_s - 1.5), 0.0) << "the front wheels reach the wall";
   EXPECT_DOUBLE_EQ(ProfileAt(stopped, wall_s + 0.5), 0.0);
   EXPECT_LE(stopped.commanded_speed, std::sqrt(2.0 * kABrake * wall_s) + 1e-9);
-  EXPECT_GT(stopped.commanded_speed, 0.0);  // 12 m away: the vehicle may still roll towards it
+  EXPECT_GT(stopped.commanded_speed, 0.0);  // 20 m away: the vehicle may still roll towards it
   for (const auto& limit : stopped.limits) {
     EXPECT_LE(limit.max_speed, std::sqrt(2.0 * kABrake * wall_s) + 1e-9) << limit.mode;
   }
 
   // The wall right in front of the wheels: 0 at once, every mode.
-  const grid_map_msgs::GridMap close = WithWall(kVehicleX + 1.6);
+  const grid_map_msgs::GridMap close = WithWall(kVehicleX + 1.4);
   const double t1 = ros::WallTime::now().toSec();
   feeder->SetGridMapOverride(&close);
   SpeedLimits at_wall;

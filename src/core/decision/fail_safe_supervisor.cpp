@@ -82,7 +82,7 @@ SupervisorOutput FailSafeSupervisor::Step(double now_s, const Status& database, 
   if (failure.empty()) {
     out.target_speed_mps = decision_speed_mps_;
     out.status = decision_degraded_ ? ArbiterStatus::kDegraded : ArbiterStatus::kOk;
-    out.reason = decision_degraded_ ? decision_note_ : std::string();
+    out.reason = decision_note_;  // why DEGRADED; a note when OK (an impassable stretch ahead, a stop)
   } else {
     // Bad input never raises the speed: the fallback only when it is below what stands.
     out.target_speed_mps = std::min(options_.fallback_speed_mps, governor_.commanded_mps());

@@ -107,6 +107,7 @@ PassabilityLimitsResult DerivePassabilityLimits(const VehicleModel& model) {
   limits.wheel_radius_m = r;
   limits.axle_spacing_m = spacing;
   limits.front_axle_ahead_m = front_x;
+  limits.slope_window_m = front_x - rear_x;
   const double track_width = std::abs(p.pivot_m[0].y() - p.pivot_m[3].y());
 
   std::string& text = limits.description;
@@ -176,8 +177,12 @@ std::vector<ImpassableStretch> FindImpassableStretches(const TrackProfiles& prof
     const double half = IsStepKind(f.kind) ? r : 2.0 * r;
     out.push_back({f.s_m - half, f.s_m + half, quantity, f.height_m, limit});
   }
-  AddRuns(profiles, features.grade_rad, limits.max_grade_rad, "grade", &out);
-  AddRuns(profiles, features.cross_slope_rad, limits.max_cross_slope_rad, "cross slope", &out);
+  // Grades, cross slopes and the belly: their windows (the axles' spans) read a step as a steep slope or a
+  // ridge under the belly; where a step or bump beyond its own limit is there already, such a reading adds
+  // nothing and is dropped.
+  std::vector<ImpassableStretch> spans;
+  AddRuns(profiles, features.grade_rad, limits.max_grade_rad, "grade", &spans);
+  AddRuns(profiles, features.cross_slope_rad, limits.max_cross_slope_rad, "cross slope", &spans);
 
   // High-centering: ground above the line between two consecutive axles, outside the tyres' footprints.
   const double ds = profiles.ds_m;
@@ -198,7 +203,16 @@ std::vector<ImpassableStretch> FindImpassableStretches(const TrackProfiles& prof
         }
       }
     }
-    AddRuns(profiles, excess, limits.ground_clearance_m, "ground clearance", &out);
+    AddRuns(profiles, excess, limits.ground_clearance_m, "ground clearance", &spans);
+  }
+  const std::size_t obstacles = out.size();
+  for (const ImpassableStretch& span : spans) {
+    bool covered = false;
+    for (std::size_t k = 0; k < obstacles && !covered; ++k) {
+      covered = span.s_start_m <= out[k].s_end_m + limits.slope_window_m &&
+                span.s_end_m >= out[k].s_start_m - limits.slope_window_m;
+    }
+    if (!covered) out.push_back(span);
   }
   std::sort(out.begin(), out.end(), [](const ImpassableStretch& a, const ImpassableStretch& b) { return a.s_start_m < b.s_start_m; });
   return out;

@@ -33,7 +33,7 @@ struct FailSafeOptions {
 struct SupervisorOutput {
   double commanded_speed_mps = 0.0;  ///< what to publish on speed_limit [m/s]
   ArbiterStatus status = ArbiterStatus::kFailsafe;
-  std::string reason = "not run";    ///< why FAILSAFE or DEGRADED; empty when OK
+  std::string reason = "not run";    ///< why FAILSAFE or DEGRADED; when OK the decision's note (often empty)
   double target_speed_mps = 0.0;     ///< before the governor's hold and ramp [m/s]
 };
 
