@@ -25,15 +25,6 @@ std::string ReferenceText() {
   return text.str();
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseVehicleParams(text);
-  } catch (const std::invalid_argument& error) {
-    return error.what();
-  }
-  return "no error";
-}
-
 std::vector<OperationMode> PaperModes() {
   return {{"patrol", "slow", 0.8 * kStandardGravity_mps2, 3.0},
           {"driving", "middle", 1.4 * kStandardGravity_mps2, 6.0},
@@ -124,7 +115,7 @@ TEST_F(PassabilityTest, LowFrictionLowersTheClimbableStepAndTheSlopes) {
   EXPECT_NEAR(derived.limits.max_grade_rad, std::atan(0.2), 1e-12);
 }
 
-TEST_F(PassabilityTest, StatedFieldsWinAndBadOnesAreRefusedByName) {
+TEST_F(PassabilityTest, StatedFieldsWinOverDerivedOnes) {
   const std::string stated = ReferenceText() +
                              "passability:\n  max_step_up_m: 0.5\n  max_grade_deg: 30\n  ground_clearance_m: 0.3\n";
   const VehicleParams p = ParseVehicleParams(stated);
@@ -136,15 +127,6 @@ TEST_F(PassabilityTest, StatedFieldsWinAndBadOnesAreRefusedByName) {
   EXPECT_NEAR(derived.limits.max_step_down_m, 0.36, 1e-12);  // not stated: derived
   EXPECT_NE(derived.limits.description.find("max_step_up 0.500 m (stated in the vehicle file)"), std::string::npos)
       << derived.limits.description;
-  const std::string base = ReferenceText() + "passability:\n";
-  EXPECT_NE(ErrorOf(base + "  max_step_up_m: .nan\n").find("passability.max_step_up_m: expected a finite value"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  max_step_down_m: -0.2\n").find("passability.max_step_down_m: expected a value > 0"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  max_grade_deg: 95\n").find("passability.max_grade_deg"), std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  ground_clearance_m: abc\n").find("passability.ground_clearance_m: expected a number"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(base + "  max_stepup_m: 0.3\n").find("passability.max_stepup_m: unknown field"), std::string::npos);
 }
 
 // Steps of 0.2, 0.4, 0.6, 1.0 and 2.8 m up and down in every mode: below the climbable step (0.36 m) the

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -91,6 +92,26 @@ TEST(VehicleParams, ErrorsNameTheField) {
 // Found by fuzz/vehicle_yaml_fuzz.cpp (corpus fuzz/corpus/vehicle_yaml/finding-huge-chassis-mass): a 1e300 kg chassis
 // passed validation and gave a mass matrix the integrator could not factorize. Values of the right sign
 // but outside the plausible range are refused, naming the field and the range.
+// The optional passability section (core/decision/passability.h): absent fields stay NaN (derived later);
+// a stated one must be a finite number in range, and an unknown key is refused, each by name.
+TEST(VehicleParams, PassabilityFieldsAreOptionalAndCheckedByName) {
+  const VehicleParams reference = ParseVehicleParams(ReferenceText());
+  EXPECT_TRUE(std::isnan(reference.passability.max_step_up_m));
+  EXPECT_TRUE(std::isnan(reference.passability.ground_clearance_m));
+  const VehicleParams stated = ParseVehicleParams(ReferenceText() + "passability:\n  max_grade_deg: 30\n");
+  EXPECT_NEAR(stated.passability.max_grade_rad, 30.0 * 3.14159265358979323846 / 180.0, 1e-15);
+  const std::string base = ReferenceText() + "passability:\n";
+  EXPECT_NE(ErrorOf(base + "  max_step_up_m: .nan\n").find("passability.max_step_up_m: expected a finite value"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "  max_step_down_m: -0.2\n").find("passability.max_step_down_m: expected a value > 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "  max_grade_deg: 95\n").find("passability.max_grade_deg"), std::string::npos);
+  EXPECT_NE(ErrorOf(base + "  ground_clearance_m: abc\n").find("passability.ground_clearance_m: expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(base + "  max_stepup_m: 0.3\n").find("passability.max_stepup_m: unknown field"), std::string::npos);
+  EXPECT_NE(ErrorOf(base + "  - 1\n").find("passability: expected a mapping"), std::string::npos);
+}
+
 TEST(VehicleParams, ImplausibleMagnitudesAreRefused) {
   const std::pair<std::string, const char*> cases[] = {
       {Edited("  mass: 1200.0", "  mass: 1e300"), "chassis.mass: expected a plausible value in [0.001, 100000], got 1e+300"},

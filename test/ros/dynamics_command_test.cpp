@@ -4,19 +4,14 @@
 
 #include <cmath>
 #include <complex>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
-#include <sys/wait.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include "command_test_support.h"
 #include "terrain_speed_arbiter/core/common/units.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -24,44 +19,21 @@ const std::string kRoot = TSA_SOURCE_DIR;
 const std::string kVehicle = kRoot + "/config/vehicle_666.yaml";
 const std::string kDatabase = kRoot + "/config/accel_db_vehicle_666.yaml";
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-class DynamicsCommand : public ::testing::Test {
+class DynamicsCommand : public tsa_test::CommandTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("tsa_dynamics_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs `tsa <arguments>`, returns its exit code; stdout and stderr land in out.txt and err.txt.
-  int Run(const std::string& arguments) const {
-    const std::string command = std::string(TSA_TOOL) + " " + arguments + " >" + Path("out.txt") + " 2>" + Path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string Out() const { return ReadFile(Path("out.txt")); }
-  std::string Err() const { return ReadFile(Path("err.txt")); }
+  std::string Out() const { return Read("out.txt"); }
+  std::string Err() const { return Read("err.txt"); }
   YAML::Node Json() const { return YAML::Load(Out()); }  // JSON is read as YAML
 
   // The reference vehicle's text with `from` replaced by `to`, written to `name`.
   std::string EditedVehicle(const std::string& name, const std::string& from, const std::string& to) const {
-    std::string text = ReadFile(kVehicle);
+    std::string text = CommandTest::ReadFile(kVehicle);
     const auto at = text.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) text.replace(at, from.size(), to);
     std::ofstream(Path(name)) << text;
     return Path(name);
   }
-
-  fs::path dir_;
 };
 
 TEST_F(DynamicsCommand, RestGivesTheReferenceVehiclesStatedFigures) {
@@ -160,7 +132,7 @@ TEST_F(DynamicsCommand, DecideAcceptsTheCommittedDatabaseOnlyWithTheReferenceVeh
   EXPECT_GT(Json()["max_speed_mps"].as<double>(), 0.0);
   // The same vehicle with its pivots at the symmetric layout x = 1.10, 0, -1.10 m (which does not rest
   // level): another vehicle for the database, refused.
-  std::string old_text = ReadFile(kVehicle);
+  std::string old_text = CommandTest::ReadFile(kVehicle);
   for (const auto& [from, to] : {std::pair<std::string, std::string>{"1.559862,", "1.10,"},
                                  {"0.459862,", "0.00,"}, {"-0.640138,", "-1.10,"}}) {
     for (auto at = old_text.find(from); at != std::string::npos; at = old_text.find(from)) old_text.replace(at, from.size(), to);

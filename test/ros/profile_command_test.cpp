@@ -2,29 +2,25 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <octomap/OcTree.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
+#include "command_test_support.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-class ProfileCommand : public ::testing::Test {
+class ProfileCommand : public tsa_test::CommandTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("tsa_profile_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    CommandTest::SetUp();
     // Terrain z = 0.1 x over x in [0, 12), y in [-3, 3): a cloud at 0.05 m spacing and an octree at 0.1 m.
     pcl::PointCloud<pcl::PointXYZ> cloud;
     octomap::OcTree tree(0.1);
@@ -46,24 +42,6 @@ class ProfileCommand : public ::testing::Test {
     std::ofstream(Path("path.csv")) << "x,y\n1,0\n11,0\n";
     std::ofstream(Path("outside.csv")) << "x,y\n100,100\n110,100\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Runs `tsa <arguments>`, returns its exit code; stdout and stderr land in out.txt and err.txt.
-  int Run(const std::string& arguments) const {
-    const std::string command = std::string(TSA_TOOL) + " " + arguments + " >" + Path("out.txt") + " 2>" + Path("err.txt");
-    const int status = std::system(command.c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  std::string Read(const std::string& name) const {
-    std::ifstream file(Path(name));
-    std::stringstream text;
-    text << file.rdbuf();
-    return text.str();
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(ProfileCommand, WritesTheTrackProfilesOfACloud) {
