@@ -97,6 +97,7 @@ SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& data
   for (const OperationMode& mode : modes_) {
     RequirePositive(mode.accel_limit_mps2, "SpeedDecider mode " + mode.name + " accel_limit_mps2");
     RequirePositive(mode.speed_cap_mps, "SpeedDecider mode " + mode.name + " speed_cap_mps");
+    unknown_terrain_speed_mps_.push_back(UnknownTerrainSpeedMps(mode));
   }
 }
 
@@ -247,7 +248,14 @@ ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const Track
   const double a_lim = mode.accel_limit_mps2;
   const double cap = decision.speed_cap_mps;
   const double db_cap = std::min(cap, database_.speeds_mps().back());
-  const double unknown_speed = UnknownTerrainSpeedMps(mode);
+  double unknown_speed = -1.0;  // checked at construction for the decider's own modes
+  for (std::size_t m = 0; m < modes_.size(); ++m) {
+    if (modes_[m].name == mode.name && modes_[m].accel_limit_mps2 == mode.accel_limit_mps2 &&
+        modes_[m].speed_cap_mps == mode.speed_cap_mps) {
+      unknown_speed = unknown_terrain_speed_mps_[m];
+    }
+  }
+  if (unknown_speed < 0.0) unknown_speed = UnknownTerrainSpeedMps(mode);
   auto finish = [&]() {
     decision.solve_time_s = NowS() - start_s;
     decision.status = Status::Ok();

@@ -179,6 +179,7 @@ class SpeedDecider {
   RoadFeatureExtractor feature_extractor_;
   std::vector<std::pair<double, AccelSample>> simulation_cache_;
   PassabilityLimits passability_;
+  std::vector<double> unknown_terrain_speed_mps_;  // UnknownTerrainSpeedMps of each of modes_
   TrackProfiles passable_preview_;  // the preview before RoadAssessment::stop_s_m, when a stretch is impassable
   double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget
   double cost_floor_s_per_s_ = 0.0;    // the start-up calibration on CPU time: the estimate's floor
