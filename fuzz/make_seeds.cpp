@@ -311,12 +311,18 @@ int main(int argc, char** argv) {
       {"nominal_angle_deg: 20.0", "nominal_angle_deg: 90.0"},
       {"com_fraction: 0.5", "com_fraction: 1.5"},
       {"radius: 0.40", "radius: [0.4]"},
-      {"front_left:   [ 1.10,  0.80, -0.25]", "front_left:   [ 1.10,  0.80]"},
+      {"front_left:   [ 1.559862,  0.80, -0.25]", "front_left:   [ 1.559862,  0.80]"},
       {"chassis_mount_from_pivot: [-0.28, 0.0, 0.30]", "chassis_mount_from_pivot: &m [-0.28, 0.0, 0.30]"},
       {"stiffness: 80000.0", "stiffness: 8.0e4\n  stiffness: 1"},
       {"speed_limit: 9.0", "speed_limit: .inf"},
       {"gravity: 9.80665", "gravity: 0"},
       {"kp: 2000.0", "kp: 0x7d0"},
+      // The optional passability section: stated, malformed, unknown.
+      {"speed_limit: 9.0", "speed_limit: 9.0\npassability:\n  max_step_up_m: 0.5\n  max_grade_deg: 30\n  ground_clearance_m: 0.3"},
+      {"speed_limit: 9.0", "speed_limit: 9.0\npassability:\n  max_step_down_m: .nan"},
+      {"speed_limit: 9.0", "speed_limit: 9.0\npassability:\n  max_cross_slope_deg: -5"},
+      {"speed_limit: 9.0", "speed_limit: 9.0\npassability:\n  max_stepup_m: 0.3"},
+      {"speed_limit: 9.0", "speed_limit: 9.0\npassability: [1, 2]"},
   };
   for (const auto& edit : vehicle_edits) vehicle.Add(Replaced(vehicle_text, edit.first, edit.second));
   vehicle.Add(vehicle_text.substr(0, vehicle_text.size() / 2));
