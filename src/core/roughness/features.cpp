@@ -202,8 +202,8 @@ void RoadFeatureExtractor::ProcessStretch(const TrackProfiles& profiles, std::si
   const bool whole = n < 2 * half + 1;
   const std::size_t first_centre = whole ? n / 2 : half;
   const std::size_t last_centre = whole ? n / 2 : n - 1 - half;
-  // atan is monotone: track the largest |slope| and convert once.
-  // Samples before the first and after the last window centre take that centre's value.
+  // Each sample's grade and cross slope (grade_rad, cross_slope_rad) for the passability check; samples
+  // before the first and after the last window centre take that centre's value.
   const auto spread = [&](std::vector<double>* out, std::size_t i, double value) {
     const std::size_t from = i == first_centre ? 0 : i, to = i == last_centre ? n - 1 : i;
     for (std::size_t k = from; k <= to; ++k) (*out)[begin + k] = value;
