@@ -37,9 +37,10 @@ void BM_DatabaseDecisionOneMode(benchmark::State& state) {
     return;
   }
   tsa::SpeedDecider decider(f.simulator, f.database, f.modes, tsa::SpeedDecisionOptions{});
-  const tsa::RoadAssessment road = decider.Assess(f.preview);
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
+  const tsa::RoadAssessment road = decider.Assess(f.preview, &workspace);
   const tsa::OperationMode& mode = f.modes[1];
-  for (auto _ : state) benchmark::DoNotOptimize(decider.DecideMode(mode, f.preview, road).max_speed_mps);
+  for (auto _ : state) benchmark::DoNotOptimize(decider.DecideMode(mode, f.preview, road, &workspace).max_speed_mps);
 }
 BENCHMARK(BM_DatabaseDecisionOneMode)->Unit(benchmark::kMicrosecond);
 
@@ -50,7 +51,8 @@ void BM_AssessPreview(benchmark::State& state) {
     return;
   }
   tsa::SpeedDecider decider(f.simulator, f.database, f.modes, tsa::SpeedDecisionOptions{});
-  for (auto _ : state) benchmark::DoNotOptimize(decider.Assess(f.preview).roughness_s0);
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
+  for (auto _ : state) benchmark::DoNotOptimize(decider.Assess(f.preview, &workspace).roughness_s0);
 }
 BENCHMARK(BM_AssessPreview)->Unit(benchmark::kMicrosecond);
 
@@ -65,10 +67,12 @@ void BM_VerifiedDecisionOneMode(benchmark::State& state) {
   options.decision_budget_s = 10.0;  // measure the full verification, not the deadline
   tsa::SpeedDecider decider(f.simulator, f.database, f.modes, options);
   const tsa::OperationMode& mode = f.modes[1];
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
   int evaluations = 0;
   for (auto _ : state) {
-    const tsa::RoadAssessment road = decider.Assess(f.preview);  // clears the simulation cache
-    const tsa::ModeDecision decision = decider.DecideMode(mode, f.preview, road);
+    workspace.simulations.clear();  // every iteration simulates
+    const tsa::RoadAssessment road = decider.Assess(f.preview, &workspace);
+    const tsa::ModeDecision decision = decider.DecideMode(mode, f.preview, road, &workspace);
     evaluations = decision.search.evaluations;
     benchmark::DoNotOptimize(decision.max_speed_mps);
   }

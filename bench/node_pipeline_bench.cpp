@@ -1,20 +1,19 @@
-// The node's per-decision pipeline without transport (issue 8, Performance: map message in ->
-// speed_limits out <= 50 ms at 10 Hz with a 200 m x 200 m grid at 0.1 m and verification on), stage by
-// stage on bench/large_terrain.h: GridMap message -> HeightGrid (the whole map, as the node did before,
-// and the preview corridor, as it does now) -> track extraction along the path (already in the map
-// frame: no tf) -> SpeedDecider over every mode, with verification off, on within the node's time
-// budget, and on without a budget (the differences are the verification's share) -> the total. Options are the node's defaults (ros/params.h NodeOptions,
-// config/arbiter.yaml) with verification on. The vehicle stands at x = 10 m: its 30 m preview runs from
-// class B road into the class E stretch (x >= 20 m).
+// The node's per-decision pipeline without transport (target: map message in -> speed_limits out
+// <= 50 ms at 10 Hz with a 200 m x 200 m grid at 0.1 m and verification on), stage by stage on
+// bench/large_terrain.h: GridMap message -> HeightGrid (the whole map, and the preview corridor the node
+// converts) -> track extraction along the path (already in the map frame: no tf) -> tsa::Arbiter over
+// every mode, with verification off, on within the node's time budget, and on without a budget (the
+// differences are the verification's share) -> the total. Options are the node's defaults (NodeOptions,
+// config/arbiter.yaml) with verification on, on the steady clock the node uses. The vehicle stands at
+// x = 10 m: its 30 m preview runs from class B road into the class E stretch (x >= 20 m).
 #include <benchmark/benchmark.h>
 
+#include <memory>
 #include <string>
 
 #include "large_terrain.h"
 #include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
-#include "terrain_speed_arbiter/core/decision/speed_decision.h"
-#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
-#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/ros/params.h"
 
 namespace {
@@ -24,36 +23,26 @@ struct Fixture {
   grid_map_msgs::GridMap map = tsa_bench::MakeLargeGridMap();
   std::vector<Eigen::Vector2d> path = tsa_bench::MakePathXy();
   Eigen::Vector2d vehicle{10.0, tsa_bench::PathY(10.0)};
-  tsa::VehicleParams params = tsa::LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
-  tsa::VehicleModel model{params};
-  tsa::Simulator simulator{model, tsa::SimulatorOptions{}};
-  tsa::AccelDatabase database =
-      tsa::LoadAccelDatabase(std::string(TSA_SOURCE_DIR) + "/config/accel_db_vehicle_666.yaml").database;
-  std::vector<tsa::OperationMode> modes =
-      tsa::LoadOperationModes(std::string(TSA_SOURCE_DIR) + "/config/modes.yaml").modes;
 
-  // As SpeedArbiterNode's constructor maps NodeOptions.
-  tsa::TrackExtractionOptions Extraction() const {
-    tsa::TrackExtractionOptions options;
-    options.track_width_m = node.track_width_m;
-    options.preview_length_m = node.preview_length_m;
-    options.ds_m = node.profile_ds_m;
-    options.max_gap_m = node.max_gap_m;
+  // The arbiter as the node loads it, with verification on or off.
+  static std::unique_ptr<tsa::Arbiter> Load(tsa::ArbiterOptions options) {
+    tsa::ArbiterFiles files;
+    files.vehicle_file = std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml";
+    files.database_file = std::string(TSA_SOURCE_DIR) + "/config/accel_db_vehicle_666.yaml";
+    files.modes_file = std::string(TSA_SOURCE_DIR) + "/config/modes.yaml";
+    return std::move(tsa::Arbiter::Load(files, options).arbiter);
+  }
+  tsa::ArbiterOptions Options(bool verify) const {
+    tsa::ArbiterOptions options = node.arbiter;
+    options.decision.verify = verify;
     return options;
   }
-  tsa::SpeedDecisionOptions Decision(bool verify) const {
-    tsa::SpeedDecisionOptions options;
-    options.verify = verify;
-    options.decision_budget_s = node.time_budget_s;
-    options.unknown_terrain_speed_mps = node.unknown_terrain_speed_mps;
-    options.a_brake_mps2 = node.a_brake_mps2;
-    options.features.track_width_m = node.track_width_m;
-    return options;
-  }
+  std::unique_ptr<tsa::Arbiter> arbiter = Load(Options(true));
+
   tsa::GridMapOptions Corridor() const {
     tsa::GridMapOptions options;
     options.layer = node.map_layer;
-    const tsa::TrackCorridorResult corridor = tsa::TrackCorridorBounds(path, Extraction(), &vehicle);
+    const tsa::TrackCorridorResult corridor = arbiter->Corridor(path, vehicle);
     options.region_min_x_m = corridor.bounds.min_x_m;
     options.region_max_x_m = corridor.bounds.max_x_m;
     options.region_min_y_m = corridor.bounds.min_y_m;
@@ -61,7 +50,8 @@ struct Fixture {
     return options;
   }
   tsa::TrackProfiles Preview() const {
-    return tsa::ExtractTrackProfiles(tsa::GridMapToHeightGrid(map, Corridor()).grid, path, Extraction(), &vehicle).profiles;
+    const tsa::HeightGrid grid = tsa::GridMapToHeightGrid(map, Corridor()).grid;
+    return tsa::ExtractTrackProfiles(grid, path, arbiter->options().tracks, &vehicle).profiles;
   }
 };
 
@@ -71,8 +61,8 @@ Fixture& Shared() {
 }
 
 bool Ready(benchmark::State& state, const Fixture& f) {
-  if (f.database.empty()) state.SkipWithError("config/accel_db_vehicle_666.yaml missing");
-  return !f.database.empty();
+  if (!f.arbiter) state.SkipWithError("config/accel_db_vehicle_666.yaml missing or unusable");
+  return static_cast<bool>(f.arbiter);
 }
 
 void BM_GridMapWholeMap(benchmark::State& state) {
@@ -86,6 +76,7 @@ BENCHMARK(BM_GridMapWholeMap)->Unit(benchmark::kMillisecond);
 
 void BM_GridMapCorridor(benchmark::State& state) {
   Fixture& f = Shared();
+  if (!Ready(state, f)) return;
   std::size_t cells = 0;
   for (auto _ : state) {
     const tsa::HeightGridResult grid = tsa::GridMapToHeightGrid(f.map, f.Corridor());
@@ -98,8 +89,9 @@ BENCHMARK(BM_GridMapCorridor)->Unit(benchmark::kMillisecond);
 
 void BM_TrackExtraction(benchmark::State& state) {
   Fixture& f = Shared();
+  if (!Ready(state, f)) return;
   const tsa::HeightGrid grid = tsa::GridMapToHeightGrid(f.map, f.Corridor()).grid;
-  const tsa::TrackExtractionOptions options = f.Extraction();
+  const tsa::TrackExtractionOptions options = f.arbiter->options().tracks;
   std::size_t samples = 0;
   for (auto _ : state) {
     const tsa::TrackExtractionResult tracks = tsa::ExtractTrackProfiles(grid, f.path, options, &f.vehicle);
@@ -116,13 +108,15 @@ BENCHMARK(BM_TrackExtraction)->Unit(benchmark::kMillisecond);
 void BM_DecideAllModes(benchmark::State& state) {
   Fixture& f = Shared();
   if (!Ready(state, f)) return;
-  tsa::SpeedDecisionOptions options = f.Decision(state.range(0) != 0);
-  if (state.range(0) == 2) options.decision_budget_s = 10.0;
-  tsa::SpeedDecider decider(f.simulator, f.database, f.modes, options);
+  tsa::ArbiterOptions options = f.Options(state.range(0) != 0);
+  if (state.range(0) == 2) options.decision.decision_budget_s = 10.0;
+  const std::unique_ptr<tsa::Arbiter> arbiter = Fixture::Load(options);
   const tsa::TrackProfiles preview = f.Preview();
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());  // the node's
   int verified = 0, simulations = 0;
   for (auto _ : state) {
-    const tsa::SpeedDecisions decisions = decider.Decide(preview);
+    workspace.simulations.clear();  // a new map every decision
+    const tsa::SpeedDecisions decisions = arbiter->DecideProfiles(preview, &workspace);
     verified = simulations = 0;
     for (const tsa::ModeDecision& mode : decisions.modes) {
       verified += mode.verified ? 1 : 0;
@@ -139,19 +133,12 @@ BENCHMARK(BM_DecideAllModes)->ArgName("verify")->Arg(0)->Arg(1)->Arg(2)->Unit(be
 void BM_PipelineTotal(benchmark::State& state) {
   Fixture& f = Shared();
   if (!Ready(state, f)) return;
-  tsa::SpeedDecider decider(f.simulator, f.database, f.modes, f.Decision(true));
-  const tsa::TrackExtractionOptions extraction = f.Extraction();
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
   for (auto _ : state) {
-    const tsa::TrackCorridorResult corridor = tsa::TrackCorridorBounds(f.path, extraction, &f.vehicle);
-    tsa::GridMapOptions options;
-    options.layer = f.node.map_layer;
-    options.region_min_x_m = corridor.bounds.min_x_m;
-    options.region_max_x_m = corridor.bounds.max_x_m;
-    options.region_min_y_m = corridor.bounds.min_y_m;
-    options.region_max_y_m = corridor.bounds.max_y_m;
-    const tsa::HeightGridResult grid = tsa::GridMapToHeightGrid(f.map, options);
-    const tsa::TrackExtractionResult tracks = tsa::ExtractTrackProfiles(grid.grid, f.path, extraction, &f.vehicle);
-    benchmark::DoNotOptimize(decider.Decide(tracks.profiles).modes.front().max_speed_mps);
+    workspace.simulations.clear();
+    const tsa::HeightGridResult grid = tsa::GridMapToHeightGrid(f.map, f.Corridor());
+    const tsa::ArbiterDecision decision = f.arbiter->Decide(grid.grid, f.path, f.vehicle, &workspace);
+    benchmark::DoNotOptimize(decision.decisions.modes.front().max_speed_mps);
   }
 }
 BENCHMARK(BM_PipelineTotal)->Unit(benchmark::kMillisecond);

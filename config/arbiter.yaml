@@ -7,7 +7,7 @@ map_layer: elevation        # GridMap layer holding the terrain height [m]
 initial_mode: driving       # active operation mode at start (a name from the modes file)
 rate: 10.0                  # [Hz] speed_limit and speed_limits are published at this rate, input or not
 preview_length: 30.0        # [m] path length ahead of the vehicle that is assessed
-track_width: 1.6            # [m] distance between the left and right wheel tracks
+track_width: 0.0            # [m] distance between the wheel tracks; 0 = the vehicle's (its left and right arm pivots), another value overrides it with a warning
 profile_ds: 0.0             # [m] track sample spacing; 0 = half the map resolution (at least 0.02 m)
 max_gap: 0.5                # [m] unknown gaps up to this length are filled linearly
 grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap (a coarser octree keeps its own)

@@ -14,24 +14,11 @@
 #include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
 #include "terrain_speed_arbiter/adapters/octomap_height_grid.h"
 #include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
-#include "terrain_speed_arbiter/core/common/sha256.h"
-#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/core/decision/twist_clamp.h"
 #include "terrain_speed_arbiter/ros/conversions.h"
 
 namespace tsa {
 namespace {
-
-FailSafeOptions SupervisorOptions(const NodeOptions& options) {
-  FailSafeOptions supervisor;
-  supervisor.map_timeout_s = options.map_timeout_s;
-  supervisor.path_timeout_s = options.path_timeout_s;
-  // A decision stands while its inputs are fresh; it must not outlive the slower of them.
-  supervisor.decision_timeout_s = std::max(options.map_timeout_s, options.path_timeout_s);
-  supervisor.fallback_speed_mps = options.fallback_speed_mps;
-  supervisor.governor.hold_time_s = options.hold_time_s;
-  supervisor.governor.rise_rate_mps2 = options.rise_rate_mps2;
-  return supervisor;
-}
 
 NodeOptions ReadOptions(const ros::NodeHandle& private_nh) {
   NodeOptions options;
@@ -47,54 +34,28 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
       private_nh_(private_nh),
       options_(ReadOptions(private_nh)),
       tf_listener_(tf_buffer_),
-      supervisor_(SupervisorOptions(options_)) {
-  const OperationModesResult modes = LoadOperationModes(options_.modes_file);
-  if (!modes.status.ok) throw std::invalid_argument("modes_file: " + modes.status.reason);
-  modes_ = modes.modes;
+      supervisor_(options_.arbiter.fail_safe) {
+  ArbiterFiles files;
+  files.vehicle_file = options_.vehicle_file;
+  files.database_file = options_.database_file;
+  files.modes_file = options_.modes_file;
+  ArbiterLoadResult loaded = Arbiter::Load(files, options_.arbiter);
+  if (!loaded.status.ok) throw std::invalid_argument(loaded.status.reason);
+  modes_ = loaded.modes;
   if (FindMode(modes_, options_.initial_mode) == nullptr) {
     throw std::invalid_argument("initial_mode: '" + options_.initial_mode + "' is not one of " + ModeNames(modes_));
   }
   active_mode_ = options_.initial_mode;
-  try {
-    vehicle_params_ = LoadVehicleParams(options_.vehicle_file);
-  } catch (const std::exception& error) {
-    throw std::invalid_argument(std::string("vehicle_file: ") + error.what());
-  }
-  model_ = std::make_unique<VehicleModel>(vehicle_params_);
-  simulator_ = std::make_unique<Simulator>(*model_, SimulatorOptions{});
-
-  AccelDatabaseLoadOptions load;
-  try {
-    load.expected_vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(options_.vehicle_file));
-  } catch (const YAML::Exception& error) {
-    throw std::invalid_argument(std::string("vehicle_file: ") + error.what());
-  }
-  const AccelDatabaseLoadResult loaded = LoadAccelDatabase(options_.database_file, load);
-  database_status_ = loaded.status;
-  if (loaded.status.ok) {
-    database_ = loaded.database;
-    SpeedDecisionOptions decision;
-    decision.verify = options_.verification;
-    decision.decision_budget_s = options_.time_budget_s;
-    decision.unknown_terrain_speed_mps = options_.unknown_terrain_speed_mps;
-    decision.a_brake_mps2 = options_.a_brake_mps2;
-    decision.features.track_width_m = options_.track_width_m;
-    decider_ = std::make_unique<SpeedDecider>(*simulator_, database_, modes_, decision);
-    ROS_INFO_STREAM("speed_arbiter: passability of " << vehicle_params_.name << ":\n" << decider_->passability().description);
-    for (const OperationMode& mode : modes_) {
-      std::string note;
-      decider_->UnknownTerrainSpeedMps(mode, &note);
-      if (!note.empty()) ROS_WARN_STREAM("speed_arbiter: " << note);
-    }
+  database_status_ = loaded.database;
+  arbiter_ = std::move(loaded.arbiter);
+  if (arbiter_) {
+    ROS_INFO_STREAM("speed_arbiter: passability of " << arbiter_->vehicle().name << ":\n"
+                                                     << arbiter_->decider().passability().description);
+    ROS_INFO_STREAM("speed_arbiter: track width " << arbiter_->track_width_m() << " m");
   } else {
-    ROS_ERROR_STREAM("speed_arbiter: database unusable, publishing the fallback speed: " << loaded.status.reason);
+    ROS_ERROR_STREAM("speed_arbiter: database unusable, publishing the fallback speed: " << database_status_.reason);
   }
-  extraction_options_.track_width_m = options_.track_width_m;
-  extraction_options_.preview_length_m = options_.preview_length_m;
-  extraction_options_.ds_m = options_.profile_ds_m;
-  extraction_options_.max_gap_m = options_.max_gap_m;
-  std::string why;
-  if (!extraction_options_.IsValid(&why)) throw std::invalid_argument("track extraction: " + why);
+  for (const std::string& warning : loaded.warnings) ROS_WARN_STREAM("speed_arbiter: " << warning);
 
   if (options_.map_type == "grid_map") {
     map_subscriber_ = GuardedSubscribe<grid_map_msgs::GridMap>("elevation_map", &SpeedArbiterNode::OnGridMap);
@@ -121,7 +82,7 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
   worker_ = std::thread(&SpeedArbiterNode::WorkerLoop, this);
   ROS_INFO_STREAM("speed_arbiter: map_type " << options_.map_type << ", modes " << ModeNames(modes_) << ", active "
                                               << active_mode_ << ", " << options_.rate_hz << " Hz, verification "
-                                              << (options_.verification ? "on" : "off"));
+                                              << (options_.arbiter.decision.verify ? "on" : "off"));
 }
 
 SpeedArbiterNode::~SpeedArbiterNode() {
@@ -255,35 +216,24 @@ bool SpeedArbiterNode::OnSetMode(terrain_speed_arbiter::SetMode::Request& reques
   return true;
 }
 
-// cmd_vel_in -> cmd_vel: the planar speed capped by the commanded limit, every component scaled by the
-// same factor (the path's curvature is kept); zero when the limit is not current (older than
-// cmd_vel_timeout or no limit yet), when the node is FAILSAFE (the fallback speed is for a planner that
-// slows down on its own, not a speed to drive blind at), when the limit is 0 (stop, also no turning on
-// the spot) and on a non-finite input.
+// cmd_vel_in -> cmd_vel, capped by the commanded limit (ClampLimitMps, ClampTwist).
 void SpeedArbiterNode::OnCmdVel(const geometry_msgs::Twist::ConstPtr& msg) {
-  double limit = 0.0;
+  double limit_mps = 0.0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const double age_s = (ros::Time::now() - last_publish_time_).toSec();
-    const bool fresh = !last_publish_time_.isZero() && age_s >= 0.0 && age_s <= options_.cmd_vel_timeout_s;
-    limit = fresh && last_status_ != ArbiterStatus::kFailsafe ? last_commanded_mps_ : 0.0;
+    const double age_s = last_publish_time_.isZero() ? std::numeric_limits<double>::quiet_NaN()
+                                                      : (ros::Time::now() - last_publish_time_).toSec();
+    limit_mps = ClampLimitMps(last_commanded_mps_, last_status_, age_s, options_.cmd_vel_timeout_s);
   }
-  const double components[6] = {msg->linear.x, msg->linear.y, msg->linear.z, msg->angular.x, msg->angular.y, msg->angular.z};
-  const bool finite = std::all_of(std::begin(components), std::end(components), [](double v) { return std::isfinite(v); });
-  const double speed = std::hypot(msg->linear.x, msg->linear.y);
-  double scale = 0.0;
-  if (finite && std::isfinite(speed) && limit > 0.0) scale = speed > limit ? limit / speed : 1.0;
-  geometry_msgs::Twist out;  // zero
-  if (scale == 0.0) {
-    cmd_vel_publisher_.publish(out);  // not scale * input: 0 * NaN is NaN
-    return;
-  }
-  out.linear.x = scale * msg->linear.x;
-  out.linear.y = scale * msg->linear.y;
-  out.linear.z = scale * msg->linear.z;
-  out.angular.x = scale * msg->angular.x;
-  out.angular.y = scale * msg->angular.y;
-  out.angular.z = scale * msg->angular.z;
+  const Twist6 in{msg->linear.x, msg->linear.y, msg->linear.z, msg->angular.x, msg->angular.y, msg->angular.z};
+  const Twist6 clamped = ClampTwist(in, limit_mps);
+  geometry_msgs::Twist out;
+  out.linear.x = clamped.linear_x;
+  out.linear.y = clamped.linear_y;
+  out.linear.z = clamped.linear_z;
+  out.angular.x = clamped.angular_x;
+  out.angular.y = clamped.angular_y;
+  out.angular.z = clamped.angular_z;
   cmd_vel_publisher_.publish(out);
 }
 
@@ -362,7 +312,7 @@ void SpeedArbiterNode::WorkerLoop() {
 }
 
 bool SpeedArbiterNode::DecideOnce() {
-  if (!decider_) return false;
+  if (!arbiter_) return false;
   grid_map_msgs::GridMap::ConstPtr grid_map;
   sensor_msgs::PointCloud2::ConstPtr cloud;
   octomap_msgs::Octomap::ConstPtr octomap;
@@ -467,7 +417,7 @@ bool SpeedArbiterNode::DecideOnce() {
     supervisor_.DecisionMade(Status::Failure("tracks: " + reason), 0.0, false, "", ros::Time::now().toSec());
   };
   if (grid_map) {
-    const TrackCorridorResult corridor = TrackCorridorBounds(path_xy, extraction_options_, &vehicle_xy);
+    const TrackCorridorResult corridor = arbiter_->Corridor(path_xy, vehicle_xy);
     if (!corridor.status.ok) {
       fail_tracks(corridor.status.reason);
       return new_map;
@@ -489,14 +439,15 @@ bool SpeedArbiterNode::DecideOnce() {
     }
     grid_ = std::move(converted.grid);
   }
-  const TrackExtractionResult tracks = ExtractTrackProfiles(grid_, path_xy, extraction_options_, &vehicle_xy);
-  if (!tracks.status.ok) {
-    fail_tracks(tracks.status.reason);
+  const auto start = std::chrono::steady_clock::now();
+  ArbiterDecision decided = arbiter_->Decide(grid_, path_xy, vehicle_xy, &workspace_);
+  const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!decided.status.ok) {
+    fail_tracks(decided.tracks.status.reason);
     return new_map;
   }
-  const auto start = std::chrono::steady_clock::now();
-  SpeedDecisions decisions = decider_->Decide(tracks.profiles);
-  const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const TrackExtractionResult& tracks = decided.tracks;
+  SpeedDecisions& decisions = decided.decisions;
 
   std::lock_guard<std::mutex> lock(mutex_);
   last_solve_time_s_ = solve_s;
@@ -540,7 +491,7 @@ void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now
     if (decided) {
       FillSpeedLimits(latest_decisions_, active_mode_, &limits);
     } else {
-      FillFallbackLimits(modes_, std::min(options_.fallback_speed_mps, out.commanded_speed_mps), &limits);
+      FillFallbackLimits(modes_, std::min(options_.arbiter.fail_safe.fallback_speed_mps, out.commanded_speed_mps), &limits);
       if (has_decisions_) FillRoadAssessment(latest_decisions_.road, &limits.road);
     }
     left = latest_left_track_;

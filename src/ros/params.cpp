@@ -1,5 +1,6 @@
 #include "terrain_speed_arbiter/ros/params.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "terrain_speed_arbiter/core/common/check.h"
@@ -50,19 +51,27 @@ bool NodeOptions::IsValid(std::string* why) const {
   if (modes_file.empty()) return Invalid(why, "modes_file: expected the path of a modes YAML");
   if (initial_mode.empty()) return Invalid(why, "initial_mode: expected a mode name");
   if (!(Positive(rate_hz) && rate_hz <= 1000.0)) return Invalid(why, "rate: expected a value in (0, 1000] Hz, got " + DescribeValue(rate_hz));
+  const ArbiterOptions& a = arbiter;
   const std::pair<const char*, double> positives[] = {
-      {"preview_length", preview_length_m}, {"track_width", track_width_m},   {"grid_resolution", grid_resolution_m},
-      {"time_budget", time_budget_s},       {"map_timeout", map_timeout_s},   {"path_timeout", path_timeout_s},
-      {"tf_timeout", tf_timeout_s},         {"rise_rate", rise_rate_mps2},    {"a_brake", a_brake_mps2},
-      {"cmd_vel_timeout", cmd_vel_timeout_s}, {"map_max_height_above_base", map_max_height_above_base_m}};
+      {"preview_length", a.tracks.preview_length_m},
+      {"grid_resolution", grid_resolution_m},
+      {"time_budget", a.decision.decision_budget_s},
+      {"map_timeout", a.fail_safe.map_timeout_s},
+      {"path_timeout", a.fail_safe.path_timeout_s},
+      {"tf_timeout", tf_timeout_s},
+      {"rise_rate", a.fail_safe.governor.rise_rate_mps2},
+      {"a_brake", a.decision.a_brake_mps2},
+      {"cmd_vel_timeout", cmd_vel_timeout_s},
+      {"map_max_height_above_base", map_max_height_above_base_m}};
   for (const auto& entry : positives) {
     if (!Positive(entry.second)) return Invalid(why, std::string(entry.first) + ": expected a finite value > 0, got " + DescribeValue(entry.second));
   }
-  const std::pair<const char*, double> non_negatives[] = {{"profile_ds", profile_ds_m},
-                                                           {"max_gap", max_gap_m},
-                                                           {"fallback_speed", fallback_speed_mps},
-                                                           {"unknown_terrain_speed", unknown_terrain_speed_mps},
-                                                           {"hold_time", hold_time_s}};
+  const std::pair<const char*, double> non_negatives[] = {{"track_width", a.track_width_m},
+                                                           {"profile_ds", a.tracks.ds_m},
+                                                           {"max_gap", a.tracks.max_gap_m},
+                                                           {"fallback_speed", a.fail_safe.fallback_speed_mps},
+                                                           {"unknown_terrain_speed", a.decision.unknown_terrain_speed_mps},
+                                                           {"hold_time", a.fail_safe.governor.hold_time_s}};
   for (const auto& entry : non_negatives) {
     if (!NonNegative(entry.second)) return Invalid(why, std::string(entry.first) + ": expected a finite value >= 0, got " + DescribeValue(entry.second));
   }
@@ -73,36 +82,42 @@ bool NodeOptions::IsValid(std::string* why) const {
     return Invalid(why, "octomap_min_z/octomap_max_z: expected finite values with min < max");
   }
   if (base_frame.empty()) return Invalid(why, "base_frame: expected a frame id");
+  std::string inner;
+  if (!arbiter.IsValid(&inner)) return Invalid(why, "arbiter options: " + inner);
   return true;
 }
 
 Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
   std::string why;
+  ArbiterOptions& a = options->arbiter;
   const bool read =
       ReadString(nh, "map_type", &options->map_type, &why) && ReadString(nh, "map_layer", &options->map_layer, &why) &&
       ReadString(nh, "vehicle_file", &options->vehicle_file, &why) &&
       ReadString(nh, "database_file", &options->database_file, &why) &&
       ReadString(nh, "modes_file", &options->modes_file, &why) &&
       ReadString(nh, "initial_mode", &options->initial_mode, &why) && ReadDouble(nh, "rate", &options->rate_hz, &why) &&
-      ReadDouble(nh, "preview_length", &options->preview_length_m, &why) &&
-      ReadDouble(nh, "track_width", &options->track_width_m, &why) &&
-      ReadDouble(nh, "profile_ds", &options->profile_ds_m, &why) && ReadDouble(nh, "max_gap", &options->max_gap_m, &why) &&
+      ReadDouble(nh, "preview_length", &a.tracks.preview_length_m, &why) &&
+      ReadDouble(nh, "track_width", &a.track_width_m, &why) && ReadDouble(nh, "profile_ds", &a.tracks.ds_m, &why) &&
+      ReadDouble(nh, "max_gap", &a.tracks.max_gap_m, &why) &&
       ReadDouble(nh, "grid_resolution", &options->grid_resolution_m, &why) &&
       ReadString(nh, "cell_statistic", &options->cell_statistic, &why) &&
       ReadDouble(nh, "octomap_min_z", &options->octomap_min_z_m, &why) &&
       ReadDouble(nh, "octomap_max_z", &options->octomap_max_z_m, &why) &&
       ReadDouble(nh, "map_max_height_above_base", &options->map_max_height_above_base_m, &why) &&
-      ReadBool(nh, "verification", &options->verification, &why) &&
-      ReadDouble(nh, "time_budget", &options->time_budget_s, &why) &&
-      ReadDouble(nh, "map_timeout", &options->map_timeout_s, &why) &&
-      ReadDouble(nh, "path_timeout", &options->path_timeout_s, &why) &&
+      ReadBool(nh, "verification", &a.decision.verify, &why) &&
+      ReadDouble(nh, "time_budget", &a.decision.decision_budget_s, &why) &&
+      ReadDouble(nh, "map_timeout", &a.fail_safe.map_timeout_s, &why) &&
+      ReadDouble(nh, "path_timeout", &a.fail_safe.path_timeout_s, &why) &&
       ReadDouble(nh, "tf_timeout", &options->tf_timeout_s, &why) &&
-      ReadDouble(nh, "fallback_speed", &options->fallback_speed_mps, &why) &&
-      ReadDouble(nh, "unknown_terrain_speed", &options->unknown_terrain_speed_mps, &why) &&
-      ReadDouble(nh, "hold_time", &options->hold_time_s, &why) && ReadDouble(nh, "rise_rate", &options->rise_rate_mps2, &why) &&
-      ReadDouble(nh, "a_brake", &options->a_brake_mps2, &why) && ReadString(nh, "base_frame", &options->base_frame, &why) &&
+      ReadDouble(nh, "fallback_speed", &a.fail_safe.fallback_speed_mps, &why) &&
+      ReadDouble(nh, "unknown_terrain_speed", &a.decision.unknown_terrain_speed_mps, &why) &&
+      ReadDouble(nh, "hold_time", &a.fail_safe.governor.hold_time_s, &why) &&
+      ReadDouble(nh, "rise_rate", &a.fail_safe.governor.rise_rate_mps2, &why) &&
+      ReadDouble(nh, "a_brake", &a.decision.a_brake_mps2, &why) && ReadString(nh, "base_frame", &options->base_frame, &why) &&
       ReadBool(nh, "clamp_cmd_vel", &options->clamp_cmd_vel, &why) &&
       ReadDouble(nh, "cmd_vel_timeout", &options->cmd_vel_timeout_s, &why);
+  // A decision stands while its inputs are fresh; it must not outlive the slower of them.
+  a.fail_safe.decision_timeout_s = std::max(a.fail_safe.map_timeout_s, a.fail_safe.path_timeout_s);
   if (!read) return Status::Failure(why);
   if (!options->IsValid(&why)) return Status::Failure("parameter ~" + why);
   return Status::Ok();

@@ -1,12 +1,11 @@
-// tsa decide and tsa paper-tables: the speed decision per operation mode (issue 7).
+// tsa decide and tsa paper-tables: the speed decision per operation mode.
 #include <cstdio>
 #include <iostream>
 
 #include "commands.h"
 #include "terrain_speed_arbiter/core/common/check.h"
-#include "terrain_speed_arbiter/core/common/sha256.h"
+#include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/decision/paper_reproduction.h"
-#include "terrain_speed_arbiter/core/decision/speed_decision.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 
 namespace tsa {
@@ -19,38 +18,33 @@ std::string DefaultModesFile() { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + 
 
 int RunDecide(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "db", "profile", "mode", "modes", "verify", "json", "budget", "fuzzy", "allow-other-vehicle"});
-  const std::string vehicle_path = args.String("vehicle");
-  const VehicleParams params = LoadVehicleParams(vehicle_path);
-  const VehicleModel model(params);
-  const Simulator simulator(model, SimulatorOptions{});
-  AccelDatabaseLoadOptions load;
-  load.expected_vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(vehicle_path));
-  load.allow_other_vehicle = args.Has("allow-other-vehicle");
-  const AccelDatabaseLoadResult database = LoadAccelDatabase(args.String("db"), load);
-  if (!database.status.ok) {
-    std::cerr << "tsa decide: " << database.status.reason << "\n";
+  ArbiterFiles files;
+  files.vehicle_file = args.String("vehicle");
+  files.database_file = args.String("db");
+  files.modes_file = args.String("modes", DefaultModesFile());
+  files.allow_other_vehicle = args.Has("allow-other-vehicle");
+  ArbiterOptions options;
+  options.decision.verify = args.Has("verify");
+  options.decision.decision_budget_s = args.Number("budget", options.decision.decision_budget_s);
+  if (args.Has("fuzzy")) options.decision.first_guess = FirstGuess::kFuzzy;
+  const ArbiterLoadResult loaded = Arbiter::Load(files, options);
+  if (!loaded.status.ok || !loaded.database.ok) {
+    std::cerr << "tsa decide: " << (loaded.status.ok ? loaded.database.reason : loaded.status.reason) << "\n";
     return 1;
   }
-  const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultModesFile()));
-  if (!modes.status.ok) {
-    std::cerr << "tsa decide: " << modes.status.reason << "\n";
-    return 1;
-  }
+  const Arbiter& arbiter = *loaded.arbiter;
   const std::string mode_name = args.String("mode");
-  const OperationMode* mode = FindMode(modes.modes, mode_name);
-  if (mode == nullptr) throw std::invalid_argument("--mode: '" + mode_name + "' is not one of " + ModeNames(modes.modes));
+  const OperationMode* mode = FindMode(arbiter.modes(), mode_name);
+  if (mode == nullptr) throw std::invalid_argument("--mode: '" + mode_name + "' is not one of " + ModeNames(arbiter.modes()));
   const ProfileReadResult profile = ReadProfileCsv(args.String("profile"));
   if (!profile.status.ok) {
     std::cerr << "tsa decide: " << profile.status.reason << "\n";
     return 1;
   }
-  SpeedDecisionOptions options;
-  options.verify = args.Has("verify");
-  options.decision_budget_s = args.Number("budget", options.decision_budget_s);
-  if (args.Has("fuzzy")) options.first_guess = FirstGuess::kFuzzy;
-  SpeedDecider decider(simulator, database.database, {*mode}, options);
-  const RoadAssessment road = decider.Assess(profile.profiles);
-  const ModeDecision decision = decider.DecideMode(*mode, profile.profiles, road);
+  // The budget on the modelled clock: the same answer on a busy machine as on an idle one.
+  DecisionWorkspace workspace(DecisionClock::Modelled());
+  const RoadAssessment road = arbiter.decider().Assess(profile.profiles, &workspace);
+  const ModeDecision decision = arbiter.decider().DecideMode(*mode, profile.profiles, road, &workspace);
   const SpeedSearchResult& s = decision.search;
   if (args.Has("json")) {
     JsonWriter json(std::cout);

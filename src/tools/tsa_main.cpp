@@ -54,7 +54,9 @@ const Command kCommands[] = {
      RunBuildDb, ""},
     {"decide", "maximum safe speed of one operation mode over a profile (database, or simulation with --verify)",
      "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S]\n"
-     "       [--fuzzy] [--allow-other-vehicle] [--json]",
+     "       [--fuzzy] [--allow-other-vehicle] [--json]\n"
+     "  --budget    time for the simulation search [s] (default 0.03), counted on a modelled clock at 2 ms per\n"
+     "              simulated second: the same answer on a busy machine as on an idle one",
      RunDecide, "verify json fuzzy allow-other-vehicle"},
     {"paper-tables", "the paper's Tables 2 and 4 on the reference vehicle, beside the paper's values",
      "tsa paper-tables [--vehicle FILE] [--modes FILE] [--length 60] [--seed 2009]", RunPaperTables, ""},

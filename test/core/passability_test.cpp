@@ -84,6 +84,7 @@ class PassabilityTest : public ::testing::Test {
   static VehicleModel* model_;
   static Simulator* simulator_;
   static AccelDatabaseLoadResult* database_;
+  DecisionWorkspace ws_{DecisionClock::Modelled()};
 };
 VehicleParams* PassabilityTest::params_ = nullptr;
 VehicleModel* PassabilityTest::model_ = nullptr;
@@ -137,7 +138,7 @@ TEST_F(PassabilityTest, StepsBeyondTheLimitStopTheVehicleBeforeThem) {
   for (const double height : {0.2, 0.4, 0.6, 1.0, 2.8}) {
     for (const double sign : {1.0, -1.0}) {
       const TrackProfiles preview = StepRoad(sign * height);
-      const SpeedDecisions decisions = decider.Decide(preview);
+      const SpeedDecisions decisions = decider.Decide(preview, &ws_);
       const std::string what = (sign > 0 ? "step up " : "step down ") + std::to_string(height);
       if (height < 0.36) {
         EXPECT_TRUE(decisions.road.impassable.empty()) << what << ": " << decisions.road.impassable.front().Describe();
@@ -182,7 +183,7 @@ TEST_F(PassabilityTest, GradesAndCrossSlopesAtAndBeyondTheirLimits) {
                {0.0, limit - DegToRad(0.5), nullptr}, {0.0, limit + DegToRad(0.5), "cross slope"},
                {0.0, -(limit + DegToRad(2.0)), "cross slope"}};
   for (const auto& c : cases) {
-    const RoadAssessment road = decider.Assess(SlopedRoad(c.grade, c.cross));
+    const RoadAssessment road = decider.Assess(SlopedRoad(c.grade, c.cross), &ws_);
     const std::string what = "grade " + std::to_string(RadToDeg(c.grade)) + " cross " + std::to_string(RadToDeg(c.cross));
     if (c.quantity == nullptr) {
       EXPECT_TRUE(road.impassable.empty()) << what << ": " << road.impassable.front().Describe();
@@ -192,7 +193,7 @@ TEST_F(PassabilityTest, GradesAndCrossSlopesAtAndBeyondTheirLimits) {
     EXPECT_EQ(road.impassable.front().quantity, c.quantity) << what;
     EXPECT_NEAR(road.impassable.front().limit, limit, 1e-12);
     EXPECT_LE(road.stop_s_m, 0.0) << what;  // the slope starts under the vehicle
-    const ModeDecision d = decider.DecideMode(decider.modes()[3], SlopedRoad(c.grade, c.cross), road);
+    const ModeDecision d = decider.DecideMode(decider.modes()[3], SlopedRoad(c.grade, c.cross), road, &ws_);
     EXPECT_DOUBLE_EQ(d.max_speed_mps, 0.0) << what << ": " << d.reason;
     EXPECT_NE(d.reason.find(c.quantity), std::string::npos) << d.reason;
   }
@@ -261,7 +262,7 @@ TEST_F(PassabilityTest, ARoadRougherThanTheDatabaseKnowsIsAStopNotTheUnknownTerr
   RoadGeneratorOptions road;
   road.length_m = 30.0;
   road.ds_m = 0.05;
-  const SpeedDecisions rough = decider.Decide(GenerateRandomRoad(RoadPsdModel::Paper(1024.0), road, 5));  // class E
+  const SpeedDecisions rough = decider.Decide(GenerateRandomRoad(RoadPsdModel::Paper(1024.0), road, 5), &ws_);  // class E
   ASSERT_TRUE(rough.road.status.ok) << rough.road.status.reason;
   ASSERT_TRUE(rough.road.impassable.empty());
   for (const ModeDecision& d : rough.modes) {
@@ -271,7 +272,7 @@ TEST_F(PassabilityTest, ARoadRougherThanTheDatabaseKnowsIsAStopNotTheUnknownTerr
     EXPECT_NE(d.reason.find("above the database's roughest level"), std::string::npos) << d.reason;
   }
   // Between levels 16 and 64: every lookup at 9 m/s needs the failed cell.
-  const SpeedDecisions class_c = decider.Decide(GenerateRandomRoad(RoadPsdModel::Paper(24.0), road, 5));
+  const SpeedDecisions class_c = decider.Decide(GenerateRandomRoad(RoadPsdModel::Paper(24.0), road, 5), &ws_);
   ASSERT_TRUE(class_c.road.status.ok) << class_c.road.status.reason;
   // Retreat (2.5 g) is within its limit at every speed but where a lookup needs the failed cell: above 8 m/s.
   const ModeDecision& retreat = class_c.modes[3];
@@ -295,7 +296,7 @@ TEST_F(PassabilityTest, TheUnknownTerrainSpeedIsCheckedAgainstTheRoughestLevelPe
   // A preview with unknown stretches gets it.
   TrackProfiles holes = StepRoad(0.0);
   for (int i = 300; i < 340; ++i) holes.z_left_m[i] = std::nan("");
-  const SpeedDecisions decisions = decider.Decide(holes);
+  const SpeedDecisions decisions = decider.Decide(holes, &ws_);
   EXPECT_DOUBLE_EQ(decisions.modes[0].max_speed_mps, 0.0) << decisions.modes[0].reason;
   EXPECT_DOUBLE_EQ(decisions.modes[3].max_speed_mps, 1.0) << decisions.modes[3].reason;
 }

@@ -60,12 +60,13 @@ class SpeedDeciderTest : public ::testing::Test {
   VehicleModel model_;
   Simulator simulator_;
   AccelDatabase database_;
+  DecisionWorkspace ws_{DecisionClock::Modelled()};  // budgets on the modelled clock: deterministic
 };
 
 TEST_F(SpeedDeciderTest, RandomRoadIsDecidedByTheDatabaseWithOrderedModes) {
   SpeedDecider decider = MakeDecider();
   const TrackProfiles preview = RandomRoad(256.0, 30.0, 11);
-  const SpeedDecisions decisions = decider.Decide(preview);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
   EXPECT_GT(decisions.road.roughness_s0, 100.0);
   EXPECT_LT(decisions.road.roughness_s0, 600.0);
@@ -92,7 +93,7 @@ TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   bump.run_in_m = 12.0;
   bump.run_out_m = 17.0;
   const TrackProfiles preview = GenerateBumpRoad(bump);
-  const SpeedDecisions decisions = decider.Decide(preview);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
   EXPECT_NEAR(decisions.road.max_step_height_m, 0.2, 0.03);
   const ModeDecision& attack = decisions.modes[2];
@@ -113,7 +114,7 @@ TEST_F(SpeedDeciderTest, DiscreteFeaturesStandOutOfTheRoadsOwnRoughness) {
     int flagged = 0;
     const int previews = 200;
     for (int k = 0; k < previews; ++k) {
-      const RoadAssessment road = decider.Assess(RandomRoad(s0, 30.0, 7000 + k));
+      const RoadAssessment road = decider.Assess(RandomRoad(s0, 30.0, 7000 + k), &ws_);
       ASSERT_TRUE(road.status.ok) << road.status.reason;
       if (road.max_step_height_m >= decider.DiscreteFeatureHeightM(road)) ++flagged;
     }
@@ -130,10 +131,10 @@ TEST_F(SpeedDeciderTest, DiscreteFeaturesStandOutOfTheRoadsOwnRoughness) {
     }
     return road;
   };
-  const RoadAssessment bump_on_f = decider.Assess(with_obstacle(RandomRoad(4096.0, 30.0, 11), 15.0, 0.25, false));
+  const RoadAssessment bump_on_f = decider.Assess(with_obstacle(RandomRoad(4096.0, 30.0, 11), 15.0, 0.25, false), &ws_);
   ASSERT_TRUE(bump_on_f.status.ok);
   EXPECT_GE(bump_on_f.max_step_height_m, decider.DiscreteFeatureHeightM(bump_on_f));
-  const RoadAssessment step_on_c = decider.Assess(with_obstacle(RandomRoad(64.0, 30.0, 12), 15.0, 0.12, true));
+  const RoadAssessment step_on_c = decider.Assess(with_obstacle(RandomRoad(64.0, 30.0, 12), 15.0, 0.12, true), &ws_);
   ASSERT_TRUE(step_on_c.status.ok);
   EXPECT_GE(step_on_c.max_step_height_m, decider.DiscreteFeatureHeightM(step_on_c));
 }
@@ -156,8 +157,8 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
     }
   }
   SpeedDecider database_decider = MakeDecider();  // the road alone, by the database
-  const SpeedDecisions plain = database_decider.Decide(rough);
-  const SpeedDecisions with_bump = decider.Decide(bumped);
+  const SpeedDecisions plain = database_decider.Decide(rough, &ws_);
+  const SpeedDecisions with_bump = decider.Decide(bumped, &ws_);
   ASSERT_TRUE(with_bump.road.status.ok) << with_bump.road.status.reason;
   ASSERT_TRUE(with_bump.road.impassable.empty()) << with_bump.road.impassable.front().Describe();
   ASSERT_GE(with_bump.road.max_step_height_m, decider.DiscreteFeatureHeightM(with_bump.road));
@@ -181,24 +182,24 @@ TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
   options.decision_budget_s = 5.0;                 // the logic, not the speed (also under the sanitizers)
   options.initial_simulation_cost_s_per_s = 100.0;  // as if the start had been absurdly slow
   SpeedDecider decider = MakeDecider(options);
-  const double floor = decider.simulation_cost_floor_s_per_s();
+  const TrackProfiles rough = RandomRoad(1024.0, 30.0, 31);
+  const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_);
+  const double floor = ws_.simulation_cost_floor_s_per_s;  // calibrated by the first budgeted search
   ASSERT_GT(floor, 0.0);
   // At the calibrated cost a run of the preview (at most about 40 s simulated at the slowest speeds
   // searched here) fits the budget, at the initial one it does not.
   ASSERT_LT(40.0 * floor, options.decision_budget_s);
-  const TrackProfiles rough = RandomRoad(1024.0, 30.0, 31);
-  const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough));
   EXPECT_TRUE(first.search.deadline_hit);
   EXPECT_EQ(first.search.evaluations, 0);
   EXPECT_FALSE(first.verified);
-  EXPECT_DOUBLE_EQ(decider.simulation_cost_s_per_s(), 80.0);
+  EXPECT_DOUBLE_EQ(ws_.simulation_cost_s_per_s, 80.0);
   int blocked = 1;
   ModeDecision later;
   for (int k = 0; k < 40; ++k) {
-    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough));
+    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_);
     if (later.search.evaluations > 0) break;
     ++blocked;
-    EXPECT_GE(decider.simulation_cost_s_per_s(), floor);
+    EXPECT_GE(ws_.simulation_cost_s_per_s, floor);
   }
   EXPECT_GT(later.search.evaluations, 0) << "verification never resumed";
   EXPECT_TRUE(later.verified) << later.reason;
@@ -215,7 +216,7 @@ TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeedCheckedPerMode
   SpeedDecider decider = MakeDecider(options);
   TrackProfiles preview = RandomRoad(16.0, 30.0, 3);
   for (std::size_t i = 200; i < 260; ++i) preview.z_left_m[i] = std::nan("");  // 3 m unknown
-  const SpeedDecisions decisions = decider.Decide(preview);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   const double expected[] = {0.0, 0.0, 0.7, 0.7};  // patrol, driving, attack, retreat
   for (std::size_t m = 0; m < decisions.modes.size(); ++m) {
     const ModeDecision& mode = decisions.modes[m];
@@ -230,7 +231,7 @@ TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeedCheckedPerMode
 
 TEST_F(SpeedDeciderTest, TooShortAPreviewFallsBack) {
   SpeedDecider decider = MakeDecider();
-  const SpeedDecisions decisions = decider.Decide(RandomRoad(16.0, 5.0, 3));
+  const SpeedDecisions decisions = decider.Decide(RandomRoad(16.0, 5.0, 3), &ws_);
   EXPECT_FALSE(decisions.road.status.ok);
   for (const ModeDecision& mode : decisions.modes) {
     EXPECT_EQ(mode.source, LimitSource::kFallback);
@@ -245,8 +246,8 @@ TEST_F(SpeedDeciderTest, VerificationOverBudgetGivesTheDatabaseAnswerWithMargin)
   SpeedDecider decider = MakeDecider(options);
   SpeedDecider plain = MakeDecider();
   const TrackProfiles preview = RandomRoad(1024.0, 30.0, 5);
-  const SpeedDecisions verified = decider.Decide(preview);
-  const SpeedDecisions database_only = plain.Decide(preview);
+  const SpeedDecisions verified = decider.Decide(preview, &ws_);
+  const SpeedDecisions database_only = plain.Decide(preview, &ws_);
   for (std::size_t m = 0; m < verified.modes.size(); ++m) {
     const ModeDecision& mode = verified.modes[m];
     EXPECT_FALSE(mode.verified) << mode.mode;
@@ -276,7 +277,7 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
   const TrackProfiles bump_road = GenerateBumpRoad(bump);
   const TrackProfiles random_road = RandomRoad(1024.0, 30.0, 5);
   SpeedDecider plain = MakeDecider();
-  const SpeedDecisions database_only = plain.Decide(random_road);
+  const SpeedDecisions database_only = plain.Decide(random_road, &ws_);
   const std::pair<SimulatorOptions, const char*> failures[] = {{diverging, "diverged"}, {not_converging, "did not converge"}};
   for (const auto& [failing, failure] : failures) {
     const Simulator simulator(model_, failing);
@@ -284,7 +285,7 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
     options.verify = true;
     options.decision_budget_s = 1000.0;
     SpeedDecider decider(simulator, database_, PaperModes(), options);
-    const SpeedDecisions random = decider.Decide(random_road);
+    const SpeedDecisions random = decider.Decide(random_road, &ws_);
     for (std::size_t m = 0; m < random.modes.size(); ++m) {
       const ModeDecision& mode = random.modes[m];
       EXPECT_FALSE(mode.verified) << mode.mode;
@@ -294,7 +295,7 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
       EXPECT_LT(mode.max_speed_mps, database_only.modes[m].max_speed_mps + 1e-9) << mode.mode;
     }
     SpeedDecider bump_decider(simulator, database_, PaperModes(), options);
-    const SpeedDecisions bumpy = bump_decider.Decide(bump_road);
+    const SpeedDecisions bumpy = bump_decider.Decide(bump_road, &ws_);
     for (std::size_t m = 0; m < bumpy.modes.size(); ++m) {
       const ModeDecision& mode = bumpy.modes[m];
       const OperationMode& limits = bump_decider.modes()[m];
@@ -318,7 +319,7 @@ TEST_F(SpeedDeciderTest, VerifiedDecisionIsWithinTheLimitBySimulation) {
   options.decision_budget_s = 1000.0;  // the logic, not the speed (and the sanitizer build is slow)
   SpeedDecider decider = MakeDecider(options);
   const TrackProfiles preview = RandomRoad(4096.0, 30.0, 8);
-  const SpeedDecisions decisions = decider.Decide(preview);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   ASSERT_TRUE(decisions.road.status.ok);
   for (const ModeDecision& mode : decisions.modes) {
     ASSERT_TRUE(mode.search.status.ok) << mode.mode << ": " << mode.search.status.reason;
@@ -344,7 +345,7 @@ TEST_F(SpeedDeciderTest, BrakesBeforeARoughStretchAhead) {
     preview.z_left_m[i] = rough.z_left_m[i] - rough.z_left_m[500] + preview.z_left_m[500];
     preview.z_right_m[i] = rough.z_right_m[i] - rough.z_right_m[500] + preview.z_right_m[500];
   }
-  const SpeedDecisions decisions = decider.Decide(preview);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   const ModeDecision& driving = decisions.modes[1];
   ASSERT_FALSE(driving.windows.speed_mps.empty()) << driving.reason;
   const double v_last = driving.windows.speed_mps.back();
@@ -358,7 +359,7 @@ TEST_F(SpeedDeciderTest, BrakesBeforeARoughStretchAhead) {
 TEST_F(SpeedDeciderTest, DecisionsNeverExceedTheModeCapOrTheVehicleLimit) {
   SpeedDecider decider = MakeDecider();
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const SpeedDecisions decisions = decider.Decide(RandomRoad(1.0, 30.0, seed));  // glass-smooth
+    const SpeedDecisions decisions = decider.Decide(RandomRoad(1.0, 30.0, seed), &ws_);  // glass-smooth
     for (const ModeDecision& mode : decisions.modes) {
       EXPECT_LE(mode.max_speed_mps, std::min(mode.speed_cap_mps, params_.speed_limit_mps) + 1e-12) << mode.mode;
       for (const double v : mode.profile.speed_mps) EXPECT_LE(v, mode.speed_cap_mps + 1e-12);

@@ -1,9 +1,8 @@
-// Bag replay (issue 8): test/data/replay.bag (scripts/make_demo_bag.py --replay) is played with
+// Bag replay: test/data/replay.bag (scripts/make_demo_bag.py --replay) is played with
 // `rosbag play --clock` under use_sim_time. The vehicle stands at x = 30 m for 4 s, then at x = 45 m;
 // the map is the same strip every time. This node records the same map, path and tf as the arbiter,
-// rebuilds the decision offline with the core (GridMap -> HeightGrid -> TrackProfiles -> SpeedDecider,
-// with the arbiter's own parameters) for both vehicle positions, and checks every published decision
-// against them.
+// rebuilds the decision offline with the core (GridMap -> HeightGrid -> tsa::Arbiter, with the arbiter's
+// own parameters) for both vehicle positions, and checks every published decision against them.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,17 +14,11 @@
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
-#include <yaml-cpp/yaml.h>
 
 #include "terrain_speed_arbiter/SpeedLimits.h"
 #include "terrain_speed_arbiter/adapters/frame_id.h"
 #include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
-#include "terrain_speed_arbiter/core/common/sha256.h"
-#include "terrain_speed_arbiter/core/database/accel_database.h"
-#include "terrain_speed_arbiter/core/decision/speed_decision.h"
-#include "terrain_speed_arbiter/core/dynamics/simulator.h"
-#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
-#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+#include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/ros/params.h"
 #include "rostest_support.h"
 
@@ -81,27 +74,15 @@ TEST(BagReplay, PublishedLimitsEqualTheOfflineDecision) {
   tsa::NodeOptions options;
   const tsa::Status loaded_options = tsa::LoadNodeOptions(ros::NodeHandle("/speed_arbiter"), &options);
   ASSERT_TRUE(loaded_options.ok) << loaded_options.reason;
-  const tsa::OperationModesResult modes = tsa::LoadOperationModes(options.modes_file);
-  ASSERT_TRUE(modes.status.ok) << modes.status.reason;
-  const tsa::VehicleParams params = tsa::LoadVehicleParams(options.vehicle_file);
-  const tsa::VehicleModel model(params);
-  const tsa::Simulator simulator(model, tsa::SimulatorOptions{});
-  tsa::AccelDatabaseLoadOptions load;
-  load.expected_vehicle_sha256 = tsa::CanonicalYamlSha256(YAML::LoadFile(options.vehicle_file));
-  const tsa::AccelDatabaseLoadResult database = tsa::LoadAccelDatabase(options.database_file, load);
-  ASSERT_TRUE(database.status.ok) << database.status.reason;
-  tsa::SpeedDecisionOptions decision;
-  decision.verify = options.verification;
-  decision.decision_budget_s = options.time_budget_s;
-  decision.unknown_terrain_speed_mps = options.unknown_terrain_speed_mps;
-  decision.a_brake_mps2 = options.a_brake_mps2;
-  decision.features.track_width_m = options.track_width_m;
-  tsa::SpeedDecider decider(simulator, database.database, modes.modes, decision);
-  tsa::TrackExtractionOptions extraction;
-  extraction.track_width_m = options.track_width_m;
-  extraction.preview_length_m = options.preview_length_m;
-  extraction.ds_m = options.profile_ds_m;
-  extraction.max_gap_m = options.max_gap_m;
+  tsa::ArbiterFiles files;
+  files.vehicle_file = options.vehicle_file;
+  files.database_file = options.database_file;
+  files.modes_file = options.modes_file;
+  const tsa::ArbiterLoadResult loaded = tsa::Arbiter::Load(files, options.arbiter);
+  ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
+  ASSERT_TRUE(loaded.database.ok) << loaded.database.reason;
+  const tsa::Arbiter& arbiter = *loaded.arbiter;
+  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Modelled());
 
   std::lock_guard<std::mutex> lock(mutex);
   ASSERT_GE(maps.size(), 8u) << "maps recorded from the bag";
@@ -118,9 +99,9 @@ TEST(BagReplay, PublishedLimitsEqualTheOfflineDecision) {
   auto decide_at = [&](double bag_t_s) {
     const auto base = tf_buffer->lookupTransform(grid.grid.frame_id(), options.base_frame, ros::Time(kBagStartS + bag_t_s));
     const Eigen::Vector2d vehicle(base.transform.translation.x, base.transform.translation.y);
-    const tsa::TrackExtractionResult tracks = tsa::ExtractTrackProfiles(grid.grid, path_xy, extraction, &vehicle);
-    EXPECT_TRUE(tracks.status.ok) << tracks.status.reason;
-    return decider.Decide(tracks.profiles);
+    const tsa::ArbiterDecision decision = arbiter.Decide(grid.grid, path_xy, vehicle, &workspace);
+    EXPECT_TRUE(decision.status.ok) << decision.status.reason;
+    return decision.decisions;
   };
   const tsa::SpeedDecisions at_30 = decide_at(2.0);
   const tsa::SpeedDecisions at_45 = decide_at(6.0);

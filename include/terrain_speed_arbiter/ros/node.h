@@ -22,14 +22,10 @@
 
 #include "terrain_speed_arbiter/SetMode.h"
 #include "terrain_speed_arbiter/SpeedLimits.h"
-#include "terrain_speed_arbiter/core/database/accel_database.h"
+#include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/decision/fail_safe_supervisor.h"
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
-#include "terrain_speed_arbiter/core/decision/speed_decision.h"
-#include "terrain_speed_arbiter/core/dynamics/simulator.h"
-#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
 #include "terrain_speed_arbiter/core/terrain/height_grid.h"
-#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 #include "terrain_speed_arbiter/ros/guarded_message.h"
 #include "terrain_speed_arbiter/ros/params.h"
 
@@ -80,13 +76,8 @@ class SpeedArbiterNode {
   ros::NodeHandle private_nh_;
   NodeOptions options_;
   std::vector<OperationMode> modes_;
-  VehicleParams vehicle_params_;
-  std::unique_ptr<VehicleModel> model_;
-  std::unique_ptr<Simulator> simulator_;
-  AccelDatabase database_;
   Status database_status_;
-  std::unique_ptr<SpeedDecider> decider_;
-  TrackExtractionOptions extraction_options_;
+  std::unique_ptr<const Arbiter> arbiter_;  // empty when the database is unusable
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
@@ -128,6 +119,7 @@ class SpeedArbiterNode {
   // Worker-only state.
   std::uint64_t converted_map_version_ = 0;
   HeightGrid grid_;  // cloud and octomap: the whole converted map; grid_map: the preview corridor
+  DecisionWorkspace workspace_{DecisionClock::Steady()};
   bool grid_valid_ = false;
   std::thread worker_;
 };

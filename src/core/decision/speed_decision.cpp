@@ -1,8 +1,10 @@
 #include "terrain_speed_arbiter/core/decision/speed_decision.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <ctime>
+#include <chrono>
+#include <cstring>
 
 #include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/decision/fuzzy_first_guess.h"
@@ -10,13 +12,30 @@
 namespace tsa {
 namespace {
 
-double NowS() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double SteadyNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
-// CPU time of the calling thread [s].
-double ThreadCpuS() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+// Bitwise: NaN marks unknown samples, and NaN != NaN.
+bool SamePreview(const TrackProfiles& a, const TrackProfiles& b) {
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
+  };
+  return a.ds_m == b.ds_m && a.s_start_m == b.s_start_m && a.single_track == b.single_track &&
+         same(a.z_left_m, b.z_left_m) && same(a.z_right_m, b.z_right_m);
+}
+
+// The preview up to stop_s_m (inclusive) into `out`.
+void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfiles* out) {
+  out->s_start_m = preview.s_start_m;
+  out->ds_m = preview.ds_m;
+  out->single_track = preview.single_track;
+  out->z_left_m.clear();
+  out->z_right_m.clear();
+  for (std::size_t i = 0; i < preview.size() && preview.s_m(i) <= stop_s_m; ++i) {
+    out->z_left_m.push_back(preview.z_left_m[i]);
+    out->z_right_m.push_back(preview.z_right_m[i]);
+  }
 }
 
 bool SameSpacing(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
@@ -67,32 +86,35 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
   return true;
 }
 
+// One mode's limit, caps and first guess on an assessed road.
+struct SpeedDecider::ModeSetting {
+  double a_lim_mps2 = 0.0;
+  double cap_mps = 0.0;             // min(mode cap, vehicle limit)
+  double db_cap_mps = 0.0;          // and the database's top speed
+  double unknown_speed_mps = 0.0;   // UnknownTerrainSpeedMps(mode)
+  double s0 = 0.0;                  // the road's S(Omega0) [1e-6 m^3]
+  double v1_mps = std::numeric_limits<double>::quiet_NaN();  // first guess
+  double discrete_height_m = 0.0;   // DiscreteFeatureHeightM(road)
+};
+
+// The whole preview's speed; `done` when the decision already ended (a fallback filled it in).
+struct SpeedDecider::PreviewSpeed {
+  bool done = false;
+  double speed_mps = 0.0;
+  double accel_mps2 = std::numeric_limits<double>::quiet_NaN();
+  LimitSource source = LimitSource::kDatabase;
+};
+
 SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
                            const SpeedDecisionOptions& options)
-    : simulator_(simulator),
-      database_(database),
-      modes_(std::move(modes)),
-      options_(options),
-      feature_extractor_((RequireValid(options, "SpeedDecider options"), options.features)) {
+    : simulator_(simulator), database_(database), modes_(std::move(modes)), options_(options) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id++;
+  RequireValid(options_, "SpeedDecider options");
   Require(!database_.empty(), "SpeedDecider database", "a loaded database", "an empty one");
   const PassabilityLimitsResult passability = DerivePassabilityLimits(simulator_.model());
   Require(passability.status.ok, "SpeedDecider vehicle", "a vehicle that rests on flat ground", passability.status.reason);
   passability_ = passability.limits;
-  // Calibrate the cost of simulation once (a short flat run), so the time budget can be kept from
-  // the first decision on.
-  TrackProfiles flat;
-  flat.ds_m = 0.05;
-  flat.z_left_m.assign(241, 0.0);
-  flat.z_right_m.assign(241, 0.0);
-  // On the thread's CPU time, not wall time: a start-up under load (the node starting beside a map
-  // server) would otherwise set a cost that blocks every simulation, and blocked simulations never measure
-  // a better one. Twice the flat run's cost: rough roads take about 1.75 times as many Newton iterations.
-  const double cpu_start_s = ThreadCpuS();
-  const SimulationResult calibration = simulator_.Run(flat, std::min(5.0, simulator_.model().params().speed_limit_mps), &workspace_);
-  const double cpu_s = ThreadCpuS() - cpu_start_s;
-  cost_floor_s_per_s_ = calibration.sim_time_s > 0.0 && cpu_s > 0.0 ? 2.0 * cpu_s / calibration.sim_time_s : 0.01;
-  wall_per_simulated_s_ = options_.initial_simulation_cost_s_per_s > 0.0 ? options_.initial_simulation_cost_s_per_s
-                                                                        : cost_floor_s_per_s_;
   Require(!modes_.empty(), "SpeedDecider modes", "at least one operation mode", 0);
   for (const OperationMode& mode : modes_) {
     RequirePositive(mode.accel_limit_mps2, "SpeedDecider mode " + mode.name + " accel_limit_mps2");
@@ -101,8 +123,36 @@ SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& data
   }
 }
 
-RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
-  simulation_cache_.clear();
+void SpeedDecider::Bind(DecisionWorkspace* ws) const {
+  if (ws->decider_id == id_) return;
+  *ws = DecisionWorkspace(ws->clock);
+  ws->decider_id = id_;
+}
+
+void SpeedDecider::Calibrate(DecisionWorkspace* ws) const {
+  if (ws->simulation_cost_floor_s_per_s > 0.0) return;
+  // The cost of simulation, once per workspace (a short flat run), so the time budget is kept from the
+  // first search on. On CPU time, not wall time: a start under load (the node starting beside a map
+  // server) would otherwise set a cost that blocks every simulation, and blocked simulations never
+  // measure a better one. Twice the flat run's cost: rough roads take about 1.75 times as many Newton
+  // iterations.
+  TrackProfiles flat;
+  flat.ds_m = 0.05;
+  flat.z_left_m.assign(241, 0.0);
+  flat.z_right_m.assign(241, 0.0);
+  const double cpu_start_s = ws->clock.CpuNowS();
+  const SimulationResult calibration =
+      simulator_.Run(flat, std::min(5.0, simulator_.model().params().speed_limit_mps), &ws->simulation);
+  ws->clock.Simulated(calibration.sim_time_s);
+  const double cpu_s = ws->clock.CpuNowS() - cpu_start_s;
+  ws->simulation_cost_floor_s_per_s =
+      calibration.sim_time_s > 0.0 && cpu_s > 0.0 ? 2.0 * cpu_s / calibration.sim_time_s : 0.01;
+  ws->simulation_cost_s_per_s = options_.initial_simulation_cost_s_per_s > 0.0 ? options_.initial_simulation_cost_s_per_s
+                                                                              : ws->simulation_cost_floor_s_per_s;
+}
+
+RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorkspace* ws) const {
+  Bind(ws);
   RoadAssessment road;
   const std::string problem = preview.Inconsistency();
   if (!problem.empty()) {
@@ -115,16 +165,17 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
     road.status = Status::Failure("insufficient data: the preview holds fewer than two samples");
     return road;
   }
-  if (!preview_estimator_ || !SameSpacing(preview_estimator_->ds_m(), preview.ds_m)) {
+  if (!ws->preview_estimator || !SameSpacing(ws->preview_estimator->ds_m(), preview.ds_m)) {
     try {
-      preview_estimator_ = std::make_unique<RoadPsdEstimator>(options_.psd, preview.ds_m);
+      ws->preview_estimator = std::make_unique<RoadPsdEstimator>(options_.psd, preview.ds_m);
     } catch (const std::invalid_argument& error) {
-      preview_estimator_.reset();
+      ws->preview_estimator.reset();
       road.status = Status::Failure(std::string("insufficient data: ") + error.what());
       return road;
     }
   }
-  feature_extractor_.Extract(preview, &road.features);
+  if (!ws->feature_extractor) ws->feature_extractor = std::make_unique<RoadFeatureExtractor>(options_.features);
+  ws->feature_extractor->Extract(preview, &road.features);
   road.max_step_height_m = road.features.max_step_m;
   road.max_grade_rad = road.features.max_grade_rad;
   road.max_cross_slope_rad = road.features.max_cross_slope_rad;
@@ -134,22 +185,14 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview) {
   if (!road.impassable.empty()) {
     // The roughness of the ground the vehicle can drive, not of the wall ahead of it.
     road.stop_s_m = road.impassable.front().s_start_m - passability_.front_axle_ahead_m;
-    passable_preview_.s_start_m = preview.s_start_m;
-    passable_preview_.ds_m = preview.ds_m;
-    passable_preview_.single_track = preview.single_track;
-    passable_preview_.z_left_m.clear();
-    passable_preview_.z_right_m.clear();
-    for (std::size_t i = 0; i < preview.size() && preview.s_m(i) <= road.stop_s_m; ++i) {
-      passable_preview_.z_left_m.push_back(preview.z_left_m[i]);
-      passable_preview_.z_right_m.push_back(preview.z_right_m[i]);
-    }
-    assessed = &passable_preview_;
-    if (passable_preview_.size() < 2) {
+    CutPreview(preview, road.stop_s_m, &ws->passable_preview);
+    assessed = &ws->passable_preview;
+    if (ws->passable_preview.size() < 2) {
       road.status = Status::Failure("insufficient data: an impassable stretch lies at the vehicle");
       return road;
     }
   }
-  preview_estimator_->Estimate(*assessed, &road.psd);
+  ws->preview_estimator->Estimate(*assessed, &road.psd);
   if (!road.psd.status.ok) {
     road.status = road.psd.status;
     return road;
@@ -173,30 +216,34 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   return std::max(options_.feature_height_m, options_.feature_sigma_factor * sigma_m);
 }
 
-double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const {
-  for (const auto& cached : simulation_cache_) {
+double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps,
+                                          const DecisionWorkspace& ws) const {
+  for (const auto& cached : ws.simulations) {
     if (cached.first == speed_mps) return 0.0;
   }
   const VehicleParams& p = simulator_.model().params();
   const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x()) + 2.0 * p.wheel_radius_m;
   const double simulated_s = (simulator_.options().run_in_length_m + preview.length_m() + wheelbase_m) / speed_mps;
-  return simulated_s * wall_per_simulated_s_;
+  return simulated_s * ws.simulation_cost_s_per_s;
 }
 
-AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps) {
-  for (const auto& cached : simulation_cache_) {
+AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps, DecisionWorkspace* ws) const {
+  for (const auto& cached : ws->simulations) {
     if (cached.first == speed_mps) return cached.second;
   }
   AccelSample sample;
-  const SimulationResult run = simulator_.Run(preview, speed_mps, &workspace_);
-  if (run.sim_time_s > 0.0 && run.wall_time_s > 0.0) {
+  const double start_s = ws->clock.NowS();
+  const SimulationResult run = simulator_.Run(preview, speed_mps, &ws->simulation);
+  ws->clock.Simulated(run.sim_time_s);
+  const double spent_s = ws->clock.NowS() - start_s;
+  if (run.sim_time_s > 0.0 && spent_s > 0.0) {
     // Rough roads cost more Newton iterations: follow a slower cost at once, a faster one gradually.
-    const double measured = run.wall_time_s / run.sim_time_s;
-    wall_per_simulated_s_ = std::max(measured, 0.8 * wall_per_simulated_s_ + 0.2 * measured);
+    const double measured = spent_s / run.sim_time_s;
+    ws->simulation_cost_s_per_s = std::max(measured, 0.8 * ws->simulation_cost_s_per_s + 0.2 * measured);
   }
   sample.status = run.status;
   if (run.status.ok) sample.a_max_mps2 = run.a_max_mps2;
-  simulation_cache_.emplace_back(speed_mps, sample);
+  ws->simulations.emplace_back(speed_mps, sample);
   return sample;
 }
 
@@ -217,220 +264,258 @@ SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps
   return SearchSpeed(v1_guess_mps, a_lim_mps2, cap_mps, lookup, search);
 }
 
-double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0) {
-  if (!window_estimator_ || !SameSpacing(window_estimator_->ds_m(), preview.ds_m)) {
+double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0,
+                                     DecisionWorkspace* ws) const {
+  if (!ws->window_estimator || !SameSpacing(ws->window_estimator->ds_m(), preview.ds_m)) {
     RoadPsdOptions psd = options_.psd;
     psd.segment_length_m = options_.windows.window_length_m / 3.0;
     try {
-      window_estimator_ = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
+      ws->window_estimator = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
     } catch (const std::invalid_argument&) {
-      window_estimator_.reset();
+      ws->window_estimator.reset();
       return fallback_s0;
     }
   }
-  window_scratch_.ds_m = preview.ds_m;
-  window_scratch_.s_start_m = preview.s_m(window.first_sample);
-  window_scratch_.single_track = preview.single_track;
-  window_scratch_.z_left_m.assign(preview.z_left_m.begin() + window.first_sample,
-                                  preview.z_left_m.begin() + window.first_sample + window.sample_count);
-  window_scratch_.z_right_m.assign(preview.z_right_m.begin() + window.first_sample,
-                                   preview.z_right_m.begin() + window.first_sample + window.sample_count);
-  window_estimator_->Estimate(window_scratch_, &window_estimate_);
-  return window_estimate_.status.ok ? window_estimate_.s0_micro_m3 : fallback_s0;
+  TrackProfiles& scratch = ws->window_scratch;
+  scratch.ds_m = preview.ds_m;
+  scratch.s_start_m = preview.s_m(window.first_sample);
+  scratch.single_track = preview.single_track;
+  scratch.z_left_m.assign(preview.z_left_m.begin() + window.first_sample,
+                          preview.z_left_m.begin() + window.first_sample + window.sample_count);
+  scratch.z_right_m.assign(preview.z_right_m.begin() + window.first_sample,
+                           preview.z_right_m.begin() + window.first_sample + window.sample_count);
+  ws->window_estimator->Estimate(scratch, &ws->window_estimate);
+  return ws->window_estimate.status.ok ? ws->window_estimate.s0_micro_m3 : fallback_s0;
 }
 
-ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
-  const double start_s = NowS();
-  ModeDecision decision;
-  decision.mode = mode.name;
-  decision.accel_limit_mps2 = mode.accel_limit_mps2;
-  decision.speed_cap_mps = std::min({mode.speed_cap_mps, simulator_.model().params().speed_limit_mps});
-  const double a_lim = mode.accel_limit_mps2;
-  const double cap = decision.speed_cap_mps;
-  const double db_cap = std::min(cap, database_.speeds_mps().back());
-  double unknown_speed = -1.0;  // checked at construction for the decider's own modes
+SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const RoadAssessment& road) const {
+  ModeSetting setting;
+  setting.a_lim_mps2 = mode.accel_limit_mps2;
+  setting.cap_mps = std::min(mode.speed_cap_mps, simulator_.model().params().speed_limit_mps);
+  setting.db_cap_mps = std::min(setting.cap_mps, database_.speeds_mps().back());
+  setting.unknown_speed_mps = -1.0;  // checked at construction for the decider's own modes
   for (std::size_t m = 0; m < modes_.size(); ++m) {
     if (modes_[m].name == mode.name && modes_[m].accel_limit_mps2 == mode.accel_limit_mps2 &&
         modes_[m].speed_cap_mps == mode.speed_cap_mps) {
-      unknown_speed = unknown_terrain_speed_mps_[m];
+      setting.unknown_speed_mps = unknown_terrain_speed_mps_[m];
     }
   }
-  if (unknown_speed < 0.0) unknown_speed = UnknownTerrainSpeedMps(mode);
-  auto finish = [&]() {
-    decision.solve_time_s = NowS() - start_s;
-    decision.status = Status::Ok();
-    return decision;
-  };
-  // The unknown-terrain speed, or less where the database already asks for less (a bump on a road the
-  // database says is too rough: the bump can only add to the road's own accelerations).
-  auto fall_back = [&](const std::string& why, double ceiling_mps = std::numeric_limits<double>::infinity()) {
-    const double speed = std::min(unknown_speed, ceiling_mps);
-    decision.source = LimitSource::kFallback;
-    decision.max_speed_mps = speed;
-    decision.reason = why;
-    decision.degraded = true;
-    const SpeedProfile flat{{0.0, std::max(road.preview_length_m, 0.0)}, {speed, speed}};
-    decision.profile = flat;
-    return finish();
-  };
-  if (!road.status.ok) return fall_back("road not assessed: " + road.status.reason);
-  if (road.valid_fraction < options_.min_valid_fraction) {
-    return fall_back("preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")");
-  }
-  if (cap < options_.search.min_speed_mps) return fall_back("speed cap below the minimum speed of the search");
-
-  // First guess V1.
-  const double s0 = road.roughness_s0;
-  double v1 = std::numeric_limits<double>::quiet_NaN();
+  if (setting.unknown_speed_mps < 0.0) setting.unknown_speed_mps = UnknownTerrainSpeedMps(mode);
+  setting.s0 = road.roughness_s0;
+  setting.discrete_height_m = DiscreteFeatureHeightM(road);
+  if (!road.status.ok) return setting;
   if (options_.first_guess == FirstGuess::kFuzzy) {
-    v1 = FuzzyFirstGuess({road.max_step_height_m, s0, std::max(road.max_grade_rad, road.max_cross_slope_rad)}, cap);
+    setting.v1_mps = FuzzyFirstGuess({road.max_step_height_m, setting.s0, std::max(road.max_grade_rad, road.max_cross_slope_rad)},
+                                     setting.cap_mps);
   } else {
-    const SpeedForLimitResult inverse = database_.MaxSpeedWithin(a_lim, s0, options_.lookup);
-    if (inverse.status.ok) v1 = inverse.speed_mps;
+    const SpeedForLimitResult inverse = database_.MaxSpeedWithin(setting.a_lim_mps2, setting.s0, options_.lookup);
+    if (inverse.status.ok) setting.v1_mps = inverse.speed_mps;
   }
+  return setting;
+}
 
-  // The whole preview by the database, then by simulation where it is needed.
-  SpeedSearchResult by_database;
-  std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
-  if (db_cap >= options_.search.min_speed_mps) {
-    by_database = DatabaseSearch(a_lim, db_cap, s0, v1, &beyond_database);
-  } else {
-    by_database.status = Status::Failure("database top speed below the minimum speed");
-  }
-  const double discrete_height_m = DiscreteFeatureHeightM(road);
-  // Features on this preview only (it ends before an impassable stretch, which has its own speed).
-  const double preview_end_m = preview.s_m(preview.size() - 1);
-  bool has_feature = false;
-  for (const RoadFeature& feature : road.features.features) {
-    if (feature.s_m <= preview_end_m && feature.height_m >= discrete_height_m) has_feature = true;
-  }
-  const bool simulate = options_.verify || has_feature;
-  double preview_speed = 0.0;
-  double preview_accel = std::numeric_limits<double>::quiet_NaN();
-  LimitSource preview_source = LimitSource::kDatabase;
-  if (simulate) {
-    SpeedSearchOptions search = options_.search;
-    search.time_budget_s = options_.decision_budget_s;
-    search.predicted_evaluation_s = [this, &preview](double speed_mps) { return PredictedSimulationS(preview, speed_mps); };
-    const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : v1;
-    const AccelAtSpeed simulated = [this, &preview](double speed_mps) { return SimulatedAccel(preview, speed_mps); };
-    decision.search = SearchSpeed(v1_sim, a_lim, cap, simulated, search);
-    if (decision.search.deadline_hit && decision.search.evaluations == 0) {
-      // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
-      // tried again and measures the machine as it is now (a slow one raises the estimate again at once).
-      wall_per_simulated_s_ = std::max(cost_floor_s_per_s_, 0.8 * wall_per_simulated_s_);
-    }
-    if (decision.search.status.ok) {
-      preview_speed = decision.search.v_det_mps;
-      preview_accel = decision.search.a_max_mps2;
-      preview_source = LimitSource::kSimulation;
-      decision.verified = true;
-      if (decision.search.deadline_hit) decision.reason = "simulation search stopped at the time budget";
-      if (!decision.search.checked_below) {
-        // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
-        decision.degraded = true;
-        decision.reason = "simulation search stopped at the time budget before every speed below " +
-                          DescribeValue(decision.search.v_det_mps) + " m/s was simulated";
-      }
-    } else if (!has_feature) {
-      // Verification could not finish: the database answer for a reduced limit, marked unverified.
-      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1, nullptr);
-      if (!margin.status.ok) return fall_back("verification failed (" + decision.search.status.reason + ") and database: " + margin.status.reason);
-      preview_speed = margin.v_det_mps;
-      preview_accel = margin.a_max_mps2;
-      decision.degraded = true;
-      decision.reason = "unverified (" + decision.search.status.reason + "): database answer with margin " +
-                        DescribeValue(options_.unverified_margin);
-    } else {
-      // A feature within the passability limits whose simulation failed: the database's answer with margin
-      // for the road around it (0 where the database has none), never more than the database gives. When
-      // the simulation did not even run (the time budget), nothing is known of the feature's response:
-      // no more than the unknown-terrain speed either.
-      const SpeedSearchResult margin = DatabaseSearch(a_lim * (1.0 - options_.unverified_margin), db_cap, s0, v1, nullptr);
-      double speed = margin.status.ok ? margin.v_det_mps : 0.0;
-      if (by_database.status.ok) speed = std::min(speed, by_database.v_det_mps);
-      if (decision.search.deadline_hit) speed = std::min(speed, unknown_speed);
-      decision.source = LimitSource::kFallback;
-      decision.max_speed_mps = speed;
-      decision.degraded = true;
-      decision.reason = "bump or step in the preview and its simulation failed (" + decision.search.status.reason +
-                        "): the database's answer with margin " + DescribeValue(options_.unverified_margin) +
-                        (decision.search.deadline_hit ? ", at most the unknown-terrain speed" : "");
-      decision.profile = SpeedProfile{{preview.s_start_m, preview.s_m(preview.size() - 1)}, {speed, speed}};
-      return finish();
-    }
-  } else {
-    decision.search = by_database;
-    if (!by_database.status.ok) return fall_back("database: " + by_database.status.reason);
-    preview_speed = by_database.v_det_mps;
-    preview_accel = by_database.a_max_mps2;
-    if (preview_speed == 0.0 && !beyond_database.empty()) decision.reason = "cannot traverse: " + beyond_database;
-  }
+// The unknown-terrain speed over the whole preview, or less where the database already asks for less (a
+// bump on a road the database says is too rough: the bump can only add to the road's own accelerations).
+namespace {
+void FallBack(const std::string& why, double speed_mps, double preview_length_m, ModeDecision* decision) {
+  decision->source = LimitSource::kFallback;
+  decision->max_speed_mps = speed_mps;
+  decision->reason = why;
+  decision->degraded = true;
+  decision->profile = SpeedProfile{{0.0, std::max(preview_length_m, 0.0)}, {speed_mps, speed_mps}};
+}
+}  // namespace
 
-  // Windows: each by the database at its own roughness, capped by the simulated answer where the
-  // preview was simulated (always where a window holds a feature); unknown stretches get the
-  // unknown-terrain speed.
+SpeedDecider::PreviewSpeed SpeedDecider::SimulatedPreviewSpeed(const ModeSetting& setting, const TrackProfiles& preview,
+                                                               const RoadAssessment& road, bool has_feature,
+                                                               const SpeedSearchResult& by_database, DecisionWorkspace* ws,
+                                                               ModeDecision* decision) const {
+  PreviewSpeed out;
+  Calibrate(ws);
+  if (!SamePreview(ws->simulated_preview, preview)) {
+    ws->simulated_preview = preview;
+    ws->simulations.clear();
+  }
+  SpeedSearchOptions search = options_.search;
+  search.time_budget_s = options_.decision_budget_s;
+  search.predicted_evaluation_s = [this, &preview, ws](double speed_mps) { return PredictedSimulationS(preview, speed_mps, *ws); };
+  const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : setting.v1_mps;
+  const AccelAtSpeed simulated = [this, &preview, ws](double speed_mps) { return SimulatedAccel(preview, speed_mps, ws); };
+  const DecisionClock& clock = ws->clock;
+  decision->search = SearchSpeed(v1_sim, setting.a_lim_mps2, setting.cap_mps, simulated, search, [&clock] { return clock.NowS(); });
+  const SpeedSearchResult& found = decision->search;
+  if (found.deadline_hit && found.evaluations == 0) {
+    // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
+    // tried again and measures the machine as it is now (a slow one raises the estimate again at once).
+    ws->simulation_cost_s_per_s = std::max(ws->simulation_cost_floor_s_per_s, 0.8 * ws->simulation_cost_s_per_s);
+  }
+  const double margin_a_lim = setting.a_lim_mps2 * (1.0 - options_.unverified_margin);
+  if (found.status.ok) {
+    out.speed_mps = found.v_det_mps;
+    out.accel_mps2 = found.a_max_mps2;
+    out.source = LimitSource::kSimulation;
+    decision->verified = true;
+    if (found.deadline_hit) decision->reason = "simulation search stopped at the time budget";
+    if (!found.checked_below) {
+      // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
+      decision->degraded = true;
+      decision->reason = "simulation search stopped at the time budget before every speed below " +
+                         DescribeValue(found.v_det_mps) + " m/s was simulated";
+    }
+  } else if (!has_feature) {
+    // Verification could not finish: the database answer for a reduced limit, marked unverified.
+    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0, setting.v1_mps, nullptr);
+    if (!margin.status.ok) {
+      FallBack("verification failed (" + found.status.reason + ") and database: " + margin.status.reason,
+               setting.unknown_speed_mps, road.preview_length_m, decision);
+      out.done = true;
+      return out;
+    }
+    out.speed_mps = margin.v_det_mps;
+    out.accel_mps2 = margin.a_max_mps2;
+    decision->degraded = true;
+    decision->reason = "unverified (" + found.status.reason + "): database answer with margin " +
+                       DescribeValue(options_.unverified_margin);
+  } else {
+    // A feature within the passability limits whose simulation failed: the database's answer with margin
+    // for the road around it (0 where the database has none), never more than the database gives. When
+    // the simulation did not even run (the time budget), nothing is known of the feature's response:
+    // no more than the unknown-terrain speed either.
+    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0, setting.v1_mps, nullptr);
+    double speed = margin.status.ok ? margin.v_det_mps : 0.0;
+    if (by_database.status.ok) speed = std::min(speed, by_database.v_det_mps);
+    if (found.deadline_hit) speed = std::min(speed, setting.unknown_speed_mps);
+    decision->source = LimitSource::kFallback;
+    decision->max_speed_mps = speed;
+    decision->degraded = true;
+    decision->reason = "bump or step in the preview and its simulation failed (" + found.status.reason +
+                       "): the database's answer with margin " + DescribeValue(options_.unverified_margin) +
+                       (found.deadline_hit ? ", at most the unknown-terrain speed" : "");
+    decision->profile = SpeedProfile{{preview.s_start_m, preview.s_m(preview.size() - 1)}, {speed, speed}};
+    out.done = true;
+  }
+  return out;
+}
+
+// Windows: each by the database at its own roughness, capped by the simulated answer where the preview
+// was simulated (always where a window holds a feature); unknown stretches get the unknown-terrain speed.
+// Then the braking envelope, the commanded speed and its predicted a_max.
+void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
+                                 const PreviewSpeed& preview_speed, DecisionWorkspace* ws, ModeDecision* decision) const {
   const std::vector<SpeedWindow> windows = SplitIntoWindows(preview, options_.windows);
-  LimitSource first_window_source = preview_source;
-  double first_window_s0 = s0;
+  if (windows.empty()) {
+    FallBack("preview too short for a window", setting.unknown_speed_mps, road.preview_length_m, decision);
+    return;
+  }
+  LimitSource first_window_source = preview_speed.source;
+  double first_window_s0 = setting.s0;
   for (std::size_t j = 0; j < windows.size(); ++j) {
     const SpeedWindow& window = windows[j];
-    double speed = preview_speed;
-    LimitSource source = preview_source;
-    double window_s0 = s0;
+    double speed = preview_speed.speed_mps;
+    LimitSource source = preview_speed.source;
+    double window_s0 = setting.s0;
     bool window_has_feature = false;
     for (const RoadFeature& feature : road.features.features) {
-      if (feature.height_m >= discrete_height_m && feature.s_m >= window.s_start_m && feature.s_m <= window.s_end_m) {
+      if (feature.height_m >= setting.discrete_height_m && feature.s_m >= window.s_start_m && feature.s_m <= window.s_end_m) {
         window_has_feature = true;
       }
     }
     if (KnownFraction(preview, window.first_sample, window.sample_count) < options_.min_valid_fraction) {
-      speed = std::min(unknown_speed, preview_speed);
+      speed = std::min(setting.unknown_speed_mps, preview_speed.speed_mps);
       source = LimitSource::kFallback;
-    } else if (!window_has_feature && !decision.degraded) {
-      window_s0 = WindowRoughness(preview, window, s0);
-      const SpeedSearchResult window_db = DatabaseSearch(a_lim, db_cap, window_s0, preview_speed, nullptr);
+    } else if (!window_has_feature && !decision->degraded) {
+      window_s0 = WindowRoughness(preview, window, setting.s0, ws);
+      const SpeedSearchResult window_db = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0, preview_speed.speed_mps, nullptr);
       if (window_db.status.ok) {
-        if (preview_source == LimitSource::kSimulation) {
-          speed = std::min(window_db.v_det_mps, preview_speed);
-        } else {
-          speed = window_db.v_det_mps;
-        }
-        source = speed < preview_speed || preview_source == LimitSource::kDatabase ? LimitSource::kDatabase : preview_source;
+        speed = preview_speed.source == LimitSource::kSimulation ? std::min(window_db.v_det_mps, preview_speed.speed_mps)
+                                                                 : window_db.v_det_mps;
+        source = speed < preview_speed.speed_mps || preview_speed.source == LimitSource::kDatabase ? LimitSource::kDatabase
+                                                                                                   : preview_speed.source;
       }
     }
-    decision.windows.s_start_m.push_back(window.s_start_m);
-    decision.windows.s_end_m.push_back(window.s_end_m);
-    decision.windows.speed_mps.push_back(speed);
+    decision->windows.s_start_m.push_back(window.s_start_m);
+    decision->windows.s_end_m.push_back(window.s_end_m);
+    decision->windows.speed_mps.push_back(speed);
     if (j == 0) {
       first_window_source = source;
       first_window_s0 = window_s0;
     }
   }
-  if (windows.empty()) return fall_back("preview too short for a window");
-  decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
-  decision.max_speed_mps = std::min(SpeedAt(decision.profile, 0.0), cap);
-  decision.source = first_window_source;
+  decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
+  decision->max_speed_mps = std::min(SpeedAt(decision->profile, 0.0), setting.cap_mps);
+  decision->source = first_window_source;
+  decision->predicted_accel_mps2 = preview_speed.accel_mps2;
   if (first_window_source == LimitSource::kDatabase) {
-    const AccelLookupResult at_speed = database_.Lookup(std::max(decision.max_speed_mps, database_.speeds_mps().front()),
+    const AccelLookupResult at_speed = database_.Lookup(std::max(decision->max_speed_mps, database_.speeds_mps().front()),
                                                         first_window_s0, options_.lookup);
-    decision.predicted_accel_mps2 = at_speed.status.ok ? at_speed.a_mps2 : preview_accel;
-  } else {
-    decision.predicted_accel_mps2 = preview_accel;
+    if (at_speed.status.ok) decision->predicted_accel_mps2 = at_speed.a_mps2;
   }
-  return finish();
 }
 
-ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road) {
-  if (road.impassable.empty()) return DecidePassable(mode, preview, road);
-  const double start_s = NowS();
+ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                                          DecisionWorkspace* ws) const {
+  const ModeSetting setting = Setting(mode, road);
+  ModeDecision decision;
+  decision.status = Status::Ok();
+  decision.mode = mode.name;
+  decision.accel_limit_mps2 = setting.a_lim_mps2;
+  decision.speed_cap_mps = setting.cap_mps;
+  const auto fall_back = [&](const std::string& why) {
+    FallBack(why, setting.unknown_speed_mps, road.preview_length_m, &decision);
+    return decision;
+  };
+  if (!road.status.ok) return fall_back("road not assessed: " + road.status.reason);
+  if (road.valid_fraction < options_.min_valid_fraction) {
+    return fall_back("preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")");
+  }
+  if (setting.cap_mps < options_.search.min_speed_mps) return fall_back("speed cap below the minimum speed of the search");
+
+  // The whole preview by the database, then by simulation where it is needed.
+  SpeedSearchResult by_database;
+  std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
+  if (setting.db_cap_mps >= options_.search.min_speed_mps) {
+    by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0, setting.v1_mps, &beyond_database);
+  } else {
+    by_database.status = Status::Failure("database top speed below the minimum speed");
+  }
+  // Features on this preview only (it ends before an impassable stretch, which has its own speed).
+  const double preview_end_m = preview.s_m(preview.size() - 1);
+  bool has_feature = false;
+  for (const RoadFeature& feature : road.features.features) {
+    if (feature.s_m <= preview_end_m && feature.height_m >= setting.discrete_height_m) has_feature = true;
+  }
+  PreviewSpeed preview_speed;
+  if (options_.verify || has_feature) {
+    preview_speed = SimulatedPreviewSpeed(setting, preview, road, has_feature, by_database, ws, &decision);
+    if (preview_speed.done) return decision;
+  } else {
+    decision.search = by_database;
+    if (!by_database.status.ok) return fall_back("database: " + by_database.status.reason);
+    preview_speed.speed_mps = by_database.v_det_mps;
+    preview_speed.accel_mps2 = by_database.a_max_mps2;
+    if (preview_speed.speed_mps == 0.0 && !beyond_database.empty()) decision.reason = "cannot traverse: " + beyond_database;
+  }
+  DecideWindows(setting, preview, road, preview_speed, ws, &decision);
+  return decision;
+}
+
+ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                                      DecisionWorkspace* ws) const {
+  Bind(ws);
+  const double start_s = SteadyNowS();
+  if (road.impassable.empty()) {
+    ModeDecision decision = DecidePassable(mode, preview, road, ws);
+    decision.solve_time_s = SteadyNowS() - start_s;
+    return decision;
+  }
   // The ground before the stop by itself; then speed 0 from the stop to the end of the preview, and the
   // braking envelope brings the vehicle to rest before it.
   const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
   const double s_stop = std::max(s_first, road.stop_s_m);
+  CutPreview(preview, road.stop_s_m, &ws->passable_preview);
   ModeDecision decision;
-  if (s_stop > s_first && passable_preview_.size() >= 2) {
-    decision = DecidePassable(mode, passable_preview_, road);
+  if (s_stop > s_first && ws->passable_preview.size() >= 2) {
+    decision = DecidePassable(mode, ws->passable_preview, road, ws);  // which leaves passable_preview alone
   } else {
     decision.mode = mode.name;
     decision.accel_limit_mps2 = mode.accel_limit_mps2;
@@ -451,7 +536,7 @@ ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProf
   if (road.impassable.size() > 1) reason += " (and " + std::to_string(road.impassable.size() - 1) + " more stretches)";
   reason += "; stop before s = " + DescribeValue(s_stop) + " m";
   decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
-  decision.solve_time_s = NowS() - start_s;
+  decision.solve_time_s = SteadyNowS() - start_s;
   decision.status = Status::Ok();
   return decision;
 }
@@ -479,10 +564,10 @@ double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::stri
   return 0.0;
 }
 
-SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview) {
+SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview, DecisionWorkspace* ws) const {
   SpeedDecisions decisions;
-  decisions.road = Assess(preview);
-  for (const OperationMode& mode : modes_) decisions.modes.push_back(DecideMode(mode, preview, decisions.road));
+  decisions.road = Assess(preview, ws);
+  for (const OperationMode& mode : modes_) decisions.modes.push_back(DecideMode(mode, preview, decisions.road, ws));
   return decisions;
 }
 

@@ -5,16 +5,18 @@
 // the preview holds a discrete bump or step. The preview is also cut into windows, each decided on its
 // own, and a braking envelope turns them into the speed profile along the path.
 //
-// Not thread-safe: it keeps scratch space (simulation workspace, estimators). One per worker thread.
+// SpeedDecider is immutable; the scratch space, the simulations a preview's modes share, the cost
+// estimate of the time budget and its clock live in a DecisionWorkspace, one per deciding thread.
 #pragma once
 
-#include <chrono>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "terrain_speed_arbiter/core/common/decision_clock.h"
 #include "terrain_speed_arbiter/core/common/status.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
@@ -48,8 +50,8 @@ struct SpeedDecisionOptions {
   RoadFeatureOptions features;         ///< steps, bumps, slope detectors
   FirstGuess first_guess = FirstGuess::kDatabaseInverse;
   bool verify = false;                 ///< simulate the preview to verify every decision
-  double decision_budget_s = 0.03;     ///< wall time for one mode's simulation search [s], > 0
-  /// Starting estimate of the wall time per simulated second [s/s], >= 0; 0: the start-up calibration.
+  double decision_budget_s = 0.03;     ///< time on the workspace's clock for one mode's simulation search [s], > 0
+  /// Starting estimate of the time per simulated second [s/s], >= 0; 0: the calibration (a flat run).
   double initial_simulation_cost_s_per_s = 0.0;
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
   /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
@@ -117,25 +119,60 @@ struct SpeedDecisions {
   std::vector<ModeDecision> modes;  ///< in the order of the modes given
 };
 
-/// The decision maker.
+/// The mutable working data of decisions: simulation and estimator scratch, the simulations of the
+/// latest preview (shared by its modes), the cost estimate the time budget uses and the clock. One per
+/// thread that decides; a SpeedDecider itself is immutable and may be shared. A workspace serves one
+/// decider at a time: a decider given a workspace another one used starts it afresh (the clock kept).
+struct DecisionWorkspace {
+  explicit DecisionWorkspace(DecisionClock clock_in) : clock(clock_in) {}
+
+  std::uint64_t decider_id = 0;  ///< the decider this workspace's contents belong to (0: none)
+
+  /// Wall time the budget expects per simulated second [s/s] (0 until the first budgeted search). Runs
+  /// that measure more raise it at once; a search the estimate blocked lowers it by a fifth, not below
+  /// the floor: the calibration (a flat run, on the clock's CPU time), twice its cost.
+  double simulation_cost_s_per_s = 0.0;
+  double simulation_cost_floor_s_per_s = 0.0;
+
+  DecisionClock clock;
+  SimulationWorkspace simulation;
+  std::unique_ptr<RoadPsdEstimator> preview_estimator;
+  std::unique_ptr<RoadPsdEstimator> window_estimator;
+  std::unique_ptr<RoadFeatureExtractor> feature_extractor;
+  /// The preview the cached simulations belong to, and a_max at each simulated speed.
+  TrackProfiles simulated_preview;
+  std::vector<std::pair<double, AccelSample>> simulations;
+  TrackProfiles passable_preview;  ///< the preview before RoadAssessment::stop_s_m
+  TrackProfiles window_scratch;
+  RoadPsdEstimate window_estimate;
+};
+
+/// The decision maker: the vehicle's simulator, the database, the modes and the options, immutable
+/// after construction; every decision takes the workspace it works in.
 class SpeedDecider {
  public:
   /// `simulator` and `database` must outlive the decider. Throws std::invalid_argument on invalid
-  /// options or modes, or a database built with a different top speed than needed is accepted (the
-  /// cap is min(mode cap, vehicle limit, database top speed)).
+  /// options or modes, an empty database, or a vehicle that does not rest on flat ground. The cap of a
+  /// mode is min(mode cap, vehicle limit, database top speed).
   SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
                const SpeedDecisionOptions& options);
 
   const std::vector<OperationMode>& modes() const { return modes_; }
   const SpeedDecisionOptions& options() const { return options_; }
+  const Simulator& simulator() const { return simulator_; }
+  const AccelDatabase& database() const { return database_; }
 
   /// Roughness, steps, slopes and impassable stretches of the preview.
-  RoadAssessment Assess(const TrackProfiles& preview);
+  RoadAssessment Assess(const TrackProfiles& preview, DecisionWorkspace* workspace) const;
 
-  /// One mode on a preview already assessed. Simulations of this preview are cached across calls
-  /// until the next Assess(), so modes share them. An impassable stretch gets speed 0 and the braking
-  /// envelope stops the vehicle before it; the reason names it.
-  ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road);
+  /// One mode on a preview already assessed (by Assess on the same preview). Simulations of the preview
+  /// are kept in the workspace, so the modes of one preview share them. An impassable stretch gets
+  /// speed 0 and the braking envelope stops the vehicle before it; the reason names it.
+  ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                          DecisionWorkspace* workspace) const;
+
+  /// Assess, then every mode.
+  SpeedDecisions Decide(const TrackProfiles& preview, DecisionWorkspace* workspace) const;
 
   /// What the vehicle can cross (its file's passability section, or derived).
   const PassabilityLimits& passability() const { return passability_; }
@@ -146,45 +183,39 @@ class SpeedDecider {
   /// `note` (optional) says why when it was lowered.
   double UnknownTerrainSpeedMps(const OperationMode& mode, std::string* note = nullptr) const;
 
-  /// Assess, then every mode.
-  SpeedDecisions Decide(const TrackProfiles& preview);
-
-  /// Wall time the time budget expects per simulated second [s/s], and its floor (the start-up
-  /// calibration on CPU time, twice a flat run's cost). Runs that measure more raise it at once; a
-  /// decision whose simulation the estimate blocked lowers it by a fifth, not below the floor.
-  double simulation_cost_s_per_s() const { return wall_per_simulated_s_; }
-  double simulation_cost_floor_s_per_s() const { return cost_floor_s_per_s_; }
-
   /// Height from which a step, bump or pothole of an assessed road is discrete (see
   /// SpeedDecisionOptions::feature_sigma_factor) [m].
   double DiscreteFeatureHeightM(const RoadAssessment& road) const;
 
  private:
-  ModeDecision DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road);
-  AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps);
-  double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0);
-  double PredictedSimulationS(const TrackProfiles& preview, double speed_mps) const;
+  struct ModeSetting;    // one mode's limit, caps, unknown-terrain speed and first guess on this road
+  struct PreviewSpeed;   // the whole preview's speed, or the fallback that ends the decision
+
+  ModeSetting Setting(const OperationMode& mode, const RoadAssessment& road) const;
+  ModeDecision DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                              DecisionWorkspace* workspace) const;
+  PreviewSpeed SimulatedPreviewSpeed(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
+                                     bool has_feature, const SpeedSearchResult& by_database, DecisionWorkspace* workspace,
+                                     ModeDecision* decision) const;
+  void DecideWindows(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
+                     const PreviewSpeed& preview_speed, DecisionWorkspace* workspace, ModeDecision* decision) const;
+  AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps, DecisionWorkspace* workspace) const;
+  double PredictedSimulationS(const TrackProfiles& preview, double speed_mps, const DecisionWorkspace& workspace) const;
+  void Calibrate(DecisionWorkspace* workspace) const;
+  void Bind(DecisionWorkspace* workspace) const;  // starts the workspace afresh if another decider used it
+  double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0,
+                         DecisionWorkspace* workspace) const;
   // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
   SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
                                    std::string* beyond) const;
-
 
   const Simulator& simulator_;
   const AccelDatabase& database_;
   std::vector<OperationMode> modes_;
   SpeedDecisionOptions options_;
-  SimulationWorkspace workspace_;
-  std::unique_ptr<RoadPsdEstimator> preview_estimator_;
-  std::unique_ptr<RoadPsdEstimator> window_estimator_;
-  RoadFeatureExtractor feature_extractor_;
-  std::vector<std::pair<double, AccelSample>> simulation_cache_;
   PassabilityLimits passability_;
   std::vector<double> unknown_terrain_speed_mps_;  // UnknownTerrainSpeedMps of each of modes_
-  TrackProfiles passable_preview_;  // the preview before RoadAssessment::stop_s_m, when a stretch is impassable
-  double wall_per_simulated_s_ = 0.0;  // measured cost of simulation, for the time budget
-  double cost_floor_s_per_s_ = 0.0;    // the start-up calibration on CPU time: the estimate's floor
-  TrackProfiles window_scratch_;
-  RoadPsdEstimate window_estimate_;
+  std::uint64_t id_ = 0;                           // unique per decider, for DecisionWorkspace::decider_id
 };
 
 }  // namespace tsa
