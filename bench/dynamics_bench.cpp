@@ -192,7 +192,7 @@ BENCHMARK(BM_SpeedRatioOursOverMujoco)->Unit(benchmark::kMillisecond)->UseRealTi
 
 // The parts of one residual evaluation, each timed over states of the vehicle driving the benchmark road
 // (every tenth step of 5000 from the flat lead-in on), one call per benchmark iteration, cycling through
-// the states: what a Newton iteration spends where (README, Vehicle dynamics, Performance).
+// the states: what a Newton iteration spends where (doc/performance.md, Vehicle dynamics).
 class RoadStates {
  public:
   RoadStates() : model_(Params()) {

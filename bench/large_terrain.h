@@ -1,4 +1,4 @@
-// The end-to-end figure's map (issue 8, Performance): a 200 m x 200 m grid_map at 0.1 m (2000 x 2000
+// The end-to-end figure's map (doc/performance.md, End to end): a 200 m x 200 m grid_map at 0.1 m (2000 x 2000
 // cells) with a path across it, shared by bench/node_pipeline_bench.cpp (the node's pipeline without
 // transport) and bench/node_latency_probe.cpp (the running node, through ROS).
 //

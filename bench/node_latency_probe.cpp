@@ -1,4 +1,4 @@
-// End-to-end latency of the running speed_arbiter_node (issue 8, Performance), run by
+// End-to-end latency of the running speed_arbiter_node (doc/performance.md, End to end), run by
 // scripts/measure_end_to_end.sh: publishes the 2000 x 2000 cell grid_map of bench/large_terrain.h on
 // /elevation_map, its path on /plan and tf map -> base_link at the same rate (the vehicle driving along
 // the path at 3 m/s), and times each map from the stamp it was published with (ros::Time::now() just

@@ -1,4 +1,4 @@
-// Terrain intake figures of issue 3 (README, "Terrain intake"):
+// Terrain intake figures (doc/performance.md, Terrain intake):
 //  - a 1,000,000-point PointCloud2 binned into a 0.1 m grid (target >= 50 M points/s on one core), next to
 //    the memory-bandwidth bound measured on the same buffer in the same run (a streaming sum and a memcpy);
 //  - a 30 m left/right profile pair at 0.05 m from a 0.1 m grid (target <= 0.2 ms).

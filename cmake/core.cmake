@@ -12,7 +12,7 @@ string(REGEX REPLACE ".*<version>([^<]+)</version>.*" "\\1" TSA_VERSION "${TSA_V
 file(GLOB_RECURSE TSA_CORE_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/src/core/*.cpp)
 
 # terrain_speed_arbiter_CORE_MARCH (${PROJECT_NAME}_CORE_MARCH): the instruction set the core is compiled for (-march), e.g. native on the vehicle's own
-# computer (AVX2/AVX-512 widen those loops: README, Vehicle dynamics). Empty: the compiler's default, which
+# computer (AVX2/AVX-512 widen those loops: doc/performance.md, Build options). Empty: the compiler's default, which
 # runs on any CPU of the architecture. Eigen's alignment is fixed at 16 bytes for every target that uses the
 # core, so its structures have one layout whatever instruction set each side was compiled for (the node's
 # other libraries, PCL among them, are built for 16).
@@ -33,7 +33,7 @@ endif()
 # -fno-math-errno and -fno-trapping-math: the core never reads errno nor enables floating-point traps; without
 # them GCC may not evaluate sqrt or a select between two divisions for several lanes at once, and the
 # dynamics' loops over the six wheels and twelve bodies stay scalar. Results are unchanged (IEEE arithmetic).
-# -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (README).
+# -funroll-loops: those loops have fixed trip counts (6, 12, the contact window); 3-6 % faster (doc/performance.md).
 # -fno-semantic-interposition: calls within the shared library inline as in a static one.
 function(tsa_configure_core target)
   target_include_directories(${target} PUBLIC ${TSA_ROOT}/include)

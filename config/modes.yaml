@@ -1,4 +1,4 @@
-# Operation modes of terrain_speed_arbiter (PAPER.md, Table 3). Modes are data: add an entry to add a
+# Operation modes of terrain_speed_arbiter (Cho et al. 2009, Table 3). Modes are data: add an entry to add a
 # mode. accel_limit_g is the limit on the chassis' vertical acceleration (gravity excluded) in units of
 # g = 9.80665 m/s^2; speed_cap_mps caps the mode's speed (the vehicle's speed_limit caps every mode).
 modes:

@@ -1,4 +1,4 @@
-// speed_arbiter_node: the onboard speed arbiter (see README, "The node").
+// speed_arbiter_node: the onboard speed arbiter (README, Using the node; doc/node.md).
 #include <iostream>
 
 #include <ros/ros.h>

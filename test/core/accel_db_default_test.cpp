@@ -91,7 +91,7 @@ TEST_F(DefaultDatabaseTest, CellsRebuildExactlyFromTheFilesOwnSettings) {
   // multiplications and additions and sums Eigen's products in wider packets: the same physics, other last
   // digits, which a run over a rough road carries into a_max through the Newton iterations' tolerance. There
   // every road must agree to 1e-4 relative instead of exactly (-march=native on the development machine:
-  // 7e-6; README, Vehicle dynamics).
+  // 7e-6; doc/performance.md, Build options).
   const bool default_instruction_set = std::string(TSA_CORE_MARCH).empty();
   std::cout << "dynamics instruction set: " << DynamicsInstructionSet() << "\n";
   double worst_relative = 0.0;

@@ -1,4 +1,4 @@
-// core/ must stay free of ROS, PCL and OctoMap (shared/DESIGN.md, habit 1): it is linked by the
+// core/ must stay free of ROS, PCL and OctoMap (doc/design.md, Core free of ROS): it is linked by the
 // offline tools and tested without roscore. This test reads every core header and source.
 #include <gtest/gtest.h>
 

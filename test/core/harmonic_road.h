@@ -1,5 +1,5 @@
 // A small deterministic random road for the dynamics tests and benchmark, by harmonic superposition of the
-// paper's two-slope PSD (PAPER.md, section 3.1): G(Omega) = S0 (Omega/Omega0)^-2 below Omega0 = 1/(2 pi)
+// paper's two-slope PSD (Cho et al. 2009, section 3.1): G(Omega) = S0 (Omega/Omega0)^-2 below Omega0 = 1/(2 pi)
 // cycle/m and S0 (Omega/Omega0)^-1.5 above. The project's road generator (roughness/road_generator.h) is
 // the real one; this stays independent of it so the dynamics checks do not depend on its details.
 #pragma once

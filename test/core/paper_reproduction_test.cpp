@@ -1,4 +1,4 @@
-// The paper's qualitative results (PAPER.md, section 4) on the reference vehicle: the rougher road
+// The paper's qualitative results (Cho et al. 2009, section 4) on the reference vehicle: the rougher road
 // or the higher bump is never faster, every decided speed keeps amax within the limit, and the modes
 // order as retreat >= attack >= driving >= patrol on every road.
 #include "terrain_speed_arbiter/core/decision/paper_reproduction.h"

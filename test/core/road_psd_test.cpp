@@ -138,7 +138,7 @@ TEST(PsdShapes, AreOneAtTheirReferenceAndHaveTheirSlopes) {
   EXPECT_THROW(PaperPsdShape(0.0), std::invalid_argument);
 }
 
-// Accuracy over seeds on 200 m profiles at ds = 0.05 m, levels across A-H: the figures.
+// Accuracy over seeds on 200 m profiles at ds = 0.05 m, levels across A-H: the figures of doc/roughness.md.
 TEST(RoadPsdEstimator, AccurateOverSeedsAcrossClasses) {
   RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
   RoadGeneratorOptions options;

@@ -2,7 +2,7 @@
 // the same vehicle, written as MJCF from the same YAML.
 //
 // Convention: MuJoCo's free joint has qvel = [linear velocity of the body origin in the world frame,
-// angular velocity in the body's local frame] (google-deepmind/mujoco issues #691, #243), and the dofs
+// angular velocity in the body's local frame], and the dofs
 // come in tree order [free 6, arm 0, wheel 0, arm 1, wheel 1, ...]. Ours: u = [v in C, omega in C, arms,
 // wheels]. With qvel = T(q) u, T = blockdiag(R, I) up to the permutation, and d/dt qvel = T du/dt + Tdot u:
 //   M_ours = T^T M_mj T,   h_ours = T^T (qfrc_bias + M_mj Tdot u),   Tdot u = [R (omega x v), 0].

@@ -1,4 +1,4 @@
-// Parameters invalid at start (issue 9, fault matrix): for each bad parameter the test sets the node's
+// Parameters invalid at start (doc/reliability.md, fault matrix): for each bad parameter the test sets the node's
 // private parameters (the shipped config/arbiter.yaml values and files, one of them spoiled), starts
 // speed_arbiter_node in its own namespace and checks that it exits with code 1 within seconds and that
 // its FATAL line names the parameter. A database built for another vehicle is not a start-up error: the

@@ -1,4 +1,4 @@
-// clamp_cmd_vel (issue 8): with it on, cmd_vel_in above the commanded limit comes out on cmd_vel capped
+// clamp_cmd_vel: with it on, cmd_vel_in above the commanded limit comes out on cmd_vel capped
 // at the limit with every component scaled by the same factor (so angular with linear), below the limit
 // unchanged, reverse capped in magnitude; zero when the node is FAILSAFE (inputs timed out, or an
 // unreadable database although fallback_speed is 0.5 m/s) and on non-finite input. With it off (the

@@ -1,4 +1,4 @@
-// Map inputs (issue 8). Three arbiters, map_type grid_map, cloud and octomap, get the same terrain (a
+// Map inputs. Three arbiters, map_type grid_map, cloud and octomap, get the same terrain (a
 // class E random road) as a GridMap at 0.1 m, a point cloud of 4 points per 0.1 m cell and an OcTree of
 // 0.02 m voxels, with the same path and tf: their limits must agree. Then each receives malformed
 // messages of its kind (and all of them malformed paths): each node stays up, keeps its rate, never

@@ -1,4 +1,4 @@
-// Mode switching (issue 8): by the operation_mode topic and by the ~set_mode service the active mode
+// Mode switching: by the operation_mode topic and by the ~set_mode service the active mode
 // changes and speed_limit follows that mode's decided limit; an unknown mode is refused (the service
 // says so and lists the modes) and the active mode stays.
 #include "rostest_support.h"

@@ -1,4 +1,4 @@
-// PointCloud2 -> HeightGrid: binning, layouts, and every malformed message of issue 3 rejected with a reason.
+// PointCloud2 -> HeightGrid: binning, layouts, and every malformed message class rejected with a reason.
 #include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
 
 #include <gtest/gtest.h>
@@ -174,7 +174,7 @@ TEST(LoadPcdHeightGrid, ReadsAPcdFile) {
   EXPECT_NE(missing.status.reason.find("cannot read"), std::string::npos);
 }
 
-// Each malformed cloud of issue 3, with the words its reason must contain.
+// Each malformed cloud (doc/reliability.md, rows 89-107), with the words its reason must contain.
 TEST(CloudToHeightGrid, RejectsMalformedCloudsWithAReason) {
   const auto good = MakeCloud(SamplePoints(), 6);
   struct Case {

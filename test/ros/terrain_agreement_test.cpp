@@ -1,4 +1,4 @@
-// Issue 3's done-when: one analytic surface given as a point cloud, a grid map and an octree; the
+// Terrain agreement: one analytic surface given as a point cloud, a grid map and an octree; the
 // wheel-track profiles extracted from each agree with the exact heights (RMS <= 1 cm at 0.1 m) along a
 // straight and a curved path, and the three producers agree with each other.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The timeout matrix (issue 8): no map, stale map (by receive time and by stamp), stale path, missing
+// The timeout matrix (doc/reliability.md): no map, stale map (by receive time and by stamp), stale path, missing
 // tf, future-stamped map, unreadable database. Each case: the exact fallback speed on speed_limit and
 // in every mode, status FAILSAFE with a reason naming the input, and the publishing rate kept; then
 // the node recovers when the input comes back. Nodes: /main/speed_arbiter (fed here), /nomap/speed_arbiter (never gets a

@@ -1,4 +1,4 @@
-// Map messages whose wire length fields ask for gigabytes (issue 9, fault matrix). roscpp deserializes
+// Map messages whose wire length fields ask for gigabytes (doc/reliability.md, fault matrix). roscpp deserializes
 // a message before our callback sees it, and ros::serialization resizes a vector to its length prefix
 // before it checks that the bytes are there: a few kilobytes on the wire can ask for 4 GB (or, when
 // sizeof(T) * length overflows 32 bits, get a 4 GB vector that passes the check). The test publishes

@@ -1,4 +1,4 @@
-// Core results to the node's messages (shared/DESIGN.md: ros/conversions.h, msg <-> core).
+// Core results to the node's messages (doc/design.md, Layout: ros/conversions.h, msg <-> core).
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // Argument and configuration checks that throw std::invalid_argument with a message saying what
-// was expected and what was got (shared/DESIGN.md, habit 4: misuse and bad configuration throw).
+// was expected and what was got (doc/design.md, Errors: misuse and bad configuration throw).
 #pragma once
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Run-time outcome carried by every result struct (shared/DESIGN.md, habit 4, after Ceres' Summary):
+// Run-time outcome carried by every result struct (doc/design.md, Errors; after Ceres' Summary):
 // it starts as a failure that says nothing was computed, and only the code that finished the work
 // marks it ok. A caller that forgets to check still reads "failed".
 #pragma once

@@ -1,4 +1,4 @@
-// The acceleration database of the paper (PAPER.md, Fig. 6): the maximum vertical chassis
+// The acceleration database of the paper (Cho et al. 2009, Fig. 6): the maximum vertical chassis
 // acceleration a_max [m/s^2] (gravity excluded) expected on a random road of roughness S(Omega0) at a
 // speed, from many simulated road pairs per roughness level. This header holds the data, its file
 // form (YAML, human-readable) and the lookup; database_builder.h fills it by simulation.

@@ -1,4 +1,4 @@
-// Builds the acceleration database by simulation (PAPER.md, section 3.1): for every roughness level,
+// Builds the acceleration database by simulation (Cho et al. 2009, section 3.1): for every roughness level,
 // N random road pairs, each driven at every grid speed; a_max per road recorded, cells summarised.
 // The road generator and the simulator are injected, so the builder is tested on its own and any
 // vehicle model can fill it.

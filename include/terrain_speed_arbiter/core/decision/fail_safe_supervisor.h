@@ -1,5 +1,5 @@
-// What the node commands each cycle, ROS-free so it is tested without roscore (shared/DESIGN.md,
-// habits 5 and 10): the latest decision's speed while every input is fresh and valid, else the
+// What the node commands each cycle, ROS-free so it is tested without roscore (doc/design.md,
+// Fail safe; Thin node): the latest decision's speed while every input is fresh and valid, else the
 // fallback speed (or what stands, if lower: bad input never raises the speed) with status FAILSAFE and
 // the reason; the result shaped by the LimitGovernor (falls
 // at once, rises after the hold at the rise rate).

@@ -1,4 +1,4 @@
-// The paper's first guess V1 by fuzzy inference (PAPER.md, Fig. 5 step 1): a small Mamdani system from
+// The paper's first guess V1 by fuzzy inference (Cho et al. 2009, Fig. 5 step 1): a small Mamdani system from
 // the previewed obstacle height, roughness and slope to an initial speed. The closer V1 is to the
 // answer, the fewer a_max evaluations the search needs; the answer itself never depends on V1 being
 // right (speed_search.h).

@@ -1,5 +1,5 @@
 // Freshness of one input stream (map, path, tf): stale, absent, zero-stamped, future-stamped or
-// backward-jumping data never counts as valid (shared/DESIGN.md, habit 5). Time is injected.
+// backward-jumping data never counts as valid (doc/design.md, Fail safe). Time is injected.
 #pragma once
 
 #include <limits>

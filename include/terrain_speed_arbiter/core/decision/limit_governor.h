@@ -1,4 +1,4 @@
-// Fail-safe timing of the commanded speed limit (shared/DESIGN.md, habit 5): the limit falls at once
+// Fail-safe timing of the commanded speed limit (doc/design.md, Fail safe): the limit falls at once
 // and rises only after a hold time, at most at a rise rate. Time is injected (seconds on any monotonic
 // clock, e.g. ROS time), so the behaviour is tested without roscore.
 #pragma once

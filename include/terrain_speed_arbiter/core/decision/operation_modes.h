@@ -1,4 +1,4 @@
-// Operation modes (PAPER.md, Table 3): each a name, a limit on the vertical chassis acceleration and a
+// Operation modes (Cho et al. 2009, Table 3): each a name, a limit on the vertical chassis acceleration and a
 // speed cap, read from config/modes.yaml. Modes are data: adding one needs no code.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The paper's result tables on the reference vehicle (PAPER.md, section 4): Table 2 (two single bumps
+// The paper's result tables on the reference vehicle (Cho et al. 2009, section 4): Table 2 (two single bumps
 // and two random roads at a_lim = 2 g, limit 9 m/s) and Table 4 (every operation mode on the two random
 // roads). Each decision is the speed search of speed_search.h on a_max simulated over the actual road,
 // as the paper does; V1 comes from the fuzzy first guess (the paper's choice).
@@ -44,7 +44,7 @@ struct PaperTables {
   std::vector<PaperDecision> table4;     ///< ours: every mode on roads 3 and 4
 };
 
-/// Settings of the reproduction (what the paper leaves open; see README).
+/// Settings of the reproduction (what the paper leaves open; see doc/method.md).
 struct PaperReproductionOptions {
   double random_road_length_m = 60.0;   ///< length of roads 3-4 [m]
   double bump_length_m = 1.0;           ///< cosine bump length of roads 1-2 [m]

@@ -1,4 +1,4 @@
-// A 2-D terrain height grid in one frame (shared/DESIGN.md, data flow: every map producer becomes one),
+// A 2-D terrain height grid in one frame (doc/design.md, Data flow: every map producer becomes one),
 // and the accumulator the producers use to bin points into cells.
 //
 // Geometry: cell (ix, iy) covers [origin_x + ix*res, origin_x + (ix+1)*res) x [origin_y + iy*res, ...),

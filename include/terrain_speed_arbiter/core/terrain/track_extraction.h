@@ -1,4 +1,4 @@
-// Wheel-track height profiles along a planned path (shared/DESIGN.md, data flow: path + HeightGrid ->
+// Wheel-track height profiles along a planned path (doc/design.md, Data flow: path + HeightGrid ->
 // TrackProfiles). The path and the grid are in one frame; tf2 brings them there in the ROS layer.
 //
 // The path is resampled by arc length at ds over a preview length starting from the point of the path
@@ -96,7 +96,7 @@ struct TrackCorridorResult {
 /// vehicle (the track points of the preview, and with kFootprintMax their footprints), whatever the
 /// grid. A map producer that converts only the cells in this box, plus a border of two cells for the
 /// bilinear neighbours, gives the extraction exactly the heights of the whole map: the ROS node
-/// converts a 2000 x 2000 cell grid_map this way for a 30 m preview (README, "The node").
+/// converts a 2000 x 2000 cell grid_map this way for a 30 m preview (doc/node.md, Timing).
 TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path_xy_m,
                                         const TrackExtractionOptions& options,
                                         const Eigen::Vector2d* vehicle_xy_m = nullptr);

@@ -1,5 +1,5 @@
 // Left and right wheel-track height profiles sampled uniformly in arc length, and their CSV form
-// (shared/DESIGN.md, Conventions: header, first column `s` [m] increasing with a uniform step, then
+// (doc/design.md, Conventions: header, first column `s` [m] increasing with a uniform step, then
 // `z` or `z_left,z_right` [m]).
 #pragma once
 
