@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/yaml_fields.h"
 #include "terrain_speed_arbiter/core/common/text_file.h"
 
 namespace tsa {
@@ -50,55 +51,6 @@ bool StrictlyIncreasingPositive(const std::vector<double>& values) {
 bool NearlyEqual(double a, double b) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
-}
-
-// ---- YAML reading with field paths in the errors --------------------------------------------
-struct ParseError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-YAML::Node Field(const YAML::Node& parent, const std::string& key, const std::string& where) {
-  if (!parent.IsMap()) throw ParseError(where + ": expected a map");
-  const YAML::Node node = parent[key];
-  if (!node) throw ParseError(where + "." + key + ": missing");
-  return node;
-}
-
-double ReadDouble(const YAML::Node& node, const std::string& where, bool allow_nan = false) {
-  if (!node.IsScalar()) throw ParseError(where + ": expected a number");
-  double value = 0.0;
-  try {
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ParseError(where + ": expected a number, got '" + node.Scalar() + "'");
-  }
-  if (std::isinf(value) || (std::isnan(value) && !allow_nan)) {
-    throw ParseError(where + ": expected a finite number, got '" + node.Scalar() + "'");
-  }
-  return value;
-}
-
-long long ReadInteger(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw ParseError(where + ": expected an integer");
-  try {
-    return node.as<long long>();
-  } catch (const YAML::Exception&) {
-    throw ParseError(where + ": expected an integer, got '" + node.Scalar() + "'");
-  }
-}
-
-std::string ReadString(const YAML::Node& node, const std::string& where) {
-  if (!node.IsScalar()) throw ParseError(where + ": expected a string");
-  return node.Scalar();
-}
-
-std::vector<double> ReadDoubles(const YAML::Node& node, const std::string& where, bool allow_nan = false) {
-  if (!node.IsSequence()) throw ParseError(where + ": expected a list of numbers");
-  std::vector<double> values;
-  for (std::size_t i = 0; i < node.size(); ++i) {
-    values.push_back(ReadDouble(node[i], where + "[" + std::to_string(i) + "]", allow_nan));
-  }
-  return values;
 }
 
 void EmitDoubles(YAML::Emitter& out, const std::vector<double>& values) {
@@ -442,63 +394,63 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
   }
   try {
     const YAML::Node root = YAML::Load(yaml_text);
-    if (!root.IsMap()) throw ParseError("database: expected a YAML map at the top");
-    if (ReadString(Field(root, "format", "database"), "database.format") != kFormatName) {
-      throw ParseError(std::string("database.format: expected '") + kFormatName + "'");
+    if (!root.IsMap()) throw YamlFieldError("database: expected a YAML map at the top");
+    if (YamlString(YamlField(root, "format", "database"), "database.format") != kFormatName) {
+      throw YamlFieldError(std::string("database.format: expected '") + kFormatName + "'");
     }
     AccelDatabaseProvenance p;
-    p.format_version = static_cast<int>(ReadInteger(Field(root, "format_version", "database"), "database.format_version"));
+    p.format_version = static_cast<int>(YamlInteger(YamlField(root, "format_version", "database"), "database.format_version"));
     if (p.format_version != kFormatVersion) {
-      throw ParseError("database.format_version: expected " + std::to_string(kFormatVersion) + ", got " +
+      throw YamlFieldError("database.format_version: expected " + std::to_string(kFormatVersion) + ", got " +
                        std::to_string(p.format_version));
     }
-    const YAML::Node vehicle = Field(root, "vehicle", "database");
-    p.vehicle_name = ReadString(Field(vehicle, "name", "database.vehicle"), "database.vehicle.name");
-    p.vehicle_sha256 = ReadString(Field(vehicle, "sha256", "database.vehicle"), "database.vehicle.sha256");
-    p.tool_version = ReadString(Field(root, "tool_version", "database"), "database.tool_version");
-    p.build_date_utc = ReadString(Field(root, "build_date_utc", "database"), "database.build_date_utc");
-    const long long seed = ReadInteger(Field(root, "base_seed", "database"), "database.base_seed");
-    if (seed < 0) throw ParseError("database.base_seed: expected >= 0");
+    const YAML::Node vehicle = YamlField(root, "vehicle", "database");
+    p.vehicle_name = YamlString(YamlField(vehicle, "name", "database.vehicle"), "database.vehicle.name");
+    p.vehicle_sha256 = YamlString(YamlField(vehicle, "sha256", "database.vehicle"), "database.vehicle.sha256");
+    p.tool_version = YamlString(YamlField(root, "tool_version", "database"), "database.tool_version");
+    p.build_date_utc = YamlString(YamlField(root, "build_date_utc", "database"), "database.build_date_utc");
+    const long long seed = YamlInteger(YamlField(root, "base_seed", "database"), "database.base_seed");
+    if (seed < 0) throw YamlFieldError("database.base_seed: expected >= 0");
     p.base_seed = static_cast<std::uint64_t>(seed);
-    p.roads_per_level = static_cast<int>(ReadInteger(Field(root, "roads_per_level", "database"), "database.roads_per_level"));
-    if (p.roads_per_level <= 0) throw ParseError("database.roads_per_level: expected > 0");
-    p.shard = ReadString(Field(root, "shard", "database"), "database.shard");
-    p.generator = YAML::Clone(Field(root, "generator", "database"));
-    p.simulator = YAML::Clone(Field(root, "simulator", "database"));
+    p.roads_per_level = static_cast<int>(YamlInteger(YamlField(root, "roads_per_level", "database"), "database.roads_per_level"));
+    if (p.roads_per_level <= 0) throw YamlFieldError("database.roads_per_level: expected > 0");
+    p.shard = YamlString(YamlField(root, "shard", "database"), "database.shard");
+    p.generator = YAML::Clone(YamlField(root, "generator", "database"));
+    p.simulator = YAML::Clone(YamlField(root, "simulator", "database"));
 
-    const std::vector<double> levels = ReadDoubles(Field(root, "levels_s0", "database"), "database.levels_s0");
-    const std::vector<double> speeds = ReadDoubles(Field(root, "speeds_mps", "database"), "database.speeds_mps");
-    if (!StrictlyIncreasingPositive(levels)) throw ParseError("database.levels_s0: expected strictly increasing values > 0");
-    if (!StrictlyIncreasingPositive(speeds)) throw ParseError("database.speeds_mps: expected strictly increasing values > 0");
-    const YAML::Node level_nodes = Field(root, "levels", "database");
+    const std::vector<double> levels = YamlNumbers(YamlField(root, "levels_s0", "database"), "database.levels_s0");
+    const std::vector<double> speeds = YamlNumbers(YamlField(root, "speeds_mps", "database"), "database.speeds_mps");
+    if (!StrictlyIncreasingPositive(levels)) throw YamlFieldError("database.levels_s0: expected strictly increasing values > 0");
+    if (!StrictlyIncreasingPositive(speeds)) throw YamlFieldError("database.speeds_mps: expected strictly increasing values > 0");
+    const YAML::Node level_nodes = YamlField(root, "levels", "database");
     if (!level_nodes.IsSequence() || level_nodes.size() != levels.size()) {
-      throw ParseError("database.levels: expected " + std::to_string(levels.size()) + " entries (one per levels_s0)");
+      throw YamlFieldError("database.levels: expected " + std::to_string(levels.size()) + " entries (one per levels_s0)");
     }
     std::vector<AccelCell> cells;
     for (std::size_t l = 0; l < levels.size(); ++l) {
       const std::string where = "database.levels[" + std::to_string(l) + "]";
       const YAML::Node level = level_nodes[l];
-      if (!NearlyEqual(ReadDouble(Field(level, "s0", where), where + ".s0"), levels[l])) {
-        throw ParseError(where + ".s0: does not match levels_s0[" + std::to_string(l) + "]");
+      if (!NearlyEqual(YamlNumber(YamlField(level, "s0", where), where + ".s0"), levels[l])) {
+        throw YamlFieldError(where + ".s0: does not match levels_s0[" + std::to_string(l) + "]");
       }
-      const YAML::Node cell_nodes = Field(level, "cells", where);
+      const YAML::Node cell_nodes = YamlField(level, "cells", where);
       if (!cell_nodes.IsSequence() || cell_nodes.size() != speeds.size()) {
-        throw ParseError(where + ".cells: expected " + std::to_string(speeds.size()) + " entries (one per speed)");
+        throw YamlFieldError(where + ".cells: expected " + std::to_string(speeds.size()) + " entries (one per speed)");
       }
       for (std::size_t s = 0; s < speeds.size(); ++s) {
         const std::string cell_where = where + ".cells[" + std::to_string(s) + "]";
         const YAML::Node node = cell_nodes[s];
-        if (!NearlyEqual(ReadDouble(Field(node, "speed_mps", cell_where), cell_where + ".speed_mps"), speeds[s])) {
-          throw ParseError(cell_where + ".speed_mps: does not match speeds_mps[" + std::to_string(s) + "]");
+        if (!NearlyEqual(YamlNumber(YamlField(node, "speed_mps", cell_where), cell_where + ".speed_mps"), speeds[s])) {
+          throw YamlFieldError(cell_where + ".speed_mps: does not match speeds_mps[" + std::to_string(s) + "]");
         }
         AccelCell cell;
         cell.a_max_per_road_mps2 =
-            ReadDoubles(Field(node, "a_max_per_road_mps2", cell_where), cell_where + ".a_max_per_road_mps2", true);
+            YamlNumbers(YamlField(node, "a_max_per_road_mps2", cell_where), cell_where + ".a_max_per_road_mps2", NonFinite::kAllowNan);
         if (node["failure_reasons"]) {
           const YAML::Node reasons = node["failure_reasons"];
-          if (!reasons.IsSequence()) throw ParseError(cell_where + ".failure_reasons: expected a list");
+          if (!reasons.IsSequence()) throw YamlFieldError(cell_where + ".failure_reasons: expected a list");
           for (std::size_t r = 0; r < reasons.size(); ++r) {
-            cell.failure_reasons.push_back(ReadString(reasons[r], cell_where + ".failure_reasons"));
+            cell.failure_reasons.push_back(YamlString(reasons[r], cell_where + ".failure_reasons"));
           }
         }
         AccelCell recomputed = cell;
@@ -508,15 +460,15 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
                                                          {"p90_mps2", recomputed.p90_mps2},
                                                          {"max_mps2", recomputed.max_mps2}};
         for (const auto& entry : stated) {
-          const double value = ReadDouble(Field(node, entry.first, cell_where), cell_where + "." + entry.first, true);
+          const double value = YamlNumber(YamlField(node, entry.first, cell_where), cell_where + "." + entry.first, NonFinite::kAllowNan);
           if (!NearlyEqual(value, entry.second)) {
-            throw ParseError(cell_where + "." + entry.first + ": " + DescribeValue(value) +
+            throw YamlFieldError(cell_where + "." + entry.first + ": " + DescribeValue(value) +
                              " does not match the per-road values (" + DescribeValue(entry.second) + ")");
           }
         }
-        const long long failed = ReadInteger(Field(node, "failed_runs", cell_where), cell_where + ".failed_runs");
+        const long long failed = YamlInteger(YamlField(node, "failed_runs", cell_where), cell_where + ".failed_runs");
         if (failed != recomputed.failed_runs) {
-          throw ParseError(cell_where + ".failed_runs: " + std::to_string(failed) + " does not match the " +
+          throw YamlFieldError(cell_where + ".failed_runs: " + std::to_string(failed) + " does not match the " +
                            std::to_string(recomputed.failed_runs) + " failed per-road values");
         }
         cells.push_back(std::move(cell));
@@ -527,14 +479,14 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
     std::string note;
     if (!options.expected_vehicle_sha256.empty() && sha != options.expected_vehicle_sha256) {
       if (!options.allow_other_vehicle) {
-        throw ParseError("database was built for vehicle '" + database.provenance().vehicle_name + "' with sha256 " + sha +
+        throw YamlFieldError("database was built for vehicle '" + database.provenance().vehicle_name + "' with sha256 " + sha +
                          ", expected " + options.expected_vehicle_sha256 + " (another vehicle or changed parameters)");
       }
       note = "database built for another vehicle (sha256 " + sha + "), accepted as told";
     }
     result.database = std::move(database);
     result.status = Status::Ok(note);
-  } catch (const ParseError& error) {
+  } catch (const YamlFieldError& error) {
     result.status = Status::Failure(error.what());
   } catch (const YAML::Exception& error) {
     result.status = Status::Failure(std::string("database: malformed YAML: ") + error.what());

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/yaml_fields.h"
 
 namespace tsa {
 namespace {
@@ -27,13 +28,7 @@ CoherenceModel ParseCoherence(const std::string& name) {
 }
 
 double Number(const YAML::Node& map, const std::string& key, const std::string& where) {
-  const YAML::Node node = map[key];
-  if (!node || !node.IsScalar()) throw std::invalid_argument(where + "." + key + ": missing");
-  try {
-    return node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(where + "." + key + ": expected a number, got '" + node.Scalar() + "'");
-  }
+  return YamlNumber(YamlField(map, key, where), YamlPath(where, key), NonFinite::kAllow);
 }
 
 }  // namespace

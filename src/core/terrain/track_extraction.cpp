@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/common/csv.h"
 #include "terrain_speed_arbiter/core/common/text_file.h"
 
 namespace tsa {
@@ -137,13 +138,6 @@ Status CheckLength(const Polyline& line) {
   if (std::isfinite(line.length_m())) return Status::Ok();
   return Status::Failure("the path's arc length is not finite: its points lie too far apart to measure (" +
                          DescribeValue(line.length_m()) + " m)");
-}
-
-std::string Trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
 }
 
 }  // namespace
@@ -317,22 +311,13 @@ TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path
 
 PathReadResult ParsePathCsv(const std::string& text) {
   PathReadResult result;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t line_number = 0;
   bool header_seen = false;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::istringstream row(trimmed);
-    std::string cell;
-    while (std::getline(row, cell, ',')) cells.push_back(Trim(cell));
-    const std::string where = "line " + std::to_string(line_number) + ": ";
+  for (const CsvRecord& record : SplitCsvRecords(text)) {
+    const std::vector<std::string>& cells = record.cells;
+    const std::string where = CsvWhere(record);
     if (!header_seen) {
       if (cells.size() < 2 || cells[0] != "x" || cells[1] != "y") {
-        result.status = Status::Failure(where + "expected header 'x,y', got '" + trimmed + "'");
+        result.status = Status::Failure(where + "expected header 'x,y', got '" + record.text + "'");
         return result;
       }
       header_seen = true;
@@ -344,10 +329,7 @@ PathReadResult ParsePathCsv(const std::string& text) {
     }
     double xy[2];
     for (int c = 0; c < 2; ++c) {
-      errno = 0;
-      char* end = nullptr;
-      xy[c] = std::strtod(cells[c].c_str(), &end);
-      if (cells[c].empty() || end != cells[c].c_str() + cells[c].size() || errno == ERANGE) {
+      if (!ParseCsvNumber(cells[c], &xy[c])) {
         result.status = Status::Failure(where + "column " + std::to_string(c + 1) + " is not a number: '" + cells[c] + "'");
         return result;
       }

@@ -8,41 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "terrain_speed_arbiter/core/common/csv.h"
 #include "terrain_speed_arbiter/core/common/text_file.h"
 
 namespace tsa {
-namespace {
-
-std::string Trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string> SplitComma(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(Trim(cell));
-  if (!line.empty() && line.back() == ',') cells.emplace_back();
-  return cells;
-}
-
-// Parses a whole cell as a double; "nan" (any case) is accepted as unknown.
-bool ParseCell(const std::string& cell, double* value) {
-  if (cell.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  const double parsed = std::strtod(cell.c_str(), &end);
-  if (end != cell.c_str() + cell.size() || errno == ERANGE) return false;
-  *value = parsed;
-  return true;
-}
-
-std::string Where(std::size_t line_number) { return "line " + std::to_string(line_number) + ": "; }
-
-}  // namespace
 
 double TrackProfiles::valid_fraction() const {
   if (size() == 0) return 0.0;
@@ -65,44 +34,38 @@ std::string TrackProfiles::Inconsistency() const {
 
 ProfileReadResult ParseProfileCsv(const std::string& text) {
   ProfileReadResult result;
-  std::istringstream in(text);
-  std::string line;
-  std::size_t line_number = 0;
   std::size_t columns = 0;
   std::vector<double> s_values;
   TrackProfiles& profiles = result.profiles;
 
-  while (std::getline(in, line)) {
-    ++line_number;
-    const std::string trimmed = Trim(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
-    const std::vector<std::string> cells = SplitComma(trimmed);
+  for (const CsvRecord& record : SplitCsvRecords(text)) {
+    const std::vector<std::string>& cells = record.cells;
     if (columns == 0) {
       if (cells.size() == 2 && cells[0] == "s" && cells[1] == "z") {
         columns = 2;
       } else if (cells.size() == 3 && cells[0] == "s" && cells[1] == "z_left" && cells[2] == "z_right") {
         columns = 3;
       } else {
-        result.status = Status::Failure(Where(line_number) + "expected header 's,z' or 's,z_left,z_right', got '" +
-                                        trimmed + "'");
+        result.status = Status::Failure(CsvWhere(record) + "expected header 's,z' or 's,z_left,z_right', got '" +
+                                        record.text + "'");
         return result;
       }
       continue;
     }
     if (cells.size() != columns) {
-      result.status = Status::Failure(Where(line_number) + "expected " + std::to_string(columns) +
+      result.status = Status::Failure(CsvWhere(record) + "expected " + std::to_string(columns) +
                                       " columns, got " + std::to_string(cells.size()));
       return result;
     }
     double values[3] = {0.0, 0.0, 0.0};
     for (std::size_t c = 0; c < columns; ++c) {
-      if (!ParseCell(cells[c], &values[c])) {
-        result.status = Status::Failure(Where(line_number) + "column " + std::to_string(c + 1) +
+      if (!ParseCsvNumber(cells[c], &values[c])) {
+        result.status = Status::Failure(CsvWhere(record) + "column " + std::to_string(c + 1) +
                                         " is not a number: '" + cells[c] + "'");
         return result;
       }
       if (std::isinf(values[c]) || (c == 0 && std::isnan(values[c]))) {
-        result.status = Status::Failure(Where(line_number) + "column " + std::to_string(c + 1) +
+        result.status = Status::Failure(CsvWhere(record) + "column " + std::to_string(c + 1) +
                                         " must be finite (heights may be nan for unknown), got '" + cells[c] + "'");
         return result;
       }
