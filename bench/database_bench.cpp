@@ -39,8 +39,8 @@ const tsa::AccelDatabase& Database() {
 void BM_Lookup(benchmark::State& state) {
   const tsa::AccelDatabase& db = Database();
   std::mt19937_64 random(7);
-  const double s0_max = db.levels_s0().back(), v_max = db.speeds_mps().back();
-  std::uniform_real_distribution<double> log_s0(std::log(db.levels_s0().front()), std::log(s0_max));
+  const double s0_max = db.levels_s0_micro_m3().back(), v_max = db.speeds_mps().back();
+  std::uniform_real_distribution<double> log_s0(std::log(db.levels_s0_micro_m3().front()), std::log(s0_max));
   std::uniform_real_distribution<double> speed(0.5, v_max);
   // Points with an answer (cells without failed runs): the decision's hot path. A point without an
   // answer builds its reason string and costs more; that path is not timed here.
@@ -59,7 +59,7 @@ BENCHMARK(BM_Lookup);
 
 void BM_MaxSpeedWithin(benchmark::State& state) {
   const tsa::AccelDatabase& db = Database();
-  const double s0 = db.levels_s0()[db.levels_s0().size() / 2];
+  const double s0 = db.levels_s0_micro_m3()[db.levels_s0_micro_m3().size() / 2];
   for (auto _ : state) benchmark::DoNotOptimize(db.MaxSpeedWithin(19.6133, s0).speed_mps);
 }
 BENCHMARK(BM_MaxSpeedWithin);

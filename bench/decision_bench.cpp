@@ -52,7 +52,7 @@ void BM_AssessPreview(benchmark::State& state) {
   }
   tsa::SpeedDecider decider(f.simulator, f.database, f.modes, tsa::SpeedDecisionOptions{});
   tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
-  for (auto _ : state) benchmark::DoNotOptimize(decider.Assess(f.preview, &workspace).roughness_s0);
+  for (auto _ : state) benchmark::DoNotOptimize(decider.Assess(f.preview, &workspace).s0_micro_m3);
 }
 BENCHMARK(BM_AssessPreview)->Unit(benchmark::kMicrosecond);
 

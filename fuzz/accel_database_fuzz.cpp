@@ -20,10 +20,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto again = tsa::ParseAccelDatabase(text);
   if (!again.status.ok) PropertyFailed("round trip", "the written database does not load: " + again.status.reason);
   if (tsa::AccelDatabaseToYaml(again.database) != text) PropertyFailed("round trip", "the database changed");
-  if (db.levels_s0().empty() || db.speeds_mps().empty()) PropertyFailed("ok database", "empty grid");
+  if (db.levels_s0_micro_m3().empty() || db.speeds_mps().empty()) PropertyFailed("ok database", "empty grid");
   const double speeds[] = {0.0, db.speeds_mps().front(), 0.5 * (db.speeds_mps().front() + db.speeds_mps().back()),
                            db.speeds_mps().back(), db.speeds_mps().back() * 2.0};
-  const double levels[] = {db.levels_s0().front() * 0.5, db.levels_s0().front(), db.levels_s0().back()};
+  const double levels[] = {db.levels_s0_micro_m3().front() * 0.5, db.levels_s0_micro_m3().front(), db.levels_s0_micro_m3().back()};
   for (const auto statistic : {tsa::AccelStatistic::kMean, tsa::AccelStatistic::kMeanPlusKSigma,
                                tsa::AccelStatistic::kP90, tsa::AccelStatistic::kMax}) {
     tsa::AccelLookupOptions options;

@@ -26,10 +26,10 @@ std_msgs::ColorRGBA SpeedColour(double speed_mps, double top_mps) {
 void FillRoadAssessment(const RoadAssessment& road, terrain_speed_arbiter::RoadAssessment* msg) {
   msg->preview_length = road.preview_length_m;
   msg->valid_fraction = road.valid_fraction;
-  msg->roughness = road.status.ok ? road.roughness_s0 : 0.0;
+  msg->roughness = road.status.ok ? road.s0_micro_m3 : 0.0;
   msg->road_class = road.status.ok ? ClassName(road.road_class) : std::string();
   msg->sub_level = static_cast<std::uint8_t>(road.status.ok ? road.sub_level : 0);
-  msg->iso8608_gd_n0 = road.status.ok ? road.iso8608_gd_n0 : 0.0;
+  msg->iso8608_gd_n0 = road.status.ok ? road.iso8608_gd_n0_micro_m3 : 0.0;
   msg->iso8608_class = road.status.ok ? ClassName(road.iso8608_class) : std::string();
   msg->max_step_height = road.max_step_height_m;
   msg->max_grade = road.max_grade_rad;

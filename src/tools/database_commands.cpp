@@ -65,7 +65,7 @@ int RunBuildDb(const CommandLine& args) {
   const std::string vehicle_path = args.String("vehicle");
   const std::string out = args.String("out");
   DatabaseGridOptions grid;
-  grid.levels_s0 = args.Has("levels") ? ParseNumberList("levels", args.String("levels"))
+  grid.levels_s0_micro_m3 = args.Has("levels") ? ParseNumberList("levels", args.String("levels"))
                                       : LevelsOfClasses(args.String("classes", "ABCDEFGH"));
   if (args.Has("speeds")) grid.speeds_mps = ParseNumberList("speeds", args.String("speeds"));
   grid.roads_per_level = static_cast<int>(args.Integer("roads", 10));
@@ -121,7 +121,7 @@ int RunBuildDb(const CommandLine& args) {
   SaveAccelDatabase(out, database);
   int failed = 0;
   for (const AccelCell& cell : database.cells()) failed += cell.failed_runs;
-  std::cout << "built " << database.levels_s0().size() << " levels x " << database.speeds_mps().size() << " speeds x "
+  std::cout << "built " << database.levels_s0_micro_m3().size() << " levels x " << database.speeds_mps().size() << " speeds x "
             << grid.roads_per_level << " roads (" << failed << " failed runs) in " << seconds << " s with " << grid.jobs
             << " jobs -> " << out << "\n";
   for (const std::string& violation : database.MonotonicityViolations()) std::cout << "not monotone: " << violation << "\n";
@@ -193,7 +193,7 @@ int RunDbMerge(const CommandLine& args) {
     return 1;
   }
   SaveAccelDatabase(out, merged);
-  std::cout << "merged " << shards.size() << " shards: " << merged.levels_s0().size() << " levels x "
+  std::cout << "merged " << shards.size() << " shards: " << merged.levels_s0_micro_m3().size() << " levels x "
             << merged.speeds_mps().size() << " speeds -> " << out << "\n";
   return 0;
 }

@@ -68,7 +68,7 @@ int RunDecide(const CommandLine& args) {
         .Key("road")
         .BeginObject()
         .Field("status", road.status.ok ? "ok" : road.status.reason)
-        .Field("s0", road.roughness_s0)
+        .Field("s0", road.s0_micro_m3)
         .Field("class", std::string(road.road_class == '\0' ? "" : std::string(1, road.road_class)))
         .Field("sub_level", road.sub_level)
         .Field("max_step_m", road.max_step_height_m)

@@ -76,14 +76,14 @@ TEST(FitMinimaxLine, NoOtherLineHasASmallerLargestResidual) {
 
 TEST(AccelDatabase, LookupEqualsTheCellAtGridPoints) {
   const AccelDatabase db = MakeDatabase();
-  for (std::size_t l = 0; l < db.levels_s0().size(); ++l) {
+  for (std::size_t l = 0; l < db.levels_s0_micro_m3().size(); ++l) {
     for (std::size_t s = 0; s < db.speeds_mps().size(); ++s) {
-      const auto mean = db.Lookup(db.speeds_mps()[s], db.levels_s0()[l]);
+      const auto mean = db.Lookup(db.speeds_mps()[s], db.levels_s0_micro_m3()[l]);
       ASSERT_TRUE(mean.status.ok) << mean.status.reason;
       EXPECT_DOUBLE_EQ(mean.a_mps2, db.cell(l, s).mean_mps2);
-      const auto p90 = db.Lookup(db.speeds_mps()[s], db.levels_s0()[l], {AccelStatistic::kP90, 1.0});
+      const auto p90 = db.Lookup(db.speeds_mps()[s], db.levels_s0_micro_m3()[l], {AccelStatistic::kP90, 1.0});
       EXPECT_DOUBLE_EQ(p90.a_mps2, db.cell(l, s).p90_mps2);
-      const auto ks = db.Lookup(db.speeds_mps()[s], db.levels_s0()[l], {AccelStatistic::kMeanPlusKSigma, 2.0});
+      const auto ks = db.Lookup(db.speeds_mps()[s], db.levels_s0_micro_m3()[l], {AccelStatistic::kMeanPlusKSigma, 2.0});
       EXPECT_DOUBLE_EQ(ks.a_mps2, db.cell(l, s).mean_mps2 + 2.0 * db.cell(l, s).stddev_mps2);
     }
   }
@@ -120,7 +120,7 @@ TEST(AccelDatabase, ACellWithFailedRunsIsNeverAnAnswer) {
   std::vector<AccelCell> cells = good.cells();
   cells[1 * 5 + 2].a_max_per_road_mps2[3] = std::nan("");
   cells[1 * 5 + 2].failure_reasons = {"simulation diverged at t = 3.2 s"};
-  const AccelDatabase db(good.provenance(), good.levels_s0(), good.speeds_mps(), cells);
+  const AccelDatabase db(good.provenance(), good.levels_s0_micro_m3(), good.speeds_mps(), cells);
   EXPECT_EQ(db.cell(1, 2).failed_runs, 1);
   const auto at_cell = db.Lookup(5.0, 64.0);
   EXPECT_FALSE(at_cell.status.ok);
@@ -129,7 +129,7 @@ TEST(AccelDatabase, ACellWithFailedRunsIsNeverAnAnswer) {
   EXPECT_TRUE(db.Lookup(1.0, 64.0).status.ok);
   // A failure without its reason is refused at construction.
   cells[1 * 5 + 2].failure_reasons.clear();
-  EXPECT_THROW(AccelDatabase(good.provenance(), good.levels_s0(), good.speeds_mps(), cells), std::invalid_argument);
+  EXPECT_THROW(AccelDatabase(good.provenance(), good.levels_s0_micro_m3(), good.speeds_mps(), cells), std::invalid_argument);
 }
 
 TEST(AccelDatabase, MaxSpeedWithinFindsTheFirstCrossing) {
@@ -155,7 +155,7 @@ TEST(AccelDatabase, ReportsWhereTheMeanIsNotMonotone) {
   EXPECT_TRUE(good.MonotonicityViolations().empty());
   std::vector<AccelCell> cells = good.cells();
   for (double& a : cells[1 * 5 + 3].a_max_per_road_mps2) a = 0.01;
-  const AccelDatabase db(good.provenance(), good.levels_s0(), good.speeds_mps(), cells);
+  const AccelDatabase db(good.provenance(), good.levels_s0_micro_m3(), good.speeds_mps(), cells);
   const auto violations = db.MonotonicityViolations();
   EXPECT_EQ(violations.size(), 2u);  // falls in speed (5 -> 7 m/s) and in roughness (16 -> 64 at 7 m/s)
 }
@@ -165,7 +165,7 @@ TEST(AccelDatabase, YamlRoundTripIsExact) {
   const auto loaded = ParseAccelDatabase(AccelDatabaseToYaml(db));
   ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
   const AccelDatabase& back = loaded.database;
-  EXPECT_EQ(back.levels_s0(), db.levels_s0());
+  EXPECT_EQ(back.levels_s0_micro_m3(), db.levels_s0_micro_m3());
   EXPECT_EQ(back.speeds_mps(), db.speeds_mps());
   for (std::size_t c = 0; c < db.cells().size(); ++c) {
     EXPECT_EQ(back.cells()[c].a_max_per_road_mps2, db.cells()[c].a_max_per_road_mps2);

@@ -39,7 +39,7 @@ class DefaultDatabaseTest : public ::testing::Test {
     const VehicleModel model(params);
     const Simulator simulator(model, settings.simulator);
     DatabaseGridOptions grid;
-    grid.levels_s0 = {s0};
+    grid.levels_s0_micro_m3 = {s0};
     grid.speeds_mps = {speed_mps};
     grid.roads_per_level = roads > 0 ? roads : db.provenance().roads_per_level;
     grid.base_seed = base_seed;
@@ -49,7 +49,7 @@ class DefaultDatabaseTest : public ::testing::Test {
   }
 
   static std::size_t LevelIndex(double s0) {
-    const auto& levels = loaded_->database.levels_s0();
+    const auto& levels = loaded_->database.levels_s0_micro_m3();
     for (std::size_t l = 0; l < levels.size(); ++l) {
       if (std::abs(levels[l] - s0) <= 1e-9 * s0) return l;
     }
@@ -71,8 +71,8 @@ TEST_F(DefaultDatabaseTest, LoadsForTheReferenceVehicleWithTheDefaultGrid) {
   for (const char c : std::string("ABCDEFGH")) {
     for (const double s0 : PaperSubLevelValues(c)) expected_levels.push_back(s0);
   }
-  ASSERT_EQ(db.levels_s0().size(), expected_levels.size());
-  for (std::size_t l = 0; l < expected_levels.size(); ++l) EXPECT_NEAR(db.levels_s0()[l], expected_levels[l], 1e-9 * expected_levels[l]);
+  ASSERT_EQ(db.levels_s0_micro_m3().size(), expected_levels.size());
+  for (std::size_t l = 0; l < expected_levels.size(); ++l) EXPECT_NEAR(db.levels_s0_micro_m3()[l], expected_levels[l], 1e-9 * expected_levels[l]);
   // The paper's six F levels are among them.
   for (const double s0 : PaperSubLevelValues('F')) LevelIndex(s0);
 }
@@ -131,10 +131,10 @@ TEST_F(DefaultDatabaseTest, FreshRoadsAtAGridPointAgreeWithTheCellMean) {
 TEST_F(DefaultDatabaseTest, LookupEqualsTheCellsAtGridPoints) {
   ASSERT_TRUE(loaded_->status.ok) << loaded_->status.reason;
   const AccelDatabase& db = loaded_->database;
-  for (std::size_t l = 0; l < db.levels_s0().size(); l += 5) {
+  for (std::size_t l = 0; l < db.levels_s0_micro_m3().size(); l += 5) {
     for (std::size_t s = 0; s < db.speeds_mps().size(); ++s) {
       if (db.cell(l, s).failed_runs > 0) continue;
-      const AccelLookupResult found = db.Lookup(db.speeds_mps()[s], db.levels_s0()[l]);
+      const AccelLookupResult found = db.Lookup(db.speeds_mps()[s], db.levels_s0_micro_m3()[l]);
       ASSERT_TRUE(found.status.ok) << found.status.reason;
       EXPECT_DOUBLE_EQ(found.a_mps2, db.cell(l, s).mean_mps2);
     }
@@ -148,12 +148,12 @@ TEST_F(DefaultDatabaseTest, GrowsFromClassToClassAtEverySpeed) {
   std::cout << violations.size() << " cells where the mean is not monotone (level to level or speed to speed):\n";
   for (const auto& v : violations) std::cout << "  " << v << "\n";
   // Between classes (a factor 4 in S(Omega0)) the mean must grow wherever both cells hold data.
-  for (std::size_t l = 0; l + 6 < db.levels_s0().size(); ++l) {
+  for (std::size_t l = 0; l + 6 < db.levels_s0_micro_m3().size(); ++l) {
     for (std::size_t s = 0; s < db.speeds_mps().size(); ++s) {
       const AccelCell& low = db.cell(l, s);
       const AccelCell& high = db.cell(l + 6, s);
       if (low.failed_runs > 0 || high.failed_runs > 0) continue;
-      EXPECT_GT(high.mean_mps2, low.mean_mps2) << "S0 " << db.levels_s0()[l] << " -> " << db.levels_s0()[l + 6] << " at "
+      EXPECT_GT(high.mean_mps2, low.mean_mps2) << "S0 " << db.levels_s0_micro_m3()[l] << " -> " << db.levels_s0_micro_m3()[l + 6] << " at "
                                                << db.speeds_mps()[s] << " m/s";
     }
   }

@@ -37,7 +37,7 @@ RoadRunnerFactory FakeFactory() {
 
 DatabaseGridOptions SmallGrid() {
   DatabaseGridOptions options;
-  options.levels_s0 = {16, 64, 256, 1024, 4096};
+  options.levels_s0_micro_m3 = {16, 64, 256, 1024, 4096};
   options.speeds_mps = {1, 3, 5, 7, 9};
   options.roads_per_level = 6;
   options.base_seed = 99;
@@ -55,7 +55,7 @@ AccelDatabaseProvenance TestProvenance() {
 }
 
 void ExpectSameCells(const AccelDatabase& a, const AccelDatabase& b) {
-  ASSERT_EQ(a.levels_s0(), b.levels_s0());
+  ASSERT_EQ(a.levels_s0_micro_m3(), b.levels_s0_micro_m3());
   ASSERT_EQ(a.speeds_mps(), b.speeds_mps());
   for (std::size_t c = 0; c < a.cells().size(); ++c) {
     EXPECT_EQ(a.cells()[c].a_max_per_road_mps2, b.cells()[c].a_max_per_road_mps2) << "cell " << c;
@@ -103,7 +103,7 @@ TEST(BuildAccelDatabase, UsesTheSameRoadsAtEverySpeedOfALevel) {
 TEST(BuildAccelDatabase, AnyCellCanBeRebuiltAlone) {
   const AccelDatabase full = BuildAccelDatabase(SmallGrid(), TestProvenance(), FakeRoad, FakeFactory());
   DatabaseGridOptions alone = SmallGrid();
-  alone.levels_s0 = {1024};
+  alone.levels_s0_micro_m3 = {1024};
   alone.speeds_mps = {7};
   const AccelDatabase one_cell = BuildAccelDatabase(alone, TestProvenance(), FakeRoad, FakeFactory());
   EXPECT_EQ(one_cell.cell(0, 0).a_max_per_road_mps2, full.cell(3, 3).a_max_per_road_mps2);
@@ -164,7 +164,7 @@ TEST(BuildAccelDatabase, FailedAndThrowingRunsAreRecordedNotDropped) {
   EXPECT_NE(top.failure_reasons[0].find("Newton did not converge"), std::string::npos);
   EXPECT_TRUE(std::isnan(top.mean_mps2));
   int failed_at_7 = 0;
-  for (std::size_t l = 0; l < db.levels_s0().size(); ++l) failed_at_7 += db.cell(l, 3).failed_runs;
+  for (std::size_t l = 0; l < db.levels_s0_micro_m3().size(); ++l) failed_at_7 += db.cell(l, 3).failed_runs;
   EXPECT_GT(failed_at_7, 0);
   EXPECT_FALSE(db.Lookup(9.0, 64.0).status.ok);
   EXPECT_TRUE(db.Lookup(5.0, 64.0).status.ok);

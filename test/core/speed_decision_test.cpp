@@ -68,8 +68,8 @@ TEST_F(SpeedDeciderTest, RandomRoadIsDecidedByTheDatabaseWithOrderedModes) {
   const TrackProfiles preview = RandomRoad(256.0, 30.0, 11);
   const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
-  EXPECT_GT(decisions.road.roughness_s0, 100.0);
-  EXPECT_LT(decisions.road.roughness_s0, 600.0);
+  EXPECT_GT(decisions.road.s0_micro_m3, 100.0);
+  EXPECT_LT(decisions.road.s0_micro_m3, 600.0);
   ASSERT_EQ(decisions.modes.size(), 4u);
   double previous = 0.0;
   for (const ModeDecision& mode : decisions.modes) {
@@ -299,7 +299,7 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
     for (std::size_t m = 0; m < bumpy.modes.size(); ++m) {
       const ModeDecision& mode = bumpy.modes[m];
       const OperationMode& limits = bump_decider.modes()[m];
-      const SpeedForLimitResult margin = database_.MaxSpeedWithin(0.8 * limits.accel_limit_mps2, bumpy.road.roughness_s0);
+      const SpeedForLimitResult margin = database_.MaxSpeedWithin(0.8 * limits.accel_limit_mps2, bumpy.road.s0_micro_m3);
       ASSERT_TRUE(margin.status.ok) << margin.status.reason;
       EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
       EXPECT_TRUE(mode.degraded) << mode.mode;

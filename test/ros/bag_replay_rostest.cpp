@@ -46,11 +46,11 @@ bool Matches(const terrain_speed_arbiter::SpeedLimits& published, const tsa::Spe
     if (published.limits[i].mode != offline.modes[i].mode) return false;
     if (std::abs(published.limits[i].max_speed - offline.modes[i].max_speed_mps) > kTolerance) return false;
   }
-  return std::abs(published.road.roughness - offline.road.roughness_s0) <= 1e-6 * std::max(1.0, offline.road.roughness_s0);
+  return std::abs(published.road.roughness - offline.road.s0_micro_m3) <= 1e-6 * std::max(1.0, offline.road.s0_micro_m3);
 }
 
 std::string Describe(const tsa::SpeedDecisions& d) {
-  std::string s = "S0 " + std::to_string(d.road.roughness_s0);
+  std::string s = "S0 " + std::to_string(d.road.s0_micro_m3);
   for (const auto& m : d.modes) s += ", " + m.mode + " " + std::to_string(m.max_speed_mps);
   return s;
 }

@@ -164,16 +164,16 @@ bool AccelDatabaseLoadOptions::IsValid(std::string* why) const {
   return true;
 }
 
-AccelDatabase::AccelDatabase(AccelDatabaseProvenance provenance, std::vector<double> levels_s0,
+AccelDatabase::AccelDatabase(AccelDatabaseProvenance provenance, std::vector<double> levels_s0_micro_m3,
                              std::vector<double> speeds_mps, std::vector<AccelCell> cells)
     : provenance_(std::move(provenance)),
-      levels_s0_(std::move(levels_s0)),
+      levels_s0_micro_m3_(std::move(levels_s0_micro_m3)),
       speeds_mps_(std::move(speeds_mps)),
       cells_(std::move(cells)) {
-  Require(StrictlyIncreasingPositive(levels_s0_), "AccelDatabase levels_s0", "a non-empty, strictly increasing list of finite values > 0", levels_s0_.size());
+  Require(StrictlyIncreasingPositive(levels_s0_micro_m3_), "AccelDatabase levels_s0", "a non-empty, strictly increasing list of finite values > 0", levels_s0_micro_m3_.size());
   Require(StrictlyIncreasingPositive(speeds_mps_), "AccelDatabase speeds_mps", "a non-empty, strictly increasing list of finite values > 0", speeds_mps_.size());
-  Require(cells_.size() == levels_s0_.size() * speeds_mps_.size(), "AccelDatabase cells",
-          std::to_string(levels_s0_.size() * speeds_mps_.size()) + " cells (levels x speeds)", cells_.size());
+  Require(cells_.size() == levels_s0_micro_m3_.size() * speeds_mps_.size(), "AccelDatabase cells",
+          std::to_string(levels_s0_micro_m3_.size() * speeds_mps_.size()) + " cells (levels x speeds)", cells_.size());
   Require(provenance_.roads_per_level > 0, "AccelDatabase roads_per_level", "> 0", provenance_.roads_per_level);
   for (std::size_t c = 0; c < cells_.size(); ++c) {
     AccelCell& cell = cells_[c];
@@ -187,8 +187,8 @@ AccelDatabase::AccelDatabase(AccelDatabaseProvenance provenance, std::vector<dou
     Require(static_cast<int>(cell.failure_reasons.size()) == cell.failed_runs, where,
             std::to_string(cell.failed_runs) + " failure reasons", cell.failure_reasons.size());
   }
-  fits_.resize(levels_s0_.size());
-  for (std::size_t level = 0; level < levels_s0_.size(); ++level) {
+  fits_.resize(levels_s0_micro_m3_.size());
+  for (std::size_t level = 0; level < levels_s0_micro_m3_.size(); ++level) {
     std::vector<double> x, y;
     for (std::size_t s = 0; s < speeds_mps_.size(); ++s) {
       if (std::isfinite(cell(level, s).mean_mps2)) {
@@ -210,7 +210,7 @@ double AccelDatabase::Statistic(const AccelCell& cell, const AccelLookupOptions&
   return kNaN;
 }
 
-AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const AccelLookupOptions& options) const {
+AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const {
   AccelLookupResult result;
   std::string why;
   if (!options.IsValid(&why)) {
@@ -225,8 +225,8 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
     result.status = Status::Failure("speed must be finite and >= 0, got " + DescribeValue(speed_mps) + " m/s");
     return result;
   }
-  if (!(std::isfinite(s0) && s0 >= 0.0)) {
-    result.status = Status::Failure("S(Omega0) must be finite and >= 0, got " + DescribeValue(s0));
+  if (!(std::isfinite(s0_micro_m3) && s0_micro_m3 >= 0.0)) {
+    result.status = Status::Failure("S(Omega0) must be finite and >= 0, got " + DescribeValue(s0_micro_m3));
     return result;
   }
   if (speed_mps > speeds_mps_.back()) {
@@ -234,13 +234,13 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
                                     DescribeValue(speeds_mps_.back()) + " m/s");
     return result;
   }
-  if (s0 > levels_s0_.back()) {
-    result.status = Status::Failure("S(Omega0) " + DescribeValue(s0) + " is above the database's roughest level " +
-                                    DescribeValue(levels_s0_.back()));
+  if (s0_micro_m3 > levels_s0_micro_m3_.back()) {
+    result.status = Status::Failure("S(Omega0) " + DescribeValue(s0_micro_m3) + " is above the database's roughest level " +
+                                    DescribeValue(levels_s0_micro_m3_.back()));
     result.beyond_vehicle = true;
     return result;
   }
-  const Bracket in_level = Locate(levels_s0_, std::max(s0, levels_s0_.front()), true);
+  const Bracket in_level = Locate(levels_s0_micro_m3_, std::max(s0_micro_m3, levels_s0_micro_m3_.front()), true);
   const Bracket in_speed = Locate(speeds_mps_, std::max(speed_mps, speeds_mps_.front()), false);
   double value = 0.0;
   for (int dl = 0; dl <= 1; ++dl) {
@@ -252,7 +252,7 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
       const std::size_t level = in_level.index + dl, speed = in_speed.index + ds;
       const AccelCell& c = cell(level, speed);
       if (c.failed_runs > 0) {
-        result.status = Status::Failure("cell S(Omega0) " + DescribeValue(levels_s0_[level]) + " at " +
+        result.status = Status::Failure("cell S(Omega0) " + DescribeValue(levels_s0_micro_m3_[level]) + " at " +
                                         DescribeValue(speeds_mps_[speed]) + " m/s has " +
                                         std::to_string(c.failed_runs) + " failed runs: treated as unsafe");
         result.beyond_vehicle = true;
@@ -266,7 +266,7 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0, const Accel
   return result;
 }
 
-SpeedForLimitResult AccelDatabase::MaxSpeedWithin(double accel_limit_mps2, double s0,
+SpeedForLimitResult AccelDatabase::MaxSpeedWithin(double accel_limit_mps2, double s0_micro_m3,
                                                   const AccelLookupOptions& options) const {
   SpeedForLimitResult result;
   if (!(std::isfinite(accel_limit_mps2) && accel_limit_mps2 > 0.0)) {
@@ -275,7 +275,7 @@ SpeedForLimitResult AccelDatabase::MaxSpeedWithin(double accel_limit_mps2, doubl
   }
   double previous_speed = 0.0, previous_a = 0.0;
   for (std::size_t s = 0; s < speeds_mps_.size(); ++s) {
-    const AccelLookupResult here = Lookup(speeds_mps_[s], s0, options);
+    const AccelLookupResult here = Lookup(speeds_mps_[s], s0_micro_m3, options);
     if (!here.status.ok) {
       result.status = Status::Failure(here.status.reason);
       return result;
@@ -302,17 +302,17 @@ SpeedForLimitResult AccelDatabase::MaxSpeedWithin(double accel_limit_mps2, doubl
 
 std::vector<std::string> AccelDatabase::MonotonicityViolations() const {
   std::vector<std::string> violations;
-  for (std::size_t level = 0; level < levels_s0_.size(); ++level) {
+  for (std::size_t level = 0; level < levels_s0_micro_m3_.size(); ++level) {
     for (std::size_t s = 0; s < speeds_mps_.size(); ++s) {
       const double here = cell(level, s).mean_mps2;
       if (s > 0 && here < cell(level, s - 1).mean_mps2) {
-        violations.push_back("S0 " + DescribeValue(levels_s0_[level]) + ": mean falls from " + DescribeValue(speeds_mps_[s - 1]) +
+        violations.push_back("S0 " + DescribeValue(levels_s0_micro_m3_[level]) + ": mean falls from " + DescribeValue(speeds_mps_[s - 1]) +
                              " to " + DescribeValue(speeds_mps_[s]) + " m/s (" + DescribeValue(cell(level, s - 1).mean_mps2) +
                              " -> " + DescribeValue(here) + " m/s^2)");
       }
       if (level > 0 && here < cell(level - 1, s).mean_mps2) {
-        violations.push_back("at " + DescribeValue(speeds_mps_[s]) + " m/s: mean falls from S0 " + DescribeValue(levels_s0_[level - 1]) +
-                             " to " + DescribeValue(levels_s0_[level]) + " (" + DescribeValue(cell(level - 1, s).mean_mps2) +
+        violations.push_back("at " + DescribeValue(speeds_mps_[s]) + " m/s: mean falls from S0 " + DescribeValue(levels_s0_micro_m3_[level - 1]) +
+                             " to " + DescribeValue(levels_s0_micro_m3_[level]) + " (" + DescribeValue(cell(level - 1, s).mean_mps2) +
                              " -> " + DescribeValue(here) + " m/s^2)");
       }
     }
@@ -341,14 +341,14 @@ std::string AccelDatabaseToYaml(const AccelDatabase& database) {
   out << YAML::Key << "generator" << YAML::Value << (p.generator ? p.generator : YAML::Node(YAML::NodeType::Map));
   out << YAML::Key << "simulator" << YAML::Value << (p.simulator ? p.simulator : YAML::Node(YAML::NodeType::Map));
   out << YAML::Key << "levels_s0" << YAML::Value;
-  EmitDoubles(out, database.levels_s0());
+  EmitDoubles(out, database.levels_s0_micro_m3());
   out << YAML::Key << "speeds_mps" << YAML::Value;
   EmitDoubles(out, database.speeds_mps());
   out << YAML::Key << "levels" << YAML::Value << YAML::BeginSeq;
-  for (std::size_t level = 0; level < database.levels_s0().size(); ++level) {
+  for (std::size_t level = 0; level < database.levels_s0_micro_m3().size(); ++level) {
     const LevelFit& fit = database.level_fit(level);
     out << YAML::BeginMap;
-    out << YAML::Key << "s0" << YAML::Value << database.levels_s0()[level];
+    out << YAML::Key << "s0" << YAML::Value << database.levels_s0_micro_m3()[level];
     out << YAML::Key << "fit" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "intercept_mps2" << YAML::Value
         << fit.intercept_mps2 << YAML::Key << "slope_mps2_per_mps" << YAML::Value << fit.slope_mps2_per_mps
         << YAML::Key << "max_abs_residual_mps2" << YAML::Value << fit.max_abs_residual_mps2 << YAML::EndMap;

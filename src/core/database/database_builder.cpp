@@ -49,7 +49,7 @@ bool ParseShard(const std::string& text, int* index, int* count) {
 }  // namespace
 
 bool DatabaseGridOptions::IsValid(std::string* why) const {
-  if (!StrictlyIncreasingPositive(levels_s0)) return Invalid(why, "levels_s0 must be a non-empty, strictly increasing list of values > 0");
+  if (!StrictlyIncreasingPositive(levels_s0_micro_m3)) return Invalid(why, "levels_s0 must be a non-empty, strictly increasing list of values > 0");
   if (!StrictlyIncreasingPositive(speeds_mps)) return Invalid(why, "speeds_mps must be a non-empty, strictly increasing list of values > 0");
   if (roads_per_level < 1) return Invalid(why, "roads_per_level must be >= 1, got " + std::to_string(roads_per_level));
   if (jobs < 1) return Invalid(why, "jobs must be >= 1, got " + std::to_string(jobs));
@@ -94,10 +94,10 @@ AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDataba
   RequireValid(options, "BuildAccelDatabase options");
   Require(static_cast<bool>(generator) && static_cast<bool>(runner_factory), "BuildAccelDatabase",
           "a road generator and a runner factory", "an empty function");
-  const std::vector<std::size_t> levels = ShardLevels(options.levels_s0.size(), options.shard_index, options.shard_count);
+  const std::vector<std::size_t> levels = ShardLevels(options.levels_s0_micro_m3.size(), options.shard_index, options.shard_count);
   Require(!levels.empty(), "BuildAccelDatabase shard", "a shard holding at least one level",
           std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count) + " of " +
-              std::to_string(options.levels_s0.size()) + " levels");
+              std::to_string(options.levels_s0_micro_m3.size()) + " levels");
   const std::size_t speeds = options.speeds_mps.size();
   const std::size_t roads = static_cast<std::size_t>(options.roads_per_level);
 
@@ -108,7 +108,7 @@ AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDataba
     RoadRunner runner = runner_factory();
     for (std::size_t item = next_item++; item < levels.size() * roads; item = next_item++) {
       const std::size_t level_slot = item / roads, road = item % roads;
-      const double s0 = options.levels_s0[levels[level_slot]];
+      const double s0 = options.levels_s0_micro_m3[levels[level_slot]];
       RoadRun* out = &runs[(level_slot * roads + road) * speeds];
       TrackProfiles profile;
       std::string generation_error;
@@ -141,7 +141,7 @@ AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDataba
   std::vector<double> level_values;
   std::vector<AccelCell> cells;
   for (std::size_t slot = 0; slot < levels.size(); ++slot) {
-    level_values.push_back(options.levels_s0[levels[slot]]);
+    level_values.push_back(options.levels_s0_micro_m3[levels[slot]]);
     for (std::size_t s = 0; s < speeds; ++s) {
       AccelCell cell;
       for (std::size_t road = 0; road < roads; ++road) {
@@ -185,8 +185,8 @@ AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards) {
     Require(describe(shard.provenance()) == describe(first), which,
             "the same vehicle, tool, seed, roads, generator and simulator as file 1", "a different build");
     Require(shard.speeds_mps() == shards.front().speeds_mps(), which, "the speeds of file 1", "different speeds");
-    for (std::size_t l = 0; l < shard.levels_s0().size(); ++l) {
-      const double s0 = shard.levels_s0()[l];
+    for (std::size_t l = 0; l < shard.levels_s0_micro_m3().size(); ++l) {
+      const double s0 = shard.levels_s0_micro_m3()[l];
       Require(levels.count(s0) == 0, which, "levels no other shard holds", s0);
       std::vector<AccelCell>& cells = levels[s0];
       for (std::size_t s = 0; s < shard.speeds_mps().size(); ++s) cells.push_back(shard.cell(l, s));

@@ -33,12 +33,12 @@ enum SpeedTerm { kVerySlow = 0, kSlow = 1, kMedium = 2, kFast = 3, kVeryFast = 4
 
 double FuzzyFirstGuess(const FuzzyGuessInput& input, double v_cap_mps) {
   RequireNonNegative(input.obstacle_height_m, "FuzzyFirstGuess obstacle_height_m");
-  RequireNonNegative(input.roughness_s0, "FuzzyFirstGuess roughness_s0");
+  RequireNonNegative(input.s0_micro_m3, "FuzzyFirstGuess roughness_s0");
   RequireNonNegative(input.slope_rad, "FuzzyFirstGuess slope_rad");
   RequirePositive(v_cap_mps, "FuzzyFirstGuess v_cap_mps");
 
   // Roughness on log2 S(Omega0): class C ends at 128 (7), class E at 2048 (11).
-  const double r = std::log2(std::max(input.roughness_s0, 1.0));
+  const double r = std::log2(std::max(input.s0_micro_m3, 1.0));
   const double roughness[3] = {Trapezoid(r, 0.0, 0.0, 6.0, 8.0), Trapezoid(r, 6.0, 8.0, 10.0, 12.0),
                                Trapezoid(r, 10.0, 12.0, 40.0, 40.0)};
   const SpeedTerm roughness_allows[3] = {kVeryFast, kMedium, kSlow};

@@ -21,7 +21,7 @@ PaperDecision Decide(const Simulator& simulator, const PaperRoad& road, const st
   decision.a_lim_mps2 = a_lim_mps2;
   const auto start = std::chrono::steady_clock::now();
   const RoadFeatures features = ExtractRoadFeatures(road.profiles);
-  const double v1 = FuzzyFirstGuess({features.max_step_m, road.is_bump ? 0.0 : road.s0,
+  const double v1 = FuzzyFirstGuess({features.max_step_m, road.is_bump ? 0.0 : road.s0_micro_m3,
                                      std::max(features.max_grade_rad, features.max_cross_slope_rad)},
                                     cap_mps);
   SimulationWorkspace workspace;
@@ -64,7 +64,7 @@ std::vector<PaperRoad> MakePaperRoads(const PaperReproductionOptions& options) {
   for (const double s0 : {4096.0, 5096.0}) {
     PaperRoad road;
     road.name = std::string(roads.size() == 2 ? "3" : "4") + " random " + (s0 < 5000.0 ? "4096" : "5096");
-    road.s0 = s0;
+    road.s0_micro_m3 = s0;
     RoadGeneratorOptions generator;
     generator.length_m = options.random_road_length_m;
     generator.ds_m = options.ds_m;

@@ -92,7 +92,7 @@ struct SpeedDecider::ModeSetting {
   double cap_mps = 0.0;             // min(mode cap, vehicle limit)
   double db_cap_mps = 0.0;          // and the database's top speed
   double unknown_speed_mps = 0.0;   // UnknownTerrainSpeedMps(mode)
-  double s0 = 0.0;                  // the road's S(Omega0) [1e-6 m^3]
+  double s0_micro_m3 = 0.0;                  // the road's S(Omega0) [1e-6 m^3]
   double v1_mps = std::numeric_limits<double>::quiet_NaN();  // first guess
   double discrete_height_m = 0.0;   // DiscreteFeatureHeightM(road)
 };
@@ -197,10 +197,10 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
     road.status = road.psd.status;
     return road;
   }
-  road.roughness_s0 = road.psd.s0_micro_m3;
+  road.s0_micro_m3 = road.psd.s0_micro_m3;
   road.road_class = road.psd.level.road_class;
   road.sub_level = road.psd.level.sub_level;
-  road.iso8608_gd_n0 = road.psd.iso8608_gd_n0_micro_m3;
+  road.iso8608_gd_n0_micro_m3 = road.psd.iso8608_gd_n0_micro_m3;
   road.iso8608_class = road.psd.iso8608_class;
   road.status = road.features.status.ok ? Status::Ok() : road.features.status;
   return road;
@@ -209,7 +209,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
 double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   // Height variance of the paper's PSD above n_c = 1 / wheel diameter (where n > Omega0, slope N2 = 1.5):
   // integral of S0 (n / n0)^-1.5 dn from n_c to infinity = 2 S0 n0^1.5 / sqrt(n_c).
-  const double s0_m3 = std::max(road.roughness_s0, 0.0) * 1e-6;
+  const double s0_m3 = std::max(road.s0_micro_m3, 0.0) * 1e-6;
   const double n0 = 1.0 / (2.0 * 3.14159265358979323846);
   const double n_c = 1.0 / options_.features.wheel_diameter_m;
   const double sigma_m = std::sqrt(2.0 * s0_m3 * std::pow(n0, 1.5) / std::sqrt(n_c));
@@ -247,12 +247,12 @@ AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double sp
   return sample;
 }
 
-SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
+SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,
                                                std::string* beyond) const {
   // Where the database knows the vehicle cannot go (rougher than its roughest level, or its runs failed
   // there), a_max is beyond every limit: the search goes below it, to 0 when nothing is left.
-  const AccelAtSpeed lookup = [this, s0, beyond](double speed_mps) {
-    const AccelLookupResult found = database_.Lookup(speed_mps, s0, options_.lookup);
+  const AccelAtSpeed lookup = [this, s0_micro_m3, beyond](double speed_mps) {
+    const AccelLookupResult found = database_.Lookup(speed_mps, s0_micro_m3, options_.lookup);
     if (!found.status.ok && found.beyond_vehicle) {
       if (beyond != nullptr) *beyond = found.status.reason;
       return AccelSample{Status::Ok(), std::numeric_limits<double>::infinity()};
@@ -264,7 +264,7 @@ SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps
   return SearchSpeed(v1_guess_mps, a_lim_mps2, cap_mps, lookup, search);
 }
 
-double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0,
+double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0_micro_m3,
                                      DecisionWorkspace* ws) const {
   if (!ws->window_estimator || !SameSpacing(ws->window_estimator->ds_m(), preview.ds_m)) {
     RoadPsdOptions psd = options_.psd;
@@ -273,7 +273,7 @@ double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWi
       ws->window_estimator = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
     } catch (const std::invalid_argument&) {
       ws->window_estimator.reset();
-      return fallback_s0;
+      return fallback_s0_micro_m3;
     }
   }
   TrackProfiles& scratch = ws->window_scratch;
@@ -285,7 +285,7 @@ double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWi
   scratch.z_right_m.assign(preview.z_right_m.begin() + window.first_sample,
                            preview.z_right_m.begin() + window.first_sample + window.sample_count);
   ws->window_estimator->Estimate(scratch, &ws->window_estimate);
-  return ws->window_estimate.status.ok ? ws->window_estimate.s0_micro_m3 : fallback_s0;
+  return ws->window_estimate.status.ok ? ws->window_estimate.s0_micro_m3 : fallback_s0_micro_m3;
 }
 
 SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const RoadAssessment& road) const {
@@ -301,14 +301,14 @@ SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const
     }
   }
   if (setting.unknown_speed_mps < 0.0) setting.unknown_speed_mps = UnknownTerrainSpeedMps(mode);
-  setting.s0 = road.roughness_s0;
+  setting.s0_micro_m3 = road.s0_micro_m3;
   setting.discrete_height_m = DiscreteFeatureHeightM(road);
   if (!road.status.ok) return setting;
   if (options_.first_guess == FirstGuess::kFuzzy) {
-    setting.v1_mps = FuzzyFirstGuess({road.max_step_height_m, setting.s0, std::max(road.max_grade_rad, road.max_cross_slope_rad)},
+    setting.v1_mps = FuzzyFirstGuess({road.max_step_height_m, setting.s0_micro_m3, std::max(road.max_grade_rad, road.max_cross_slope_rad)},
                                      setting.cap_mps);
   } else {
-    const SpeedForLimitResult inverse = database_.MaxSpeedWithin(setting.a_lim_mps2, setting.s0, options_.lookup);
+    const SpeedForLimitResult inverse = database_.MaxSpeedWithin(setting.a_lim_mps2, setting.s0_micro_m3, options_.lookup);
     if (inverse.status.ok) setting.v1_mps = inverse.speed_mps;
   }
   return setting;
@@ -364,7 +364,7 @@ SpeedDecider::PreviewSpeed SpeedDecider::SimulatedPreviewSpeed(const ModeSetting
     }
   } else if (!has_feature) {
     // Verification could not finish: the database answer for a reduced limit, marked unverified.
-    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0, setting.v1_mps, nullptr);
+    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, nullptr);
     if (!margin.status.ok) {
       FallBack("verification failed (" + found.status.reason + ") and database: " + margin.status.reason,
                setting.unknown_speed_mps, road.preview_length_m, decision);
@@ -381,7 +381,7 @@ SpeedDecider::PreviewSpeed SpeedDecider::SimulatedPreviewSpeed(const ModeSetting
     // for the road around it (0 where the database has none), never more than the database gives. When
     // the simulation did not even run (the time budget), nothing is known of the feature's response:
     // no more than the unknown-terrain speed either.
-    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0, setting.v1_mps, nullptr);
+    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, nullptr);
     double speed = margin.status.ok ? margin.v_det_mps : 0.0;
     if (by_database.status.ok) speed = std::min(speed, by_database.v_det_mps);
     if (found.deadline_hit) speed = std::min(speed, setting.unknown_speed_mps);
@@ -408,12 +408,12 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles
     return;
   }
   LimitSource first_window_source = preview_speed.source;
-  double first_window_s0 = setting.s0;
+  double first_window_s0_micro_m3 = setting.s0_micro_m3;
   for (std::size_t j = 0; j < windows.size(); ++j) {
     const SpeedWindow& window = windows[j];
     double speed = preview_speed.speed_mps;
     LimitSource source = preview_speed.source;
-    double window_s0 = setting.s0;
+    double window_s0_micro_m3 = setting.s0_micro_m3;
     bool window_has_feature = false;
     for (const RoadFeature& feature : road.features.features) {
       if (feature.height_m >= setting.discrete_height_m && feature.s_m >= window.s_start_m && feature.s_m <= window.s_end_m) {
@@ -424,8 +424,8 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles
       speed = std::min(setting.unknown_speed_mps, preview_speed.speed_mps);
       source = LimitSource::kFallback;
     } else if (!window_has_feature && !decision->degraded) {
-      window_s0 = WindowRoughness(preview, window, setting.s0, ws);
-      const SpeedSearchResult window_db = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0, preview_speed.speed_mps, nullptr);
+      window_s0_micro_m3 = WindowRoughness(preview, window, setting.s0_micro_m3, ws);
+      const SpeedSearchResult window_db = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0_micro_m3, preview_speed.speed_mps, nullptr);
       if (window_db.status.ok) {
         speed = preview_speed.source == LimitSource::kSimulation ? std::min(window_db.v_det_mps, preview_speed.speed_mps)
                                                                  : window_db.v_det_mps;
@@ -438,7 +438,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles
     decision->windows.speed_mps.push_back(speed);
     if (j == 0) {
       first_window_source = source;
-      first_window_s0 = window_s0;
+      first_window_s0_micro_m3 = window_s0_micro_m3;
     }
   }
   decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
@@ -447,7 +447,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles
   decision->predicted_accel_mps2 = preview_speed.accel_mps2;
   if (first_window_source == LimitSource::kDatabase) {
     const AccelLookupResult at_speed = database_.Lookup(std::max(decision->max_speed_mps, database_.speeds_mps().front()),
-                                                        first_window_s0, options_.lookup);
+                                                        first_window_s0_micro_m3, options_.lookup);
     if (at_speed.status.ok) decision->predicted_accel_mps2 = at_speed.a_mps2;
   }
 }
@@ -474,7 +474,7 @@ ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const Track
   SpeedSearchResult by_database;
   std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
   if (setting.db_cap_mps >= options_.search.min_speed_mps) {
-    by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0, setting.v1_mps, &beyond_database);
+    by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, &beyond_database);
   } else {
     by_database.status = Status::Failure("database top speed below the minimum speed");
   }
@@ -545,7 +545,7 @@ double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::stri
   const double speed = std::min({options_.unknown_terrain_speed_mps, mode.speed_cap_mps,
                                  simulator_.model().params().speed_limit_mps, database_.speeds_mps().back()});
   if (!(speed > 0.0)) return 0.0;
-  const std::vector<double>& levels = database_.levels_s0();
+  const std::vector<double>& levels = database_.levels_s0_micro_m3();
   for (std::size_t l = levels.size(); l-- > 0;) {
     const AccelLookupResult found = database_.Lookup(speed, levels[l], options_.lookup);
     if (!found.status.ok) continue;

@@ -99,11 +99,11 @@ class AccelDatabase {
   AccelDatabase() = default;
   /// Validates everything (increasing positive grids, one cell per level and speed, every cell with
   /// the same number of roads, finite statistics on complete cells); throws std::invalid_argument.
-  AccelDatabase(AccelDatabaseProvenance provenance, std::vector<double> levels_s0, std::vector<double> speeds_mps,
+  AccelDatabase(AccelDatabaseProvenance provenance, std::vector<double> levels_s0_micro_m3, std::vector<double> speeds_mps,
                 std::vector<AccelCell> cells);
 
   const AccelDatabaseProvenance& provenance() const { return provenance_; }
-  const std::vector<double>& levels_s0() const { return levels_s0_; }
+  const std::vector<double>& levels_s0_micro_m3() const { return levels_s0_micro_m3_; }
   const std::vector<double>& speeds_mps() const { return speeds_mps_; }
   const AccelCell& cell(std::size_t level, std::size_t speed) const { return cells_[level * speeds_mps_.size() + speed]; }
   const std::vector<AccelCell>& cells() const { return cells_; }
@@ -115,11 +115,11 @@ class AccelDatabase {
   /// below the lowest speed the lowest speed's cell is used (a_max grows with speed: conservative).
   /// Above the largest S0 or the top speed, a NaN/negative input, or a needed cell with failed runs:
   /// a failed status (the caller must treat the speed as unsafe); never an extrapolated number.
-  AccelLookupResult Lookup(double speed_mps, double s0, const AccelLookupOptions& options = {}) const;
+  AccelLookupResult Lookup(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options = {}) const;
 
   /// Highest speed V such that a(v, S0) <= accel_limit_mps2 for every grid-interpolated v <= V
   /// (the first crossing from below). Used for the decision's first guess.
-  SpeedForLimitResult MaxSpeedWithin(double accel_limit_mps2, double s0, const AccelLookupOptions& options = {}) const;
+  SpeedForLimitResult MaxSpeedWithin(double accel_limit_mps2, double s0_micro_m3, const AccelLookupOptions& options = {}) const;
 
   /// Cells where the mean decreases with speed or with roughness ("level i speed j: ..."), for reports.
   std::vector<std::string> MonotonicityViolations() const;
@@ -128,7 +128,7 @@ class AccelDatabase {
   double Statistic(const AccelCell& cell, const AccelLookupOptions& options) const;
 
   AccelDatabaseProvenance provenance_;
-  std::vector<double> levels_s0_;
+  std::vector<double> levels_s0_micro_m3_;
   std::vector<double> speeds_mps_;
   std::vector<AccelCell> cells_;
   std::vector<LevelFit> fits_;

@@ -17,7 +17,7 @@ namespace tsa {
 
 /// The grid and the work split of a build.
 struct DatabaseGridOptions {
-  std::vector<double> levels_s0;                            ///< S(Omega0) levels [1e-6 m^3], strictly increasing, > 0
+  std::vector<double> levels_s0_micro_m3;                            ///< S(Omega0) levels [1e-6 m^3], strictly increasing, > 0
   std::vector<double> speeds_mps = {1, 2, 3, 4, 5, 6, 7, 8, 9};  ///< speeds [m/s], strictly increasing, > 0
   int roads_per_level = 10;                                 ///< road pairs per level, >= 1, the same at every speed
   std::uint64_t base_seed = 20090101;                       ///< with (level S0, road index) gives every road's seed
@@ -35,7 +35,7 @@ struct RoadRun {
 };
 
 /// Makes the road pair of a level for a seed. Called from several threads at once: must be pure.
-using RoadForSeed = std::function<TrackProfiles(double s0, std::uint64_t seed)>;
+using RoadForSeed = std::function<TrackProfiles(double s0_micro_m3, std::uint64_t seed)>;
 /// Drives a road at a speed. Each worker thread gets its own from a RoadRunnerFactory, so it may keep
 /// scratch space between calls.
 using RoadRunner = std::function<RoadRun(const TrackProfiles& road, double speed_mps)>;

@@ -18,7 +18,7 @@ namespace tsa {
 /// What the fuzzy guess looks at.
 struct FuzzyGuessInput {
   double obstacle_height_m = 0.0;  ///< largest step or bump height in the preview [m], >= 0
-  double roughness_s0 = 0.0;       ///< S(Omega0) [1e-6 m^3], >= 0
+  double s0_micro_m3 = 0.0;       ///< S(Omega0) [1e-6 m^3], >= 0
   double slope_rad = 0.0;          ///< largest |grade| or cross slope [rad], >= 0
 };
 

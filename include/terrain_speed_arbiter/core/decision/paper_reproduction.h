@@ -18,7 +18,7 @@ struct PaperRoad {
   std::string name;             ///< e.g. "1 bump 0.20 m"
   bool is_bump = false;         ///< single bump (roads 1-2) or random road (3-4)
   double bump_height_m = 0.0;   ///< roads 1-2
-  double s0 = 0.0;              ///< roads 3-4: S(Omega0) [1e-6 m^3]
+  double s0_micro_m3 = 0.0;              ///< roads 3-4: S(Omega0) [1e-6 m^3]
   TrackProfiles profiles;       ///< the road pair simulated
 };
 

@@ -79,10 +79,10 @@ struct RoadAssessment {
   Status status;                    ///< failure ("insufficient data: ...") when the roughness could not be estimated
   double preview_length_m = 0.0;    ///< [m]
   double valid_fraction = 0.0;      ///< [0, 1]
-  double roughness_s0 = 0.0;        ///< S(Omega0) [1e-6 m^3] (paper)
+  double s0_micro_m3 = 0.0;        ///< S(Omega0) [1e-6 m^3] (paper)
   char road_class = '\0';           ///< 'A'..'H' (paper)
   int sub_level = 0;                ///< 1..6 (0 = none)
-  double iso8608_gd_n0 = 0.0;       ///< Gd(n0) [1e-6 m^3] (ISO 8608:2016)
+  double iso8608_gd_n0_micro_m3 = 0.0;       ///< Gd(n0) [1e-6 m^3] (ISO 8608:2016)
   char iso8608_class = '\0';        ///< 'A'..'H' (ISO 8608:2016)
   double max_step_height_m = 0.0;   ///< largest step, bump or pothole [m]
   double max_grade_rad = 0.0;       ///< [rad]
@@ -203,10 +203,10 @@ class SpeedDecider {
   double PredictedSimulationS(const TrackProfiles& preview, double speed_mps, const DecisionWorkspace& workspace) const;
   void Calibrate(DecisionWorkspace* workspace) const;
   void Bind(DecisionWorkspace* workspace) const;  // starts the workspace afresh if another decider used it
-  double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0,
+  double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0_micro_m3,
                          DecisionWorkspace* workspace) const;
   // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
-  SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0, double v1_guess_mps,
+  SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,
                                    std::string* beyond) const;
 
   const Simulator& simulator_;
