@@ -12,7 +12,7 @@
 namespace {
 
 struct Fixture {
-  tsa::VehicleParams params = tsa::LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  tsa::VehicleParams params = tsa::LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params;
   tsa::VehicleModel model{params};
   tsa::Simulator simulator{model, tsa::SimulatorOptions{}};
   tsa::AccelDatabase database = tsa::LoadAccelDatabase(std::string(TSA_SOURCE_DIR) + "/config/accel_db_vehicle_666.yaml").database;

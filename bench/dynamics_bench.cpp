@@ -32,7 +32,7 @@ constexpr double kSpeed_mps = 5.0;
 constexpr double kTimeStep_s = 1e-3;
 
 const VehicleParams& Params() {
-  static const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  static const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params;
   return params;
 }
 

@@ -15,13 +15,12 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using tsa_fuzz::PropertyFailed;
-  tsa::VehicleParams params;
-  try {
-    params = tsa::ParseVehicleParams(std::string(reinterpret_cast<const char*>(data), size));
-  } catch (const std::invalid_argument& error) {
-    if (std::string(error.what()).empty()) PropertyFailed("refused vehicle", "no reason given");
+  const tsa::VehicleParamsResult parsed = tsa::ParseVehicleParams(std::string(reinterpret_cast<const char*>(data), size));
+  if (!parsed.status.ok) {
+    if (parsed.status.reason.empty()) PropertyFailed("refused vehicle", "no reason given");
     return 0;
   }
+  const tsa::VehicleParams& params = parsed.params;
   std::string why;
   if (!params.IsValid(&why)) PropertyFailed("accepted vehicle fails its own validation", why);
   try {

@@ -52,8 +52,13 @@ ArbiterLoadResult Arbiter::Load(const ArbiterFiles& files, const ArbiterOptions&
   }
   AccelDatabaseLoadOptions load;
   load.allow_other_vehicle = files.allow_other_vehicle;
+  const VehicleParamsResult vehicle = LoadVehicleParams(files.vehicle_file);
+  if (!vehicle.status.ok) {
+    result.status = Status::Failure("vehicle_file: " + vehicle.status.reason);
+    return result;
+  }
   try {
-    result.vehicle = LoadVehicleParams(files.vehicle_file);
+    result.vehicle = vehicle.params;
     load.expected_vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(files.vehicle_file));
     VehicleModel check(result.vehicle);  // the model's own checks, before anything else is built
   } catch (const std::exception& error) {

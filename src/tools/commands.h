@@ -1,11 +1,18 @@
-// The `tsa` subcommands. Each issue adds its own: declare it here and list it in kCommands
+// The `tsa` subcommands. Each is declared here and listed in kCommands
 // (tsa_main.cpp). A subcommand returns the process exit code: 0 ok, 1 failed result, 2 usage error.
 #pragma once
 
+#include <string>
+
 #include "cli.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 
 namespace tsa {
 namespace cli {
+
+/// The vehicle file given on the command line; an unreadable or invalid one is a usage error
+/// (std::invalid_argument with the loader's reason).
+VehicleParams VehicleFromFile(const std::string& path);
 
 /// One subcommand: its name, a one-line summary, its --help text and its entry point.
 struct Command {

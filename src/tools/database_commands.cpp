@@ -84,7 +84,7 @@ int RunBuildDb(const CommandLine& args) {
   }
   RequireValid(grid, "build-db");
 
-  const VehicleParams params = LoadVehicleParams(vehicle_path);
+  const VehicleParams params = VehicleFromFile(vehicle_path);
   for (const double v : grid.speeds_mps) {
     Require(v <= params.speed_limit_mps, "--speeds", "speeds up to the vehicle's speed limit " + DescribeValue(params.speed_limit_mps), v);
   }

@@ -91,7 +91,7 @@ int RunDecide(const CommandLine& args) {
 
 int RunPaperTables(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "modes", "length", "seed"});
-  const VehicleParams params = LoadVehicleParams(args.String("vehicle", std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/vehicle_666.yaml"));
+  const VehicleParams params = VehicleFromFile(args.String("vehicle", std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/vehicle_666.yaml"));
   const VehicleModel model(params);
   const Simulator simulator(model, SimulatorOptions{});
   const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultModesFile()));

@@ -40,9 +40,15 @@ Vector18d ReadVector18(const YAML::Node& root, const std::string& key, const std
 
 }  // namespace
 
+VehicleParams VehicleFromFile(const std::string& path) {
+  const VehicleParamsResult loaded = LoadVehicleParams(path);
+  if (!loaded.status.ok) throw std::invalid_argument(loaded.status.reason);
+  return loaded.params;
+}
+
 int RunEomCommand(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "state"});
-  const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
+  const VehicleModel model(VehicleFromFile(args.String("vehicle")));
   const std::string state_path = args.String("state");
   YAML::Node root;
   try {
@@ -81,7 +87,7 @@ int RunRestCommand(const CommandLine& args) {
   const std::string vehicle_path = args.String("vehicle");
   RestResult rest;
   try {
-    const VehicleModel model(LoadVehicleParams(vehicle_path));
+    const VehicleModel model(VehicleFromFile(vehicle_path));
     rest = SolveRestOnFlatGround(model);
   } catch (const std::invalid_argument& error) {  // the vehicle file: a failed result, not a usage error
     rest.status = Status::Failure("--vehicle " + vehicle_path + ": " + error.what());
@@ -121,7 +127,7 @@ int RunRestCommand(const CommandLine& args) {
 
 int RunSimulateCommand(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "profile", "speed", "dt", "tolerance", "trace", "json"});
-  const VehicleModel model(LoadVehicleParams(args.String("vehicle")));
+  const VehicleModel model(VehicleFromFile(args.String("vehicle")));
   const ProfileReadResult read = ReadProfileCsv(args.String("profile"));
   if (!read.status.ok) throw std::invalid_argument("--profile " + args.String("profile") + ": " + read.status.reason);
   SimulatorOptions options;

@@ -35,7 +35,7 @@ class DefaultDatabaseTest : public ::testing::Test {
   static AccelCell Rebuild(double s0, double speed_mps, std::uint64_t base_seed, int roads = 0) {
     const AccelDatabase& db = loaded_->database;
     const StandardBuildSettings settings = StandardBuildSettings::FromProvenance(db.provenance());
-    const VehicleParams params = LoadVehicleParams(kVehicle);
+    const VehicleParams params = LoadVehicleParams(kVehicle).params;
     const VehicleModel model(params);
     const Simulator simulator(model, settings.simulator);
     DatabaseGridOptions grid;

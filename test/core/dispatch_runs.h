@@ -14,7 +14,7 @@ namespace dispatch_runs {
 
 /// One line per run: its status and results, with 17 significant digits (every bit of a double).
 inline std::string Summaries(const std::string& vehicle_yaml) {
-  const VehicleModel model(LoadVehicleParams(vehicle_yaml));
+  const VehicleModel model(LoadVehicleParams(vehicle_yaml).params);
   const Simulator simulator(model, SimulatorOptions{});
   SimulationWorkspace workspace;
   const struct {

@@ -9,7 +9,7 @@
 namespace tsa {
 namespace {
 
-VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"); }
+VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params; }
 
 // A tumbling free-flight state: arms swinging, wheels spinning, chassis rotating about all axes.
 void FreeFlightState(VehicleState* state) {

@@ -13,7 +13,7 @@ namespace {
 class PaperReproductionTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    params_ = new VehicleParams(LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"));
+    params_ = new VehicleParams(LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params);
     model_ = new VehicleModel(*params_);
     simulator_ = new Simulator(*model_, SimulatorOptions{});
     const auto modes = LoadOperationModes(std::string(TSA_SOURCE_DIR) + "/config/modes.yaml");

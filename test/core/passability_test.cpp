@@ -60,7 +60,7 @@ TrackProfiles SlopedRoad(double grade_rad, double cross_rad) {
 class PassabilityTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    params_ = new VehicleParams(LoadVehicleParams(kVehicle));
+    params_ = new VehicleParams(LoadVehicleParams(kVehicle).params);
     model_ = new VehicleModel(*params_);
     simulator_ = new Simulator(*model_, SimulatorOptions{});
     AccelDatabaseLoadOptions load;
@@ -119,7 +119,7 @@ TEST_F(PassabilityTest, LowFrictionLowersTheClimbableStepAndTheSlopes) {
 TEST_F(PassabilityTest, StatedFieldsWinOverDerivedOnes) {
   const std::string stated = ReferenceText() +
                              "passability:\n  max_step_up_m: 0.5\n  max_grade_deg: 30\n  ground_clearance_m: 0.3\n";
-  const VehicleParams p = ParseVehicleParams(stated);
+  const VehicleParams p = ParseVehicleParams(stated).params;
   const PassabilityLimitsResult derived = DerivePassabilityLimits(VehicleModel(p));
   ASSERT_TRUE(derived.status.ok);
   EXPECT_DOUBLE_EQ(derived.limits.max_step_up_m, 0.5);

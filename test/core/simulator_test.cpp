@@ -18,7 +18,7 @@
 namespace tsa {
 namespace {
 
-VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"); }
+VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params; }
 
 TrackGround FlatGround(const TrackProfiles& flat, double x_start) {
   return TrackGround{x_start, flat.ds_m, flat.z_left_m.data(), flat.z_right_m.data(), static_cast<int>(flat.size())};

@@ -47,7 +47,7 @@ TrackProfiles RandomRoad(double s0, double length_m, std::uint64_t seed) {
 class SpeedDeciderTest : public ::testing::Test {
  protected:
   SpeedDeciderTest()
-      : params_(LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml")),
+      : params_(LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params),
         model_(params_),
         simulator_(model_, SimulatorOptions{}),
         database_(SyntheticDatabase()) {}

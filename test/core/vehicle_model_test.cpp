@@ -13,7 +13,7 @@
 namespace tsa {
 namespace {
 
-VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml"); }
+VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params; }
 
 // Ground of the two tracks' heights (equal lengths) from x_start_m at dx_m; the vectors must outlive it.
 TrackGround GroundOf(const std::vector<double>& z_left, const std::vector<double>& z_right, double x_start_m,

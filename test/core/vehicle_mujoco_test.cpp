@@ -59,7 +59,7 @@ int MujocoDof(int k) {
 }
 
 TEST(VehicleMujoco, MassMatrixAndBiasMatchMujocoOnRandomStates) {
-  const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params;
   const VehicleModel model(params);
   MujocoModel mj(VehicleMjcf(params));
   ASSERT_NE(mj.model(), nullptr);
@@ -139,7 +139,7 @@ TEST(VehicleMujoco, MassMatrixAndBiasMatchMujocoOnRandomStates) {
 }
 
 TEST(VehicleMujoco, FullMjcfWithSuspensionGeomsAndDriveLoads) {
-  const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  const VehicleParams params = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params;
   MjcfOptions options;
   options.suspension = true;
   options.wheel_geoms = true;

@@ -29,16 +29,12 @@ std::string Edited(const std::string& from, const std::string& to) {
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    ParseVehicleParams(text);
-  } catch (const std::invalid_argument& error) {
-    return error.what();
-  }
-  return "no error";
+  const VehicleParamsResult parsed = ParseVehicleParams(text);
+  return parsed.status.ok ? "no error" : parsed.status.reason;
 }
 
 TEST(VehicleParams, LoadsTheReferenceVehicle) {
-  const VehicleParams p = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml");
+  const VehicleParams p = LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params;
   EXPECT_EQ(p.name, "vehicle_666");
   EXPECT_DOUBLE_EQ(p.chassis_mass_kg, 1200.0);
   EXPECT_DOUBLE_EQ(p.chassis_inertia_kgm2(1, 1), 1250.0);
@@ -95,10 +91,10 @@ TEST(VehicleParams, ErrorsNameTheField) {
 // The optional passability section (core/decision/passability.h): absent fields stay NaN (derived later);
 // a stated one must be a finite number in range, and an unknown key is refused, each by name.
 TEST(VehicleParams, PassabilityFieldsAreOptionalAndCheckedByName) {
-  const VehicleParams reference = ParseVehicleParams(ReferenceText());
+  const VehicleParams reference = ParseVehicleParams(ReferenceText()).params;
   EXPECT_TRUE(std::isnan(reference.passability.max_step_up_m));
   EXPECT_TRUE(std::isnan(reference.passability.ground_clearance_m));
-  const VehicleParams stated = ParseVehicleParams(ReferenceText() + "passability:\n  max_grade_deg: 30\n");
+  const VehicleParams stated = ParseVehicleParams(ReferenceText() + "passability:\n  max_grade_deg: 30\n").params;
   EXPECT_NEAR(stated.passability.max_grade_rad, 30.0 * 3.14159265358979323846 / 180.0, 1e-15);
   const std::string base = ReferenceText() + "passability:\n";
   EXPECT_NE(ErrorOf(base + "  max_step_up_m: .nan\n").find("passability.max_step_up_m: expected a finite value"),
@@ -134,7 +130,7 @@ TEST(VehicleParams, ImplausibleMagnitudesAreRefused) {
 // lower or upper bound, in the combinations that condition the mass matrix worst) the design-state mass
 // matrix is finite and the integrator's solver factorizes it.
 TEST(VehicleParams, CornersOfThePlausibleRangeGiveAFactorizableMassMatrix) {
-  const VehicleParams reference = ParseVehicleParams(ReferenceText());
+  const VehicleParams reference = ParseVehicleParams(ReferenceText()).params;
   for (int corner = 0; corner < 64; ++corner) {
     VehicleParams p = reference;
     const auto pick = [corner](int bit, double low, double high) { return (corner >> bit & 1) ? high : low; };
@@ -166,12 +162,9 @@ TEST(VehicleParams, CornersOfThePlausibleRangeGiveAFactorizableMassMatrix) {
 }
 
 TEST(VehicleParams, UnreadableFileIsAnError) {
-  try {
-    LoadVehicleParams("/nonexistent/vehicle.yaml");
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("/nonexistent/vehicle.yaml"), std::string::npos);
-  }
+  const VehicleParamsResult loaded = LoadVehicleParams("/nonexistent/vehicle.yaml");
+  EXPECT_FALSE(loaded.status.ok);
+  EXPECT_NE(loaded.status.reason.find("/nonexistent/vehicle.yaml"), std::string::npos);
 }
 
 }  // namespace

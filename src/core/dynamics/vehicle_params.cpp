@@ -10,6 +10,7 @@
 
 #include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/common/units.h"
+#include "terrain_speed_arbiter/core/common/yaml_fields.h"
 
 namespace tsa {
 
@@ -19,23 +20,14 @@ const std::array<const char*, kNumWheels> kWheelNames = {"front_left",  "middle_
 namespace {
 
 YAML::Node Child(const YAML::Node& parent, const std::string& key, const std::string& path) {
-  if (!parent.IsMap()) throw std::invalid_argument(path + ": expected a mapping");
-  const YAML::Node node = parent[key];
-  if (!node) throw std::invalid_argument((path.empty() ? key : path + "." + key) + ": missing field");
-  return node;
+  return YamlField(parent, key, path);
 }
 
-std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string Join(const std::string& path, const std::string& key) { return YamlPath(path, key); }
 
+// Any double: the ranges are checked by VehicleParams::IsValid, which names them.
 double Number(const YAML::Node& parent, const std::string& key, const std::string& path) {
-  const YAML::Node node = Child(parent, key, path);
-  try {
-    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
-    return node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::invalid_argument(Join(path, key) + ": expected a number, got '" +
-                                (node.IsScalar() ? node.Scalar() : std::string("a non-scalar")) + "'");
-  }
+  return YamlNumber(Child(parent, key, path), Join(path, key), NonFinite::kAllow);
 }
 
 Eigen::Vector3d Vector3(const YAML::Node& parent, const std::string& key, const std::string& path) {
@@ -178,7 +170,10 @@ bool VehicleParams::IsValid(std::string* why) const {
   return true;
 }
 
-VehicleParams ParseVehicleParams(const std::string& yaml_text) {
+namespace {
+
+// Throws std::invalid_argument naming the field.
+VehicleParams ParseOrThrow(const std::string& yaml_text) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -257,16 +252,32 @@ VehicleParams ParseVehicleParams(const std::string& yaml_text) {
   return p;
 }
 
-VehicleParams LoadVehicleParams(const std::string& path) {
+}  // namespace
+
+VehicleParamsResult ParseVehicleParams(const std::string& yaml_text) {
+  VehicleParamsResult result;
+  try {
+    result.params = ParseOrThrow(yaml_text);
+    result.status = Status::Ok();
+  } catch (const std::invalid_argument& error) {
+    result.params = VehicleParams{};
+    result.status = Status::Failure(error.what());
+  }
+  return result;
+}
+
+VehicleParamsResult LoadVehicleParams(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::invalid_argument("vehicle file '" + path + "': expected a readable file, got none");
+  if (!in) {
+    VehicleParamsResult result;
+    result.status = Status::Failure("vehicle file '" + path + "': expected a readable file, got none");
+    return result;
+  }
   std::ostringstream text;
   text << in.rdbuf();
-  try {
-    return ParseVehicleParams(text.str());
-  } catch (const std::invalid_argument& error) {
-    throw std::invalid_argument("vehicle file '" + path + "': " + error.what());
-  }
+  VehicleParamsResult result = ParseVehicleParams(text.str());
+  if (!result.status.ok) result.status.reason = "vehicle file '" + path + "': " + result.status.reason;
+  return result;
 }
 
 }  // namespace tsa

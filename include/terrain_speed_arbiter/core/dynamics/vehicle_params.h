@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "terrain_speed_arbiter/core/common/status.h"
+
 namespace tsa {
 
 /// Number of arms (and wheels) of the vehicle.
@@ -86,11 +88,16 @@ struct VehicleParams {
   bool IsValid(std::string* why) const;
 };
 
-/// Parses YAML text in the layout of config/vehicle_666.yaml. Throws std::invalid_argument naming the
-/// missing or invalid field (YAML path, expected, got) on malformed or out-of-range input.
-VehicleParams ParseVehicleParams(const std::string& yaml_text);
+/// Result of reading a vehicle.
+struct VehicleParamsResult {
+  Status status;         ///< failure naming the missing or invalid field (YAML path, expected, got)
+  VehicleParams params;  ///< valid (IsValid) only when status.ok
+};
 
-/// Reads and parses a vehicle YAML file; throws std::invalid_argument when it cannot be read or is invalid.
-VehicleParams LoadVehicleParams(const std::string& path);
+/// Parses YAML text in the layout of config/vehicle_666.yaml. Never throws.
+VehicleParamsResult ParseVehicleParams(const std::string& yaml_text);
+
+/// Reads and parses a vehicle YAML file (the reason names the file). Never throws.
+VehicleParamsResult LoadVehicleParams(const std::string& path);
 
 }  // namespace tsa
