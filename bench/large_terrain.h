@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <grid_map_msgs/GridMap.h>
 
+#include "../test/support/map_messages.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
 namespace tsa_bench {
@@ -57,29 +58,14 @@ inline grid_map_msgs::GridMap MakeLargeGridMap() {
     f[i] = static_cast<float>(at(smooth_x.z_left_m, i) + ramp * at(rough_x.z_left_m, i) + swell);
     g[i] = static_cast<float>(at(smooth_y.z_left_m, i));
   }
-  grid_map_msgs::GridMap map;
-  map.info.header.frame_id = "map";
-  map.info.resolution = kResolution_m;
-  map.info.length_x = kCells * kResolution_m;
-  map.info.length_y = kCells * kResolution_m;
-  map.info.pose.orientation.w = 1.0;
-  map.layers = {"elevation"};
+  tsa_test::GridMapGeometry geometry;
+  geometry.rows = kCells;
+  geometry.cols = kCells;
+  geometry.resolution_m = kResolution_m;
+  grid_map_msgs::GridMap map = tsa_test::GridMapWithoutLayers(geometry);
   map.basic_layers = {"elevation"};
-  map.data.resize(1);
-  auto& array = map.data[0];
-  array.layout.dim.resize(2);
-  array.layout.dim[0].label = "column_index";
-  array.layout.dim[0].size = kCells;
-  array.layout.dim[0].stride = kCells * kCells;
-  array.layout.dim[1].label = "row_index";
-  array.layout.dim[1].size = kCells;
-  array.layout.dim[1].stride = kCells;
-  array.data.resize(static_cast<std::size_t>(kCells) * kCells);
-  for (int c = 0; c < kCells; ++c) {
-    const float gy = g[kCells - 1 - c];  // column c is centred at y = half - (c + 0.5) res
-    float* column = array.data.data() + static_cast<std::size_t>(c) * kCells;
-    for (int r = 0; r < kCells; ++r) column[r] = f[kCells - 1 - r] + gy;
-  }
+  // Column c is centred at y = half - (c + 0.5) res, row r at x = half - (r + 0.5) res.
+  tsa_test::AddGridMapLayer(&map, geometry, "elevation", [&f, &g](int r, int c) { return f[kCells - 1 - r] + g[kCells - 1 - c]; });
   return map;
 }
 

@@ -12,6 +12,7 @@
 
 #include <std_msgs/MultiArrayDimension.h>
 
+#include "../support/map_messages.h"
 #include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 
 namespace tsa {
@@ -19,46 +20,31 @@ namespace {
 
 using Surface = std::function<double(double, double)>;
 
-// A GridMap message written the way grid_map_ros' GridMapRosConverter::toMessage does: the cell at
-// unwrapped index (r, c) has its centre at position + 0.5 * length - (0.5 + (r, c)) * resolution and is
-// stored at buffer index ((r + outer_start) mod rows, (c + inner_start) mod cols), column-major.
+// A GridMap message written the way grid_map_ros' GridMapRosConverter::toMessage does
+// (tsa_test::AddGridMapLayer): layer variance (99 everywhere), then elevation (the surface at each
+// cell's centre), and a pose whose z and orientation grid_map ignores.
 grid_map_msgs::GridMap MakeGridMap(int rows, int cols, double resolution, double px, double py, int outer_start,
                                    int inner_start, const Surface& surface) {
-  grid_map_msgs::GridMap map;
-  map.info.header.frame_id = "/map";
-  map.info.resolution = resolution;
-  map.info.length_x = rows * resolution;
-  map.info.length_y = cols * resolution;
-  map.info.pose.position.x = px;
-  map.info.pose.position.y = py;
+  tsa_test::GridMapGeometry geometry;
+  geometry.rows = rows;
+  geometry.cols = cols;
+  geometry.resolution_m = resolution;
+  geometry.center_x_m = px;
+  geometry.center_y_m = py;
+  geometry.outer_start_index = outer_start;
+  geometry.inner_start_index = inner_start;
+  geometry.frame_id = "/map";
+  grid_map_msgs::GridMap map = tsa_test::GridMapWithoutLayers(geometry);
   map.info.pose.position.z = 12.0;      // ignored, as grid_map does
   map.info.pose.orientation.z = 0.38;   // ignored too
   map.info.pose.orientation.w = 0.92;
-  map.layers = {"variance", "elevation"};
   map.basic_layers = {"elevation"};
-  map.outer_start_index = static_cast<std::uint16_t>(outer_start);
-  map.inner_start_index = static_cast<std::uint16_t>(inner_start);
-  for (std::size_t layer = 0; layer < map.layers.size(); ++layer) {
-    std_msgs::Float32MultiArray array;
-    array.layout.dim.resize(2);
-    array.layout.dim[0].label = "column_index";
-    array.layout.dim[0].size = static_cast<std::uint32_t>(cols);
-    array.layout.dim[0].stride = static_cast<std::uint32_t>(rows * cols);
-    array.layout.dim[1].label = "row_index";
-    array.layout.dim[1].size = static_cast<std::uint32_t>(rows);
-    array.layout.dim[1].stride = static_cast<std::uint32_t>(rows);
-    array.data.assign(static_cast<std::size_t>(rows) * cols, 0.0f);
-    for (int r = 0; r < rows; ++r) {
-      for (int c = 0; c < cols; ++c) {
-        const double x = px + 0.5 * rows * resolution - (0.5 + r) * resolution;
-        const double y = py + 0.5 * cols * resolution - (0.5 + c) * resolution;
-        const int rb = (r + outer_start) % rows;
-        const int cb = (c + inner_start) % cols;
-        array.data[static_cast<std::size_t>(cb) * rows + rb] = layer == 1 ? static_cast<float>(surface(x, y)) : 99.0f;
-      }
-    }
-    map.data.push_back(array);
-  }
+  tsa_test::AddGridMapLayer(&map, geometry, "variance", [](int, int) { return 99.0f; });
+  tsa_test::AddGridMapLayer(&map, geometry, "elevation", [&](int r, int c) {
+    const double x = px + 0.5 * rows * resolution - (0.5 + r) * resolution;
+    const double y = py + 0.5 * cols * resolution - (0.5 + c) * resolution;
+    return static_cast<float>(surface(x, y));
+  });
   return map;
 }
 

@@ -20,6 +20,8 @@
 
 #include <unistd.h>
 
+#include "../support/map_messages.h"
+
 namespace tsa {
 namespace {
 
@@ -52,20 +54,7 @@ octomap::OcTree SmallTree() {
 
 template <class Tree>
 octomap_msgs::Octomap ToMessage(const Tree& tree, bool binary) {
-  std::stringstream stream;
-  if (binary) {
-    tree.writeBinaryData(stream);
-  } else {
-    tree.writeData(stream);
-  }
-  const std::string bytes = stream.str();
-  octomap_msgs::Octomap message;
-  message.header.frame_id = "/map";
-  message.binary = binary;
-  message.id = tree.getTreeType();
-  message.resolution = tree.getResolution();
-  message.data.assign(bytes.begin(), bytes.end());
-  return message;
+  return tsa_test::OctomapMessage(tree, binary, "/map");
 }
 
 OctomapGridOptions BelowTwoMetres() {

@@ -26,6 +26,7 @@
 #include <std_msgs/Float64.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include "../support/map_messages.h"
 #include "terrain_speed_arbiter/SpeedLimits.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
@@ -68,34 +69,18 @@ class Terrain {
 };
 
 inline grid_map_msgs::GridMap MakeGridMap(const Terrain& terrain) {
-  const int rows = static_cast<int>(std::lround((kMaxX - kMinX) / kResolution));
-  const int cols = static_cast<int>(std::lround((kMaxY - kMinY) / kResolution));
-  grid_map_msgs::GridMap map;
-  map.info.header.frame_id = "map";
-  map.info.resolution = kResolution;
-  map.info.length_x = rows * kResolution;
-  map.info.length_y = cols * kResolution;
-  map.info.pose.position.x = 0.5 * (kMinX + kMaxX);
-  map.info.pose.position.y = 0.5 * (kMinY + kMaxY);
-  map.info.pose.orientation.w = 1.0;
-  map.layers = {"elevation"};
-  map.data.resize(1);
-  auto& array = map.data[0];
-  array.layout.dim.resize(2);
-  array.layout.dim[0].label = "column_index";
-  array.layout.dim[0].size = cols;
-  array.layout.dim[0].stride = rows * cols;
-  array.layout.dim[1].label = "row_index";
-  array.layout.dim[1].size = rows;
-  array.layout.dim[1].stride = rows;
-  array.data.resize(static_cast<std::size_t>(rows) * cols);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const double x = kMaxX - (r + 0.5) * kResolution;
-      const double y = kMaxY - (c + 0.5) * kResolution;
-      array.data[static_cast<std::size_t>(c) * rows + r] = static_cast<float>(terrain.Height(x, y));
-    }
-  }
+  GridMapGeometry geometry;
+  geometry.rows = static_cast<int>(std::lround((kMaxX - kMinX) / kResolution));
+  geometry.cols = static_cast<int>(std::lround((kMaxY - kMinY) / kResolution));
+  geometry.resolution_m = kResolution;
+  geometry.center_x_m = 0.5 * (kMinX + kMaxX);
+  geometry.center_y_m = 0.5 * (kMinY + kMaxY);
+  grid_map_msgs::GridMap map = GridMapWithoutLayers(geometry);
+  AddGridMapLayer(&map, geometry, "elevation", [&terrain](int r, int c) {
+    const double x = kMaxX - (r + 0.5) * kResolution;
+    const double y = kMaxY - (c + 0.5) * kResolution;
+    return static_cast<float>(terrain.Height(x, y));
+  });
   return map;
 }
 
@@ -108,31 +93,16 @@ inline sensor_msgs::PointCloud2 MakeCloud(const Terrain& terrain) {
   const double step = 0.5 * kResolution;
   const int nx = static_cast<int>(std::lround((kMaxX - kMinX) / step));
   const int ny = static_cast<int>(std::lround((kMaxY - kMinY) / step));
-  sensor_msgs::PointCloud2 cloud;
-  cloud.header.frame_id = "map";
-  cloud.fields.resize(3);
-  const char* names[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    cloud.fields[i].name = names[i];
-    cloud.fields[i].offset = 4 * i;
-    cloud.fields[i].datatype = sensor_msgs::PointField::FLOAT32;
-    cloud.fields[i].count = 1;
-  }
-  cloud.point_step = 12;
-  cloud.width = static_cast<std::uint32_t>(2 * nx * ny);
-  cloud.height = 1;
-  cloud.row_step = cloud.width * cloud.point_step;
+  sensor_msgs::PointCloud2 cloud = XyzCloud(static_cast<std::size_t>(2 * nx * ny), 12);
   cloud.is_dense = true;
-  cloud.data.resize(cloud.row_step);
   std::size_t k = 0;
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < ny; ++j, ++k) {
       const double x = kMinX + (i + 0.5) * step;
       const double y = kMinY + (j + 0.5) * step;
-      const float xyz[3] = {static_cast<float>(x), static_cast<float>(y), static_cast<float>(terrain.Height(x, y))};
-      std::memcpy(cloud.data.data() + k * cloud.point_step, xyz, sizeof(xyz));
-      const float ceiling[3] = {xyz[0], xyz[1], static_cast<float>(kCeilingZ)};
-      std::memcpy(cloud.data.data() + (k + static_cast<std::size_t>(nx * ny)) * cloud.point_step, ceiling, sizeof(ceiling));
+      SetCloudPoint(&cloud, k, static_cast<float>(x), static_cast<float>(y), static_cast<float>(terrain.Height(x, y)));
+      SetCloudPoint(&cloud, k + static_cast<std::size_t>(nx * ny), static_cast<float>(x), static_cast<float>(y),
+                    static_cast<float>(kCeilingZ));
     }
   }
   return cloud;
@@ -142,31 +112,8 @@ inline sensor_msgs::PointCloud2 MakeCloud(const Terrain& terrain) {
 /// ceiling's voxel above.
 inline octomap_msgs::Octomap MakeOctomap(const Terrain& terrain) {
   octomap::OcTree tree(kVoxel);
-  const long long kx0 = std::llround(kMinX / kVoxel), kx1 = std::llround(kMaxX / kVoxel);
-  const long long ky0 = std::llround(kMinY / kVoxel), ky1 = std::llround(kMaxY / kVoxel);
-  for (long long kx = kx0; kx < kx1; ++kx) {
-    for (long long ky = ky0; ky < ky1; ++ky) {
-      const double x = (kx + 0.5) * kVoxel;
-      const double y = (ky + 0.5) * kVoxel;
-      const long long top = static_cast<long long>(std::ceil(terrain.Height(x, y) / kVoxel - 0.5)) - 1;
-      for (long long kz = top - 1; kz <= top; ++kz) {
-        tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>((kz + 0.5) * kVoxel)),
-                        true, true);
-      }
-      tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>(kCeilingZ)), true, true);
-    }
-  }
-  tree.updateInnerOccupancy();
-  std::stringstream stream;
-  tree.writeBinaryData(stream);
-  const std::string bytes = stream.str();
-  octomap_msgs::Octomap message;
-  message.header.frame_id = "map";
-  message.binary = true;
-  message.id = "OcTree";
-  message.resolution = kVoxel;
-  message.data.assign(bytes.begin(), bytes.end());
-  return message;
+  AddSolidGround(&tree, kMinX, kMaxX, kMinY, kMaxY, [&terrain](double x, double y) { return terrain.Height(x, y); }, kCeilingZ);
+  return OctomapMessage(tree);
 }
 
 /// A straight path along +x at y = 0 from kMinX + 1 to kMaxX - 1, a pose every 0.5 m.

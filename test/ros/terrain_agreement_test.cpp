@@ -15,6 +15,7 @@
 
 #include <octomap/OcTree.h>
 
+#include "../support/map_messages.h"
 #include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
 #include "terrain_speed_arbiter/adapters/octomap_height_grid.h"
 #include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
@@ -68,26 +69,11 @@ HeightGrid CloudGrid() {
   std::uniform_real_distribution<double> uy(kMinY, kMaxY);
   std::normal_distribution<double> noise(0.0, 0.01);
   const std::size_t n = static_cast<std::size_t>((kMaxX - kMinX) * (kMaxY - kMinY) / (kResolution * kResolution) * 16);
-  sensor_msgs::PointCloud2 cloud;
-  cloud.header.frame_id = "map";
-  cloud.fields.resize(3);
-  const char* names[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    cloud.fields[i].name = names[i];
-    cloud.fields[i].offset = 4 * i;
-    cloud.fields[i].datatype = sensor_msgs::PointField::FLOAT32;
-    cloud.fields[i].count = 1;
-  }
-  cloud.point_step = 16;
-  cloud.width = static_cast<std::uint32_t>(n);
-  cloud.height = 1;
-  cloud.row_step = cloud.width * 16;
-  cloud.data.resize(cloud.row_step);
+  sensor_msgs::PointCloud2 cloud = tsa_test::XyzCloud(n, 16);
   for (std::size_t i = 0; i < n; ++i) {
     const double x = ux(rng);
     const double y = uy(rng);
-    const float xyz[3] = {static_cast<float>(x), static_cast<float>(y), static_cast<float>(Surface(x, y) + noise(rng))};
-    std::memcpy(cloud.data.data() + i * 16, xyz, sizeof(xyz));
+    tsa_test::SetCloudPoint(&cloud, i, static_cast<float>(x), static_cast<float>(y), static_cast<float>(Surface(x, y) + noise(rng)));
   }
   CloudGridOptions options;
   options.resolution_m = kResolution;
@@ -102,36 +88,20 @@ HeightGrid GridMapGrid() {
   const int cols = static_cast<int>(std::lround((kMaxY - kMinY) / kResolution));
   const double px = 0.5 * (kMinX + kMaxX);
   const double py = 0.5 * (kMinY + kMaxY);
-  const int outer = 37;
-  const int inner = 53;
-  grid_map_msgs::GridMap map;
-  map.info.header.frame_id = "map";
-  map.info.resolution = kResolution;
-  map.info.length_x = rows * kResolution;
-  map.info.length_y = cols * kResolution;
-  map.info.pose.position.x = px;
-  map.info.pose.position.y = py;
-  map.info.pose.orientation.w = 1.0;
-  map.layers = {"elevation"};
-  map.data.resize(1);
-  auto& array = map.data[0];
-  array.layout.dim.resize(2);
-  array.layout.dim[0].label = "column_index";
-  array.layout.dim[0].size = cols;
-  array.layout.dim[0].stride = rows * cols;
-  array.layout.dim[1].label = "row_index";
-  array.layout.dim[1].size = rows;
-  array.layout.dim[1].stride = rows;
-  array.data.resize(static_cast<std::size_t>(rows) * cols);
-  map.outer_start_index = outer;
-  map.inner_start_index = inner;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const double x = px + 0.5 * rows * kResolution - (r + 0.5) * kResolution;
-      const double y = py + 0.5 * cols * kResolution - (c + 0.5) * kResolution;
-      array.data[static_cast<std::size_t>((c + inner) % cols) * rows + (r + outer) % rows] = static_cast<float>(Surface(x, y));
-    }
-  }
+  tsa_test::GridMapGeometry geometry;
+  geometry.rows = rows;
+  geometry.cols = cols;
+  geometry.resolution_m = kResolution;
+  geometry.center_x_m = px;
+  geometry.center_y_m = py;
+  geometry.outer_start_index = 37;
+  geometry.inner_start_index = 53;
+  grid_map_msgs::GridMap map = tsa_test::GridMapWithoutLayers(geometry);
+  tsa_test::AddGridMapLayer(&map, geometry, "elevation", [&](int r, int c) {
+    const double x = px + 0.5 * rows * kResolution - (r + 0.5) * kResolution;
+    const double y = py + 0.5 * cols * kResolution - (c + 0.5) * kResolution;
+    return static_cast<float>(Surface(x, y));
+  });
   HeightGridResult result = GridMapToHeightGrid(map, GridMapOptions{});
   EXPECT_TRUE(result.status.ok) << result.status.reason;
   return result.grid;
@@ -142,31 +112,8 @@ HeightGrid OctreeGrid() {
   // so the top of each column's highest occupied voxel is the surface rounded to a voxel boundary.
   // Only the top voxel and the one under it are stored (the rest of the ground is never read).
   octomap::OcTree tree(kVoxel);
-  const long long kx0 = std::llround(kMinX / kVoxel);
-  const long long kx1 = std::llround(kMaxX / kVoxel);
-  const long long ky0 = std::llround(kMinY / kVoxel);
-  const long long ky1 = std::llround(kMaxY / kVoxel);
-  for (long long kx = kx0; kx < kx1; ++kx) {
-    for (long long ky = ky0; ky < ky1; ++ky) {
-      const double x = (kx + 0.5) * kVoxel;
-      const double y = (ky + 0.5) * kVoxel;
-      const long long top = static_cast<long long>(std::ceil(Surface(x, y) / kVoxel - 0.5)) - 1;
-      for (long long kz = top - 1; kz <= top; ++kz) {
-        tree.updateNode(octomap::point3d(static_cast<float>(x), static_cast<float>(y), static_cast<float>((kz + 0.5) * kVoxel)),
-                        true, true);
-      }
-    }
-  }
-  tree.updateInnerOccupancy();
-  std::stringstream stream;
-  tree.writeBinaryData(stream);
-  const std::string bytes = stream.str();
-  octomap_msgs::Octomap message;
-  message.header.frame_id = "map";
-  message.binary = true;
-  message.id = "OcTree";
-  message.resolution = kVoxel;
-  message.data.assign(bytes.begin(), bytes.end());
+  tsa_test::AddSolidGround(&tree, kMinX, kMaxX, kMinY, kMaxY, Surface);
+  const octomap_msgs::Octomap message = tsa_test::OctomapMessage(tree);
   OctomapGridOptions options;
   options.resolution_m = kResolution;
   HeightGridResult result = OctomapToHeightGrid(message, options);

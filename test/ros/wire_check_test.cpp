@@ -10,16 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/map_messages.h"
+
 namespace tsa {
 namespace {
 
-template <class M>
-std::vector<std::uint8_t> Serialize(const M& message) {
-  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(message));
-  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-  ros::serialization::serialize(stream, message);
-  return bytes;
-}
+using tsa_test::Patch;
+using tsa_test::Serialize;
 
 template <class M>
 Guarded<M> Receive(std::vector<std::uint8_t> bytes) {
@@ -28,8 +25,6 @@ Guarded<M> Receive(std::vector<std::uint8_t> bytes) {
   ros::serialization::deserialize(stream, guarded);
   return guarded;
 }
-
-void Patch(std::vector<std::uint8_t>* bytes, std::size_t offset, std::uint32_t value) { std::memcpy(bytes->data() + offset, &value, 4); }
 
 grid_map_msgs::GridMap SmallGridMap() {
   grid_map_msgs::GridMap m;

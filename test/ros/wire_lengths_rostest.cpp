@@ -66,17 +66,8 @@ struct Serializer<Raw<M>> {
 
 namespace {
 
-template <class M>
-std::vector<std::uint8_t> Serialize(const M& message) {
-  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(message));
-  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-  ros::serialization::serialize(stream, message);
-  return bytes;
-}
-
-void Patch(std::vector<std::uint8_t>* bytes, std::size_t offset, std::uint32_t value) {
-  std::memcpy(bytes->data() + offset, &value, 4);
-}
+using tsa_test::Patch;
+using tsa_test::Serialize;
 
 // One crafted message: `send(stamp)` publishes it.
 struct Attack {
