@@ -155,9 +155,5 @@ TEST(BadParams, ADatabaseForAnotherVehicleMeansFailsafeNotALimit) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bad_params_test");
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  return RUN_ALL_TESTS();
+  return tsa_test::RostestMain(argc, argv, "bad_params_test", [](ros::NodeHandle&) { return RUN_ALL_TESTS(); });
 }

@@ -212,24 +212,19 @@ TEST(ClampCmdVel, OffByDefaultNoTopics) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "clamp_cmd_vel_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain(256.0, 81);  // class D: limits above the fallback in every mode
-  Feeder feeder_instance(nh);
-  feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
-  Recorder clamp_recorder(nh, "/clamp"), baddb_recorder(nh, "/baddb");
-  CmdVelProbe clamp(nh, "/clamp"), noclamp(nh, "/noclamp"), baddb(nh, "/baddb");
-  feeder = &feeder_instance;
-  clamp_node = &clamp_recorder;
-  baddb_node = &baddb_recorder;
-  clamp_probe = &clamp;
-  noclamp_probe = &noclamp;
-  baddb_probe = &baddb;
-  feeder_instance.Start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "clamp_cmd_vel_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain(256.0, 81);  // class D: limits above the fallback in every mode
+    Feeder feeder_instance(nh);
+    feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
+    Recorder clamp_recorder(nh, "/clamp"), baddb_recorder(nh, "/baddb");
+    CmdVelProbe clamp(nh, "/clamp"), noclamp(nh, "/noclamp"), baddb(nh, "/baddb");
+    feeder = &feeder_instance;
+    clamp_node = &clamp_recorder;
+    baddb_node = &baddb_recorder;
+    clamp_probe = &clamp;
+    noclamp_probe = &noclamp;
+    baddb_probe = &baddb;
+    feeder_instance.Start();
+    return RUN_ALL_TESTS();
+  });
 }

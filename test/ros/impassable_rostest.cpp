@@ -88,20 +88,15 @@ TEST(Impassable, AWallAheadStopsTheVehicleBeforeItWithinOnePeriod) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "impassable_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain_instance(16.0, 7);
-  terrain = &terrain_instance;
-  tsa_test::Feeder feeder_instance(nh);
-  feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain_instance));
-  tsa_test::Recorder recorder(nh, "");
-  node = &recorder;
-  feeder = &feeder_instance;
-  feeder_instance.Start(10.0);
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "impassable_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain_instance(16.0, 7);
+    terrain = &terrain_instance;
+    tsa_test::Feeder feeder_instance(nh);
+    feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain_instance));
+    tsa_test::Recorder recorder(nh, "");
+    node = &recorder;
+    feeder = &feeder_instance;
+    feeder_instance.Start(10.0);
+    return RUN_ALL_TESTS();
+  });
 }

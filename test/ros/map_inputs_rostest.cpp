@@ -174,22 +174,17 @@ TEST(MalformedPath, UnknownFrameAndZeroStamp) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "map_inputs_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain_instance(1024.0, 83);
-  Feeder feeder_instance(nh);
-  feeder_instance.AddGridMap("/grid_map/elevation_map", tsa_test::MakeGridMap(terrain_instance));
-  feeder_instance.AddCloud("/cloud/terrain_cloud", tsa_test::MakeCloud(terrain_instance));
-  feeder_instance.AddOctomap("/octomap/octomap_binary", tsa_test::MakeOctomap(terrain_instance));
-  Recorder grid_map(nh, "/grid_map"), cloud(nh, "/cloud"), octomap(nh, "/octomap");
-  nodes = {{"grid_map", &grid_map}, {"cloud", &cloud}, {"octomap", &octomap}};
-  feeder = &feeder_instance;
-  terrain = &terrain_instance;
-  feeder_instance.Start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "map_inputs_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain_instance(1024.0, 83);
+    Feeder feeder_instance(nh);
+    feeder_instance.AddGridMap("/grid_map/elevation_map", tsa_test::MakeGridMap(terrain_instance));
+    feeder_instance.AddCloud("/cloud/terrain_cloud", tsa_test::MakeCloud(terrain_instance));
+    feeder_instance.AddOctomap("/octomap/octomap_binary", tsa_test::MakeOctomap(terrain_instance));
+    Recorder grid_map(nh, "/grid_map"), cloud(nh, "/cloud"), octomap(nh, "/octomap");
+    nodes = {{"grid_map", &grid_map}, {"cloud", &cloud}, {"octomap", &octomap}};
+    feeder = &feeder_instance;
+    terrain = &terrain_instance;
+    feeder_instance.Start();
+    return RUN_ALL_TESTS();
+  });
 }

@@ -87,20 +87,15 @@ TEST(Modes, UnknownModeRefusedByServiceAndTopic) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "modes_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain(256.0, 82);
-  tsa_test::Feeder feeder(nh);
-  feeder.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
-  tsa_test::Recorder recorder(nh, "");
-  ros::Publisher publisher = nh.advertise<std_msgs::String>("/operation_mode", 10, true);
-  node = &recorder;
-  mode_publisher = &publisher;
-  feeder.Start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "modes_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain(256.0, 82);
+    tsa_test::Feeder feeder(nh);
+    feeder.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
+    tsa_test::Recorder recorder(nh, "");
+    ros::Publisher publisher = nh.advertise<std_msgs::String>("/operation_mode", 10, true);
+    node = &recorder;
+    mode_publisher = &publisher;
+    feeder.Start();
+    return RUN_ALL_TESTS();
+  });
 }

@@ -32,6 +32,21 @@
 
 namespace tsa_test {
 
+/// The main() of a rostest gtest node: gtest's and ROS's arguments, a node handle and a two-thread
+/// spinner for the whole run. `run(nh)` sets the test's publishers and recorders up (they live as long
+/// as it runs) and returns RUN_ALL_TESTS().
+template <typename Run>
+int RostestMain(int argc, char** argv, const char* node_name, Run run) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, node_name);
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = run(nh);
+  spinner.stop();
+  return result;
+}
+
 /// nh.subscribe with a lambda (the overloads are ambiguous for a bare lambda).
 template <typename M, typename F>
 ros::Subscriber Subscribe(ros::NodeHandle& nh, const std::string& topic, std::uint32_t queue, F callback) {

@@ -128,21 +128,16 @@ TEST(Timeouts, MissingTf) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "timeouts_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain(256.0, 81);  // class D: limits above the fallback in every mode
-  Feeder feeder_instance(nh);
-  feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
-  Recorder main_recorder(nh, "/main"), nomap_recorder(nh, "/nomap"), baddb_recorder(nh, "/baddb");
-  feeder = &feeder_instance;
-  main_node = &main_recorder;
-  nomap_node = &nomap_recorder;
-  baddb_node = &baddb_recorder;
-  feeder_instance.Start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "timeouts_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain(256.0, 81);  // class D: limits above the fallback in every mode
+    Feeder feeder_instance(nh);
+    feeder_instance.AddGridMap("/elevation_map", tsa_test::MakeGridMap(terrain));
+    Recorder main_recorder(nh, "/main"), nomap_recorder(nh, "/nomap"), baddb_recorder(nh, "/baddb");
+    feeder = &feeder_instance;
+    main_node = &main_recorder;
+    nomap_node = &nomap_recorder;
+    baddb_node = &baddb_recorder;
+    feeder_instance.Start();
+    return RUN_ALL_TESTS();
+  });
 }

@@ -189,29 +189,24 @@ TEST(WireLengths, CloudDataOfFourGigabytes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "wire_lengths_rostest");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  tsa_test::Terrain terrain(1024.0, 83);
-  grid_map_msgs::GridMap grid_map_message = tsa_test::MakeGridMap(terrain);
-  sensor_msgs::PointCloud2 cloud_message = tsa_test::MakeCloud(terrain);
-  valid_grid_map = &grid_map_message;
-  valid_cloud = &cloud_message;
-  Feeder feeder_instance(nh);
-  feeder_instance.AddGridMap("/grid_map/elevation_map", grid_map_message);
-  feeder_instance.AddCloud("/cloud/terrain_cloud", cloud_message);
-  // The crafted bytes go out on the same topics, from publishers of the same type.
-  ros::Publisher grid_map_publisher = nh.advertise<Raw<grid_map_msgs::GridMap>>("/grid_map/elevation_map", 1);
-  ros::Publisher cloud_publisher = nh.advertise<Raw<sensor_msgs::PointCloud2>>("/cloud/terrain_cloud", 1);
-  grid_map_raw = &grid_map_publisher;
-  cloud_raw = &cloud_publisher;
-  Recorder grid_map(nh, "/grid_map"), cloud(nh, "/cloud");
-  nodes = {{"grid_map", &grid_map}, {"cloud", &cloud}};
-  feeder = &feeder_instance;
-  feeder_instance.Start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return tsa_test::RostestMain(argc, argv, "wire_lengths_rostest", [](ros::NodeHandle& nh) {
+    tsa_test::Terrain terrain(1024.0, 83);
+    grid_map_msgs::GridMap grid_map_message = tsa_test::MakeGridMap(terrain);
+    sensor_msgs::PointCloud2 cloud_message = tsa_test::MakeCloud(terrain);
+    valid_grid_map = &grid_map_message;
+    valid_cloud = &cloud_message;
+    Feeder feeder_instance(nh);
+    feeder_instance.AddGridMap("/grid_map/elevation_map", grid_map_message);
+    feeder_instance.AddCloud("/cloud/terrain_cloud", cloud_message);
+    // The crafted bytes go out on the same topics, from publishers of the same type.
+    ros::Publisher grid_map_publisher = nh.advertise<Raw<grid_map_msgs::GridMap>>("/grid_map/elevation_map", 1);
+    ros::Publisher cloud_publisher = nh.advertise<Raw<sensor_msgs::PointCloud2>>("/cloud/terrain_cloud", 1);
+    grid_map_raw = &grid_map_publisher;
+    cloud_raw = &cloud_publisher;
+    Recorder grid_map(nh, "/grid_map"), cloud(nh, "/cloud");
+    nodes = {{"grid_map", &grid_map}, {"cloud", &cloud}};
+    feeder = &feeder_instance;
+    feeder_instance.Start();
+    return RUN_ALL_TESTS();
+  });
 }
