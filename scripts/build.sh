@@ -3,10 +3,8 @@
 # wire-compatible map message packages from compat/ where the system lacks them, and builds in Release.
 # Usage: scripts/build.sh [extra catkin_make arguments...]
 set -euo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
-ws=$build_dir/ws
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
 mkdir -p "$ws/src"
 
 link() {  # link NAME TARGET: a symlink in the workspace's src/, replaced if it points elsewhere

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # catkin_lint on the package (and the compat message packages): any warning or error fails.
 set -euo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-ws_src=${TSA_BUILD_DIR:-$root/.build}/ws/src
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
+ws_src=$ws/src
 # Lint the workspace links (scripts/build.sh makes them): catkin_lint wants the folder named as the package.
 [ -e "$ws_src/terrain_speed_arbiter" ] || { echo "lint: no workspace at $ws_src; run scripts/build.sh first" >&2; exit 1; }
 output=$(catkin_lint -W2 --strict "$ws_src/terrain_speed_arbiter" "$root/compat/grid_map_msgs" "$root/compat/octomap_msgs" 2>&1 |

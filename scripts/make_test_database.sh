@@ -2,8 +2,8 @@
 # Regenerates test/data/accel_db_test.yaml, the small acceleration database of the rostests (paper
 # classes A-G, one road per class, 1-9 m/s): about a minute on one core. Needs the built `tsa`. Run: bash scripts/make_test_database.sh
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
 cd "$root"
-"$build_dir/ws/devel/lib/terrain_speed_arbiter/tsa" build-db --vehicle config/vehicle_666.yaml \
+"$ws/devel/lib/terrain_speed_arbiter/tsa" build-db --vehicle config/vehicle_666.yaml \
   --out test/data/accel_db_test.yaml --classes ABCDEFG --roads 1 --speeds 1,3,5,7,9 --jobs 1

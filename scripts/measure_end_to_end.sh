@@ -8,10 +8,8 @@
 # when the simulator is predicted to need more, the mode is decided unverified (database with margin).
 # Usage: scripts/measure_end_to_end.sh [--verification true|false] [--time-budget S] [--maps N] [--warmup N]
 set -uo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
-ws=$build_dir/ws
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
 verification=true
 time_budget=
 probe_args=()
@@ -41,16 +39,10 @@ cleanup() {
   rm -rf "$run_home"
 }
 trap cleanup EXIT
-export ROS_HOME=$run_home
-export ROS_LOG_DIR=$run_home/log
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$port
-set +u
-# shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
-set -u
+tsa_private_ros "$run_home"
+tsa_source_workspace
 
-roscore -p "$port" > "$run_home/roscore.log" 2>&1 &
+roscore -p "$ros_port" > "$run_home/roscore.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do rosparam list > /dev/null 2>&1 && break; sleep 0.2; done
 rosparam list > /dev/null 2>&1 || { echo "measure_end_to_end: roscore did not start" >&2; cat "$run_home/roscore.log" >&2; exit 1; }

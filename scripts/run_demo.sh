@@ -4,26 +4,17 @@
 # the master), prints every mode's limit as the vehicle moves, and writes the speed-profile plot.
 # Exits 0 when the bag has ended and the plot exists.
 set -uo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
-ws=$build_dir/ws
-[ -f "$ws/devel/setup.bash" ] || { echo "run_demo: no workspace at $ws; run scripts/build.sh first" >&2; exit 1; }
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
+tsa_require_workspace run_demo
 demo_dir=$build_dir/demo
 bag=$demo_dir/demo.bag
 png=$demo_dir/demo_speed_profile.png
 
 run_home=$(mktemp -d "$build_dir/ros_home.XXXXXX")
 trap 'rm -rf "$run_home"' EXIT
-export ROS_HOME=$run_home
-export ROS_LOG_DIR=$run_home/log
-free_port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$free_port
-
-set +u
-# shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
-set -u
+tsa_private_ros "$run_home"
+tsa_source_workspace
 
 if [ ! -f "$bag" ] || [ "$root/scripts/make_demo_bag.py" -nt "$bag" ]; then
   echo "run_demo: making $bag"
@@ -35,7 +26,7 @@ if [ ! -f "$database" ]; then
   echo "run_demo: config/accel_db_vehicle_666.yaml is missing; using the small test database $database"
 fi
 rm -f "$png"
-roslaunch --port "$free_port" terrain_speed_arbiter demo.launch bag:="$bag" png:="$png" database:="$database"
+roslaunch --port "$ros_port" terrain_speed_arbiter demo.launch bag:="$bag" png:="$png" database:="$database"
 status=$?
 if [ ! -f "$png" ]; then
   echo "run_demo: the plot $png was not written (roslaunch exit $status)" >&2

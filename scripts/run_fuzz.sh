@@ -7,12 +7,11 @@
 # run; the input is saved in .build/fuzz/findings/<target>/. One summary line per target.
 # Usage: scripts/run_fuzz.sh [target...]   (FUZZ_SECONDS=600 for the long run)
 set -uo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
 fuzz_dir=$build_dir/fuzz
 seconds=${FUZZ_SECONDS:-30}
-msg_include=$build_dir/ws/devel/include
+msg_include=$ws/devel/include
 if [ ! -f "$msg_include/grid_map_msgs/GridMap.h" ] && [ ! -f /usr/include/grid_map_msgs/GridMap.h ]; then
   echo "fuzz: no generated message headers in $msg_include: run 'make build' first" >&2
   exit 2

@@ -8,10 +8,8 @@
 # build directory). Not part of `make test` (it runs for SOAK_SIM_S / SOAK_RATE wall seconds and more).
 # Usage: scripts/run_soak.sh   (SOAK_SIM_S=120 for a short check)
 set -uo pipefail
-export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
-root=$(cd "$(dirname "$0")/.." && pwd)
-build_dir=${TSA_BUILD_DIR:-$root/.build}
-ws=$build_dir/ws
+# shellcheck source=scripts/ros_env.sh
+source "$(dirname "$0")/ros_env.sh"
 sim_s=${SOAK_SIM_S:-3600}
 rate=${SOAK_RATE:-2}
 rate_hz=10.0
@@ -24,14 +22,8 @@ bag=$soak_dir/soak_${sim_s%.*}s.bag
 out=$(mktemp -d "$soak_dir/run.XXXXXX")
 echo "run_soak: output in $out"
 
-export ROS_HOME=$out/ros_home
-export ROS_LOG_DIR=$out/ros_home/log
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://127.0.0.1:$port
-set +u
-# shellcheck disable=SC1091
-source "$ws/devel/setup.bash"
-set -u
+tsa_private_ros "$out/ros_home"
+tsa_source_workspace
 
 if [ ! -f "$bag" ] || [ "$root/scripts/make_demo_bag.py" -nt "$bag" ]; then
   echo "run_soak: making $bag"
@@ -46,7 +38,7 @@ cleanup() {
 }
 trap cleanup EXIT
 
-rosmaster --core -p "$port" >"$out/master.log" 2>&1 &
+rosmaster --core -p "$ros_port" >"$out/master.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
 rosparam set /use_sim_time true
