@@ -83,17 +83,29 @@ foreach(node_source ${TSA_NODE_SOURCES})
 endforeach()
 
 # Benchmarks (Google Benchmark): bench/*_bench.cpp, one executable per stage, run by `make bench`.
-find_package(benchmark REQUIRED)
-# The dynamics benchmark also steps MuJoCo (Debian's libmujoco-dev) on the same vehicle for comparison.
-find_library(TSA_MUJOCO_BENCH_LIBRARY NAMES mujoco REQUIRED)
+# Optional: without Google Benchmark (libbenchmark-dev), or with -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON,
+# they are not built. The dynamics benchmark also steps MuJoCo (TSA_MUJOCO_FOUND, cmake/core.cmake) on the
+# same vehicle for comparison, and is left out without it.
+find_package(benchmark QUIET)
 file(GLOB TSA_BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
+if(NOT benchmark_FOUND)
+  message("${PROJECT_NAME}: Google Benchmark (libbenchmark-dev) not found: the benchmarks bench/*_bench.cpp "
+          "(`make bench`) are not built. Install it with scripts/install_deps.sh (or apt-get install "
+          "libbenchmark-dev) and reconfigure to build them.")
+  set(TSA_BENCH_SOURCES)
+endif()
 foreach(bench_source ${TSA_BENCH_SOURCES})
   get_filename_component(bench_name ${bench_source} NAME_WE)
+  if(bench_name STREQUAL "dynamics_bench" AND NOT TSA_MUJOCO_FOUND)
+    message("${PROJECT_NAME}: MuJoCo (libmujoco-dev) not found: dynamics_bench (our dynamics against MuJoCo) is "
+            "not built. Install it with scripts/install_deps.sh (or apt-get install libmujoco-dev) and reconfigure.")
+    continue()
+  endif()
   add_executable(${bench_name} ${bench_source})
   target_link_libraries(${bench_name} ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core benchmark::benchmark)
   target_compile_definitions(${bench_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(bench_name STREQUAL "dynamics_bench")
-    target_link_libraries(${bench_name} ${TSA_MUJOCO_BENCH_LIBRARY})
+    target_link_libraries(${bench_name} mujoco::mujoco)
   endif()
 endforeach()
 

@@ -2,7 +2,7 @@
 # plain CMake build used for the sanitizer run (cmake/standalone/CMakeLists.txt).
 #
 # Expects: TSA_ROOT (the package root), TSA_BUILD_TESTS (ON/OFF), a function tsa_add_test_executable(NAME SOURCE) that creates a
-# gtest executable registered as a test, and Eigen3 / yaml-cpp found.
+# gtest executable registered as a test, and Eigen3 / yaml-cpp found. Sets TSA_MUJOCO_FOUND (MuJoCo, optional).
 # Sources are taken from src/core/**.cpp and tests from test/core/*_test.cpp, one executable per file,
 # so adding a header, its source and its test needs no edit here.
 
@@ -59,25 +59,53 @@ if(TSA_CORE_DISPATCH)
   target_compile_definitions(${PROJECT_NAME}_core PRIVATE TSA_CPU_DISPATCH=1)
 endif()
 
-# Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo
-# (the independent engine of the dynamics cross-check).
+# MuJoCo (Debian's libmujoco-dev), the independent engine of the dynamics cross-checks
+# (test/core/*_mujoco_test.cpp) and of bench/dynamics_bench.cpp's comparison. Optional: without it (or with
+# -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON) the cross-checks report themselves skipped and the including
+# project leaves out what else needs it (TSA_MUJOCO_FOUND). scripts/install_deps.sh installs it.
+find_package(mujoco CONFIG QUIET)
+set(TSA_MUJOCO_FOUND ${mujoco_FOUND})
+
+# Core tests: plain gtest, no roscore. A test whose name ends in _mujoco_test also links MuJoCo. Without
+# MuJoCo each of its tests is built as a test that reports itself skipped (same names), so the results
+# count them as skipped rather than leave them out.
 if(NOT TSA_BUILD_TESTS)
   return()
 endif()
 file(GLOB TSA_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${TSA_ROOT}/test/core/*_test.cpp)
-find_library(TSA_MUJOCO_LIBRARY NAMES mujoco)
+set(TSA_SKIPPED_MUJOCO_TESTS)
 foreach(test_source ${TSA_CORE_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
+  if(test_name MATCHES "_mujoco_test$" AND NOT TSA_MUJOCO_FOUND)
+    set(reason "MuJoCo not found when configured: install libmujoco-dev (scripts/install_deps.sh) and reconfigure")
+    file(STRINGS ${test_source} test_lines REGEX "^TEST(_F)?\\(")
+    set(skipped_source "#include <gtest/gtest.h>\n// ${test_name}.cpp without MuJoCo: every test skipped.\n")
+    foreach(line IN LISTS test_lines)
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\).*" "TEST(\\2, \\3) { GTEST_SKIP() << \"${reason}\"; }"
+             line "${line}")
+      string(APPEND skipped_source "${line}\n")
+    endforeach()
+    file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/skipped_tests/${test_name}.cpp CONTENT "${skipped_source}")
+    tsa_add_test_executable(core_${test_name} ${CMAKE_CURRENT_BINARY_DIR}/skipped_tests/${test_name}.cpp)
+    if(TEST core_${test_name})  # ctest (the standalone build): report it as skipped, not passed
+      set_tests_properties(core_${test_name} PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    endif()
+    list(LENGTH test_lines test_count)
+    list(APPEND TSA_SKIPPED_MUJOCO_TESTS "core_${test_name} (${test_count} tests)")
+    continue()
+  endif()
   tsa_add_test_executable(core_${test_name} ${test_source})
   target_link_libraries(core_${test_name} ${PROJECT_NAME}_core)
   target_compile_definitions(core_${test_name} PRIVATE TSA_SOURCE_DIR="${TSA_ROOT}")
   if(test_name MATCHES "_mujoco_test$")
-    if(NOT TSA_MUJOCO_LIBRARY)
-      message(FATAL_ERROR "${test_name} needs MuJoCo (Debian package libmujoco-dev)")
-    endif()
-    target_link_libraries(core_${test_name} ${TSA_MUJOCO_LIBRARY})
+    target_link_libraries(core_${test_name} mujoco::mujoco)
   endif()
 endforeach()
+if(TSA_SKIPPED_MUJOCO_TESTS)
+  string(REPLACE ";" ", " skipped "${TSA_SKIPPED_MUJOCO_TESTS}")
+  message("${PROJECT_NAME}: MuJoCo (libmujoco-dev) not found: the MuJoCo cross-checks ${skipped} are built as skipped "
+          "tests. Install it with scripts/install_deps.sh (or apt-get install libmujoco-dev) and reconfigure to run them.")
+endif()
 
 # With dispatch: the same sources built with the hot functions for one instruction set each (the baseline
 # copy, the x86-64-v3 one, the x86-64-v4 one), in probes that print their results; cpu_dispatch_test
