@@ -39,7 +39,8 @@ set(TSA_ADAPTER_SOURCES
   ${TSA_ROOT}/src/adapters/frame_id.cpp
   ${TSA_ROOT}/src/adapters/grid_map_height_grid.cpp
   ${TSA_ROOT}/src/adapters/octomap_height_grid.cpp
-  ${TSA_ROOT}/src/adapters/pcl_height_grid.cpp)
+  ${TSA_ROOT}/src/adapters/pcl_height_grid.cpp
+  ${TSA_ROOT}/src/ros/wire_check.cpp)
 add_library(tsa_fuzz_code STATIC ${TSA_CORE_SOURCES} ${TSA_ADAPTER_SOURCES})
 target_compile_options(tsa_fuzz_code PRIVATE -fsanitize=fuzzer-no-link,${TSA_SANITIZERS})
 target_compile_definitions(tsa_fuzz_code PUBLIC TSA_VERSION="${TSA_VERSION}")

@@ -13,12 +13,14 @@
 #include <vector>
 
 #include <grid_map_msgs/GridMap.h>
+#include <nav_msgs/Path.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
 #include <octomap/OcTreeStamped.h>
 #include <ros/serialization.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "../test/support/map_messages.h"
 #include "fuzz_input.h"
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 
@@ -89,12 +91,7 @@ sensor_msgs::PointCloud2 MakeCloud(const CloudSpec& spec) {
   return cloud;
 }
 
-std::vector<std::uint8_t> Serialize(const sensor_msgs::PointCloud2& cloud) {
-  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(cloud));
-  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-  ros::serialization::serialize(stream, cloud);
-  return bytes;
-}
+using tsa_test::Serialize;
 
 // The input form of pointcloud2_fields_fuzz.cpp.
 std::vector<std::uint8_t> Structured(const sensor_msgs::PointCloud2& cloud, std::uint8_t flags) {
@@ -175,6 +172,103 @@ std::vector<std::uint8_t> OctomapSeed(std::uint8_t id, std::uint8_t out_resoluti
   return w.bytes();
 }
 
+// The input form of wire_check_fuzz.cpp (serialized messages): `bytes`, each of its cuts in `cuts`
+// (a prefix of that many bytes; sizes past the end are left out), and the bytes with one byte appended.
+void AddWithCuts(Corpus* corpus, const std::vector<std::uint8_t>& bytes, const std::vector<std::size_t>& cuts) {
+  corpus->Add(bytes);
+  for (const std::size_t n : cuts) {
+    if (n < bytes.size()) corpus->Add(bytes.data(), n);
+  }
+  auto longer = bytes;
+  longer.push_back(0);
+  corpus->Add(longer);
+}
+
+// `bytes` with the 32-bit length prefix at `offset` replaced by `length`.
+std::vector<std::uint8_t> Patched(std::vector<std::uint8_t> bytes, std::size_t offset, std::uint32_t length) {
+  tsa_test::Patch(&bytes, offset, length);
+  return bytes;
+}
+
+void AddWireCheckSeeds(const fs::path& out, const std::vector<sensor_msgs::PointCloud2>& clouds) {
+  namespace ser = ros::serialization;
+  Corpus wire(out, "wire_check");
+  // Length prefixes that ask for more than the bytes, or whose byte count wraps in 32 bits (x 4, x 72).
+  const std::uint32_t kHuge[] = {0xFFFFFFFFu, 0x7FFFFFFFu, 0x40000001u, 0x3FFFFFF0u, 0x038E38E4u};
+
+  // GridMap: two layers with a circular-buffer start, and one of no layers at all.
+  tsa_test::GridMapGeometry geometry;
+  geometry.rows = 4;
+  geometry.cols = 3;
+  geometry.resolution_m = 0.5;
+  geometry.center_x_m = 1.25;
+  geometry.outer_start_index = 1;
+  geometry.inner_start_index = 2;
+  grid_map_msgs::GridMap map = tsa_test::GridMapWithoutLayers(geometry);
+  map.basic_layers = {"elevation"};
+  tsa_test::AddGridMapLayer(&map, geometry, "elevation", [](int r, int c) { return 0.1f * static_cast<float>(r + 4 * c); });
+  tsa_test::AddGridMapLayer(&map, geometry, "variance", [](int, int) { return NAN; });
+  const auto map_bytes = Serialize(map);
+  AddWithCuts(&wire, map_bytes, {0, 15, ser::serializationLength(map.info), map_bytes.size() / 2, map_bytes.size() - 4, map_bytes.size() - 1});
+  wire.Add(Serialize(tsa_test::GridMapWithoutLayers(geometry)));
+  const std::size_t layers_at = ser::serializationLength(map.info);
+  const std::size_t first_data_at = layers_at + ser::serializationLength(map.layers) + ser::serializationLength(map.basic_layers) + 4 +
+                                    ser::serializationLength(map.data[0].layout);
+  for (const std::uint32_t n : kHuge) {
+    wire.Add(Patched(map_bytes, layers_at, n));
+    wire.Add(Patched(map_bytes, first_data_at, n));
+  }
+  wire.Add(Patched(map_bytes, layers_at + ser::serializationLength(map.layers) + ser::serializationLength(map.basic_layers), 3));  // data[] count
+
+  // PointCloud2: the clouds of pointcloud2_wire, the x, y, z cloud of the rostests.
+  std::vector<sensor_msgs::PointCloud2> all = clouds;
+  all.push_back(tsa_test::XyzCloud(5, 16));
+  for (std::size_t i = 0; i < 5; ++i) tsa_test::SetCloudPoint(&all.back(), i, 0.1f * i, -0.2f * i, 0.05f);
+  for (const auto& cloud : all) {
+    const auto bytes = Serialize(cloud);
+    AddWithCuts(&wire, bytes, {bytes.size() / 2, bytes.size() - 1});
+  }
+  const auto cloud_bytes = Serialize(all.back());
+  const std::size_t cloud_data_at = cloud_bytes.size() - 1 - all.back().data.size() - 4;
+  const std::size_t fields_at = ser::serializationLength(all.back().header) + 8;
+  for (const std::uint32_t n : kHuge) {
+    wire.Add(Patched(cloud_bytes, cloud_data_at, n));
+    wire.Add(Patched(cloud_bytes, fields_at, n));
+  }
+
+  // Octomap: a binary and a full stream of a small tree.
+  octomap::OcTree tree(0.1);
+  FillTree(&tree);
+  for (const bool binary : {true, false}) {
+    const octomap_msgs::Octomap message = tsa_test::OctomapMessage(tree, binary);
+    const auto bytes = Serialize(message);
+    AddWithCuts(&wire, bytes, {bytes.size() / 2, bytes.size() - 1});
+    const std::size_t id_at = ser::serializationLength(message.header) + 1;
+    const std::size_t data_at = bytes.size() - message.data.size() - 4;
+    for (const std::uint32_t n : kHuge) {
+      wire.Add(Patched(bytes, id_at, n));
+      wire.Add(Patched(bytes, data_at, n));
+    }
+  }
+
+  // Path: three stamped poses (one with its own frame), and an empty path.
+  nav_msgs::Path path;
+  path.header.frame_id = "map";
+  for (int i = 0; i < 3; ++i) {
+    geometry_msgs::PoseStamped pose;
+    pose.header.frame_id = i == 1 ? "odom" : "map";
+    pose.pose.position.x = 0.5 * i;
+    pose.pose.orientation.w = 1.0;
+    path.poses.push_back(pose);
+  }
+  const auto path_bytes = Serialize(path);
+  AddWithCuts(&wire, path_bytes, {path_bytes.size() / 2, path_bytes.size() - 1});
+  wire.Add(Serialize(nav_msgs::Path()));
+  const std::size_t poses_at = ser::serializationLength(path.header);
+  for (const std::uint32_t n : kHuge) wire.Add(Patched(path_bytes, poses_at, n));
+  wire.Add(Patched(path_bytes, poses_at + 4 + 4 + 8, 0xFFFFFFF0u));  // poses[0].header.frame_id, after seq and stamp
+}
+
 tsa::AccelDatabase MakeDatabase() {
   tsa::AccelDatabaseProvenance provenance;
   provenance.vehicle_name = "vehicle_666";
@@ -234,11 +328,14 @@ int main(int argc, char** argv) {
       {0, 16, 1, false, 0, false}, {4, 4, 3, false, 8, true}, {7, 5, 2, true, 0, false}, {11, 3, 3, true, 16, true}};
   Corpus wire(out, "pointcloud2_wire");
   Corpus fields(out, "pointcloud2_fields");
+  std::vector<sensor_msgs::PointCloud2> made_clouds;
   for (const CloudSpec& spec : clouds) {
     const auto cloud = MakeCloud(spec);
     wire.Add(Serialize(cloud));
     fields.Add(Structured(cloud, static_cast<std::uint8_t>((spec.seq % 3) << 1 | (spec.seq % 4) << 3)));
+    made_clouds.push_back(cloud);
   }
+  AddWireCheckSeeds(out, made_clouds);
 
   Corpus grid_map(out, "grid_map");
   grid_map.Add(GridMapSeed(4, 3, 0, 0, false, false));
