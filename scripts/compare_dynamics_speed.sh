@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side speed of two or more dynamics_bench binaries (README, Vehicle dynamics, Performance): runs
+# Side-by-side speed of two or more dynamics_bench binaries (doc/performance.md, How to measure): runs
 # BM_Simulate100mFRoadAt5mps of each in turn, ROUNDS times, pinned to one core, and prints per binary the
 # median, least and greatest microseconds per step over the rounds. A binary's speed on this kind of
 # machine also depends on where its pages land in physical memory, so before every run the page cache is

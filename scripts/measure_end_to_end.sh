@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# End-to-end latency of speed_arbiter_node (issue 8, Performance; README, "The node"): starts roscore
+# End-to-end latency of speed_arbiter_node (doc/performance.md, End to end): starts roscore
 # on a free port with a private ROS_HOME, runs the node with config/arbiter.yaml and verification on
 # (or off: --verification false), then bench/node_latency_probe.cpp publishes a 200 m x 200 m grid_map
 # at 0.1 m (2000 x 2000 cells), the path and tf at 10 Hz and reports map publish -> speed_limits of

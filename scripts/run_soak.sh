@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Soak run (issue 9): replays SOAK_SIM_S (default 3600) seconds of bag time at 10 Hz decisions through
+# Soak run (doc/reliability.md, Soak): replays SOAK_SIM_S (default 3600) seconds of bag time at 10 Hz decisions through
 # speed_arbiter_node under heaptrack, accelerated by SOAK_RATE (rosbag play --clock -r, default 2), and
 # records the receive time (sim time) of every speed_limits message (scripts/soak_recorder.py).
 # Reports (scripts/soak_report.py): the node's exit (a crash fails the run), peak and final (leaked at

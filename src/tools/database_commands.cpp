@@ -1,4 +1,4 @@
-// tsa build-db, tsa db-query and tsa db-merge: the acceleration database (PAPER.md, Fig. 6).
+// tsa build-db, tsa db-query and tsa db-merge: the acceleration database (Cho et al. 2009, Fig. 6).
 #include <chrono>
 #include <cmath>
 #include <ctime>

@@ -143,28 +143,23 @@ TEST(BagReplay, PublishedLimitsEqualTheOfflineDecision) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "bag_replay_rostest");
-  ros::NodeHandle nh;
-  ros::Subscriber map_subscriber = tsa_test::Subscribe<grid_map_msgs::GridMap>(nh, "/elevation_map", 20, [](const grid_map_msgs::GridMap::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    maps.push_back(*m);
+  return tsa_test::RostestMain(argc, argv, "bag_replay_rostest", [](ros::NodeHandle& nh) {
+    ros::Subscriber map_subscriber = tsa_test::Subscribe<grid_map_msgs::GridMap>(nh, "/elevation_map", 20, [](const grid_map_msgs::GridMap::ConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      maps.push_back(*m);
+    });
+    ros::Subscriber path_subscriber = tsa_test::Subscribe<nav_msgs::Path>(nh, "/plan", 5, [](const nav_msgs::Path::ConstPtr& m) {
+      std::lock_guard<std::mutex> lock(mutex);
+      path = *m;
+    });
+    ros::Subscriber limits_subscriber = tsa_test::Subscribe<terrain_speed_arbiter::SpeedLimits>(
+        nh, "/speed_limits", 100, [](const terrain_speed_arbiter::SpeedLimits::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex);
+          received.push_back({ros::Time::now().toSec(), *m});
+        });
+    tf2_ros::Buffer buffer(ros::Duration(60.0));
+    tf2_ros::TransformListener listener(buffer);
+    tf_buffer = &buffer;
+    return RUN_ALL_TESTS();
   });
-  ros::Subscriber path_subscriber = tsa_test::Subscribe<nav_msgs::Path>(nh, "/plan", 5, [](const nav_msgs::Path::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    path = *m;
-  });
-  ros::Subscriber limits_subscriber =
-      tsa_test::Subscribe<terrain_speed_arbiter::SpeedLimits>(nh, "/speed_limits", 100, [](const terrain_speed_arbiter::SpeedLimits::ConstPtr& m) {
-        std::lock_guard<std::mutex> lock(mutex);
-        received.push_back({ros::Time::now().toSec(), *m});
-      });
-  tf2_ros::Buffer buffer(ros::Duration(60.0));
-  tf2_ros::TransformListener listener(buffer);
-  tf_buffer = &buffer;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
 }

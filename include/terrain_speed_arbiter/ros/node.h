@@ -1,4 +1,4 @@
-// The speed_arbiter node (shared/DESIGN.md, habit 10): callbacks store the latest input, a worker
+// The speed_arbiter node (doc/design.md, Thin node): callbacks store the latest input, a worker
 // thread converts and decides, a timer publishes at a fixed rate whatever happens. Fail-safe logic
 // lives in the core (FailSafeSupervisor); this class only wires ROS to it.
 #pragma once

@@ -59,7 +59,7 @@ struct SpeedDecisionOptions {
   /// feature_sigma_factor times the height standard deviation sigma the assessed S(Omega0) gives at
   /// wavelengths up to a wheel diameter. Random roads hold steps of their own, which the database has
   /// seen: on 30 m previews of the paper's PSD the largest detector reading is 5.3 sigma in the median,
-  /// 7.5 sigma at the 99th percentile (8.0 on 60 m), whatever the class (README, Speed decision); the
+  /// 7.5 sigma at the 99th percentile (8.0 on 60 m), whatever the class (doc/method.md, step 4); the
   /// default flags about 1 % of random previews.
   double feature_height_m = 0.1;       ///< [m], > 0
   double feature_sigma_factor = 8.0;   ///< >= 0

@@ -1,7 +1,7 @@
 // Roughness of the previewed wheel tracks: Welch PSD, the paper's S(Omega0) with its class and
 // sub-level, ISO 8608:2016 Gd(n0) beside it, a 95% confidence interval, and left/right coherence.
 //
-// Two conventions, named apart everywhere and never mixed (shared/reference/PAPER.md):
+// Two conventions, named apart everywhere and never mixed (Cho et al. 2009, section 3.1; ISO 8608:2016; doc/roughness.md):
 //  - paper: PSD(n) = S(Omega0) (n/Omega0)^-N1 for n <= Omega0, S(Omega0) (n/Omega0)^-N2 above,
 //    n in cycle/m, Omega0 = 1/(2 pi) cycle/m, N1 = 2, N2 = 1.5; classes A-H of S(Omega0).
 //  - ISO 8608:2016: Gd(n) = Gd(n0) (n/n0)^-w, n0 = 0.1 cycle/m, w = 2; classes A-H of Gd(n0).
