@@ -220,14 +220,8 @@ class RoadStates {
       if (!integrator.Step(&state).ok) throw std::runtime_error("simulation failed");
       if (step % 10 != 0) continue;
       states_.push_back(state);
-      std::array<int, kNumWheels> segments;
-      std::array<WheelClearance, kNumWheels> clearances;
-      for (int i = 0; i < kNumWheels; ++i) {
-        segments[i] = integrator.contacts()[i].segment;
-        clearances[i] = ClearanceOf(integrator.contacts()[i]);
-      }
-      segments_.push_back(segments);
-      clearances_.push_back(clearances);
+      search_caches_.emplace_back();
+      search_caches_.back().Keep(integrator.contacts());
       kinematics_.emplace_back();
       model_.ComputeKinematics(state.q, state.rotation, &kinematics_.back());
     }
@@ -238,17 +232,15 @@ class RoadStates {
   const VehicleState& state(std::size_t k) const { return states_[k]; }
   const VehicleKinematics& kinematics(std::size_t k) const { return kinematics_[k]; }
   // Each wheel's contact segment at state k (-1: out of reach) and the clearance of the wheels out of reach,
-  // as a later Newton iteration keeps them (NewmarkIntegrator::KeepContactSearch).
-  const std::array<int, kNumWheels>& segments(std::size_t k) const { return segments_[k]; }
-  const std::array<WheelClearance, kNumWheels>& clearances(std::size_t k) const { return clearances_[k]; }
+  // as a later Newton iteration keeps them (ContactSearchCache::Keep).
+  const ContactSearchCache& search_cache(std::size_t k) const { return search_caches_[k]; }
 
  private:
   VehicleModel model_;
   std::vector<double> z_left_, z_right_, inverse_left_, inverse_right_;
   TrackGround ground_;
   std::vector<VehicleState> states_;
-  std::vector<std::array<int, kNumWheels>> segments_;
-  std::vector<std::array<WheelClearance, kNumWheels>> clearances_;
+  std::vector<ContactSearchCache> search_caches_;
   std::vector<VehicleKinematics> kinematics_;
 };
 
@@ -296,10 +288,7 @@ void BM_EvaluationAppliedForces(benchmark::State& state) {
     AppliedForceInputs inputs;
     inputs.ground = &states.ground();
     inputs.drive_torque_nm = states.state(k).drive_torque_nm;
-    if (!search) {
-      inputs.fixed_segments = &states.segments(k);
-      inputs.clearances = &states.clearances(k);
-    }
+    if (!search) inputs.search_cache = &states.search_cache(k);
     states.model().AppliedForces(states.kinematics(k), states.state(k).u, inputs, &applied, &contacts);
     benchmark::DoNotOptimize(applied);
     benchmark::DoNotOptimize(contacts);

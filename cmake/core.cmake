@@ -71,6 +71,11 @@ foreach(test_source ${TSA_CORE_TEST_SOURCES})
   tsa_add_test_executable(core_${test_name} ${test_source})
   target_link_libraries(core_${test_name} ${PROJECT_NAME}_core)
   target_compile_definitions(core_${test_name} PRIVATE TSA_SOURCE_DIR="${TSA_ROOT}")
+  # The reference evaluations of the vehicle model (test/core/vehicle_model_reference.h), for the tests that
+  # check its fast paths against them.
+  if(test_name MATCHES "^vehicle_(model|mujoco)_test$")
+    target_sources(core_${test_name} PRIVATE ${TSA_ROOT}/test/core/vehicle_model_reference.cpp)
+  endif()
   if(test_name MATCHES "_mujoco_test$")
     if(NOT TSA_MUJOCO_LIBRARY)
       message(FATAL_ERROR "${test_name} needs MuJoCo (Debian package libmujoco-dev)")

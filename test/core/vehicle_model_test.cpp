@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "terrain_speed_arbiter/core/common/units.h"
+#include "vehicle_model_reference.h"
 
 namespace tsa {
 namespace {
@@ -66,7 +67,7 @@ TEST(VehicleModel, FastMassAndBiasMatchTheReferenceEvaluation) {
     RandomState(&rng, &q, &u);
     Matrix18d m_ref;
     Vector18d h_ref;
-    model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+    ReferenceMassAndBias(model, q, u, &m_ref, &h_ref);
     VehicleKinematics kin;
     model.ComputeKinematics(q, &kin);
     ArrowheadMatrix m_fast;
@@ -87,7 +88,7 @@ TEST(VehicleModel, FastPathHandlesANonAxisymmetricWheel) {
     RandomState(&rng, &q, &u);
     Matrix18d m_ref;
     Vector18d h_ref;
-    model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+    ReferenceMassAndBias(model, q, u, &m_ref, &h_ref);
     VehicleKinematics kin;
     model.ComputeKinematics(q, &kin);
     ArrowheadMatrix m_fast;
@@ -114,7 +115,7 @@ TEST(VehicleModel, InverseDynamicsMatchesMassTimesAccelerationPlusBias) {
       for (int j = 0; j < kNumDof; ++j) du[j] = 50.0 * unit(rng);
       Matrix18d m_ref;
       Vector18d h_ref;
-      model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+      ReferenceMassAndBias(model, q, u, &m_ref, &h_ref);
       const Vector18d tau_ref = m_ref * du + h_ref;
       VehicleKinematics kin;
       model.ComputeKinematics(q, &kin);
@@ -183,7 +184,7 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     }
     Vector18d fast, ref;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
-    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    ReferenceAppliedForces(model, kin, u, inputs, &ref, &ref_contacts);
     const std::array<WheelContact, kNumWheels> searched = fast_contacts;
     EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "trial " << trial;
     for (int i = 0; i < kNumWheels; ++i) {
@@ -202,21 +203,23 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
       airborne_seen += ref_contacts[i].segment < 0 ? 1 : 0;
     }
     // The later Newton iterations keep the segments found (some of them neighbours of the nearest one).
-    std::array<int, kNumWheels> fixed;
-    for (int i = 0; i < kNumWheels; ++i) fixed[i] = ref_contacts[i].segment < 0 ? -1 : ref_contacts[i].segment + (trial % 3) - 1;
-    inputs.fixed_segments = &fixed;
+    ContactSearchCache fixed;  // segments only: the clearances of 0 leave the wheels out of reach searched
+    for (int i = 0; i < kNumWheels; ++i) {
+      fixed.segments[i] = ref_contacts[i].segment < 0 ? -1 : ref_contacts[i].segment + (trial % 3) - 1;
+    }
+    inputs.search_cache = &fixed;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
-    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    ReferenceAppliedForces(model, kin, u, inputs, &ref, &ref_contacts);
     EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "fixed, trial " << trial;
 
     // A wheel out of reach at the first iteration keeps the clearance its search proved: after a move shorter
     // than that it stays out of reach without a search, after a longer one it is searched again (and may
     // touch down). Either way the forces and segments are the reference's, which searches every time.
-    std::array<int, kNumWheels> kept;
-    std::array<WheelClearance, kNumWheels> clearances;
+    ContactSearchCache kept;
+    kept.Keep(searched);
     for (int i = 0; i < kNumWheels; ++i) {
-      kept[i] = searched[i].segment;
-      clearances[i] = ClearanceOf(searched[i]);
+      EXPECT_EQ(kept.segments[i], searched[i].segment);
+      EXPECT_EQ(kept.clearances[i].clearance_m, searched[i].segment < 0 ? searched[i].clearance_m : 0.0);
       EXPECT_GE(searched[i].clearance_m, 0.0);
       EXPECT_LE((searched[i].centre_W_m - ref_contacts[i].centre_W_m).norm(), 1e-12);
     }
@@ -225,20 +228,18 @@ TEST(VehicleModel, FastAppliedForcesMatchTheReference) {
     q_moved[2] += trial % 4 == 0 ? -0.02 * std::abs(unit(rng)) : 1.5e-3 * unit(rng);  // some sink by up to 2 cm
     VehicleKinematics kin_moved;
     model.ComputeKinematics(q_moved, &kin_moved);
-    inputs.fixed_segments = &kept;
-    inputs.clearances = &clearances;
+    inputs.search_cache = &kept;
     model.AppliedForces(kin_moved, u, inputs, &fast, &fast_contacts);
-    model.ReferenceAppliedForces(kin_moved, u, inputs, &ref, &ref_contacts);
+    ReferenceAppliedForces(model, kin_moved, u, inputs, &ref, &ref_contacts);
     EXPECT_LE((fast - ref).norm(), 1e-12 * ref.norm()) << "moved, trial " << trial;
     for (int i = 0; i < kNumWheels; ++i) {
       EXPECT_EQ(fast_contacts[i].segment, ref_contacts[i].segment) << "moved, trial " << trial << " wheel " << i;
-      if (kept[i] >= 0) continue;
+      if (kept.segments[i] >= 0) continue;
       const double moved = (fast_contacts[i].centre_W_m - searched[i].centre_W_m).norm();
       kept_out_of_reach += moved < searched[i].clearance_m ? 1 : 0;
       searched_again += moved < searched[i].clearance_m ? 0 : 1;
       touched_down += ref_contacts[i].segment >= 0 ? 1 : 0;
     }
-    inputs.clearances = nullptr;
   }
   // Both regimes were exercised, and both sides of the clearance.
   EXPECT_GT(contacts_seen, 400);
@@ -273,7 +274,7 @@ TEST(VehicleModel, ContactSearchBeyondTheGroundOrFromANonFinitePositionFindsNoGr
     AppliedForceInputs inputs;
     inputs.ground = &ground;
     model.AppliedForces(kin, u, inputs, &fast, &fast_contacts);
-    model.ReferenceAppliedForces(kin, u, inputs, &ref, &ref_contacts);
+    ReferenceAppliedForces(model, kin, u, inputs, &ref, &ref_contacts);
   };
   const double inf = std::numeric_limits<double>::infinity();
   for (const double x : {-100.0, 100.0, 1e300, -1e300, inf, -inf, std::numeric_limits<double>::quiet_NaN()}) {
@@ -307,7 +308,7 @@ TEST(VehicleModel, MassMatrixIsSymmetricPositiveDefiniteWithArrowheadStructure) 
     RandomState(&rng, &q, &u);
     Matrix18d m;
     Vector18d h;
-    model.ReferenceMassAndBias(q, u, &m, &h);
+    ReferenceMassAndBias(model, q, u, &m, &h);
     EXPECT_LT((m - m.transpose()).norm(), 1e-12 * m.norm());
     const Eigen::SelfAdjointEigenSolver<Matrix18d> eigen(m);
     EXPECT_GT(eigen.eigenvalues().minCoeff(), 1e-3);
@@ -323,7 +324,7 @@ TEST(VehicleModel, BiasIsGravityAloneAtRest) {
   Vector18d q = Vector18d::Zero(), u = Vector18d::Zero();
   Matrix18d m;
   Vector18d h;
-  model.ReferenceMassAndBias(q, u, &m, &h);
+  ReferenceMassAndBias(model, q, u, &m, &h);
   EXPECT_NEAR(h[2], model.total_mass_kg() * model.params().gravity_mps2, 1e-9);
   EXPECT_NEAR(h[0], 0.0, 1e-9);
   EXPECT_NEAR(h[1], 0.0, 1e-9);

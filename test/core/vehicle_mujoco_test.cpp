@@ -21,6 +21,7 @@
 #include "terrain_speed_arbiter/core/common/units.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_mjcf.h"
 #include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+#include "vehicle_model_reference.h"
 
 namespace tsa {
 namespace {
@@ -124,7 +125,7 @@ TEST(VehicleMujoco, MassMatrixAndBiasMatchMujocoOnRandomStates) {
     model.MassAndBias(kin, u, &m_fast, &h_fast);
     Matrix18d m_ref;
     Vector18d h_ref;
-    model.ReferenceMassAndBias(q, u, &m_ref, &h_ref);
+    ReferenceMassAndBias(model, q, u, &m_ref, &h_ref);
 
     EXPECT_LE((m_fast.ToDense() - m_expected).norm() / m_expected.norm(), 1e-10) << "trial " << trial;
     EXPECT_LE((h_fast - h_expected).norm() / h_expected.norm(), 1e-10) << "trial " << trial;

@@ -137,10 +137,7 @@ void NewmarkIntegrator::Residual(const VehicleState& s, Vector18d* r, std::array
   inputs.ground = environment_.ground;
   inputs.suspension_damping = environment_.suspension_damping;
   inputs.drive_torque_nm = s.drive_torque_nm;
-  if (fixed) {
-    inputs.fixed_segments = &segments_;
-    inputs.clearances = &clearances_;
-  }
+  if (fixed) inputs.search_cache = &contact_search_;
   model_.AppliedForces(kin_, s.u, inputs, &applied, contacts);
   *r -= applied;
 }
@@ -235,13 +232,6 @@ bool NewmarkIntegrator::UpdateNewtonMatrix(const VehicleState& s0, const Vector1
   return newton_ready_;
 }
 
-void NewmarkIntegrator::KeepContactSearch() {
-  for (int i = 0; i < kNumWheels; ++i) {
-    segments_[i] = contacts_[i].segment;
-    clearances_[i] = ClearanceOf(contacts_[i]);
-  }
-}
-
 Status NewmarkIntegrator::Initialize(VehicleState* state) {
   if (!state->q.allFinite() || !state->u.allFinite()) return Status::Failure("initial state is not finite");
   state->rotation = ChassisRotation(state->q[3], state->q[4], state->q[5]);
@@ -260,7 +250,7 @@ Status NewmarkIntegrator::Initialize(VehicleState* state) {
   state->a.setZero();
   Vector18d r;
   Residual(*state, &r, &contacts_, false);
-  KeepContactSearch();
+  contact_search_.Keep(contacts_);
   Vector18d bias;
   model_.MassAndBias(kin_, state->u, &mass_, &bias);
   ArrowheadSolver mass_solver;
@@ -297,7 +287,7 @@ Status NewmarkIntegrator::Step(VehicleState* state) {
     // Contact detection at the first iteration; the later ones keep the segments found (smooth residual) and
     // search for a wheel out of reach only once it has moved beyond the clearance found.
     Residual(trial_, &r, &contacts_, iteration > 1);
-    if (iteration == 1) KeepContactSearch();
+    if (iteration == 1) contact_search_.Keep(contacts_);
     if (!AllFinite(r)) return Status::Failure("non-finite residual (NaN/Inf)" + AtTime(trial_.time_s));
     newton_.Solve(r, &da);
     ++total_iterations_;

@@ -128,13 +128,10 @@ class NewmarkIntegrator {
   // The state after one step with new accelerations `a` (positions, velocities, drive state).
   void Advance(const VehicleState& from, const Vector18d& a, VehicleState* to) const;
   // r = M a + h - Q at `state` (its a), with the drive torques already in the state.
-  // `fixed`: keep each wheel's contact segment (see AppliedForceInputs::fixed_segments).
+  // `fixed`: search each wheel's contact as contact_search_ says (ContactSearchCache).
   void Residual(const VehicleState& state, Vector18d* r, std::array<WheelContact, kNumWheels>* contacts,
                 bool fixed) const;
   bool UpdateNewtonMatrix(const VehicleState& from, const Vector18d& a);
-  // Keeps the contact search of contacts_ (each wheel's segment, or its clearance when out of reach) for the
-  // later iterations of the step.
-  void KeepContactSearch();
   // Takes the converged accelerations `a`: the new state into *state after the divergence checks.
   Status Accept(const VehicleState& from, const Vector18d& a, int iterations, VehicleState* state);
   static constexpr double kMinDamping = 1.0 / 1024.0;  // shortest damped Newton step
@@ -147,8 +144,9 @@ class NewmarkIntegrator {
   bool newton_ready_ = false;
   VehicleState trial_;
   std::array<WheelContact, kNumWheels> contacts_{};
-  std::array<int, kNumWheels> segments_{};
-  std::array<WheelClearance, kNumWheels> clearances_{};
+  // The contact search of contacts_ (each wheel's segment, or its clearance when out of reach), kept for the
+  // later iterations of the step.
+  ContactSearchCache contact_search_{};
   Vector18d previous_a_ = Vector18d::Zero();  // accelerations one step back, for the predictor
   bool have_previous_a_ = false;
   mutable VehicleKinematics kin_;

@@ -1,0 +1,266 @@
+// VehicleModel's applied forces: the suspension springs and dampers, the drive torques and the tyres. The
+// tyres of the six wheels are evaluated side by side, stage by stage (contact search, tyre frame and forces,
+// loads on the chassis, arm and wheel), with selects instead of branches where the loops vectorize.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "contact_search_internal.h"
+#include "model_math.h"
+#include "terrain_speed_arbiter/core/common/cpu_dispatch.h"
+#include "terrain_speed_arbiter/core/dynamics/dads_tyre.h"
+#include "terrain_speed_arbiter/core/dynamics/vehicle_model.h"
+
+namespace tsa {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using model_math::YCross;
+
+// The tyre of one wheel: its frame in C and the magnitudes of its forces.
+struct WheelTyre {
+  double n_x, n_y, n_z;  // contact normal, from the ground towards the wheel centre
+  double h_x, h_y, h_z;  // heading y x n, normalized
+  double l_x, l_y, l_z;  // lateral n x heading
+  double dist_m;         // centre-to-ground distance [m]
+  double deflection_m;   // radius - dist [m]
+  double normal_force_n;        // >= 0 [N]
+  double longitudinal_force_n;  // [N]
+  double slip_ratio;
+  double slip_angle_rad;
+  double slip_tangent;   // lateral over longitudinal speed, the slip angle's tangent
+  double lateral_speed_mps, longitudinal_speed_abs_mps;  // the slip angle's operands, |vx| at least eps
+};
+
+// What the tyre of one wheel applies: force and moment about the chassis centre of mass in C, and the
+// generalized forces on its arm and wheel coordinates.
+struct WheelLoad {
+  double f_x_n, f_y_n, f_z_n;
+  double lateral_force_n;
+  double m_x_nm, m_y_nm, m_z_nm;
+  double arm_nm, wheel_nm;
+};
+
+// The springs and dampers on the arm coordinates and the drive torques on the wheel coordinates; zero on
+// the chassis coordinates.
+TSA_ALWAYS_INLINE
+void SuspensionAndDrive(const VehicleParams& p, const VehicleKinematics& kin, const Vector18d& u,
+                        const AppliedForceInputs& inputs, Vector18d* generalized_force) {
+  Vector18d& gen = *generalized_force;
+  const double k_s = p.spring_stiffness_npm;
+  const double c_s = inputs.suspension_damping ? p.spring_damping_nspm : 0.0;
+  const Vector3d& chassis_mount = p.chassis_mount_from_pivot_m;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double sx = kin.mount_x[i] - chassis_mount.x(), sy = -chassis_mount.y(), sz = kin.mount_z[i] - chassis_mount.z();
+    const double length = std::sqrt(sx * sx + sy * sy + sz * sz);
+    const double lever = (sx * kin.mount_z[i] - sz * kin.mount_x[i]) / length;  // d(length)/d(arm angle)
+    const double force = k_s * (length - p.spring_free_length_m) + c_s * lever * u[ArmDof(i)];
+    gen[ArmDof(i)] = -force * lever;
+    gen[WheelDof(i)] = inputs.drive_torque_nm[i];
+  }
+  gen.head<6>().setZero();
+}
+
+// atan(t) for |t| < 0.1 by its series to t^17: exact to rounding there (next term below 1e-19 of the result).
+TSA_ALWAYS_INLINE
+double AtanSeries(double t) {
+  const double t2 = t * t;
+  double p = 1.0 / 17.0;
+  p = 1.0 / 15.0 - t2 * p;
+  p = 1.0 / 13.0 - t2 * p;
+  p = 1.0 / 11.0 - t2 * p;
+  p = 1.0 / 9.0 - t2 * p;
+  p = 1.0 / 7.0 - t2 * p;
+  p = 1.0 / 5.0 - t2 * p;
+  p = 1.0 / 3.0 - t2 * p;
+  return t - t * t2 * p;
+}
+
+// The tyre of wheel i from its contact search. The frame is built in C: R^T of the world normal (0 in y, like
+// the profile plane), the heading y x n and the lateral n x heading, so no world velocity or force is formed.
+// The slip angle is the series of atan; the caller takes the library's atan2 where |tan| >= 0.1.
+TSA_ALWAYS_INLINE
+void TyreOf(const VehicleParams& p, const VehicleModelOptions& options, const VehicleKinematics& kin,
+            const Vector18d& u, const WheelSearch& search, int i, WheelTyre* tyre) {
+  const Matrix3d& r = kin.rotation;
+  const double radius = p.wheel_radius_m, radius2 = radius * radius;
+  const double vx_c = u[0], vy_c = u[1], vz_c = u[2], wx = u[3], wy = u[4], wz = u[5];
+  const double eps = options.slip_speed_floor_mps;
+  const double ramp_m = options.tyre_damping_ramp_m;
+  const double inv_ramp = ramp_m > 0.0 ? 1.0 / ramp_m : 0.0;
+  const double k_t = p.tyre_vertical_stiffness_npm, c_t = p.tyre_vertical_damping_nspm;
+  // Wheel centre from the chassis centre of mass and from the pivot, arm and wheel rates.
+  const int body = WheelBody(i);
+  const double ax = kin.rho_x[body], ay = kin.rho_y[body], az = kin.rho_z[body];
+  const double ex = kin.e_x[body], ez = kin.e_z[body];
+  const double arm_rate = u[ArmDof(i)], wheel_rate = u[WheelDof(i)];
+
+  const double d = std::sqrt(search.dist2_m2);
+  const bool apart = d > 1e-9;
+  const double nwx = apart ? (search.centre_x_m - search.point_x_m) / d : 0.0;  // world normal
+  const double nwz = apart ? (search.centre_z_m - search.point_z_m) / d : 1.0;
+  const double nx = r(0, 0) * nwx + r(2, 0) * nwz, ny = r(0, 1) * nwx + r(2, 1) * nwz,
+               nz = r(0, 2) * nwx + r(2, 2) * nwz;
+  // Wheel centre velocity in C: v + w x axle + arm rate (y x e).
+  const double vcx = vx_c + (wy * az - wz * ay) + arm_rate * ez;
+  const double vcy = vy_c + (wz * ax - wx * az);
+  const double vcz = vz_c + (wx * ay - wy * ax) - arm_rate * ex;
+  const double defl = radius - d;
+  const double deflection_rate = -(nx * vcx + ny * vcy + nz * vcz);
+  const double ramp = defl < ramp_m ? defl * inv_ramp : 1.0;
+  const double force_n = k_t * defl + ramp * c_t * deflection_rate;
+  // The normal force never pulls; out of reach (dist2 clamped to the radius) there is none.
+  const double fn_pushing = search.dist2_m2 < radius2 && force_n > 0.0 ? force_n : 0.0;
+  // Heading y x n, normalized; world x in C where the normal is along y.
+  const double heading_norm = std::sqrt(nz * nz + nx * nx);
+  const bool upright = heading_norm > 1e-9;
+  const double hx = upright ? nz / heading_norm : r(0, 0);
+  const double hy = upright ? 0.0 : r(0, 1);
+  const double hz = upright ? -nx / heading_norm : r(0, 2);
+  const double lx = ny * hz - nz * hy, ly = nz * hx - nx * hz, lz = nx * hy - ny * hx;  // n x heading
+  const double vx = hx * vcx + hy * vcy + hz * vcz;
+  const double vy = lx * vcx + ly * vcy + lz * vcz;
+  const double spin = wy + arm_rate + wheel_rate;
+  const double s = SlipRatio(spin * radius, vx, eps);
+  // Slip angle atan2(vy, |vx|).
+  const double vxa = std::max(std::abs(vx), eps);
+  const double t = vy / vxa;
+  tyre->n_x = nx;
+  tyre->n_y = ny;
+  tyre->n_z = nz;
+  tyre->h_x = hx;
+  tyre->h_y = hy;
+  tyre->h_z = hz;
+  tyre->l_x = lx;
+  tyre->l_y = ly;
+  tyre->l_z = lz;
+  tyre->dist_m = d;
+  tyre->deflection_m = defl;
+  tyre->normal_force_n = fn_pushing;
+  tyre->slip_ratio = s;
+  tyre->longitudinal_force_n = DadsLongitudinalFriction(s, p.tyre_friction) * fn_pushing;
+  tyre->slip_angle_rad = AtanSeries(t);
+  tyre->slip_tangent = t;
+  tyre->lateral_speed_mps = vy;
+  tyre->longitudinal_speed_abs_mps = vxa;
+}
+
+// The loads of wheel i's tyre. Zero where the normal force is (the friction forces are proportional to it).
+TSA_ALWAYS_INLINE
+void LoadOf(const VehicleParams& p, const VehicleKinematics& kin, const WheelTyre& tyre, int i, WheelLoad* load) {
+  const int body = WheelBody(i);
+  const double ax = kin.rho_x[body], ay = kin.rho_y[body], az = kin.rho_z[body];
+  const double ex = kin.e_x[body], ez = kin.e_z[body];
+  const double fn = tyre.normal_force_n, f_long = tyre.longitudinal_force_n, dist = tyre.dist_m;
+  const double lateral = -DadsLateralForce(tyre.slip_angle_rad, fn, p.tyre_cornering_stiffness_nprad, p.tyre_friction);
+  const double nx = tyre.n_x, ny = tyre.n_y, nz = tyre.n_z, hx = tyre.h_x, hy = tyre.h_y, hz = tyre.h_z;
+  const double lx = tyre.l_x, ly = tyre.l_y, lz = tyre.l_z;
+  const double fx = fn * nx + f_long * hx + lateral * lx;
+  const double fy = fn * ny + f_long * hy + lateral * ly;
+  const double fz = fn * nz + f_long * hz + lateral * lz;
+  // Contact point from the wheel centre (-dist n) and from the chassis centre of mass.
+  const double cpx = -dist * nx, cpz = -dist * nz;
+  const double px = ax + cpx, py = ay - dist * ny, pz = az + cpz;
+  load->f_x_n = fx;
+  load->f_y_n = fy;
+  load->f_z_n = fz;
+  load->lateral_force_n = lateral;
+  load->m_x_nm = py * fz - pz * fy;
+  load->m_y_nm = pz * fx - px * fz;
+  load->m_z_nm = px * fy - py * fx;
+  // Arm: lever of the contact point from the pivot (point - pivot = axle from pivot + cp) in the x-z plane.
+  load->arm_nm = (ez + cpz) * fx - (ex + cpx) * fz;
+  load->wheel_nm = cpz * fx - cpx * fz;
+}
+
+// Adds the tyres' loads to the generalized forces: their sums on the chassis coordinates, each on its arm
+// and wheel.
+TSA_ALWAYS_INLINE
+void AddLoads(const std::array<WheelLoad, kNumWheels>& loads, Vector18d* generalized_force) {
+  Vector18d& gen = *generalized_force;
+  Vector3d force_c = Vector3d::Zero(), moment_c = Vector3d::Zero();
+  for (int i = 0; i < kNumWheels; ++i) {
+    const WheelLoad& load = loads[i];
+    force_c += Vector3d(load.f_x_n, load.f_y_n, load.f_z_n);
+    moment_c += Vector3d(load.m_x_nm, load.m_y_nm, load.m_z_nm);
+    gen[ArmDof(i)] += load.arm_nm;
+    gen[WheelDof(i)] += load.wheel_nm;
+  }
+  gen.segment<3>(0) = force_c;
+  gen.segment<3>(3) = moment_c;
+}
+
+// Every field of every wheel written once, with selects: out of reach only the centre and the clearance,
+// in reach the deflection, in contact the forces, slips and the point.
+TSA_ALWAYS_INLINE
+void WriteContacts(const VehicleKinematics& kin, const std::array<WheelSearch, kNumWheels>& searches,
+                   const std::array<WheelTyre, kNumWheels>& tyres, const std::array<WheelLoad, kNumWheels>& loads,
+                   std::array<WheelContact, kNumWheels>* contacts) {
+  const Matrix3d& r = kin.rotation;
+  const double centre_y_w = kin.position_W_m.y();
+  for (int i = 0; i < kNumWheels; ++i) {
+    WheelContact& c = (*contacts)[i];
+    const WheelSearch& search = searches[i];
+    const WheelTyre& tyre = tyres[i];
+    const bool reach = search.segment >= 0;
+    const bool touching = reach && tyre.normal_force_n > 0.0;
+    c.segment = search.segment;
+    c.centre_W_m = Vector3d(search.centre_x_m, search.centre_y_m, search.centre_z_m);
+    c.clearance_m = reach ? 0.0 : search.clearance_m;
+    c.deflection_m = reach ? tyre.deflection_m : 0.0;
+    c.in_contact = touching;
+    c.normal_force_n = touching ? tyre.normal_force_n : 0.0;
+    c.longitudinal_force_n = touching ? tyre.longitudinal_force_n : 0.0;
+    c.lateral_force_n = touching ? loads[i].lateral_force_n : 0.0;
+    c.slip_ratio = touching ? tyre.slip_ratio : 0.0;
+    c.slip_angle_rad = touching ? tyre.slip_angle_rad : 0.0;
+    c.point_W_m = touching ? Vector3d(search.point_x_m, centre_y_w + r.row(1).dot(kin.AxleC(i)), search.point_z_m)
+                           : Vector3d::Zero();
+  }
+}
+
+}  // namespace
+
+TSA_HOT_PATH
+void VehicleModel::AppliedForces(const VehicleKinematics& kin, const Vector18d& u, const AppliedForceInputs& inputs,
+                                 Vector18d* q_out, std::array<WheelContact, kNumWheels>* contacts) const {
+  SuspensionAndDrive(params_, kin, u, inputs, q_out);
+  if (inputs.ground == nullptr) {
+    if (contacts != nullptr) {
+      for (WheelContact& c : *contacts) c = WheelContact{};
+    }
+    return;
+  }
+  std::array<WheelSearch, kNumWheels> searches;
+  SearchContacts(kin, *inputs.ground, params_.wheel_radius_m, inputs.search_cache, &searches);
+  std::array<WheelTyre, kNumWheels> tyres;
+  for (int i = 0; i < kNumWheels; ++i) TyreOf(params_, options_, kin, u, searches[i], i, &tyres[i]);
+  for (WheelTyre& tyre : tyres) {
+    if (!(std::abs(tyre.slip_tangent) < 0.1)) {
+      tyre.slip_angle_rad = std::atan2(tyre.lateral_speed_mps, tyre.longitudinal_speed_abs_mps);
+    }
+  }
+  std::array<WheelLoad, kNumWheels> loads;
+  for (int i = 0; i < kNumWheels; ++i) LoadOf(params_, kin, tyres[i], i, &loads[i]);
+  AddLoads(loads, q_out);
+  if (contacts != nullptr) WriteContacts(kin, searches, tyres, loads, contacts);
+}
+
+double VehicleModel::SpringLength(const VehicleKinematics& kin, int i) const {
+  return (kin.MountFromPivotC(i) - params_.chassis_mount_from_pivot_m).norm();
+}
+
+double VehicleModel::SpringForce(const VehicleKinematics& kin, const Vector18d& u, int i, bool damping) const {
+  const Vector3d spring = kin.MountFromPivotC(i) - params_.chassis_mount_from_pivot_m;
+  const double length = spring.norm();
+  double force = params_.spring_stiffness_npm * (length - params_.spring_free_length_m);
+  if (damping) {
+    const double rate = spring.dot(YCross(kin.MountFromPivotC(i))) / length * u[ArmDof(i)];
+    force += params_.spring_damping_nspm * rate;
+  }
+  return force;
+}
+
+}  // namespace tsa
