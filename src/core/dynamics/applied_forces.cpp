@@ -19,11 +19,16 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using model_math::YCross;
 
-// The tyre of one wheel: its frame in C and the magnitudes of its forces.
-struct WheelTyre {
+// A tyre's frame in C.
+struct TyreFrame {
   double n_x, n_y, n_z;  // contact normal, from the ground towards the wheel centre
   double h_x, h_y, h_z;  // heading y x n, normalized
   double l_x, l_y, l_z;  // lateral n x heading
+};
+
+// The tyre of one wheel: its frame and the magnitudes of its forces.
+struct WheelTyre {
+  TyreFrame frame;
   double dist_m;         // centre-to-ground distance [m]
   double deflection_m;   // radius - dist [m]
   double normal_force_n;        // >= 0 [N]
@@ -78,13 +83,36 @@ double AtanSeries(double t) {
   return t - t * t2 * p;
 }
 
-// The tyre of wheel i from its contact search. The frame is built in C: R^T of the world normal (0 in y, like
-// the profile plane), the heading y x n and the lateral n x heading, so no world velocity or force is formed.
-// The slip angle is the series of atan; the caller takes the library's atan2 where |tan| >= 0.1.
+// The frame of a tyre in C from its world normal (nwx, 0, nwz) (0 in y, like the profile plane): R^T of the
+// normal, the heading y x n and the lateral n x heading, so no world velocity or force is formed.
+TSA_ALWAYS_INLINE
+TyreFrame FrameOf(const Matrix3d& r, double nwx, double nwz) {
+  TyreFrame f;
+  const double nx = r(0, 0) * nwx + r(2, 0) * nwz, ny = r(0, 1) * nwx + r(2, 1) * nwz,
+               nz = r(0, 2) * nwx + r(2, 2) * nwz;
+  // Heading y x n, normalized; world x in C where the normal is along y.
+  const double heading_norm = std::sqrt(nz * nz + nx * nx);
+  const bool upright = heading_norm > 1e-9;
+  const double hx = upright ? nz / heading_norm : r(0, 0);
+  const double hy = upright ? 0.0 : r(0, 1);
+  const double hz = upright ? -nx / heading_norm : r(0, 2);
+  f.n_x = nx;
+  f.n_y = ny;
+  f.n_z = nz;
+  f.h_x = hx;
+  f.h_y = hy;
+  f.h_z = hz;
+  f.l_x = ny * hz - nz * hy;  // n x heading
+  f.l_y = nz * hx - nx * hz;
+  f.l_z = nx * hy - ny * hx;
+  return f;
+}
+
+// The tyre of wheel i from its contact search. The slip angle is the series of atan; the caller takes the
+// library's atan2 where |tan| >= 0.1.
 TSA_ALWAYS_INLINE
 void TyreOf(const VehicleParams& p, const VehicleModelOptions& options, const VehicleKinematics& kin,
             const Vector18d& u, const WheelSearch& search, int i, WheelTyre* tyre) {
-  const Matrix3d& r = kin.rotation;
   const double radius = p.wheel_radius_m, radius2 = radius * radius;
   const double vx_c = u[0], vy_c = u[1], vz_c = u[2], wx = u[3], wy = u[4], wz = u[5];
   const double eps = options.slip_speed_floor_mps;
@@ -101,41 +129,25 @@ void TyreOf(const VehicleParams& p, const VehicleModelOptions& options, const Ve
   const bool apart = d > 1e-9;
   const double nwx = apart ? (search.centre_x_m - search.point_x_m) / d : 0.0;  // world normal
   const double nwz = apart ? (search.centre_z_m - search.point_z_m) / d : 1.0;
-  const double nx = r(0, 0) * nwx + r(2, 0) * nwz, ny = r(0, 1) * nwx + r(2, 1) * nwz,
-               nz = r(0, 2) * nwx + r(2, 2) * nwz;
+  const TyreFrame f = FrameOf(kin.rotation, nwx, nwz);
   // Wheel centre velocity in C: v + w x axle + arm rate (y x e).
   const double vcx = vx_c + (wy * az - wz * ay) + arm_rate * ez;
   const double vcy = vy_c + (wz * ax - wx * az);
   const double vcz = vz_c + (wx * ay - wy * ax) - arm_rate * ex;
   const double defl = radius - d;
-  const double deflection_rate = -(nx * vcx + ny * vcy + nz * vcz);
+  const double deflection_rate = -(f.n_x * vcx + f.n_y * vcy + f.n_z * vcz);
   const double ramp = defl < ramp_m ? defl * inv_ramp : 1.0;
   const double force_n = k_t * defl + ramp * c_t * deflection_rate;
   // The normal force never pulls; out of reach (dist2 clamped to the radius) there is none.
   const double fn_pushing = search.dist2_m2 < radius2 && force_n > 0.0 ? force_n : 0.0;
-  // Heading y x n, normalized; world x in C where the normal is along y.
-  const double heading_norm = std::sqrt(nz * nz + nx * nx);
-  const bool upright = heading_norm > 1e-9;
-  const double hx = upright ? nz / heading_norm : r(0, 0);
-  const double hy = upright ? 0.0 : r(0, 1);
-  const double hz = upright ? -nx / heading_norm : r(0, 2);
-  const double lx = ny * hz - nz * hy, ly = nz * hx - nx * hz, lz = nx * hy - ny * hx;  // n x heading
-  const double vx = hx * vcx + hy * vcy + hz * vcz;
-  const double vy = lx * vcx + ly * vcy + lz * vcz;
+  const double vx = f.h_x * vcx + f.h_y * vcy + f.h_z * vcz;
+  const double vy = f.l_x * vcx + f.l_y * vcy + f.l_z * vcz;
   const double spin = wy + arm_rate + wheel_rate;
   const double s = SlipRatio(spin * radius, vx, eps);
   // Slip angle atan2(vy, |vx|).
   const double vxa = std::max(std::abs(vx), eps);
   const double t = vy / vxa;
-  tyre->n_x = nx;
-  tyre->n_y = ny;
-  tyre->n_z = nz;
-  tyre->h_x = hx;
-  tyre->h_y = hy;
-  tyre->h_z = hz;
-  tyre->l_x = lx;
-  tyre->l_y = ly;
-  tyre->l_z = lz;
+  tyre->frame = f;
   tyre->dist_m = d;
   tyre->deflection_m = defl;
   tyre->normal_force_n = fn_pushing;
@@ -155,8 +167,9 @@ void LoadOf(const VehicleParams& p, const VehicleKinematics& kin, const WheelTyr
   const double ex = kin.e_x[body], ez = kin.e_z[body];
   const double fn = tyre.normal_force_n, f_long = tyre.longitudinal_force_n, dist = tyre.dist_m;
   const double lateral = -DadsLateralForce(tyre.slip_angle_rad, fn, p.tyre_cornering_stiffness_nprad, p.tyre_friction);
-  const double nx = tyre.n_x, ny = tyre.n_y, nz = tyre.n_z, hx = tyre.h_x, hy = tyre.h_y, hz = tyre.h_z;
-  const double lx = tyre.l_x, ly = tyre.l_y, lz = tyre.l_z;
+  const TyreFrame& f = tyre.frame;
+  const double nx = f.n_x, ny = f.n_y, nz = f.n_z, hx = f.h_x, hy = f.h_y, hz = f.h_z;
+  const double lx = f.l_x, ly = f.l_y, lz = f.l_z;
   const double fx = fn * nx + f_long * hx + lateral * lx;
   const double fy = fn * ny + f_long * hy + lateral * ly;
   const double fz = fn * nz + f_long * hz + lateral * lz;
