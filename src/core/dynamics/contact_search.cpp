@@ -93,10 +93,10 @@ double NearestProfilePointScan(const TrackGround& g, const double* z, const doub
   return best;
 }
 
-// The search of wheel `i`, whose centre is at `centre` in the world.
+// The search of wheel `i`, whose centre is at `centre` in the world, into entry i of `wheels`.
 TSA_ALWAYS_INLINE
 void SearchWheel(const TrackGround& ground, double radius, const ContactSearchCache* cache, int i,
-                 const Vector3d& centre, WheelSearch* wheel) {
+                 const Vector3d& centre, WheelSearches* wheels) {
   const double radius2 = radius * radius;
   const double cx = centre.x(), cz = centre.z();
   const double* z = IsLeftWheel(i) ? ground.z_left_m : ground.z_right_m;
@@ -125,14 +125,14 @@ void SearchWheel(const TrackGround& ground, double radius, const ContactSearchCa
     const double nearest = std::min(std::sqrt(d2), radius + kSearchMargin_m);
     clearance = std::max(0.0, nearest - radius - kClearanceRounding_m);
   }
-  wheel->dist2_m2 = d2 < radius2 ? d2 : radius2;  // out of reach: no deflection, no force
-  wheel->segment = d2 < radius2 ? segment : -1;
-  wheel->point_x_m = d2 < radius2 ? px : cx;
-  wheel->point_z_m = d2 < radius2 ? pz : cz - radius;
-  wheel->centre_x_m = cx;
-  wheel->centre_y_m = centre.y();
-  wheel->centre_z_m = cz;
-  wheel->clearance_m = clearance;
+  wheels->dist2_m2[i] = d2 < radius2 ? d2 : radius2;  // out of reach: no deflection, no force
+  wheels->segment[i] = d2 < radius2 ? segment : -1;
+  wheels->point_x_m[i] = d2 < radius2 ? px : cx;
+  wheels->point_z_m[i] = d2 < radius2 ? pz : cz - radius;
+  wheels->centre_x_m[i] = cx;
+  wheels->centre_y_m[i] = centre.y();
+  wheels->centre_z_m[i] = cz;
+  wheels->clearance_m[i] = clearance;
 }
 
 }  // namespace
@@ -147,12 +147,12 @@ void ComputeInverseSegmentLength2(const double* z, int count, double dx_m, std::
 
 TSA_HOT_PATH
 void SearchContacts(const VehicleKinematics& kin, const TrackGround& ground, double radius_m,
-                    const ContactSearchCache* cache, std::array<WheelSearch, kNumWheels>* wheels) {
+                    const ContactSearchCache* cache, WheelSearches* wheels) {
   const Matrix3d& r = kin.rotation;
   for (int i = 0; i < kNumWheels; ++i) {
     // Formed as the tests' reference forms it, so that both find the same nearest segment.
     const Vector3d centre = kin.position_W_m + r * kin.AxleC(i);
-    SearchWheel(ground, radius_m, cache, i, centre, &(*wheels)[i]);
+    SearchWheel(ground, radius_m, cache, i, centre, wheels);
   }
 }
 

@@ -10,19 +10,23 @@
 
 namespace tsa {
 
-/// What the search found for one wheel, in the world's x-z plane of the profile.
-struct WheelSearch {
-  double dist2_m2 = 0.0;    ///< squared centre-to-ground distance, radius^2 when out of reach [m^2]
-  double point_x_m = 0.0;   ///< nearest ground point, x [m]; out of reach the centre's x
-  double point_z_m = 0.0;   ///< nearest ground point, z [m]; out of reach the centre's z minus the radius
-  double centre_x_m = 0.0, centre_y_m = 0.0, centre_z_m = 0.0;  ///< wheel centre in the world [m]
-  double clearance_m = 0.0;  ///< for a wheel out of reach, the clearance its search proved [m] >= 0
-  int segment = -1;          ///< segment of the nearest point; -1: none within the radius
+/// One value per wheel, in wheel order.
+using WheelValues = std::array<double, kNumWheels>;
+
+/// What the search found for the six wheels, in the world's x-z plane of the profile: per quantity one value
+/// per wheel (structure of arrays, as VehicleKinematics), so that the tyre loops over the wheels vectorize.
+struct WheelSearches {
+  alignas(16) WheelValues dist2_m2;    ///< squared centre-to-ground distance, radius^2 when out of reach [m^2]
+  alignas(16) WheelValues point_x_m;   ///< nearest ground point, x [m]; out of reach the centre's x
+  alignas(16) WheelValues point_z_m;   ///< nearest ground point, z [m]; out of reach the centre's z minus the radius
+  alignas(16) WheelValues centre_x_m, centre_y_m, centre_z_m;  ///< wheel centre in the world [m]
+  alignas(16) WheelValues clearance_m;  ///< for a wheel out of reach, the clearance its search proved [m] >= 0
+  std::array<int, kNumWheels> segment;  ///< segment of the nearest point; -1: none within the radius
 };
 
 /// The search of every wheel, at `kin` over `ground` for wheels of `radius_m`. `cache` (may be nullptr)
 /// fixes segments and skips the searches its clearances rule out (ContactSearchCache).
 void SearchContacts(const VehicleKinematics& kin, const TrackGround& ground, double radius_m,
-                    const ContactSearchCache* cache, std::array<WheelSearch, kNumWheels>* wheels);
+                    const ContactSearchCache* cache, WheelSearches* wheels);
 
 }  // namespace tsa
