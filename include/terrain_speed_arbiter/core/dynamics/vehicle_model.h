@@ -17,7 +17,8 @@
 //   arrowhead.h           coordinates, the arrowhead matrix and its solver (arrowhead.cpp)
 //   vehicle_kinematics.h  the chassis-frame kinematics of a configuration (vehicle_model.cpp)
 //   tyre_contact.h        the ground of the two tracks and the tyre state of a wheel
-//   contact_search.h      what the Newton iterations keep from the contact search (contact_search.cpp)
+//   contact_search.h      what the Newton iterations keep from the contact search (the search itself:
+//                         src/core/dynamics/contact_search_internal.h)
 //   this header           the model: kinematics, mass matrix and inverse dynamics (vehicle_model.cpp),
 //                         suspension and tyre forces (applied_forces.cpp)
 #pragma once
