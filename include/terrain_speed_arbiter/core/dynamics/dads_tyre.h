@@ -1,4 +1,4 @@
-// The DADS tyre model (Cho et al. 2009, section 2; PAPER.md): a slip-friction curve for the longitudinal
+// The DADS tyre model (Cho et al. 2009, section 2): a slip-friction curve for the longitudinal
 // force and a third-order polynomial in the slip angle for the lateral force, both cheap to evaluate.
 // Inline and written with selects instead of branches, so that the model's loop over the six wheels
 // evaluates them for all wheels at once (vectorized).

@@ -26,7 +26,7 @@ struct NewmarkOptions {
   /// A step has converged when the estimated remaining error of every acceleration, from the last
   /// correction and the observed contraction rate theta (theta / (1 - theta) * |correction|), is at most tolerance * (1 + max |a|) [m/s^2 or rad/s^2]; > 0.
   /// The default keeps the Newton error of a_max well below the time-discretization error at dt = 1 ms
-  /// (README, Vehicle dynamics: tolerance study).
+  /// (doc/dynamics.md, tolerance study).
   double tolerance = 1e-3;
   /// Rebuild the Newton matrix when the contraction rate of the iterations exceeds this, in (0, 1).
   double refresh_rate = 0.3;
@@ -74,7 +74,7 @@ struct VehicleState {
 /// Gains: at 9 m/s the speed follows a change of the wheels' rate reference with a time constant of about
 /// 0.2 s (the vehicle's mass against the six tyres' slip stiffness), shorter at lower speeds; kp = 0.5 and
 /// ki = 2 /s keep the outer loop well below that, without overshoot, and bring the mean speed over a
-/// 100 m class F road within 1 % of V (README, Vehicle dynamics).
+/// 100 m class F road within 1 % of V (doc/dynamics.md, the drive).
 struct SpeedControl {
   double kp = 0.5;                        ///< correction per unit speed error [1] >= 0
   double ki_per_s = 2.0;                  ///< correction per unit integrated speed error [1/s] >= 0
