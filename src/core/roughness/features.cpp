@@ -146,7 +146,6 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
       n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 1;
   const double* zl = profiles.z_left_m.data();
   const double* zr = profiles.z_right_m.data();
-  auto known = [&](std::size_t i) { return std::isfinite(zl[i]) && std::isfinite(zr[i]); };
   const std::size_t pad = n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 2;
   if (work_a_.size() < n + pad) {
     for (auto* v : {&work_a_, &work_b_, &padded_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_, &prefix_zz_}) {
@@ -156,20 +155,13 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
   }
   std::size_t longest = 0;
   bool any = false;
-  for (std::size_t i = 0; i < n;) {
-    if (!known(i)) {
-      ++i;
-      continue;
-    }
-    std::size_t end = i;
-    while (end < n && known(end)) ++end;
-    longest = std::max(longest, end - i);
-    if (end - i >= needed) {
-      ProcessStretch(profiles, i, end, result);
+  ForEachKnownStretch(zl, zr, n, [&](std::size_t begin, std::size_t end) {
+    longest = std::max(longest, end - begin);
+    if (end - begin >= needed) {
+      ProcessStretch(profiles, begin, end, result);
       any = true;
     }
-    i = end;
-  }
+  });
   if (!any) {
     result->features.clear();
     std::vector<double> grade = std::move(result->grade_rad), cross_slope = std::move(result->cross_slope_rad);

@@ -328,7 +328,6 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   r.segment_samples = static_cast<int>(n_);
   const double* zl = profiles.z_left_m.data();
   const double* zr = two_tracks ? profiles.z_right_m.data() : profiles.z_left_m.data();
-  auto known = [&](std::size_t i) { return std::isfinite(zl[i]) && std::isfinite(zr[i]); };
 
   // Known stretches and the segments they hold, spread evenly with at least the requested overlap.
   segment_start_.clear();
@@ -338,13 +337,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   std::size_t piece = 0;
   std::size_t usable = 0;
   const double step = static_cast<double>(n_) * (1.0 - options_.overlap_fraction);
-  for (std::size_t i = 0; i < n;) {
-    if (!known(i)) {
-      ++i;
-      continue;
-    }
-    std::size_t end = i;
-    while (end < n && known(end)) ++end;
+  ForEachKnownStretch(zl, zr, n, [&](std::size_t i, std::size_t end) {
     const std::size_t length = end - i;
     known_samples += length;
     longest = std::max(longest, length);
@@ -361,8 +354,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
       usable += length;
       ++piece;
     }
-    i = end;
-  }
+  });
   const std::size_t segments = segment_start_.size();
   if (usable < 2 * n_) {
     r.used_length_m = 0.0;
@@ -529,6 +521,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   r.coherence_high = high_count > 0 ? high_sum / high_count : kNaN;
 
   // Grade of the centre line over every known sample (least squares), the part the detrend removed.
+  const auto known = [&](std::size_t i) { return std::isfinite(zl[i]) && std::isfinite(zr[i]); };
   double count = 0.0, sum_s = 0.0, sum_z = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     if (!known(i)) continue;

@@ -3,6 +3,7 @@
 // `z` or `z_left,z_right` [m]).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -31,6 +32,23 @@ struct TrackProfiles {
   /// Empty string when the struct is consistent (equal sizes, ds > 0, finite s_start), else why not.
   std::string Inconsistency() const;
 };
+
+/// Calls visit(begin, end) for every maximal stretch [begin, end) of the n samples whose heights are
+/// finite on both tracks (z_right may be z_left for a single track), in order of s.
+template <typename Visit>
+void ForEachKnownStretch(const double* z_left, const double* z_right, std::size_t n, Visit visit) {
+  const auto known = [&](std::size_t i) { return std::isfinite(z_left[i]) && std::isfinite(z_right[i]); };
+  for (std::size_t i = 0; i < n;) {
+    if (!known(i)) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < n && known(end)) ++end;
+    visit(i, end);
+    i = end;
+  }
+}
 
 /// Result of reading a profile file.
 struct ProfileReadResult {
