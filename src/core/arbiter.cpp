@@ -22,8 +22,6 @@ ArbiterOptions WithTrackWidth(ArbiterOptions options, double track_width_m) {
 
 }  // namespace
 
-double VehicleTrackWidthM(const VehicleParams& vehicle) { return std::abs(vehicle.pivot_m[0].y() - vehicle.pivot_m[3].y()); }
-
 bool ArbiterOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(track_width_m) && track_width_m >= 0.0)) {
     return Invalid(why, "track_width_m: expected a finite value >= 0 (0: the vehicle's), got " + DescribeValue(track_width_m));

@@ -92,7 +92,7 @@ int RunBuildDb(const CommandLine& args) {
   settings.simulator.newmark.time_step_s = args.Number("dt", settings.simulator.newmark.time_step_s);
   settings.road.length_m = args.Number("length", 100.0);
   settings.road.ds_m = args.Number("ds", 0.05);
-  settings.road.track_width_m = std::abs(params.pivot_m[0].y() - params.pivot_m[3].y());
+  settings.road.track_width_m = VehicleTrackWidthM(params);
   settings.fade_in_m = args.Number("fade", settings.fade_in_m);
   const std::string coherence = args.String("coherence", "ammon");
   if (coherence == "ammon") {

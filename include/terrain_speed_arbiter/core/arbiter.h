@@ -107,7 +107,4 @@ class Arbiter {
   std::unique_ptr<SpeedDecider> decider_;
 };
 
-/// The track width of a vehicle: the distance between its front left and front right arm pivots [m].
-double VehicleTrackWidthM(const VehicleParams& vehicle);
-
 }  // namespace tsa

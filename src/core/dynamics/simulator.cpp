@@ -108,7 +108,7 @@ Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& grou
     const int position = i % 3;  // 0 front, 1 middle, 2 rear
     if (position != 1) front_minus_rear += (position == 0 ? z : -z) / 2.0;
   }
-  const double track_width_m = std::abs(p.pivot_m[0].y() - p.pivot_m[3].y());
+  const double track_width_m = VehicleTrackWidthM(p);
   const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x());
   const double axle_z = p.pivot_m[0].z() - p.arm_length_m * std::sin(p.arm_nominal_angle_rad);
   const double deflection = model.total_mass_kg() * p.gravity_mps2 / (kNumWheels * p.tyre_vertical_stiffness_npm);

@@ -254,6 +254,8 @@ VehicleParams ParseOrThrow(const std::string& yaml_text) {
 
 }  // namespace
 
+double VehicleTrackWidthM(const VehicleParams& vehicle) { return std::abs(vehicle.pivot_m[0].y() - vehicle.pivot_m[3].y()); }
+
 VehicleParamsResult ParseVehicleParams(const std::string& yaml_text) {
   VehicleParamsResult result;
   try {

@@ -88,6 +88,10 @@ struct VehicleParams {
   bool IsValid(std::string* why) const;
 };
 
+/// The vehicle's track width: the distance between its front left and front right arm pivots [m] (the
+/// database's roads, the simulator's start attitude and the arbiter's wheel tracks all use it).
+double VehicleTrackWidthM(const VehicleParams& vehicle);
+
 /// Result of reading a vehicle.
 struct VehicleParamsResult {
   Status status;         ///< failure naming the missing or invalid field (YAML path, expected, got)
