@@ -27,6 +27,13 @@ std::string TrackProfiles::Inconsistency() const {
     return "left and right tracks differ in length (" + std::to_string(z_left_m.size()) + " vs " +
            std::to_string(z_right_m.size()) + " samples)";
   }
+  if (noise_var_left_m2.size() != noise_var_right_m2.size() ||
+      (!noise_var_left_m2.empty() && noise_var_left_m2.size() != z_left_m.size())) {
+    return "noise variances (" + std::to_string(noise_var_left_m2.size()) + " left, " +
+           std::to_string(noise_var_right_m2.size()) + " right) must be empty or one per sample (" +
+           std::to_string(z_left_m.size()) + ")";
+  }
+  if (!(std::isfinite(map_cell_m) && map_cell_m >= 0.0)) return "map_cell_m must be finite and >= 0";
   if (!std::isfinite(s_start_m)) return "s_start_m is not finite";
   if (size() > 0 && !(std::isfinite(ds_m) && ds_m > 0.0)) return "ds_m must be finite and > 0";
   return {};

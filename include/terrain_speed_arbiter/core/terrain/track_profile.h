@@ -20,6 +20,14 @@ struct TrackProfiles {
   std::vector<double> z_left_m;    ///< dim n: left track heights [m], NaN = unknown
   std::vector<double> z_right_m;   ///< dim n: right track heights [m], NaN = unknown
   bool single_track = false;       ///< true when read from an `s,z` file: z_right_m == z_left_m
+  /// Side of the cells of the map the heights were interpolated from [m]: the roughness estimator
+  /// models the map's cell averaging and interpolation at this scale. 0 = the samples are direct
+  /// measurements (profile files, generated roads).
+  double map_cell_m = 0.0;
+  /// Variance of each sample's height error as the map states it [m^2], dim n (NaN where the map
+  /// states none), or empty when the map states no noise (the estimator then estimates it).
+  std::vector<double> noise_var_left_m2;
+  std::vector<double> noise_var_right_m2;  ///< as noise_var_left_m2, for the right track
 
   /// Number of samples n.
   std::size_t size() const { return z_left_m.size(); }
@@ -29,7 +37,10 @@ struct TrackProfiles {
   double length_m() const { return size() < 2 ? 0.0 : static_cast<double>(size() - 1) * ds_m; }
   /// Fraction of samples known on both tracks, in [0, 1]; 0 when empty.
   double valid_fraction() const;
-  /// Empty string when the struct is consistent (equal sizes, ds > 0, finite s_start), else why not.
+  /// True when the map states a noise variance (noise_var_* non-empty).
+  bool has_stated_noise() const { return !noise_var_left_m2.empty(); }
+  /// Empty string when the struct is consistent (equal sizes, noise vectors empty or of the same size,
+  /// ds > 0, finite s_start, map_cell_m finite >= 0), else why not.
   std::string Inconsistency() const;
 };
 
