@@ -273,8 +273,8 @@ TEST(RoadPsdEstimator, NumpyFixturesAgree) {
     EXPECT_LE(low, c.value) << c.file;
     EXPECT_GE(high, c.value) << c.file;
     EXPECT_EQ(c.paper ? estimate.level.road_class : estimate.iso8608_class, c.road_class) << c.file;
-    // The fixture's tracks are independent.
-    EXPECT_LT(estimate.coherence_high, 0.1) << c.file;
+    // The fixture's tracks are independent: the coherence reads only the 1/K bias of K segments.
+    EXPECT_LT(estimate.coherence_high, 1.5 / estimate.segments) << c.file;
   }
 }
 
@@ -305,7 +305,9 @@ TEST(RoadPsdEstimator, SinusoidGivesItsKnownPeakAndParseval) {
     p.z_left_m[i] = a * std::sin(2.0 * kPi * f * p.s_m(i) + 0.3);
     p.z_right_m[i] = p.z_left_m[i];
   }
-  const RoadPsdEstimate estimate = EstimateRoadPsd(p);
+  RoadPsdOptions options;
+  options.max_segment_length_m = options.segment_length_m;  // the 128-sample segment of the figures above
+  const RoadPsdEstimate estimate = EstimateRoadPsd(p, options);
   ASSERT_TRUE(estimate.status.ok);
   const auto peak = std::max_element(estimate.psd_m3.begin(), estimate.psd_m3.end()) - estimate.psd_m3.begin();
   EXPECT_EQ(peak, 8);
@@ -416,6 +418,129 @@ TEST(RoadPsdEstimator, CoarseMapSpacingStillEstimates) {
     errors.push_back(std::fabs(estimate.s0_micro_m3 / 4096.0 - 1.0));
   }
   EXPECT_LE(Median(errors), 0.10);
+}
+
+// --- Measurement noise ---------------------------------------------------------------------------
+
+// Independent Gaussian height noise of sigma_m on every sample of each track (the project's normal
+// sampler, so the figures are the same on every machine).
+void AddNoise(TrackProfiles* p, double sigma_m, std::uint64_t seed) {
+  if (sigma_m <= 0.0) return;
+  NormalSampler normal(seed);
+  for (double& z : p->z_left_m) z += sigma_m * normal.Next();
+  for (double& z : p->z_right_m) z += sigma_m * normal.Next();
+}
+
+int ClassIndexOf(char c) { return static_cast<int>(std::string("ABCDEFGH").find(c)); }
+
+struct NoiseCaseFigures {
+  double median_error = 0.0;
+  double worst_error = 0.0;
+  int right_class = 0;
+  int limited = 0;
+  int worst_class_excess = 0;  // most classes the answer lies above the truth
+  int covered = 0;             // cases whose 95 % interval holds the truth
+  int total = 0;
+};
+
+// 200 m profiles at 0.05 m: roads from the project's generator (20 seeds) and from the harmonic
+// route written above (4 seeds), each with the noise added on both tracks.
+NoiseCaseFigures RunNoiseCase(char road_class, double sigma_m, RoadPsdEstimator* estimator) {
+  const double s0 = PaperClass(road_class).average_micro_m3;
+  RoadGeneratorOptions options;
+  options.length_m = 200.0;
+  RoadGenerator generator(RoadPsdModel::Paper(s0), options);
+  RoadPsdEstimate estimate;
+  std::vector<double> errors;
+  NoiseCaseFigures figures;
+  const auto take = [&](TrackProfiles road, std::uint64_t noise_seed) {
+    AddNoise(&road, sigma_m, noise_seed);
+    estimator->Estimate(road, &estimate);
+    ASSERT_TRUE(estimate.status.ok) << estimate.status.reason;
+    const double error = std::fabs(estimate.s0_micro_m3 / s0 - 1.0);
+    errors.push_back(error);
+    figures.worst_error = std::max(figures.worst_error, error);
+    figures.right_class += estimate.level.road_class == road_class ? 1 : 0;
+    figures.limited += estimate.noise_limited ? 1 : 0;
+    figures.covered += (estimate.s0_ci95_low_micro_m3 <= s0 && s0 <= estimate.s0_ci95_high_micro_m3) ? 1 : 0;
+    figures.worst_class_excess =
+        std::max(figures.worst_class_excess, ClassIndexOf(estimate.level.road_class) - ClassIndexOf(road_class));
+    // The noise level is resolved where it is not small against the road's own short waves.
+    const bool smooth = road_class <= 'C';
+    if (sigma_m == 0.0) EXPECT_LT(estimate.noise_sigma_m, smooth ? 0.001 : 0.005) << road_class;
+    if (sigma_m > 0.0 && smooth) EXPECT_NEAR(estimate.noise_sigma_m / sigma_m, 1.0, 0.1) << road_class << " " << sigma_m;
+    EXPECT_EQ(estimate.noise_source, NoiseSource::kProfile);
+    ++figures.total;
+  };
+  for (int seed = 0; seed < 20; ++seed) {
+    take(generator.Generate(40000u + 100u * static_cast<unsigned>(road_class) + seed), 7000u + seed);
+  }
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    take(HarmonicRoad(&PaperShapeFn, s0 * 1e-6, 200.0, 0.05, 300 + seed), 9000u + seed);
+  }
+  figures.median_error = Median(errors);
+  return figures;
+}
+
+TEST(RoadPsdNoise, TheRoadsRoughnessNotTheSensors) {
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  for (const double sigma_m : {0.0, 0.005, 0.010, 0.020}) {
+    for (const char c : std::string("ABCDEF")) {
+      const NoiseCaseFigures f = RunNoiseCase(c, sigma_m, &estimator);
+      std::cout << "noise " << 1000.0 * sigma_m << " mm, class " << c << ": median |error| "
+                << 100.0 * f.median_error << " %, worst " << 100.0 * f.worst_error << " %, class right "
+                << f.right_class << " / " << f.total << ", 95 % interval covers " << f.covered << ", noise-limited "
+                << f.limited << ", worst class excess " << f.worst_class_excess << "\n";
+      const bool swamped = sigma_m > 0.015 && (c == 'A' || c == 'B');
+      // Class A under 5 and 10 mm: 200 m hold too little information for the 15 % / 40 % figures. The
+      // Cramer-Rao bound of S(Omega0) under the model for these Welch averages (doc/roughness.md,
+      // Measurement noise) is a relative standard deviation of 0.15 at 5 mm and 0.26 at 10 mm, so the
+      // spread is asserted against the bound (median |N(0, sd)| = 0.6745 sd; the median of 24 cases
+      // scatters by about 20 %, hence the factor 1.4) and the answer against its own interval.
+      const bool at_information_bound = !swamped && c == 'A' && sigma_m > 0.0;
+      if (at_information_bound) {
+        const double bound = sigma_m < 0.0075 ? 0.15 : 0.26;
+        EXPECT_LE(f.median_error, 1.4 * 0.6745 * bound) << c << " " << sigma_m;
+        EXPECT_LE(f.worst_error, 3.5 * bound) << c << " " << sigma_m;
+        EXPECT_GE(f.covered, 0.9 * f.total) << c << " " << sigma_m;
+        EXPECT_GE(f.right_class, 0.9 * f.total) << c << " " << sigma_m;
+      } else if (!swamped) {
+        EXPECT_LE(f.median_error, 0.15) << c << " " << sigma_m;
+        EXPECT_LE(f.worst_error, 0.40) << c << " " << sigma_m;
+        EXPECT_GE(f.right_class, 0.9 * f.total) << c << " " << sigma_m;
+      } else {
+        // Where the noise swamps the road the answer is an upper bound or an estimate, never more
+        // than one class above the truth.
+        EXPECT_LE(f.worst_class_excess, 1) << c << " " << sigma_m;
+      }
+    }
+  }
+}
+
+TEST(RoadPsdNoise, IntervalCoversTheTruthOn30mPreviewsAt10mm) {
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadGeneratorOptions options;
+  options.length_m = 30.0;
+  RoadPsdEstimate estimate;
+  TrackProfiles road;
+  for (const char c : std::string("BCDEF")) {
+    const double s0 = PaperClass(c).average_micro_m3;
+    RoadGenerator generator(RoadPsdModel::Paper(s0), options);
+    int covered = 0;
+    int limited = 0;
+    const int seeds = 200;
+    for (int seed = 0; seed < seeds; ++seed) {
+      generator.Generate(61000u + seed, &road);
+      AddNoise(&road, 0.010, 62000u + seed);
+      estimator.Estimate(road, &estimate);
+      ASSERT_TRUE(estimate.status.ok);
+      covered += (estimate.s0_ci95_low_micro_m3 <= s0 && s0 <= estimate.s0_ci95_high_micro_m3) ? 1 : 0;
+      limited += estimate.noise_limited ? 1 : 0;
+    }
+    std::cout << "30 m previews, 10 mm noise, class " << c << ": 95 % CI covers the truth in " << covered << " / "
+              << seeds << ", noise-limited " << limited << "\n";
+    EXPECT_GE(covered, 0.90 * seeds) << c;
+  }
 }
 
 }  // namespace

@@ -269,6 +269,7 @@ double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWi
   if (!ws->window_estimator || !SameSpacing(ws->window_estimator->ds_m(), preview.ds_m)) {
     RoadPsdOptions psd = options_.psd;
     psd.segment_length_m = options_.windows.window_length_m / 3.0;
+    psd.max_segment_length_m = std::max(psd.max_segment_length_m, psd.segment_length_m);
     try {
       ws->window_estimator = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
     } catch (const std::invalid_argument&) {
@@ -284,6 +285,15 @@ double SpeedDecider::WindowRoughness(const TrackProfiles& preview, const SpeedWi
                           preview.z_left_m.begin() + window.first_sample + window.sample_count);
   scratch.z_right_m.assign(preview.z_right_m.begin() + window.first_sample,
                            preview.z_right_m.begin() + window.first_sample + window.sample_count);
+  scratch.map_cell_m = preview.map_cell_m;
+  scratch.noise_var_left_m2.clear();
+  scratch.noise_var_right_m2.clear();
+  if (preview.has_stated_noise()) {
+    scratch.noise_var_left_m2.assign(preview.noise_var_left_m2.begin() + window.first_sample,
+                                     preview.noise_var_left_m2.begin() + window.first_sample + window.sample_count);
+    scratch.noise_var_right_m2.assign(preview.noise_var_right_m2.begin() + window.first_sample,
+                                      preview.noise_var_right_m2.begin() + window.first_sample + window.sample_count);
+  }
   ws->window_estimator->Estimate(scratch, &ws->window_estimate);
   return ws->window_estimate.status.ok ? ws->window_estimate.s0_micro_m3 : fallback_s0_micro_m3;
 }

@@ -194,12 +194,24 @@ bool RoadPsdOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(segment_length_m) && segment_length_m > 0.0)) {
     return Invalid(why, "segment_length_m: expected a finite value > 0 [m], got " + DescribeValue(segment_length_m));
   }
+  if (!(std::isfinite(max_segment_length_m) && max_segment_length_m >= segment_length_m)) {
+    return Invalid(why, "max_segment_length_m: expected a finite value >= segment_length_m " +
+                            DescribeValue(segment_length_m) + " [m], got " + DescribeValue(max_segment_length_m));
+  }
   if (!(std::isfinite(overlap_fraction) && overlap_fraction >= 0.0 && overlap_fraction <= 0.75)) {
     return Invalid(why, "overlap_fraction: expected a value in [0, 0.75], got " + DescribeValue(overlap_fraction));
   }
   if (!(std::isfinite(max_frequency_cpm) && max_frequency_cpm > 0.0)) {
     return Invalid(why, "max_frequency_cpm: expected a finite value > 0 [cycle/m], got " +
                             DescribeValue(max_frequency_cpm));
+  }
+  if (!(std::isfinite(noise_band_top_fraction) && noise_band_top_fraction > 0.0 && noise_band_top_fraction <= 1.0)) {
+    return Invalid(why, "noise_band_top_fraction: expected a value in (0, 1], got " +
+                            DescribeValue(noise_band_top_fraction));
+  }
+  if (!(std::isfinite(stated_noise_relative_sigma) && stated_noise_relative_sigma > 0.0)) {
+    return Invalid(why, "stated_noise_relative_sigma: expected a finite value > 0, got " +
+                            DescribeValue(stated_noise_relative_sigma));
   }
   if (!(std::isfinite(coherence_low_max_cpm) && coherence_low_max_cpm > 0.0)) {
     return Invalid(why, "coherence_low_max_cpm: expected a finite value > 0 [cycle/m], got " +
@@ -212,89 +224,183 @@ bool RoadPsdOptions::IsValid(std::string* why) const {
   return true;
 }
 
-RoadPsdEstimator::RoadPsdEstimator(const RoadPsdOptions& options, double ds_m) : options_(options), ds_m_(ds_m) {
-  RequireValid(options, "RoadPsdOptions");
-  RequirePositive(ds_m, "RoadPsdEstimator ds_m");
-  const double exponent = std::round(std::log2(options.segment_length_m / ds_m));
-  Require(exponent <= 16.0, "RoadPsdOptions segment_length_m / ds_m", "at most 65536 samples per segment",
-          options.segment_length_m / ds_m);
-  n_ = std::size_t{1} << static_cast<int>(std::max(4.0, exponent));
-  const double df_cpm = 1.0 / (static_cast<double>(n_) * ds_m);
-  const double top_cpm = std::min(options.max_frequency_cpm, 0.25 / ds_m);
-  k_first_ = 2;
-  k_last_ = static_cast<std::size_t>(std::floor(top_cpm / df_cpm + 1e-9));
-  Require(k_last_ >= k_first_, "RoadPsdOptions band",
-          "max_frequency_cpm and half the Nyquist frequency at or above bin 2 (" + DescribeValue(2.0 * df_cpm) +
-              " cycle/m for a " + DescribeValue(static_cast<double>(n_) * ds_m) + " m segment)",
-          top_cpm);
-
-  window_.resize(n_);
-  window_power_ = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    window_[i] = 0.5 * (1.0 - std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n_)));
-    window_power_ += window_[i] * window_[i];
+const char* NoiseSourceName(NoiseSource source) {
+  switch (source) {
+    case NoiseSource::kNone: return "none";
+    case NoiseSource::kProfile: return "profile";
+    case NoiseSource::kMap: return "map";
   }
-  fft_ = std::make_shared<const internal::Fft>(n_);
-  buffer_.assign(n_, {0.0, 0.0});
-  const std::size_t bins = n_ / 2 + 1;
-  power_left_.assign(bins, 0.0);
-  power_right_.assign(bins, 0.0);
-  cross_re_.assign(bins, 0.0);
-  cross_im_.assign(bins, 0.0);
-  pair_factor_.assign(kMaxDk + 1, 0.0);
+  return "none";
+}
 
-  // Expected Welch value of each fitted bin for unit S(Omega0) / Gd(n0): the model shape integrated
-  // against the bin's response to a random-phase sinusoid of frequency f after detrend and window.
-  const std::size_t fit_bins = k_last_ - k_first_ + 1;
-  m_paper_.assign(fit_bins, 0.0);
-  m_iso_.assign(fit_bins, 0.0);
+namespace internal {
+
+// Everything that depends on the segment length and the map's cell size: the window, the bands, the
+// expected Welch response of the road shapes and of unit noise at every fitted bin, and the
+// correlation of periodogram terms.
+struct WelchModel {
+  static constexpr std::size_t kMaxDk = 4;  // bins further apart than this are treated as uncorrelated
+
+  std::size_t n = 0;          // segment samples
+  double map_cell_m = 0.0;    // cell side of the map's interpolation, 0 = direct samples
+  std::size_t k_first = 0;    // first bin of the road band
+  std::size_t k_last = 0;     // last bin of the road band (inclusive)
+  std::size_t k_noise_last = 0;  // last bin of the noise band (inclusive); == k_last when there is none
+  std::vector<double> window;
+  double window_power = 0.0;  // sum of w^2
+  std::vector<double> m_paper;  // dim n/2 + 1: expected Welch value for S(Omega0) = 1 m^3 (0 outside the bands)
+  std::vector<double> m_iso;    // the same for Gd(n0) = 1 m^3
+  std::vector<double> q_noise;  // the same for noise of unit variance per sample [m^3 per m^2]
+  std::vector<double> rho2;     // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
+  std::shared_ptr<const Fft> fft;
+
+  double Rho2(std::size_t shift, std::size_t dk) const { return rho2[shift * (kMaxDk + 1) + dk]; }
+};
+
+}  // namespace internal
+
+namespace {
+
+double Sinc(double x) { return std::fabs(x) < 1e-8 ? 1.0 : std::sin(x) / x; }
+
+// One-sided PSD at f of unit-variance measurement noise sampled at ds [m^2/(cycle/m) per m^2]: white
+// for direct samples; for a map, independent cell errors linearly interpolated between cells of side
+// h (continuous two-sided PSD h sinc^4(pi f h), variance 2/3 of the cell's), folded onto (0, 1/(2 ds))
+// by the sampling and scaled to unit variance per sample. Integrates to 1 over (0, 1/(2 ds)).
+double NoiseShape(double f_cpm, double ds_m, double map_cell_m) {
+  if (map_cell_m < 0.25 * ds_m) return 2.0 * ds_m;
+  const double fs = 1.0 / ds_m;
+  const int aliases = std::min(400, static_cast<int>(std::ceil(8.0 / (fs * map_cell_m))) + 2);
+  double sum = 0.0;
+  for (int m = -aliases; m <= aliases; ++m) {
+    const double x = kPi * (f_cpm + m * fs) * map_cell_m;
+    const double s = Sinc(x);
+    sum += map_cell_m * s * s * s * s;
+  }
+  return 2.0 * sum / (2.0 / 3.0);
+}
+
+// Power of the road's height after linear interpolation between cell centres h apart (sinc^4).
+double InterpolationTransfer(double f_cpm, double map_cell_m) {
+  if (map_cell_m <= 0.0) return 1.0;
+  const double s = Sinc(kPi * f_cpm * map_cell_m);
+  return s * s * s * s;
+}
+
+std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, double map_cell_m,
+                                                 const RoadPsdOptions& options) {
+  auto model = std::make_unique<internal::WelchModel>();
+  internal::WelchModel& w = *model;
+  w.n = n;
+  w.map_cell_m = map_cell_m;
+  const double df_cpm = 1.0 / (static_cast<double>(n) * ds_m);
   const double nyquist_cpm = 0.5 / ds_m;
-  const std::size_t points = (n_ / 2) * kResponsePointsPerBin;
+  const double top_cpm = std::min(options.max_frequency_cpm, 0.5 * nyquist_cpm);
+  w.k_first = 2;
+  w.k_last = static_cast<std::size_t>(std::floor(top_cpm / df_cpm + 1e-9));
+  Require(w.k_last >= w.k_first, "RoadPsdOptions band",
+          "max_frequency_cpm and half the Nyquist frequency at or above bin 2 (" + DescribeValue(2.0 * df_cpm) +
+              " cycle/m for a " + DescribeValue(static_cast<double>(n) * ds_m) + " m segment)",
+          top_cpm);
+  const std::size_t noise_top =
+      static_cast<std::size_t>(std::floor(options.noise_band_top_fraction * nyquist_cpm / df_cpm + 1e-9));
+  w.k_noise_last = std::min(std::max(noise_top, w.k_last), n / 2 - 1);
+
+  w.window.resize(n);
+  w.window_power = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w.window[i] = 0.5 * (1.0 - std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n)));
+    w.window_power += w.window[i] * w.window[i];
+  }
+  w.fft = std::make_shared<const internal::Fft>(n);
+
+  // Expected Welch value of each fitted bin: the shape integrated against the bin's response to a
+  // random-phase sinusoid of frequency f after detrend and window.
+  const std::size_t bins = n / 2 + 1;
+  w.m_paper.assign(bins, 0.0);
+  w.m_iso.assign(bins, 0.0);
+  w.q_noise.assign(bins, 0.0);
+  const std::size_t points = (n / 2) * kResponsePointsPerBin;
   const double step_cpm = nyquist_cpm / static_cast<double>(points);
-  std::vector<double> cos_part(n_), sin_part(n_), cos_detrended(n_), sin_detrended(n_);
+  std::vector<double> cos_part(n), sin_part(n), cos_detrended(n), sin_detrended(n);
+  std::vector<std::complex<double>> buffer(n);
   for (std::size_t j = 0; j < points; ++j) {
     const double f_cpm = (static_cast<double>(j) + 0.5) * step_cpm;
     const double angle = 2.0 * kPi * f_cpm * ds_m;
     const std::complex<double> rotation(std::cos(angle), std::sin(angle));
     std::complex<double> phasor(1.0, 0.0);
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (i % 32 == 0) phasor = {std::cos(angle * static_cast<double>(i)), std::sin(angle * static_cast<double>(i))};
       cos_part[i] = phasor.real();
       sin_part[i] = phasor.imag();
       phasor = {phasor.real() * rotation.real() - phasor.imag() * rotation.imag(),
                 phasor.real() * rotation.imag() + phasor.imag() * rotation.real()};
     }
-    Detrend(cos_part.data(), n_, cos_detrended.data());
-    Detrend(sin_part.data(), n_, sin_detrended.data());
-    for (std::size_t i = 0; i < n_; ++i) buffer_[i] = {window_[i] * cos_detrended[i], window_[i] * sin_detrended[i]};
-    fft_->Transform(buffer_.data(), false);
-    const double paper = PaperPsdShape(f_cpm) * step_cpm;
-    const double iso = Iso8608PsdShape(f_cpm) * step_cpm;
-    for (std::size_t k = k_first_; k <= k_last_; ++k) {
-      const std::complex<double> zk = buffer_[k];
-      const std::complex<double> zm = std::conj(buffer_[n_ - k]);
-      const double response = 2.0 * ds_m * 0.25 * (std::norm(zk + zm) + std::norm(zk - zm)) / window_power_;
-      m_paper_[k - k_first_] += paper * response;
-      m_iso_[k - k_first_] += iso * response;
+    Detrend(cos_part.data(), n, cos_detrended.data());
+    Detrend(sin_part.data(), n, sin_detrended.data());
+    for (std::size_t i = 0; i < n; ++i) buffer[i] = {w.window[i] * cos_detrended[i], w.window[i] * sin_detrended[i]};
+    w.fft->Transform(buffer.data(), false);
+    const double transfer = InterpolationTransfer(f_cpm, map_cell_m) * step_cpm;
+    const double paper = PaperPsdShape(f_cpm) * transfer;
+    const double iso = Iso8608PsdShape(f_cpm) * transfer;
+    const double noise = NoiseShape(f_cpm, ds_m, map_cell_m) * step_cpm;
+    for (std::size_t k = w.k_first; k <= w.k_noise_last; ++k) {
+      const std::complex<double> zk = buffer[k];
+      const std::complex<double> zm = std::conj(buffer[n - k]);
+      const double response = 2.0 * ds_m * 0.25 * (std::norm(zk + zm) + std::norm(zk - zm)) / w.window_power;
+      w.m_paper[k] += paper * response;
+      w.m_iso[k] += iso * response;
+      w.q_noise[k] += noise * response;
     }
   }
 
   // Correlation of periodogram terms of two segments `shift` samples apart, `dk` bins apart
   // (Gaussian, locally flat spectrum): |sum_i w_i w_(i+shift) e^(-2 pi i dk i / n)|^2 / (sum w^2)^2.
-  rho2_.assign(n_ * (kMaxDk + 1), 0.0);
-  for (std::size_t shift = 0; shift < n_; ++shift) {
-    for (std::size_t dk = 0; dk <= kMaxDk; ++dk) {
+  w.rho2.assign(n * (internal::WelchModel::kMaxDk + 1), 0.0);
+  for (std::size_t shift = 0; shift < n; ++shift) {
+    for (std::size_t dk = 0; dk <= internal::WelchModel::kMaxDk; ++dk) {
       double re = 0.0;
       double im = 0.0;
-      for (std::size_t i = 0; i + shift < n_; ++i) {
-        const double product = window_[i] * window_[i + shift];
-        const double phase = -2.0 * kPi * static_cast<double>(dk * i) / static_cast<double>(n_);
+      for (std::size_t i = 0; i + shift < n; ++i) {
+        const double product = w.window[i] * w.window[i + shift];
+        const double phase = -2.0 * kPi * static_cast<double>(dk * i) / static_cast<double>(n);
         re += product * std::cos(phase);
         im += product * std::sin(phase);
       }
-      rho2_[shift * (kMaxDk + 1) + dk] = (re * re + im * im) / (window_power_ * window_power_);
+      w.rho2[shift * (internal::WelchModel::kMaxDk + 1) + dk] = (re * re + im * im) / (w.window_power * w.window_power);
     }
   }
+  return model;
+}
+
+std::size_t SegmentSamples(double length_m, double ds_m) {
+  const double exponent = std::round(std::log2(length_m / ds_m));
+  Require(exponent <= 16.0, "RoadPsdOptions segment length / ds_m", "at most 65536 samples per segment",
+          length_m / ds_m);
+  return std::size_t{1} << static_cast<int>(std::max(4.0, exponent));
+}
+
+}  // namespace
+
+RoadPsdEstimator::RoadPsdEstimator(const RoadPsdOptions& options, double ds_m) : options_(options), ds_m_(ds_m) {
+  RequireValid(options, "RoadPsdOptions");
+  RequirePositive(ds_m, "RoadPsdEstimator ds_m");
+  n_min_ = SegmentSamples(options.segment_length_m, ds_m);
+  n_max_ = std::max(n_min_, SegmentSamples(options.max_segment_length_m, ds_m));
+  // The shortest segment's band must exist at this ds (checked, and its model kept for direct samples).
+  Model(n_min_, 0.0);
+}
+
+RoadPsdEstimator::~RoadPsdEstimator() = default;
+
+const internal::WelchModel& RoadPsdEstimator::Model(std::size_t n, double map_cell_m) {
+  for (const auto& model : models_) {
+    if (model->n == n && model->map_cell_m == map_cell_m) return *model;
+  }
+  // A handful of (segment, cell) pairs occur in practice; bound the cache anyway.
+  if (models_.size() >= 16) models_.erase(models_.begin() + 1);
+  models_.push_back(BuildModel(n, ds_m_, map_cell_m, options_));
+  return *models_.back();
 }
 
 void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* result) {
@@ -311,13 +417,16 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     // Reset every scalar, keep the vectors' storage.
     std::vector<double> frequency = std::move(r.frequency_cpm);
     std::vector<double> psd = std::move(r.psd_m3);
+    std::vector<double> noise_psd = std::move(r.noise_psd_m3);
     std::vector<double> coherence = std::move(r.coherence);
     r = RoadPsdEstimate{};
     r.frequency_cpm = std::move(frequency);
     r.psd_m3 = std::move(psd);
+    r.noise_psd_m3 = std::move(noise_psd);
     r.coherence = std::move(coherence);
     r.frequency_cpm.clear();
     r.psd_m3.clear();
+    r.noise_psd_m3.clear();
     r.coherence.clear();
   }
   const bool two_tracks = !profiles.single_track;
@@ -325,62 +434,92 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   r.ds_m = profiles.ds_m;
   r.length_m = profiles.length_m();
   r.valid_fraction = profiles.valid_fraction();
-  r.segment_samples = static_cast<int>(n_);
   const double* zl = profiles.z_left_m.data();
   const double* zr = two_tracks ? profiles.z_right_m.data() : profiles.z_left_m.data();
 
-  // Known stretches and the segments they hold, spread evenly with at least the requested overlap.
-  segment_start_.clear();
-  segment_piece_.clear();
+  // The segment: doubled from the shortest while the usable data holds four of the doubled ones.
   std::size_t known_samples = 0;
   std::size_t longest = 0;
-  std::size_t piece = 0;
-  std::size_t usable = 0;
-  const double step = static_cast<double>(n_) * (1.0 - options_.overlap_fraction);
   ForEachKnownStretch(zl, zr, n, [&](std::size_t i, std::size_t end) {
-    const std::size_t length = end - i;
-    known_samples += length;
-    longest = std::max(longest, length);
-    if (length >= n_) {
-      const std::size_t extra = length - n_;
-      const std::size_t count = extra == 0 ? 1 : static_cast<std::size_t>(std::ceil(extra / step - 1e-9)) + 1;
-      for (std::size_t j = 0; j < count; ++j) {
-        const std::size_t offset =
-            count == 1 ? 0 : static_cast<std::size_t>(std::llround(static_cast<double>(j * extra) / (count - 1)));
-        segment_start_.push_back(i + offset);
-        segment_piece_.push_back(piece);
-      }
-      r.used_length_m += static_cast<double>(length - 1) * profiles.ds_m;
-      usable += length;
-      ++piece;
-    }
+    known_samples += end - i;
+    longest = std::max(longest, end - i);
   });
-  const std::size_t segments = segment_start_.size();
-  if (usable < 2 * n_) {
-    r.used_length_m = 0.0;
+  const auto usable_for = [&](std::size_t segment) {
+    std::size_t usable = 0;
+    ForEachKnownStretch(zl, zr, n, [&](std::size_t i, std::size_t end) {
+      if (end - i >= segment) usable += end - i;
+    });
+    return usable;
+  };
+  std::size_t n_seg = n_min_;
+  while (2 * n_seg <= n_max_ && usable_for(2 * n_seg) >= 6 * n_seg) n_seg *= 2;
+  const std::size_t usable = usable_for(n_seg);
+  r.segment_samples = static_cast<int>(n_seg);
+  if (usable < 2 * n_seg) {
     r.status = Status::Failure(
         "insufficient data: " + std::to_string(known_samples) + " of " + std::to_string(n) +
         " samples known, longest known stretch " + std::to_string(longest) +
         " samples; the stretches of at least one segment must hold two Welch segments of " +
-        std::to_string(n_) + " samples (" + DescribeValue(static_cast<double>(n_) * ds_m_) + " m)");
+        std::to_string(n_seg) + " samples (" + DescribeValue(static_cast<double>(n_seg) * ds_m_) + " m)");
     return;
   }
+  const double map_cell_m = profiles.map_cell_m;
+  const internal::WelchModel& model = Model(n_seg, map_cell_m);
+  const std::size_t nn_seg = model.n;
+
+  // Segments spread evenly over each stretch with at least the requested overlap.
+  segment_start_.clear();
+  segment_piece_.clear();
+  std::size_t piece = 0;
+  const double step = static_cast<double>(nn_seg) * (1.0 - options_.overlap_fraction);
+  ForEachKnownStretch(zl, zr, n, [&](std::size_t i, std::size_t end) {
+    const std::size_t length = end - i;
+    if (length < nn_seg) return;
+    const std::size_t extra = length - nn_seg;
+    const std::size_t count = extra == 0 ? 1 : static_cast<std::size_t>(std::ceil(extra / step - 1e-9)) + 1;
+    for (std::size_t j = 0; j < count; ++j) {
+      const std::size_t offset =
+          count == 1 ? 0 : static_cast<std::size_t>(std::llround(static_cast<double>(j * extra) / (count - 1)));
+      segment_start_.push_back(i + offset);
+      segment_piece_.push_back(piece);
+    }
+    r.used_length_m += static_cast<double>(length - 1) * profiles.ds_m;
+    ++piece;
+  });
+  const std::size_t segments = segment_start_.size();
 
   // Welch averages: left in the real part, right in the imaginary part of one complex FFT.
-  const std::size_t bins = n_ / 2 + 1;
-  std::fill(power_left_.begin(), power_left_.end(), 0.0);
-  std::fill(power_right_.begin(), power_right_.end(), 0.0);
-  std::fill(cross_re_.begin(), cross_re_.end(), 0.0);
-  std::fill(cross_im_.begin(), cross_im_.end(), 0.0);
-  const double centre = 0.5 * static_cast<double>(n_ - 1);
-  const double nn = static_cast<double>(n_);
+  const std::size_t bins = nn_seg / 2 + 1;
+  buffer_.resize(nn_seg);
+  power_left_.assign(bins, 0.0);
+  power_right_.assign(bins, 0.0);
+  cross_re_.assign(bins, 0.0);
+  cross_im_.assign(bins, 0.0);
+  const double centre = 0.5 * static_cast<double>(nn_seg - 1);
+  const double nn = static_cast<double>(nn_seg);
   const double stt = nn * (nn * nn - 1.0) / 12.0;
+  const std::vector<double>& window = model.window;
+  double stated_sum_m2 = 0.0;
+  std::size_t stated_count = 0;
+  std::size_t segment_samples_total = 0;
   for (std::size_t s = 0; s < segments; ++s) {
     const double* left = zl + segment_start_[s];
     const double* right = zr + segment_start_[s];
+    if (profiles.has_stated_noise()) {
+      for (std::size_t i = 0; i < nn_seg; ++i) {
+        const std::size_t at = segment_start_[s] + i;
+        const double vl = profiles.noise_var_left_m2[at];
+        const double vr = two_tracks ? profiles.noise_var_right_m2[at] : vl;
+        if (std::isfinite(vl) && std::isfinite(vr) && vl >= 0.0 && vr >= 0.0) {
+          stated_sum_m2 += 0.5 * (vl + vr);
+          ++stated_count;
+        }
+      }
+    }
+    segment_samples_total += nn_seg;
     double mean_left = 0.0;
     double mean_right = 0.0;
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < nn_seg; ++i) {
       mean_left += left[i];
       mean_right += right[i];
     }
@@ -388,22 +527,22 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     mean_right /= nn;
     double slope_left = 0.0;
     double slope_right = 0.0;
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < nn_seg; ++i) {
       const double t = static_cast<double>(i) - centre;
       slope_left += t * (left[i] - mean_left);
       slope_right += t * (right[i] - mean_right);
     }
     slope_left /= stt;
     slope_right /= stt;
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < nn_seg; ++i) {
       const double t = static_cast<double>(i) - centre;
-      const double im = two_tracks ? window_[i] * (right[i] - mean_right - slope_right * t) : 0.0;
-      buffer_[i] = {window_[i] * (left[i] - mean_left - slope_left * t), im};
+      const double im = two_tracks ? window[i] * (right[i] - mean_right - slope_right * t) : 0.0;
+      buffer_[i] = {window[i] * (left[i] - mean_left - slope_left * t), im};
     }
-    fft_->Transform(buffer_.data(), false);
+    model.fft->Transform(buffer_.data(), false);
     for (std::size_t k = 0; k < bins; ++k) {
       const std::complex<double> zk = buffer_[k];
-      const std::complex<double> zm = std::conj(buffer_[(n_ - k) % n_]);
+      const std::complex<double> zm = std::conj(buffer_[(nn_seg - k) % nn_seg]);
       // X_left = (Z_k + conj Z_(n-k)) / 2, X_right = (Z_k - conj Z_(n-k)) / (2 i).
       const double lr = 0.5 * (zk.real() + zm.real());
       const double li = 0.5 * (zk.imag() + zm.imag());
@@ -417,10 +556,11 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   }
   r.frequency_cpm.resize(bins);
   r.psd_m3.resize(bins);
+  r.noise_psd_m3.assign(bins, 0.0);
   r.coherence.resize(bins);
   for (std::size_t k = 0; k < bins; ++k) {
-    const double one_sided = (k == 0 || k == n_ / 2) ? 1.0 : 2.0;
-    const double scale = one_sided * ds_m_ / (window_power_ * static_cast<double>(segments));
+    const double one_sided = (k == 0 || k == nn_seg / 2) ? 1.0 : 2.0;
+    const double scale = one_sided * ds_m_ / (model.window_power * static_cast<double>(segments));
     const double pl = power_left_[k] * scale;
     const double pr = power_right_[k] * scale;
     r.frequency_cpm[k] = static_cast<double>(k) / (nn * ds_m_);
@@ -434,79 +574,212 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     }
   }
 
-  // Ratio-of-means fit of both shapes over the band.
-  const std::size_t fit_bins = k_last_ - k_first_ + 1;
-  double s0_m3 = 0.0;
-  double gd_m3 = 0.0;
-  for (std::size_t k = k_first_; k <= k_last_; ++k) {
-    s0_m3 += r.psd_m3[k] / m_paper_[k - k_first_];
-    gd_m3 += r.psd_m3[k] / m_iso_[k - k_first_];
-  }
-  s0_m3 /= static_cast<double>(fit_bins);
-  gd_m3 /= static_cast<double>(fit_bins);
-
-  // Effective number of independent averages. Segment pairs correlate through their overlap (only
-  // within one stretch), bins through the window, the two tracks through their coherence.
-  double segment_pair_sum = 0.0;
+  // Correlation of the averaged terms. Segment pairs correlate through their overlap (only within one
+  // stretch), bins through the window, the two tracks through their coherence.
+  constexpr std::size_t kMaxDk = internal::WelchModel::kMaxDk;
+  double pair_rho2[kMaxDk + 1] = {0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t a = 0; a < segments; ++a) {
     for (std::size_t b = 0; b < segments; ++b) {
       if (segment_piece_[a] != segment_piece_[b]) continue;
       const std::size_t shift =
           segment_start_[a] > segment_start_[b] ? segment_start_[a] - segment_start_[b] : segment_start_[b] - segment_start_[a];
-      if (shift < n_) segment_pair_sum += Rho2(shift, 0);
+      if (shift >= nn_seg) continue;
+      for (std::size_t dk = 0; dk <= kMaxDk; ++dk) pair_rho2[dk] += model.Rho2(shift, dk);
     }
   }
-  const double effective_segments = static_cast<double>(segments * segments) / segment_pair_sum;
-  auto corrected_coherence = [&](std::size_t k) {
-    const double g = r.coherence[k];
-    if (!two_tracks) return 1.0;
-    if (!std::isfinite(g) || effective_segments <= 1.0 + 1e-9) return 1.0;
-    return std::clamp((effective_segments * g - 1.0) / (effective_segments - 1.0), 0.0, 1.0);
+  const double segments2 = static_cast<double>(segments) * static_cast<double>(segments);
+  for (double& value : pair_rho2) value /= segments2;  // Cov(P_k, P_k+dk) / (E_k E_k+dk) for one track
+  const double effective_segments = 1.0 / pair_rho2[0];
+  gamma_.assign(bins, 1.0);
+  if (two_tracks) {
+    for (std::size_t k = 0; k < bins; ++k) {
+      const double g = r.coherence[k];
+      gamma_[k] = (!std::isfinite(g) || effective_segments <= 1.0 + 1e-9)
+                      ? 1.0
+                      : std::clamp((effective_segments * g - 1.0) / (effective_segments - 1.0), 0.0, 1.0);
+    }
+  }
+  // Var(sum_k a_k P_k) over bins [lo, hi] with expectations expected[k].
+  const auto linear_variance = [&](const std::vector<double>& a, const std::vector<double>& expected, std::size_t lo,
+                                   std::size_t hi) {
+    double sum = 0.0;
+    for (std::size_t k = lo; k <= hi; ++k) {
+      if (a[k] == 0.0) continue;
+      const std::size_t k2_lo = k >= lo + kMaxDk ? k - kMaxDk : lo;
+      const std::size_t k2_hi = std::min(hi, k + kMaxDk);
+      for (std::size_t k2 = k2_lo; k2 <= k2_hi; ++k2) {
+        const std::size_t dk = k > k2 ? k - k2 : k2 - k;
+        const double tracks = two_tracks ? 0.5 * (1.0 + std::sqrt(gamma_[k] * gamma_[k2])) : 1.0;
+        sum += a[k] * a[k2] * expected[k] * expected[k2] * tracks * pair_rho2[dk];
+      }
+    }
+    return sum;
   };
-  std::fill(pair_factor_.begin(), pair_factor_.end(), 0.0);
-  for (std::size_t k = k_first_; k <= k_last_; ++k) {
-    for (std::size_t k2 = k_first_; k2 <= k_last_; ++k2) {
-      const std::size_t dk = k > k2 ? k - k2 : k2 - k;
-      if (dk > kMaxDk) continue;
-      pair_factor_[dk] +=
-          two_tracks ? 2.0 + 2.0 * std::sqrt(corrected_coherence(k) * corrected_coherence(k2)) : 1.0;
-    }
-  }
-  double correlation_sum = 0.0;
-  for (std::size_t a = 0; a < segments; ++a) {
-    for (std::size_t b = 0; b < segments; ++b) {
-      if (segment_piece_[a] != segment_piece_[b]) continue;
-      const std::size_t shift =
-          segment_start_[a] > segment_start_[b] ? segment_start_[a] - segment_start_[b] : segment_start_[b] - segment_start_[a];
-      if (shift >= n_) continue;
-      for (std::size_t dk = 0; dk <= kMaxDk; ++dk) correlation_sum += Rho2(shift, dk) * pair_factor_[dk];
-    }
-  }
-  const double terms = static_cast<double>((two_tracks ? 2 : 1) * segments * fit_bins);
-  r.independent_averages = terms * terms / correlation_sum;
-  r.degrees_of_freedom = 2.0 * r.independent_averages;
-  const double nu = r.degrees_of_freedom;
-  const double low_factor = nu / ChiSquareQuantile(0.975, nu);
-  const double high_factor = nu / ChiSquareQuantile(0.025, nu);
 
-  r.s0_micro_m3 = s0_m3 / kMicroCubicMetre_m3;
-  r.s0_ci95_low_micro_m3 = r.s0_micro_m3 * low_factor;
-  r.s0_ci95_high_micro_m3 = r.s0_micro_m3 * high_factor;
+  // The fit: E[P_k] = S m_k + N q_k. N from the noise band (and the map's statement), S from the
+  // road band, iterated with weights 1/E[P_k]^2.
+  const std::size_t k0 = model.k_first;
+  const std::size_t k1 = model.k_last;
+  const std::size_t k2 = model.k_noise_last;
+  const std::vector<double>& q = model.q_noise;
+  const std::vector<double>& P = r.psd_m3;
+  double peak_psd = 0.0;
+  for (std::size_t k = k0; k <= k2; ++k) peak_psd = std::max(peak_psd, P[k]);
+  const double floor_m3 = std::max(1e-300, 1e-12 * peak_psd);
+  const bool stated = stated_count > 0 && 2 * stated_count >= segment_samples_total;
+  const double stated_var = stated ? stated_sum_m2 / static_cast<double>(stated_count) : 0.0;
+  const double stated_var_var =
+      stated ? std::pow(options_.stated_noise_relative_sigma * std::max(stated_var, floor_m3 / (2.0 * ds_m_)), 2.0) : 0.0;
+  const bool noise_band = k2 > k1;
+  std::vector<double> expected(bins, 0.0);
+  weights_.assign(bins, 0.0);
+  struct Fit {
+    double value = 0.0;     // fitted amplitude
+    double variance = 0.0;  // its variance
+  };
+  // Fits one amplitude A of E = A g + offset over [lo, hi], with the other term held.
+  const auto fit_amplitude = [&](const std::vector<double>& g, double other, const std::vector<double>& other_shape,
+                                 double a_for_weights, std::size_t lo, std::size_t hi) {
+    double sum_wgg = 0.0;
+    for (std::size_t k = lo; k <= hi; ++k) {
+      expected[k] = std::max(floor_m3, a_for_weights * g[k] + other * other_shape[k]);
+      const double w = 1.0 / (expected[k] * expected[k]);
+      weights_[k] = w * g[k];
+      sum_wgg += w * g[k] * g[k];
+    }
+    Fit fit;
+    for (std::size_t k = lo; k <= hi; ++k) {
+      weights_[k] /= sum_wgg;
+      fit.value += weights_[k] * (P[k] - other * other_shape[k]);
+    }
+    fit.variance = linear_variance(weights_, expected, lo, hi);
+    double offset_share = 0.0;
+    for (std::size_t k = lo; k <= hi; ++k) offset_share += weights_[k] * other_shape[k];
+    return std::make_pair(fit, offset_share);
+  };
+
+
+  double s_m3 = 0.0;
+  for (std::size_t k = k0; k <= k1; ++k) s_m3 += P[k] / model.m_paper[k];
+  s_m3 /= static_cast<double>(k1 - k0 + 1);
+  double noise_var = stated ? stated_var : 0.0;
+  double noise_var_var = stated ? stated_var_var : 0.0;
+  double profile_var = 0.0;
+  double s_var = 0.0;
+  // Variance of the road fit with its final weights (in weights_ over the road band) if the true
+  // amplitude were `amplitude` [m^3]: the hypothesis the interval bounds are tested against.
+  const auto road_variance_at = [&](const std::vector<double>& m, double amplitude, double noise_share) {
+    for (std::size_t k = model.k_first; k <= model.k_last; ++k) {
+      expected[k] = std::max(floor_m3, amplitude * m[k] + noise_var * q[k]);
+    }
+    return linear_variance(weights_, expected, model.k_first, model.k_last) + noise_share * noise_share * noise_var_var;
+  };  double road_noise_share = 0.0;
+  const auto solve = [&](const std::vector<double>& m, double* amplitude, double* amplitude_var) {
+    double a = *amplitude;
+    for (int iteration = 0; iteration < 6; ++iteration) {
+      if (noise_band) {
+        const auto [noise_fit, road_share] = fit_amplitude(q, a, m, std::max(noise_var, 0.0), k1 + 1, k2);
+        (void)road_share;
+        profile_var = noise_fit.value;
+        const double profile_var_var = std::max(noise_fit.variance, 1e-300);
+        if (stated) {
+          const double w_profile = 1.0 / profile_var_var;
+          const double w_stated = 1.0 / stated_var_var;
+          noise_var = (w_profile * profile_var + w_stated * stated_var) / (w_profile + w_stated);
+          noise_var_var = 1.0 / (w_profile + w_stated);
+        } else {
+          noise_var = profile_var;
+          noise_var_var = profile_var_var;
+        }
+        noise_var = std::max(noise_var, 0.0);
+      }
+      const double a_weights = std::max(a, 1e-6 * noise_var * q[k1] / std::max(m[k1], 1e-300));
+      const auto [road_fit, noise_share] = fit_amplitude(m, noise_var, q, a_weights, k0, k1);
+      a = road_fit.value;
+      road_noise_share = noise_share;
+      *amplitude_var = road_fit.variance + noise_share * noise_share * noise_var_var;
+    }
+    *amplitude = a;
+  };
+  // The 95% interval by test inversion: the bounds are the amplitudes at which the estimate would lie
+  // 1.96 of its standard deviations (under that amplitude) away. When the lower bound reaches 0 the
+  // road is not resolved above the noise: the answer is the upper bound.
+  constexpr double kZ95 = 1.959963984540054;
+  struct Bounded {
+    double value = 0.0, low = 0.0, high = 0.0;
+    bool limited = false;
+  };
+  const auto bound = [&](const std::vector<double>& m, double estimate_m3) {
+    Bounded b;
+    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(m, amplitude, road_noise_share)); };
+    const double positive = std::max(estimate_m3, 0.0);
+    // Upper: S - z sd(S) = estimate, S in [positive, ...): grow the bracket, then bisect.
+    double lo = positive;
+    double hi = positive + kZ95 * sd_at(positive) + 1e-300;
+    for (int i = 0; i < 60 && hi - kZ95 * sd_at(hi) < estimate_m3; ++i) hi = 2.0 * hi + 1e-300;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (mid - kZ95 * sd_at(mid) < estimate_m3 ? lo : hi) = mid;
+    }
+    b.high = hi;
+    // Lower: S + z sd(S) = estimate, S in [0, positive].
+    if (positive <= 0.0 || kZ95 * sd_at(0.0) >= estimate_m3) {
+      b.limited = true;
+      b.low = 0.0;
+      b.value = b.high;
+      return b;
+    }
+    lo = 0.0;
+    hi = positive;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (mid + kZ95 * sd_at(mid) < estimate_m3 ? lo : hi) = mid;
+    }
+    b.low = lo;
+    b.value = estimate_m3;
+    return b;
+  };
+  solve(model.m_paper, &s_m3, &s_var);
+  const Bounded s_bounds = bound(model.m_paper, s_m3);
+  const double final_noise_var = noise_var;
+  const double final_noise_var_var = noise_var_var;
+  double gd_m3 = 0.0;
+  for (std::size_t k = k0; k <= k1; ++k) gd_m3 += P[k] / model.m_iso[k];
+  gd_m3 /= static_cast<double>(k1 - k0 + 1);
+  double gd_var = 0.0;
+  solve(model.m_iso, &gd_m3, &gd_var);
+  const Bounded gd_bounds = bound(model.m_iso, gd_m3);
+  noise_var = final_noise_var;
+  noise_var_var = final_noise_var_var;
+  for (std::size_t k = k0; k <= k2; ++k) r.noise_psd_m3[k] = noise_var * q[k];
+
+  r.noise_sigma_m = std::sqrt(std::max(noise_var, 0.0));
+  r.stated_noise_sigma_m = std::sqrt(stated_var);
+  r.profile_noise_sigma_m = noise_band ? std::sqrt(std::max(profile_var, 0.0)) : 0.0;
+  r.noise_source = stated ? NoiseSource::kMap : (noise_band ? NoiseSource::kProfile : NoiseSource::kNone);
+
+  r.noise_limited = s_bounds.limited || gd_bounds.limited;
+  r.degrees_of_freedom = s_var > 0.0 ? 2.0 * s_m3 * s_m3 / s_var : std::numeric_limits<double>::infinity();
+  r.independent_averages = 0.5 * r.degrees_of_freedom;
+  r.s0_micro_m3 = s_bounds.value / kMicroCubicMetre_m3;
+  r.s0_ci95_low_micro_m3 = s_bounds.low / kMicroCubicMetre_m3;
+  r.s0_ci95_high_micro_m3 = s_bounds.high / kMicroCubicMetre_m3;
   r.level = ClassifyPaperS0(r.s0_micro_m3);
-  r.iso8608_gd_n0_micro_m3 = gd_m3 / kMicroCubicMetre_m3;
-  r.iso8608_gd_n0_ci95_low_micro_m3 = r.iso8608_gd_n0_micro_m3 * low_factor;
-  r.iso8608_gd_n0_ci95_high_micro_m3 = r.iso8608_gd_n0_micro_m3 * high_factor;
+  r.iso8608_gd_n0_micro_m3 = gd_bounds.value / kMicroCubicMetre_m3;
+  r.iso8608_gd_n0_ci95_low_micro_m3 = gd_bounds.low / kMicroCubicMetre_m3;
+  r.iso8608_gd_n0_ci95_high_micro_m3 = gd_bounds.high / kMicroCubicMetre_m3;
   r.iso8608_class = ClassifyIso8608(r.iso8608_gd_n0_micro_m3);
   r.segments = static_cast<int>(segments);
-  r.fit_bins = static_cast<int>(fit_bins);
-  r.fit_min_cpm = r.frequency_cpm[k_first_];
-  r.fit_max_cpm = r.frequency_cpm[k_last_];
+  r.fit_bins = static_cast<int>(k1 - k0 + 1);
+  r.fit_min_cpm = r.frequency_cpm[k0];
+  r.fit_max_cpm = r.frequency_cpm[k1];
+  r.noise_band_max_cpm = r.frequency_cpm[k2];
 
   double low_sum = 0.0;
   double high_sum = 0.0;
   int low_count = 0;
   int high_count = 0;
-  for (std::size_t k = k_first_; k <= k_last_; ++k) {
+  for (std::size_t k = k0; k <= k1; ++k) {
     if (!std::isfinite(r.coherence[k])) continue;
     if (r.frequency_cpm[k] <= options_.coherence_low_max_cpm) {
       low_sum += r.coherence[k];

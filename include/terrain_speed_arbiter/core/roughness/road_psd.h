@@ -95,15 +95,27 @@ double ChiSquareQuantile(double probability, double dof);
 
 /// Settings of the Welch estimate and the fit.
 struct RoadPsdOptions {
-  /// Welch segment length [m]; the number of samples is the power of two nearest to
+  /// Shortest Welch segment [m]; the number of samples is the power of two nearest to
   /// segment_length_m / ds (at least 16). Default 6.4 m = 128 samples at ds = 0.05 m.
   double segment_length_m = 6.4;
+  /// Longest Welch segment [m], >= segment_length_m. The segment is doubled from segment_length_m while
+  /// the usable data holds at least four of the doubled segments and it stays within this length:
+  /// longer segments reach longer wavelengths, where a smooth road stands above the measurement noise.
+  /// Default 25.6 m (a 30 m preview keeps 6.4 m segments; a 200 m profile uses 25.6 m).
+  double max_segment_length_m = 51.2;
   /// Least overlap of successive segments, fraction of a segment in [0, 0.75]. Segments are spread
   /// evenly over each known stretch so that every sample is used; the actual overlaps enter the CI.
   double overlap_fraction = 0.5;
-  /// Upper end of the fitted band [cycle/m], > 0. The band starts at bin 2 (1/(segment length)
+  /// Upper end of the road band [cycle/m], > 0. The band starts at bin 2 (1/(segment length)
   /// is mostly removed by the linear detrend) and is also capped at half the Nyquist frequency.
   double max_frequency_cpm = 2.0;
+  /// Upper end of the noise band, as a fraction of the Nyquist frequency 1/(2 ds), in (0, 1]. The
+  /// noise band runs from the road band's top to here; the road is weak there, so the measurement
+  /// noise is estimated from it.
+  double noise_band_top_fraction = 0.8;
+  /// Relative standard deviation given to a noise variance the map states (a variance layer, the
+  /// spread of a cloud's points) when it is combined with the profile's own estimate, > 0.
+  double stated_noise_relative_sigma = 0.5;
   /// coherence_low averages the coherence over the fitted bins at or below this frequency [cycle/m].
   double coherence_low_max_cpm = 0.5;
   /// coherence_high averages the coherence over the fitted bins at or above this frequency [cycle/m].
@@ -112,15 +124,24 @@ struct RoadPsdOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// Where the measurement-noise level of an estimate came from.
+enum class NoiseSource {
+  kNone,     ///< no noise band and no stated noise: no noise removed
+  kProfile,  ///< estimated from the profile's own spectrum (its high-frequency floor)
+  kMap,      ///< the map's stated variances, combined with the profile's estimate where it has one
+};
+/// "none", "profile", "map".
+const char* NoiseSourceName(NoiseSource source);
+
 /// Result of one estimate. status.ok is false with the reason ("insufficient data: ...") when the
 /// known stretches at least one segment long hold fewer samples than two segments (2 x 128 samples,
 /// 12.8 m, at the defaults and ds = 0.05 m); every number is then left at its default.
 struct RoadPsdEstimate {
   Status status;
 
-  // Paper convention.
-  double s0_micro_m3 = 0.0;           ///< S(Omega0) [1e-6 m^3], unbiased for model-following profiles
-  double s0_ci95_low_micro_m3 = 0.0;  ///< 95% confidence interval of S(Omega0), lower end [1e-6 m^3]
+  // Paper convention, measurement noise removed.
+  double s0_micro_m3 = 0.0;           ///< S(Omega0) [1e-6 m^3]; the upper bound when noise_limited
+  double s0_ci95_low_micro_m3 = 0.0;  ///< 95% confidence interval of S(Omega0), lower end [1e-6 m^3] (0 when noise_limited)
   double s0_ci95_high_micro_m3 = 0.0;  ///< upper end [1e-6 m^3]
   RoughnessLevel level;               ///< paper class 'A'..'H' and sub-level 1..6 of s0_micro_m3
 
@@ -130,14 +151,25 @@ struct RoadPsdEstimate {
   double iso8608_gd_n0_ci95_high_micro_m3 = 0.0;  ///< upper end [1e-6 m^3]
   char iso8608_class = '\0';                      ///< ISO class 'A'..'H' of iso8608_gd_n0_micro_m3
 
+  // Measurement noise.
+  double noise_sigma_m = 0.0;  ///< standard deviation of a sample's height error the fit removed [m]
+  NoiseSource noise_source = NoiseSource::kNone;  ///< where noise_sigma_m came from
+  double stated_noise_sigma_m = 0.0;   ///< the map's stated noise (RMS over the used samples) [m]; 0 when none
+  double profile_noise_sigma_m = 0.0;  ///< the noise band's own estimate [m]; 0 when there is no noise band
+  /// True when the noise swamps the road (the 95% interval of S(Omega0) or Gd(n0) reaches 0): then
+  /// s0_micro_m3 and Gd(n0) are their upper bounds, the intervals run from 0 to them and the classes
+  /// are the bounds'.
+  bool noise_limited = false;
+
   // Statistics of the estimate.
-  double independent_averages = 0.0;  ///< K_eff: the estimate is distributed as S chi2(2 K_eff) / (2 K_eff)
-  double degrees_of_freedom = 0.0;    ///< 2 K_eff, used for both confidence intervals
+  double independent_averages = 0.0;  ///< K_eff = degrees_of_freedom / 2
+  double degrees_of_freedom = 0.0;    ///< nu = 2 S^2 / Var(S): the chi-square equivalent of the estimate's spread
   int segments = 0;                   ///< Welch segments used (over all known stretches)
   int segment_samples = 0;            ///< samples per segment (a power of two)
-  int fit_bins = 0;                   ///< number of frequency bins in the fitted band
+  int fit_bins = 0;                   ///< number of frequency bins in the road band
   double fit_min_cpm = 0.0;           ///< lowest fitted frequency [cycle/m]
-  double fit_max_cpm = 0.0;           ///< highest fitted frequency [cycle/m]
+  double fit_max_cpm = 0.0;           ///< highest frequency of the road band [cycle/m]
+  double noise_band_max_cpm = 0.0;    ///< highest frequency of the noise band [cycle/m]; fit_max_cpm when none
   bool two_tracks = false;            ///< false for a single-track profile (coherence not defined)
 
   // The profile.
@@ -154,31 +186,46 @@ struct RoadPsdEstimate {
 
   // Spectra, dim segment_samples / 2 + 1, bin k at k / (segment_samples ds) cycle/m.
   std::vector<double> frequency_cpm;  ///< [cycle/m]
-  std::vector<double> psd_m3;         ///< one-sided Welch PSD, mean of the two tracks [m^2/(cycle/m)]
+  std::vector<double> psd_m3;         ///< one-sided Welch PSD as measured (noise included), mean of the two tracks [m^2/(cycle/m)]
+  std::vector<double> noise_psd_m3;   ///< the fitted noise part of psd_m3 [m^2/(cycle/m)]
   std::vector<double> coherence;      ///< magnitude-squared coherence per bin (NaN for one track)
 };
 
-/// The Welch estimator for one sample spacing. Built once (it precomputes the window, the expected
-/// Welch response of both PSD shapes at every fitted bin and the segment correlation table), then
-/// Estimate() allocates nothing once the result's vectors have their size. Not thread-safe: one
-/// estimator per thread (the FFT buffer is scratch inside it).
+namespace internal {
+struct WelchModel;
+}  // namespace internal
+
+/// The Welch estimator for one sample spacing. Built once; the responses of each segment length and
+/// map cell size are computed on first use and kept, so repeated estimates allocate nothing once the
+/// result's vectors have their size. Not thread-safe: one estimator per thread.
 ///
-/// Method: the known samples (both tracks finite) are split into stretches; each stretch holds
-/// segments of segment_samples, each linearly detrended (mean and grade removed), multiplied by a
-/// periodic Hann window and transformed; periodograms (one-sided, m^2 per cycle/m) and the cross
-/// spectrum are averaged over segments. The fit is the ratio of means: for each fitted bin k the
-/// expectation of the Welch value under the model is S(Omega0) m_k, where m_k integrates the model
-/// shape against the exact response of bin k (window leakage and detrend included). The estimate is
-/// mean_k(P_k / m_k), unbiased for any profile that follows the model (it is the weighted least
-/// squares fit in linear PSD with weights 1/m_k^2). Its variance comes from the correlation of the
-/// terms: adjacent bins and overlapping segments through the window, left and right tracks through
-/// their coherence (bias-corrected). That gives K_eff and the chi-square interval with 2 K_eff
-/// degrees of freedom.
+/// Method (doc/roughness.md): the known samples (both tracks finite) are split into stretches; each
+/// stretch holds segments, each linearly detrended, multiplied by a periodic Hann window and
+/// transformed; periodograms (one-sided, m^2 per cycle/m) and the cross spectrum are averaged over
+/// segments. The expected Welch value of bin k is modelled as S m_k + N q_k: m_k the paper's shape
+/// integrated against the bin's exact response (window leakage and detrend included) after the map's
+/// transfer function (linear interpolation between cells of map_cell_m: sinc^4), q_k the same for
+/// measurement noise of unit variance per sample (white for direct samples; cell noise interpolated
+/// between cells, with its aliases, for a map): measured spectrum = road spectrum times the map's
+/// transfer function plus the noise spectrum, the additive-noise model of spectral estimation
+/// (Bendat & Piersol, Random Data, 4th ed., Wiley 2010), with the averaging of Welch (1967, IEEE
+/// Trans. Audio Electroacoust. 15(2), 70-73).
+/// N is fitted on the noise band (above max_frequency_cpm) and combined with the map's stated variance
+/// when there is one; S is fitted on the road band by iterated weighted least squares with weights
+/// 1/E[P_k]^2 (Whittle's approximation to the likelihood of averaged periodograms), the noise
+/// term subtracted. Without noise this is the ratio of means mean_k(P_k / m_k). Var(S) comes from
+/// the correlation of the terms (adjacent bins and overlapping segments through the window, left and
+/// right tracks through their coherence) plus the uncertainty of N. The 95% interval inverts the test
+/// S_hat = S +- 1.96 sd(S), with sd evaluated under each candidate S (it grows with S and with N); when
+/// its lower end reaches 0 the noise swamps the road and the answer is the upper end.
 class RoadPsdEstimator {
  public:
   /// Throws std::invalid_argument on invalid options, ds_m not finite and > 0, or a band that holds
   /// no bin at this ds (segment too short for max_frequency_cpm).
   RoadPsdEstimator(const RoadPsdOptions& options, double ds_m);
+  ~RoadPsdEstimator();
+  RoadPsdEstimator(const RoadPsdEstimator&) = delete;
+  RoadPsdEstimator& operator=(const RoadPsdEstimator&) = delete;
 
   /// Estimates the roughness of `profiles` into `result` (every field overwritten).
   /// Throws std::invalid_argument when the profiles are inconsistent (TrackProfiles::Inconsistency)
@@ -188,35 +235,21 @@ class RoadPsdEstimator {
   void Estimate(const TrackProfiles& profiles, RoadPsdEstimate* result);
 
   double ds_m() const { return ds_m_; }
-  int segment_samples() const { return static_cast<int>(n_); }
-  int first_fit_bin() const { return static_cast<int>(k_first_); }
-  int last_fit_bin() const { return static_cast<int>(k_last_); }
-  /// Expected Welch value at fitted bin first_fit_bin() + j for a profile following the paper's
-  /// model with S(Omega0) = 1 m^3 [m^3]; dim fit bins.
-  const std::vector<double>& paper_model_response() const { return m_paper_; }
-  /// The same for the ISO shape with Gd(n0) = 1 m^3.
-  const std::vector<double>& iso8608_model_response() const { return m_iso_; }
+  /// Samples of the shortest segment (segment_length_m).
+  int segment_samples() const { return static_cast<int>(n_min_); }
 
  private:
-  double Rho2(std::size_t shift, std::size_t dk) const { return rho2_[shift * (kMaxDk + 1) + dk]; }
-  static constexpr std::size_t kMaxDk = 4;  // bins further apart than this are treated as uncorrelated
+  const internal::WelchModel& Model(std::size_t n, double map_cell_m);
 
   RoadPsdOptions options_;
   double ds_m_ = 0.0;
-  std::size_t n_ = 0;        // segment samples
-  std::size_t k_first_ = 0;  // first fitted bin
-  std::size_t k_last_ = 0;   // last fitted bin (inclusive)
-  std::vector<double> window_;
-  double window_power_ = 0.0;  // sum of w^2
-  std::vector<double> m_paper_;
-  std::vector<double> m_iso_;
-  std::vector<double> rho2_;  // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
-  std::shared_ptr<const internal::Fft> fft_;
-  // Scratch, sized once in the constructor or on the first call.
+  std::size_t n_min_ = 0;  // shortest segment
+  std::size_t n_max_ = 0;  // longest segment
+  std::vector<std::unique_ptr<internal::WelchModel>> models_;
+  // Scratch, grown on first use.
   std::vector<std::complex<double>> buffer_;
-  std::vector<double> power_left_, power_right_, cross_re_, cross_im_;
+  std::vector<double> power_left_, power_right_, cross_re_, cross_im_, weights_, gamma_;
   std::vector<std::size_t> segment_start_, segment_piece_;
-  std::vector<double> pair_factor_;
 };
 
 /// Convenience: builds a RoadPsdEstimator for the profiles' ds and runs it (the precomputation costs
