@@ -1,4 +1,6 @@
 // `tsa roughness`, `tsa generate-road`, `tsa generate-bump`: the roughness stage from the command line.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -54,6 +56,13 @@ void PrintJson(const RoadPsdEstimate& psd, const RoadFeatures& features) {
   json.Field("segments", psd.segments);
   json.Field("segment_samples", psd.segment_samples);
   json.Key("fit_band_cpm").BeginArray().Value(psd.fit_min_cpm).Value(psd.fit_max_cpm).EndArray();
+  json.Key("noise_band_cpm").BeginArray().Value(psd.fit_max_cpm).Value(psd.noise_band_max_cpm).EndArray();
+  json.Field("noise_sigma_m", psd.noise_sigma_m);
+  json.Field("noise_source", NoiseSourceName(psd.noise_source));
+  json.Field("stated_noise_sigma_m", psd.stated_noise_sigma_m);
+  json.Field("profile_noise_sigma_m", psd.profile_noise_sigma_m);
+  json.Field("noise_limited", psd.noise_limited);
+  json.Field("feature_noise_margin_m", features.noise_margin_m);
   json.Field("coherence_low", psd.coherence_low);
   json.Field("coherence_high", psd.coherence_high);
   json.Field("mean_grade_rad", psd.mean_grade_rad);
@@ -82,9 +91,14 @@ void PrintText(const RoadPsdEstimate& psd, const RoadFeatures& features) {
   std::cout << "profile: " << psd.length_m << " m at ds " << psd.ds_m << " m, " << psd.valid_fraction * 100.0
             << "% known, " << psd.segments << " segments of " << psd.segment_samples << " samples, band "
             << psd.fit_min_cpm << ".." << psd.fit_max_cpm << " cycle/m\n";
-  std::cout << "paper S(Omega0): " << psd.s0_micro_m3 << " e-6 m^3 (95% CI " << psd.s0_ci95_low_micro_m3 << " .. "
-            << psd.s0_ci95_high_micro_m3 << "), class " << Letter(psd.level.road_class) << " sub-level "
-            << psd.level.sub_level << "\n";
+  std::cout << "paper S(Omega0): " << (psd.noise_limited ? "<= " : "") << psd.s0_micro_m3 << " e-6 m^3 (95% CI "
+            << psd.s0_ci95_low_micro_m3 << " .. " << psd.s0_ci95_high_micro_m3 << "), class "
+            << Letter(psd.level.road_class) << " sub-level " << psd.level.sub_level << "\n";
+  std::cout << "measurement noise removed: " << 1000.0 * psd.noise_sigma_m << " mm per sample ("
+            << NoiseSourceName(psd.noise_source) << "; profile's own estimate " << 1000.0 * psd.profile_noise_sigma_m
+            << " mm, stated " << 1000.0 * psd.stated_noise_sigma_m << " mm)"
+            << (psd.noise_limited ? ", noise-limited: the noise swamps the road, S(Omega0) is an upper bound" : "")
+            << "\n";
   std::cout << "ISO 8608:2016 Gd(n0 = 0.1 cycle/m, w = 2): " << psd.iso8608_gd_n0_micro_m3 << " e-6 m^3, class "
             << Letter(psd.iso8608_class) << "\n";
   std::cout << "left/right coherence: low " << psd.coherence_low << ", high " << psd.coherence_high << "\n";
@@ -96,7 +110,8 @@ void PrintText(const RoadPsdEstimate& psd, const RoadFeatures& features) {
 }  // namespace
 
 int RunRoughness(const CommandLine& args) {
-  args.RejectUnknown({"profile", "json", "segment-length", "max-frequency", "wheel-diameter", "track-width"});
+  args.RejectUnknown({"profile", "json", "segment-length", "max-segment-length", "max-frequency", "wheel-diameter",
+                      "track-width", "noise-sigma"});
   const ProfileReadResult read = ReadProfileCsv(args.String("profile"));
   if (!read.status.ok) {
     std::cerr << "tsa roughness: " << read.status.reason << "\n";
@@ -104,14 +119,28 @@ int RunRoughness(const CommandLine& args) {
   }
   RoadPsdOptions psd_options;
   psd_options.segment_length_m = args.Number("segment-length", psd_options.segment_length_m);
+  psd_options.max_segment_length_m =
+      args.Number("max-segment-length", std::max(psd_options.max_segment_length_m, psd_options.segment_length_m));
   psd_options.max_frequency_cpm = args.Number("max-frequency", psd_options.max_frequency_cpm);
+  TrackProfiles profiles = read.profiles;
+  if (args.Has("noise-sigma")) {
+    // A noise level the user states for the whole profile (files carry no variances).
+    const double sigma_m = args.Number("noise-sigma", 0.0);
+    if (!(std::isfinite(sigma_m) && sigma_m >= 0.0)) {
+      std::cerr << "tsa roughness: --noise-sigma: expected a finite value >= 0 [m], got " << args.String("noise-sigma")
+                << "\n";
+      return 1;
+    }
+    profiles.noise_var_left_m2.assign(profiles.size(), sigma_m * sigma_m);
+    profiles.noise_var_right_m2.assign(profiles.size(), sigma_m * sigma_m);
+  }
   RoadFeatureOptions feature_options;
   feature_options.wheel_diameter_m = args.Number("wheel-diameter", feature_options.wheel_diameter_m);
   feature_options.track_width_m = args.Number("track-width", feature_options.track_width_m);
   RequireValid(feature_options, "feature options");
-  const RoadPsdEstimate psd = EstimateRoadPsd(read.profiles, psd_options);
+  const RoadPsdEstimate psd = EstimateRoadPsd(profiles, psd_options);
   RoadFeatures features;
-  if (psd.status.ok) features = ExtractRoadFeatures(read.profiles, feature_options);
+  if (psd.status.ok) features = ExtractRoadFeatures(profiles, feature_options, psd.noise_sigma_m);
   const Status& failed = !psd.status.ok ? psd.status : features.status;
   if (!failed.ok) {
     if (args.Has("json")) {

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
+#include <iostream>
 #include <limits>
+#include <string>
 
 #include "terrain_speed_arbiter/core/common/units.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
+#include "terrain_speed_arbiter/core/roughness/road_psd.h"
 
 namespace tsa {
 namespace {
@@ -163,6 +167,94 @@ TEST(RoadFeatures, BadInput) {
   bad.step_gap_m = -1.0;
   EXPECT_THROW(RoadFeatureExtractor{bad}, std::invalid_argument);
   EXPECT_STREQ(RoadFeatureKindName(RoadFeatureKind::kStepDown), "step_down");
+}
+
+// --- Measurement noise ---------------------------------------------------------------------------
+
+void AddNoise(TrackProfiles* p, double sigma_m, std::uint64_t seed) {
+  NormalSampler normal(seed);
+  for (double& z : p->z_left_m) z += sigma_m * normal.Next();
+  for (double& z : p->z_right_m) z += sigma_m * normal.Next();
+}
+
+
+// The pipeline's order: the roughness estimate gives the noise level, the detectors allow for it.
+RoadFeatures NoisyFeatures(const TrackProfiles& noisy, RoadPsdEstimator* estimator, double* sigma_out) {
+  RoadPsdEstimate psd;
+  estimator->Estimate(noisy, &psd);
+  EXPECT_TRUE(psd.status.ok) << psd.status.reason;
+  *sigma_out = psd.noise_sigma_m;
+  return ExtractRoadFeatures(noisy, RoadFeatureOptions{}, psd.noise_sigma_m);
+}
+
+TEST(RoadFeaturesNoise, NoFeatureThatIsNotInTheNoiseFreeRoad) {
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadGeneratorOptions options;
+  options.length_m = 200.0;
+  for (const char c : std::string("ABCDEF")) {
+    RoadGenerator generator(RoadPsdModel::Paper(PaperClass(c).average_micro_m3), options);
+    for (const double sigma_m : {0.005, 0.010, 0.020}) {
+      int clean_count = 0, noisy_count = 0, unmatched = 0;
+      for (int seed = 0; seed < 5; ++seed) {
+        const TrackProfiles road = generator.Generate(52000u + 10u * static_cast<unsigned>(c) + seed);
+        const RoadFeatures clean = ExtractRoadFeatures(road);
+        TrackProfiles noisy = road;
+        AddNoise(&noisy, sigma_m, 53000u + seed);
+        double sigma_used = 0.0;
+        const RoadFeatures found = NoisyFeatures(noisy, &estimator, &sigma_used);
+        ASSERT_TRUE(found.status.ok);
+        clean_count += static_cast<int>(clean.features.size());
+        noisy_count += static_cast<int>(found.features.size());
+        for (const RoadFeature& f : found.features) {
+          bool matched = false;
+          for (const RoadFeature& g : clean.features) {
+            // The same obstacle: on the same track within one wheel diameter. Its kind may differ (a
+            // short bump next to a level change reads as a bump without noise and as a step when the
+            // smoothing lowers the bump).
+            matched = matched || (g.track == f.track && std::fabs(g.s_m - f.s_m) <= RoadFeatureOptions{}.wheel_diameter_m);
+          }
+          if (!matched) {
+            ++unmatched;
+            ADD_FAILURE() << "class " << c << ", noise " << sigma_m << " m, seed " << seed << ": "
+                          << RoadFeatureKindName(f.kind) << " of " << f.height_m << " m at s " << f.s_m
+                          << " on track " << f.track << " is not in the noise-free road (noise used "
+                          << sigma_used << " m)";
+          }
+        }
+      }
+      std::cout << "class " << c << ", noise " << 1000.0 * sigma_m << " mm: " << clean_count
+                << " features without noise, " << noisy_count << " with, " << unmatched << " not in the road\n";
+    }
+  }
+}
+
+TEST(RoadFeaturesNoise, RealObstaclesStandOutOfTheNoise) {
+  // A 0.15 m step under 10 mm of noise and a 0.2 m cosine bump under 20 mm are still found, at their
+  // height (under 20 mm a level change counts as a step from about 17 cm: features.h).
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  BumpRoadOptions step = Bump(BumpShape::kStep, 0.15, 1.0);
+  step.run_in_m = step.run_out_m = 15.0;
+  BumpRoadOptions bump = Bump(BumpShape::kCosine, 0.2, 0.5);
+  bump.run_in_m = bump.run_out_m = 15.0;
+  for (const auto& [options, kind, height, sigma_m] : {std::make_tuple(step, RoadFeatureKind::kStepUp, 0.15, 0.010),
+                                                     std::make_tuple(bump, RoadFeatureKind::kBump, 0.2, 0.020)}) {
+    TrackProfiles road = GenerateBumpRoad(options);
+    AddNoise(&road, sigma_m, 54000);
+    double sigma_used = 0.0;
+    const RoadFeatures found = NoisyFeatures(road, &estimator, &sigma_used);
+    ASSERT_TRUE(found.status.ok);
+    EXPECT_NEAR(sigma_used, sigma_m, 0.25 * sigma_m);
+    int hits = 0;
+    for (const RoadFeature& f : found.features) {
+      if (f.kind == kind && std::fabs(f.s_m - 15.0) <= 1.0) {
+        ++hits;
+        EXPECT_NEAR(f.height_m, height, 0.04);
+      }
+    }
+    EXPECT_EQ(hits, 2) << RoadFeatureKindName(kind);  // one per track
+    EXPECT_NEAR(found.max_step_m, height, 0.04);
+  }
+  EXPECT_THROW(ExtractRoadFeatures(Flat(100, 0.05), RoadFeatureOptions{}, -0.01), std::invalid_argument);
 }
 
 }  // namespace

@@ -543,5 +543,86 @@ TEST(RoadPsdNoise, IntervalCoversTheTruthOn30mPreviewsAt10mm) {
   }
 }
 
+TEST(RoadPsdNoise, StatedNoiseIsUsedAndCombinedWithTheProfiles) {
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadGeneratorOptions options;
+  options.length_m = 200.0;
+  RoadGenerator generator(RoadPsdModel::Paper(64.0), options);
+  RoadPsdEstimate estimate;
+  for (const double stated_sigma_m : {0.010, 0.020, 0.005}) {
+    std::vector<double> errors;
+    for (int seed = 0; seed < 10; ++seed) {
+      TrackProfiles road = generator.Generate(63000u + seed);
+      AddNoise(&road, 0.010, 64000u + seed);
+      road.noise_var_left_m2.assign(road.size(), stated_sigma_m * stated_sigma_m);
+      road.noise_var_right_m2.assign(road.size(), stated_sigma_m * stated_sigma_m);
+      estimator.Estimate(road, &estimate);
+      ASSERT_TRUE(estimate.status.ok);
+      EXPECT_EQ(estimate.noise_source, NoiseSource::kStated);
+      EXPECT_NEAR(estimate.stated_noise_sigma_m, stated_sigma_m, 1e-12);
+      // 200 m hold enough of the noise band to outweigh a wrong statement.
+      EXPECT_NEAR(estimate.noise_sigma_m, 0.010, 0.0015) << "stated " << stated_sigma_m;
+      errors.push_back(std::fabs(estimate.s0_micro_m3 / 64.0 - 1.0));
+    }
+    EXPECT_LE(Median(errors), 0.15) << "stated " << stated_sigma_m;
+  }
+  // Unknown (NaN) stated variances on most samples: the statement is not used.
+  TrackProfiles road = generator.Generate(63100u);
+  road.noise_var_left_m2.assign(road.size(), kNaN);
+  road.noise_var_right_m2.assign(road.size(), kNaN);
+  estimator.Estimate(road, &estimate);
+  EXPECT_EQ(estimate.noise_source, NoiseSource::kProfile);
+  // Inconsistent noise vectors are refused.
+  road.noise_var_right_m2.pop_back();
+  EXPECT_THROW(estimator.Estimate(road, &estimate), std::invalid_argument);
+}
+
+// A map's profile: heights known at cell centres 0.1 m apart, each with its own error, linearly
+// interpolated to samples every 0.05 m at an offset of a quarter cell.
+TrackProfiles MapProfile(const TrackProfiles& cells, double cell_m, double cell_sigma_m, std::uint64_t seed) {
+  TrackProfiles noisy = cells;
+  AddNoise(&noisy, cell_sigma_m, seed);
+  TrackProfiles p;
+  p.ds_m = 0.5 * cell_m;
+  p.map_cell_m = cell_m;
+  const std::size_t n = 2 * (cells.size() - 2);
+  p.z_left_m.resize(n);
+  p.z_right_m.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = 0.25 + 0.5 * static_cast<double>(i);  // position in cells
+    const std::size_t c = static_cast<std::size_t>(u);
+    const double w = u - static_cast<double>(c);
+    p.z_left_m[i] = (1.0 - w) * noisy.z_left_m[c] + w * noisy.z_left_m[c + 1];
+    p.z_right_m[i] = (1.0 - w) * noisy.z_right_m[c] + w * noisy.z_right_m[c + 1];
+  }
+  return p;
+}
+
+TEST(RoadPsdNoise, MapInterpolationAndCellNoiseAreModelled) {
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadGeneratorOptions options;
+  options.length_m = 200.0;
+  options.ds_m = 0.1;
+  RoadPsdEstimate estimate;
+  for (const char c : std::string("CDE")) {
+    const double s0 = PaperClass(c).average_micro_m3;
+    RoadGenerator generator(RoadPsdModel::Paper(s0), options);
+    for (const double cell_sigma_m : {0.0, 0.010}) {
+      std::vector<double> errors;
+      int right = 0;
+      for (int seed = 0; seed < 10; ++seed) {
+        estimator.Estimate(MapProfile(generator.Generate(65000u + seed), 0.1, cell_sigma_m, 66000u + seed), &estimate);
+        ASSERT_TRUE(estimate.status.ok);
+        errors.push_back(std::fabs(estimate.s0_micro_m3 / s0 - 1.0));
+        right += estimate.level.road_class == c ? 1 : 0;
+      }
+      std::cout << "map at 0.1 m, cell noise " << 1000.0 * cell_sigma_m << " mm, class " << c << ": median |error| "
+                << 100.0 * Median(errors) << " %, class right " << right << " / 10\n";
+      EXPECT_LE(Median(errors), 0.15) << c << " " << cell_sigma_m;
+      EXPECT_GE(right, 9) << c << " " << cell_sigma_m;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tsa

@@ -174,8 +174,12 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
       return road;
     }
   }
+  // The roughness estimate of the whole preview gives the measurement noise the feature detectors
+  // allow for (re-estimated below on the passable part when a stretch is impassable).
+  ws->preview_estimator->Estimate(preview, &road.psd);
+  const double noise_sigma_m = road.psd.status.ok ? road.psd.noise_sigma_m : 0.0;
   if (!ws->feature_extractor) ws->feature_extractor = std::make_unique<RoadFeatureExtractor>(options_.features);
-  ws->feature_extractor->Extract(preview, &road.features);
+  ws->feature_extractor->Extract(preview, &road.features, noise_sigma_m);
   road.max_step_height_m = road.features.max_step_m;
   road.max_grade_rad = road.features.max_grade_rad;
   road.max_cross_slope_rad = road.features.max_cross_slope_rad;
@@ -192,7 +196,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
       return road;
     }
   }
-  ws->preview_estimator->Estimate(*assessed, &road.psd);
+  if (assessed != &preview) ws->preview_estimator->Estimate(*assessed, &road.psd);
   if (!road.psd.status.ok) {
     road.status = road.psd.status;
     return road;

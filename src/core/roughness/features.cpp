@@ -116,6 +116,10 @@ bool RoadFeatureOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(step_fit_tolerance) && step_fit_tolerance > 0.0)) {
     return Invalid(why, "step_fit_tolerance: expected a finite value > 0, got " + DescribeValue(step_fit_tolerance));
   }
+  if (!(std::isfinite(noise_smoothing_m) && noise_smoothing_m >= 0.0)) {
+    return Invalid(why, "noise_smoothing_m: expected a finite value >= 0 [m], got " + DescribeValue(noise_smoothing_m));
+  }
+  if (!positive(noise_margin_sigmas, "noise_margin_sigmas", "standard deviations")) return false;
   if (!(std::isfinite(step_gap_m) && step_gap_m >= 0.0)) {
     return Invalid(why, "step_gap_m: expected a finite value >= 0 [m], got " + DescribeValue(step_gap_m));
   }
@@ -126,10 +130,16 @@ RoadFeatureExtractor::RoadFeatureExtractor(const RoadFeatureOptions& options) : 
   RequireValid(options, "RoadFeatureOptions");
 }
 
-void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* result) {
+void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* result, double noise_sigma_m) {
   Require(result != nullptr, "RoadFeatureExtractor::Extract result", "a non-null pointer", "nullptr");
+  Require(std::isfinite(noise_sigma_m) && noise_sigma_m >= 0.0, "RoadFeatureExtractor::Extract noise_sigma_m",
+          "a finite value >= 0 [m]", noise_sigma_m);
   const std::string inconsistency = profiles.Inconsistency();
   if (!inconsistency.empty()) throw std::invalid_argument("RoadFeatureExtractor::Extract profiles: " + inconsistency);
+  noise_sigma_m_ = noise_sigma_m;
+  // Neighbouring samples of a map share their cells' errors: fewer independent values, larger excursions.
+  const double shared = profiles.ds_m > 0.0 ? std::sqrt(std::max(1.0, profiles.map_cell_m / profiles.ds_m)) : 1.0;
+  noise_margin_m_ = options_.noise_margin_sigmas * noise_sigma_m * shared;
   std::vector<RoadFeature> features = std::move(result->features);
   std::vector<double> grade = std::move(result->grade_rad), cross_slope = std::move(result->cross_slope_rad);
   *result = RoadFeatures{};
@@ -140,6 +150,8 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
   cross_slope.assign(n, std::numeric_limits<double>::quiet_NaN());
   result->grade_rad = std::move(grade);
   result->cross_slope_rad = std::move(cross_slope);
+  result->noise_sigma_m = noise_sigma_m_;
+  result->noise_margin_m = noise_margin_m_;
 
   const double ds = profiles.ds_m;
   const std::size_t needed =
@@ -148,7 +160,8 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
   const double* zr = profiles.z_right_m.data();
   const std::size_t pad = n == 0 ? 1 : 2 * static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds)) + 2;
   if (work_a_.size() < n + pad) {
-    for (auto* v : {&work_a_, &work_b_, &padded_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_, &prefix_zz_}) {
+    for (auto* v : {&work_a_, &work_b_, &padded_, &tophat_, &blackhat_, &step_, &prefix_z_, &prefix_iz_, &prefix_zz_,
+                    &smoothed_}) {
       v->resize(n + pad);
     }
     deque_.resize(n + pad);
@@ -168,6 +181,8 @@ void RoadFeatureExtractor::Extract(const TrackProfiles& profiles, RoadFeatures* 
     *result = RoadFeatures{};
     result->grade_rad = std::move(grade);
     result->cross_slope_rad = std::move(cross_slope);
+    result->noise_sigma_m = noise_sigma_m_;
+    result->noise_margin_m = noise_margin_m_;
     result->status = Status::Failure("insufficient data: longest known stretch " + std::to_string(longest) +
                                      " samples; the feature detectors need " + std::to_string(needed) +
                                      " (two wheel diameters)");
@@ -240,7 +255,8 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   const std::size_t w = static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds));
   const std::size_t h = std::max<std::size_t>(1, w / 2);
   const std::size_t gap = static_cast<std::size_t>(std::llround(options_.step_gap_m / ds));
-  const double threshold = options_.min_feature_height_m;
+  const double margin = noise_margin_m_;
+  const double threshold = options_.min_feature_height_m + margin;
   auto add = [&](RoadFeatureKind kind, std::size_t i, double height) {
     if (height >= threshold) result->features.push_back({kind, track, profiles.s_m(begin + i), height});
   };
@@ -254,15 +270,36 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   // Bumps: z - opening(z); potholes: closing(z) - z. Flat element of 2h + 1 samples (one diameter).
   // The element may hang over the ends of the stretch (what lies beyond is unknown), so a monotone
   // profile reads 0 up to its ends and an obstacle cut by an end reads as a level change.
+  // With noise they read the tracks smoothed over noise_smoothing_m (a centred moving average,
+  // shortened at the ends of the stretch).
+  const double* zb = z;
+  if (noise_sigma_m_ > 0.0) {
+    const std::size_t half = static_cast<std::size_t>(std::llround(0.5 * options_.noise_smoothing_m / ds));
+    if (half > 0) {
+      double sum = 0.0;
+      std::size_t lo = 0, hi = 0;  // window [lo, hi)
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t want_lo = i > half ? i - half : 0;
+        const std::size_t want_hi = std::min(n, i + half + 1);
+        while (hi < want_hi) sum += z[hi++];
+        while (lo < want_lo) sum -= z[lo++];
+        smoothed_[i] = sum / static_cast<double>(hi - lo);
+      }
+      zb = smoothed_.data();
+    }
+  }
   const std::size_t padded = n + 2 * h;
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (int pass = 0; pass < 2; ++pass) {
     const bool bump = pass == 0;
-    for (std::size_t j = 0; j < padded; ++j) padded_[j] = (j >= h && j < n + h) ? z[j - h] : (bump ? kInf : -kInf);
+    for (std::size_t j = 0; j < padded; ++j) padded_[j] = (j >= h && j < n + h) ? zb[j - h] : (bump ? kInf : -kInf);
     SlidingExtreme(padded_.data(), padded, h, !bump, work_a_.data(), &deque_);
     SlidingExtreme(work_a_.data(), padded, h, bump, work_b_.data(), &deque_);
     double* out = bump ? tophat_.data() : blackhat_.data();
-    for (std::size_t i = 0; i < n; ++i) out[i] = std::max(0.0, bump ? z[i] - work_b_[i + h] : work_b_[i + h] - z[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double value = std::max(0.0, bump ? zb[i] - work_b_[i + h] : work_b_[i + h] - zb[i]);
+      out[i] = value >= margin ? value : 0.0;  // below the margin: noise
+    }
   }
 
   // Features are local maxima within +-w, checked only where a value could be listed (rare).
@@ -290,6 +327,11 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   const double* q = prefix_iz_.data();
   const double* r = prefix_zz_.data();
   const double tolerance2 = options_.step_fit_tolerance * options_.step_fit_tolerance;
+  // The residual of a line fitted to noisy samples holds the noise's own variance (m - 2 of m degrees),
+  // give or take sqrt(2 / (m - 2)) of it. Only the part that is surely noise (two of those standard
+  // deviations below its expectation) is discounted: rough ground under noise must not pass for a line.
+  const double noise_ms = std::max(0.0, 1.0 - 2.0 * std::sqrt(2.0 / (m - 2.0))) * noise_sigma_m_ * noise_sigma_m_ *
+                          (m - 2.0) / m;
   auto side = [&](std::size_t first, double t, double* value, double* mean_square) {
     const std::size_t last = first + w;
     const double mean_t = 0.5 * static_cast<double>(first + last);
@@ -308,7 +350,7 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
     const double step = ahead - behind;
     // A level change needs a level on each side: sides that are not lines (a bump inside a window,
     // rough ground) make the extrapolation meaningless.
-    if (std::max(behind_ms, ahead_ms) <= tolerance2 * step * step) {
+    if (std::max(behind_ms, ahead_ms) - noise_ms <= tolerance2 * step * step && std::fabs(step) >= margin) {
       step_[i] = step;
       work_a_[i] = std::fabs(step);
     }
@@ -331,10 +373,11 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   }
 }
 
-RoadFeatures ExtractRoadFeatures(const TrackProfiles& profiles, const RoadFeatureOptions& options) {
+RoadFeatures ExtractRoadFeatures(const TrackProfiles& profiles, const RoadFeatureOptions& options,
+                                 double noise_sigma_m) {
   RoadFeatureExtractor extractor(options);
   RoadFeatures result;
-  extractor.Extract(profiles, &result);
+  extractor.Extract(profiles, &result, noise_sigma_m);
   return result;
 }
 

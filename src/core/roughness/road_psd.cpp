@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 #include "fft.h"
 #include "terrain_speed_arbiter/core/common/check.h"
 
@@ -228,7 +230,7 @@ const char* NoiseSourceName(NoiseSource source) {
   switch (source) {
     case NoiseSource::kNone: return "none";
     case NoiseSource::kProfile: return "profile";
-    case NoiseSource::kMap: return "map";
+    case NoiseSource::kStated: return "stated";
   }
   return "none";
 }
@@ -250,7 +252,9 @@ struct WelchModel {
   double window_power = 0.0;  // sum of w^2
   std::vector<double> m_paper;  // dim n/2 + 1: expected Welch value for S(Omega0) = 1 m^3 (0 outside the bands)
   std::vector<double> m_iso;    // the same for Gd(n0) = 1 m^3
-  std::vector<double> q_noise;  // the same for noise of unit variance per sample [m^3 per m^2]
+  // Noise basis j = 0..J: the expected Welch value of a noise spectrum 2 ds cos(2 pi j f ds) [m^3 per
+  // m^2] (j = 0: white noise of unit variance per sample), dim J + 1 of dim n/2 + 1.
+  std::vector<std::vector<double>> q_basis;
   std::vector<double> rho2;     // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
   std::shared_ptr<const Fft> fft;
 
@@ -263,21 +267,12 @@ namespace {
 
 double Sinc(double x) { return std::fabs(x) < 1e-8 ? 1.0 : std::sin(x) / x; }
 
-// One-sided PSD at f of unit-variance measurement noise sampled at ds [m^2/(cycle/m) per m^2]: white
-// for direct samples; for a map, independent cell errors linearly interpolated between cells of side
-// h (continuous two-sided PSD h sinc^4(pi f h), variance 2/3 of the cell's), folded onto (0, 1/(2 ds))
-// by the sampling and scaled to unit variance per sample. Integrates to 1 over (0, 1/(2 ds)).
-double NoiseShape(double f_cpm, double ds_m, double map_cell_m) {
-  if (map_cell_m < 0.25 * ds_m) return 2.0 * ds_m;
-  const double fs = 1.0 / ds_m;
-  const int aliases = std::min(400, static_cast<int>(std::ceil(8.0 / (fs * map_cell_m))) + 2);
-  double sum = 0.0;
-  for (int m = -aliases; m <= aliases; ++m) {
-    const double x = kPi * (f_cpm + m * fs) * map_cell_m;
-    const double s = Sinc(x);
-    sum += map_cell_m * s * s * s * s;
-  }
-  return 2.0 * sum / (2.0 / 3.0);
+// Degree of the noise's cosine polynomial: noise correlated over the samples that share a cell
+// (linear interpolation between cells h apart reaches 2 h / ds - 1 neighbours), 0 (white) for direct
+// samples, at most 8.
+std::size_t NoiseDegree(double ds_m, double map_cell_m) {
+  if (map_cell_m < 0.25 * ds_m) return 0;
+  return static_cast<std::size_t>(std::min(8.0, std::max(1.0, std::ceil(2.0 * map_cell_m / ds_m - 1e-9) - 1.0)));
 }
 
 // Power of the road's height after linear interpolation between cell centres h apart (sinc^4).
@@ -319,7 +314,7 @@ std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, dou
   const std::size_t bins = n / 2 + 1;
   w.m_paper.assign(bins, 0.0);
   w.m_iso.assign(bins, 0.0);
-  w.q_noise.assign(bins, 0.0);
+  w.q_basis.assign(NoiseDegree(ds_m, map_cell_m) + 1, std::vector<double>(bins, 0.0));
   const std::size_t points = (n / 2) * kResponsePointsPerBin;
   const double step_cpm = nyquist_cpm / static_cast<double>(points);
   std::vector<double> cos_part(n), sin_part(n), cos_detrended(n), sin_detrended(n);
@@ -343,14 +338,16 @@ std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, dou
     const double transfer = InterpolationTransfer(f_cpm, map_cell_m) * step_cpm;
     const double paper = PaperPsdShape(f_cpm) * transfer;
     const double iso = Iso8608PsdShape(f_cpm) * transfer;
-    const double noise = NoiseShape(f_cpm, ds_m, map_cell_m) * step_cpm;
+
     for (std::size_t k = w.k_first; k <= w.k_noise_last; ++k) {
       const std::complex<double> zk = buffer[k];
       const std::complex<double> zm = std::conj(buffer[n - k]);
       const double response = 2.0 * ds_m * 0.25 * (std::norm(zk + zm) + std::norm(zk - zm)) / w.window_power;
       w.m_paper[k] += paper * response;
       w.m_iso[k] += iso * response;
-      w.q_noise[k] += noise * response;
+      for (std::size_t j = 0; j < w.q_basis.size(); ++j) {
+        w.q_basis[j][k] += 2.0 * ds_m * std::cos(2.0 * kPi * static_cast<double>(j) * f_cpm * ds_m) * step_cpm * response;
+      }
     }
   }
 
@@ -616,12 +613,15 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     return sum;
   };
 
-  // The fit: E[P_k] = S m_k + N q_k. N from the noise band (and the map's statement), S from the
-  // road band, iterated with weights 1/E[P_k]^2.
+  // The fit: E[P_k] = S m_k + N_k with N_k = sum_j c_j Q_jk, the noise spectrum a cosine polynomial of
+  // degree J in the sample frequency (noise correlated over at most J neighbouring samples: the map's
+  // interpolation; white, J = 0, for direct samples); c_0 is the noise variance per sample. c comes
+  // from the noise band (with the map's statement as a prior on c_0), S from the road band with the
+  // noise subtracted, iterated with weights 1/Var(P_k).
   const std::size_t k0 = model.k_first;
   const std::size_t k1 = model.k_last;
   const std::size_t k2 = model.k_noise_last;
-  const std::vector<double>& q = model.q_noise;
+  const std::size_t J = model.q_basis.size();
   const std::vector<double>& P = r.psd_m3;
   double peak_psd = 0.0;
   for (std::size_t k = k0; k <= k2; ++k) peak_psd = std::max(peak_psd, P[k]);
@@ -630,76 +630,111 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const double stated_var = stated ? stated_sum_m2 / static_cast<double>(stated_count) : 0.0;
   const double stated_var_var =
       stated ? std::pow(options_.stated_noise_relative_sigma * std::max(stated_var, floor_m3 / (2.0 * ds_m_)), 2.0) : 0.0;
-  const bool noise_band = k2 > k1;
+  // The noise band must hold several bins per coefficient.
+  const bool noise_band = k2 >= k1 + 4 * J;
+  const auto track_factor = [&](std::size_t k) { return two_tracks ? 0.5 * (1.0 + gamma_[k]) : 1.0; };
   std::vector<double> expected(bins, 0.0);
+  noise_psd_.assign(bins, 0.0);
   weights_.assign(bins, 0.0);
-  struct Fit {
-    double value = 0.0;     // fitted amplitude
-    double variance = 0.0;  // its variance
+  noise_functional_.assign(bins, 0.0);
+
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
+  Eigen::MatrixXd normal_inverse = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J));
+  // Fits c on the noise band with the road's leakage (S m_k) removed; with_prior adds the statement.
+  const auto fit_noise = [&](double road_m3, const std::vector<double>& m, bool with_prior) {
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J));
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
+    Eigen::VectorXd x(static_cast<Eigen::Index>(J));
+    for (std::size_t k = k1 + 1; k <= k2; ++k) {
+      expected[k] = std::max(floor_m3, road_m3 * m[k] + noise_psd_[k]);
+      const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
+      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = model.q_basis[j][k];
+      normal.noalias() += w * x * x.transpose();
+      rhs.noalias() += w * (P[k] - road_m3 * m[k]) * x;
+    }
+    if (with_prior) {
+      normal(0, 0) += 1.0 / stated_var_var;
+      rhs(0) += stated_var / stated_var_var;
+    }
+    normal_inverse = normal.ldlt().solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J)));
+    Eigen::VectorXd fitted = normal_inverse * rhs;
+    if (!(fitted.allFinite() && fitted(0) > 0.0)) fitted.setZero();
+    return fitted;
   };
-  // Fits one amplitude A of E = A g + offset over [lo, hi], with the other term held.
-  const auto fit_amplitude = [&](const std::vector<double>& g, double other, const std::vector<double>& other_shape,
-                                 double a_for_weights, std::size_t lo, std::size_t hi) {
+  const auto set_noise_psd = [&]() {
+    for (std::size_t k = k0; k <= k2; ++k) {
+      double value = 0.0;
+      for (std::size_t j = 0; j < J; ++j) value += c(static_cast<Eigen::Index>(j)) * model.q_basis[j][k];
+      noise_psd_[k] = std::max(0.0, value);  // a negative noise estimate is not added to the road
+    }
+  };
+  // Variance of the noise term the road fit (weights in weights_) subtracts: through the noise band's
+  // data and the statement.
+  double noise_part_var = 0.0;
+  const auto noise_part_variance = [&](bool with_prior) {
+    if (!noise_band) return 0.0;
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
+    for (std::size_t k = k0; k <= k1; ++k) {
+      for (std::size_t j = 0; j < J; ++j) u(static_cast<Eigen::Index>(j)) += weights_[k] * model.q_basis[j][k];
+    }
+    const Eigen::VectorXd g = normal_inverse * u;  // d(share)/d(rhs)
+    Eigen::VectorXd x(static_cast<Eigen::Index>(J));
+    for (std::size_t k = k1 + 1; k <= k2; ++k) {
+      const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
+      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = model.q_basis[j][k];
+      noise_functional_[k] = w * g.dot(x);
+    }
+    double variance = linear_variance(noise_functional_, expected, k1 + 1, k2);
+    if (with_prior) variance += std::pow(g(0) / stated_var_var, 2.0) * stated_var_var;
+    return variance;
+  };
+  // Fits the amplitude of shape m over the road band with the noise subtracted; weights_ keeps the
+  // linear weights of the result.
+  const auto fit_road = [&](const std::vector<double>& m, double weight_amplitude_m3) {
     double sum_wgg = 0.0;
-    for (std::size_t k = lo; k <= hi; ++k) {
-      expected[k] = std::max(floor_m3, a_for_weights * g[k] + other * other_shape[k]);
-      const double w = 1.0 / (expected[k] * expected[k]);
-      weights_[k] = w * g[k];
-      sum_wgg += w * g[k] * g[k];
+    for (std::size_t k = k0; k <= k1; ++k) {
+      expected[k] = std::max(floor_m3, weight_amplitude_m3 * m[k] + noise_psd_[k]);
+      const double w = 1.0 / (expected[k] * expected[k] * track_factor(k));
+      weights_[k] = w * m[k];
+      sum_wgg += w * m[k] * m[k];
     }
-    Fit fit;
-    for (std::size_t k = lo; k <= hi; ++k) {
+    double value = 0.0;
+    for (std::size_t k = k0; k <= k1; ++k) {
       weights_[k] /= sum_wgg;
-      fit.value += weights_[k] * (P[k] - other * other_shape[k]);
+      value += weights_[k] * (P[k] - noise_psd_[k]);
     }
-    fit.variance = linear_variance(weights_, expected, lo, hi);
-    double offset_share = 0.0;
-    for (std::size_t k = lo; k <= hi; ++k) offset_share += weights_[k] * other_shape[k];
-    return std::make_pair(fit, offset_share);
+    return value;
   };
-
-
-  double s_m3 = 0.0;
-  for (std::size_t k = k0; k <= k1; ++k) s_m3 += P[k] / model.m_paper[k];
-  s_m3 /= static_cast<double>(k1 - k0 + 1);
-  double noise_var = stated ? stated_var : 0.0;
-  double noise_var_var = stated ? stated_var_var : 0.0;
+  const auto road_variance_at = [&](const std::vector<double>& m, double amplitude_m3) {
+    for (std::size_t k = k0; k <= k1; ++k) expected[k] = std::max(floor_m3, amplitude_m3 * m[k] + noise_psd_[k]);
+    return linear_variance(weights_, expected, k0, k1) + noise_part_var;
+  };
   double profile_var = 0.0;
-  double s_var = 0.0;
-  // Variance of the road fit with its final weights (in weights_ over the road band) if the true
-  // amplitude were `amplitude` [m^3]: the hypothesis the interval bounds are tested against.
-  const auto road_variance_at = [&](const std::vector<double>& m, double amplitude, double noise_share) {
-    for (std::size_t k = model.k_first; k <= model.k_last; ++k) {
-      expected[k] = std::max(floor_m3, amplitude * m[k] + noise_var * q[k]);
-    }
-    return linear_variance(weights_, expected, model.k_first, model.k_last) + noise_share * noise_share * noise_var_var;
-  };  double road_noise_share = 0.0;
-  const auto solve = [&](const std::vector<double>& m, double* amplitude, double* amplitude_var) {
-    double a = *amplitude;
+  const auto solve = [&](const std::vector<double>& m, double* amplitude_m3, double* amplitude_var) {
+    double a = 0.0;
+    for (std::size_t k = k0; k <= k1; ++k) a += P[k] / m[k];
+    a /= static_cast<double>(k1 - k0 + 1);
+    c.setZero();
+    if (stated) c(0) = stated_var;
+    std::fill(noise_psd_.begin(), noise_psd_.end(), 0.0);
     for (int iteration = 0; iteration < 6; ++iteration) {
       if (noise_band) {
-        const auto [noise_fit, road_share] = fit_amplitude(q, a, m, std::max(noise_var, 0.0), k1 + 1, k2);
-        (void)road_share;
-        profile_var = noise_fit.value;
-        const double profile_var_var = std::max(noise_fit.variance, 1e-300);
-        if (stated) {
-          const double w_profile = 1.0 / profile_var_var;
-          const double w_stated = 1.0 / stated_var_var;
-          noise_var = (w_profile * profile_var + w_stated * stated_var) / (w_profile + w_stated);
-          noise_var_var = 1.0 / (w_profile + w_stated);
-        } else {
-          noise_var = profile_var;
-          noise_var_var = profile_var_var;
-        }
-        noise_var = std::max(noise_var, 0.0);
+        c = fit_noise(std::max(a, 0.0), m, stated);
       }
-      const double a_weights = std::max(a, 1e-6 * noise_var * q[k1] / std::max(m[k1], 1e-300));
-      const auto [road_fit, noise_share] = fit_amplitude(m, noise_var, q, a_weights, k0, k1);
-      a = road_fit.value;
-      road_noise_share = noise_share;
-      *amplitude_var = road_fit.variance + noise_share * noise_share * noise_var_var;
+      set_noise_psd();
+      const double weight_amplitude = std::max(a, 1e-6 * noise_psd_[k1] / std::max(m[k1], 1e-300));
+      a = fit_road(m, weight_amplitude);
     }
-    *amplitude = a;
+    noise_part_var = noise_band ? noise_part_variance(stated) : 0.0;
+    if (!noise_band && stated) {
+      // Only the statement: its uncertainty enters through the white shape it is subtracted with.
+      double share = 0.0;
+      for (std::size_t k = k0; k <= k1; ++k) share += weights_[k] * model.q_basis[0][k];
+      noise_part_var = share * share * stated_var_var;
+    }
+    for (std::size_t k = k0; k <= k1; ++k) expected[k] = std::max(floor_m3, a * m[k] + noise_psd_[k]);
+    *amplitude_var = linear_variance(weights_, expected, k0, k1) + noise_part_var;
+    *amplitude_m3 = a;
   };
   // The 95% interval by test inversion: the bounds are the amplitudes at which the estimate would lie
   // 1.96 of its standard deviations (under that amplitude) away. When the lower bound reaches 0 the
@@ -711,7 +746,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   };
   const auto bound = [&](const std::vector<double>& m, double estimate_m3) {
     Bounded b;
-    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(m, amplitude, road_noise_share)); };
+    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(m, amplitude)); };
     const double positive = std::max(estimate_m3, 0.0);
     // Upper: S - z sd(S) = estimate, S in [positive, ...): grow the bracket, then bisect.
     double lo = positive;
@@ -739,24 +774,25 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     b.value = estimate_m3;
     return b;
   };
+  double s_m3 = 0.0, s_var = 0.0;
   solve(model.m_paper, &s_m3, &s_var);
   const Bounded s_bounds = bound(model.m_paper, s_m3);
-  const double final_noise_var = noise_var;
-  const double final_noise_var_var = noise_var_var;
-  double gd_m3 = 0.0;
-  for (std::size_t k = k0; k <= k1; ++k) gd_m3 += P[k] / model.m_iso[k];
-  gd_m3 /= static_cast<double>(k1 - k0 + 1);
-  double gd_var = 0.0;
+  const double noise_var = c(0);
+  for (std::size_t k = k0; k <= k2; ++k) r.noise_psd_m3[k] = noise_psd_[k];
+  if (noise_band && stated) {
+    // The profile's own estimate, reported beside the combined one.
+    profile_var = fit_noise(std::max(s_m3, 0.0), model.m_paper, false)(0);
+  } else if (noise_band) {
+    profile_var = noise_var;
+  }
+  double gd_m3 = 0.0, gd_var = 0.0;
   solve(model.m_iso, &gd_m3, &gd_var);
   const Bounded gd_bounds = bound(model.m_iso, gd_m3);
-  noise_var = final_noise_var;
-  noise_var_var = final_noise_var_var;
-  for (std::size_t k = k0; k <= k2; ++k) r.noise_psd_m3[k] = noise_var * q[k];
 
   r.noise_sigma_m = std::sqrt(std::max(noise_var, 0.0));
   r.stated_noise_sigma_m = std::sqrt(stated_var);
   r.profile_noise_sigma_m = noise_band ? std::sqrt(std::max(profile_var, 0.0)) : 0.0;
-  r.noise_source = stated ? NoiseSource::kMap : (noise_band ? NoiseSource::kProfile : NoiseSource::kNone);
+  r.noise_source = stated ? NoiseSource::kStated : (noise_band ? NoiseSource::kProfile : NoiseSource::kNone);
 
   r.noise_limited = s_bounds.limited || gd_bounds.limited;
   r.degrees_of_freedom = s_var > 0.0 ? 2.0 * s_m3 * s_m3 / s_var : std::numeric_limits<double>::infinity();

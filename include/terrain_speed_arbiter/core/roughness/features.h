@@ -17,6 +17,15 @@
 //  - grade:   least-squares slope of the centre line (left + right) / 2 over slope_window_m centred
 //             at each sample (the fit is the smoothing); max_grade_rad = largest |atan(slope)|.
 //  - cross slope: atan(mean of (z_left - z_right) over the same window / track width).
+//
+// Against measurement noise of standard deviation sigma per sample (the roughness estimate's
+// noise_sigma_m): bumps and potholes are read on the tracks smoothed over noise_smoothing_m (a tyre
+// envelopes the ground over its contact patch); the line test of a step discounts only the part of its
+// residual that is surely noise (rough ground under noise must not pass for a line), so under noise a
+// level change counts as a step from about 8.5 sigma (17 cm at 20 mm, 8.5 cm at 10 mm); every detector
+// value below the noise margin noise_margin_sigmas x sigma (x sqrt(cell / ds) for a map, whose
+// neighbouring samples share a cell's error) is noise, not a feature: it counts 0 and nothing below
+// min_feature_height_m + margin is listed. Without noise (sigma = 0) nothing changes.
 #pragma once
 
 #include <cstddef>
@@ -38,6 +47,10 @@ struct RoadFeatureOptions {
   /// the step, > 0.
   double step_fit_tolerance = 0.1;
   double min_feature_height_m = 0.05;  ///< features of at least this height are listed [m], > 0
+  /// With measurement noise: length of the moving average the bump and pothole detectors read [m], >= 0.
+  double noise_smoothing_m = 0.15;
+  /// With measurement noise: detector values below this many noise standard deviations are noise, > 0.
+  double noise_margin_sigmas = 3.0;
 
   bool IsValid(std::string* why) const;
 };
@@ -69,6 +82,8 @@ struct RoadFeatures {
   double max_grade_s_m = 0.0;     ///< where [m]
   double max_cross_slope_rad = 0.0;  ///< largest |cross slope| [rad], >= 0 (0 for a single track)
   double max_cross_slope_s_m = 0.0;  ///< where [m]
+  double noise_sigma_m = 0.0;   ///< measurement noise the detectors allowed for [m]
+  double noise_margin_m = 0.0;  ///< detector values below this were noise [m]; 0 without noise
   std::vector<RoadFeature> features;  ///< listed features, by increasing s_m
   /// dim profile samples: grade of the centre line at each sample (positive uphill along s) [rad], NaN on
   /// unknown samples and known stretches too short for the detectors. Near the ends of a stretch the
@@ -86,8 +101,10 @@ class RoadFeatureExtractor {
   /// Throws std::invalid_argument on invalid options.
   explicit RoadFeatureExtractor(const RoadFeatureOptions& options);
 
-  /// Throws std::invalid_argument when the profiles are inconsistent (TrackProfiles::Inconsistency).
-  void Extract(const TrackProfiles& profiles, RoadFeatures* result);
+  /// Features of `profiles` with measurement noise of noise_sigma_m per sample [m] (finite, >= 0; 0 =
+  /// exact heights). Throws std::invalid_argument when the profiles are inconsistent
+  /// (TrackProfiles::Inconsistency) or noise_sigma_m is not finite and >= 0.
+  void Extract(const TrackProfiles& profiles, RoadFeatures* result, double noise_sigma_m = 0.0);
 
  private:
   void ProcessStretch(const TrackProfiles& profiles, std::size_t begin, std::size_t end, RoadFeatures* result);
@@ -95,11 +112,15 @@ class RoadFeatureExtractor {
                      RoadFeatures* result);
 
   RoadFeatureOptions options_;
-  std::vector<double> work_a_, work_b_, padded_, tophat_, blackhat_, step_, prefix_z_, prefix_iz_, prefix_zz_;
+  double noise_sigma_m_ = 0.0;   // of the current extraction
+  double noise_margin_m_ = 0.0;  // of the current extraction
+  std::vector<double> work_a_, work_b_, padded_, tophat_, blackhat_, step_, prefix_z_, prefix_iz_, prefix_zz_,
+      smoothed_;
   std::vector<std::size_t> deque_;
 };
 
 /// Convenience: one extraction with a temporary extractor.
-RoadFeatures ExtractRoadFeatures(const TrackProfiles& profiles, const RoadFeatureOptions& options = {});
+RoadFeatures ExtractRoadFeatures(const TrackProfiles& profiles, const RoadFeatureOptions& options = {},
+                                 double noise_sigma_m = 0.0);
 
 }  // namespace tsa

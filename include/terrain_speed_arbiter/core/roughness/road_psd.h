@@ -128,9 +128,9 @@ struct RoadPsdOptions {
 enum class NoiseSource {
   kNone,     ///< no noise band and no stated noise: no noise removed
   kProfile,  ///< estimated from the profile's own spectrum (its high-frequency floor)
-  kMap,      ///< the map's stated variances, combined with the profile's estimate where it has one
+  kStated,   ///< the variances the map states (or the user gives), combined with the profile's estimate where it has one
 };
-/// "none", "profile", "map".
+/// "none", "profile", "stated".
 const char* NoiseSourceName(NoiseSource source);
 
 /// Result of one estimate. status.ok is false with the reason ("insufficient data: ...") when the
@@ -202,16 +202,18 @@ struct WelchModel;
 /// Method (doc/roughness.md): the known samples (both tracks finite) are split into stretches; each
 /// stretch holds segments, each linearly detrended, multiplied by a periodic Hann window and
 /// transformed; periodograms (one-sided, m^2 per cycle/m) and the cross spectrum are averaged over
-/// segments. The expected Welch value of bin k is modelled as S m_k + N q_k: m_k the paper's shape
+/// segments. The expected Welch value of bin k is modelled as S m_k + N_k: m_k the paper's shape
 /// integrated against the bin's exact response (window leakage and detrend included) after the map's
-/// transfer function (linear interpolation between cells of map_cell_m: sinc^4), q_k the same for
-/// measurement noise of unit variance per sample (white for direct samples; cell noise interpolated
-/// between cells, with its aliases, for a map): measured spectrum = road spectrum times the map's
+/// transfer function (linear interpolation between cells of map_cell_m: sinc^4), N_k the same for the
+/// measurement noise, whose spectrum is a cosine polynomial of degree J in the sample frequency (noise
+/// correlated over at most J neighbouring samples; J = 0, white, for direct samples; J = 2 map_cell /
+/// ds - 1 for a map, whose interpolation spreads each cell's error over its neighbours, whatever the
+/// track's offset to the cells): measured spectrum = road spectrum times the map's
 /// transfer function plus the noise spectrum, the additive-noise model of spectral estimation
 /// (Bendat & Piersol, Random Data, 4th ed., Wiley 2010), with the averaging of Welch (1967, IEEE
 /// Trans. Audio Electroacoust. 15(2), 70-73).
-/// N is fitted on the noise band (above max_frequency_cpm) and combined with the map's stated variance
-/// when there is one; S is fitted on the road band by iterated weighted least squares with weights
+/// The noise coefficients are fitted on the noise band (above max_frequency_cpm), the map's stated
+/// variance a prior on the per-sample variance when there is one; S is fitted on the road band by iterated weighted least squares with weights
 /// 1/E[P_k]^2 (Whittle's approximation to the likelihood of averaged periodograms), the noise
 /// term subtracted. Without noise this is the ratio of means mean_k(P_k / m_k). Var(S) comes from
 /// the correlation of the terms (adjacent bins and overlapping segments through the window, left and
@@ -248,7 +250,7 @@ class RoadPsdEstimator {
   std::vector<std::unique_ptr<internal::WelchModel>> models_;
   // Scratch, grown on first use.
   std::vector<std::complex<double>> buffer_;
-  std::vector<double> power_left_, power_right_, cross_re_, cross_im_, weights_, gamma_;
+  std::vector<double> power_left_, power_right_, cross_re_, cross_im_, weights_, gamma_, noise_psd_, noise_functional_;
   std::vector<std::size_t> segment_start_, segment_piece_;
 };
 
