@@ -160,7 +160,7 @@ int RunRoughness(const CommandLine& args) {
 
 int RunGenerateRoad(const CommandLine& args) {
   args.RejectUnknown({"s0", "class", "sub-level", "iso8608-gd", "length", "ds", "seed", "out", "coherence",
-                      "track-width", "min-frequency", "max-frequency"});
+                      "track-width", "min-frequency", "max-frequency", "noise", "noise-seed"});
   const int given = (args.Has("s0") ? 1 : 0) + (args.Has("class") ? 1 : 0) + (args.Has("iso8608-gd") ? 1 : 0);
   if (given != 1) {
     throw std::invalid_argument("expected exactly one of --s0, --class, --iso8608-gd, got " + std::to_string(given));
@@ -187,7 +187,19 @@ int RunGenerateRoad(const CommandLine& args) {
   const long long seed = args.Integer("seed", -1);
   if (seed < 0) throw std::invalid_argument("--seed is required");
   const std::string out = args.String("out");
-  const TrackProfiles road = GenerateRandomRoad(model, options, static_cast<std::uint64_t>(seed));
+  TrackProfiles road = GenerateRandomRoad(model, options, static_cast<std::uint64_t>(seed));
+  // Measurement noise as a sensor adds it: independent Gaussian errors on every sample of each track.
+  const double noise_m = args.Number("noise", 0.0);
+  if (!(std::isfinite(noise_m) && noise_m >= 0.0)) {
+    throw std::invalid_argument("--noise: expected a finite standard deviation >= 0 [m], got " + args.String("noise"));
+  }
+  if (noise_m > 0.0) {
+    const long long noise_seed = args.Integer("noise-seed", seed + 1);
+    if (noise_seed < 0) throw std::invalid_argument("--noise-seed: expected an integer >= 0");
+    NormalSampler normal(static_cast<std::uint64_t>(noise_seed));
+    for (double& z : road.z_left_m) z += noise_m * normal.Next();
+    for (double& z : road.z_right_m) z += noise_m * normal.Next();
+  }
   WriteProfileCsv(out, road);
   std::cout << "wrote " << road.size() << " samples (" << road.length_m() << " m, ds " << road.ds_m << " m) to " << out
             << "\n";

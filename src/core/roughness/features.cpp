@@ -255,8 +255,10 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
   const std::size_t w = static_cast<std::size_t>(std::llround(options_.wheel_diameter_m / ds));
   const std::size_t h = std::max<std::size_t>(1, w / 2);
   const std::size_t gap = static_cast<std::size_t>(std::llround(options_.step_gap_m / ds));
-  const double margin = noise_margin_m_;
-  const double threshold = options_.min_feature_height_m + margin;
+  const double threshold = options_.min_feature_height_m + noise_margin_m_;
+  // Under noise a detector value is known to be terrain only above the listing threshold; below it the
+  // value counts 0 (also in the max_* figures). Without noise every value counts.
+  const double margin = noise_margin_m_ > 0.0 ? threshold : 0.0;
   auto add = [&](RoadFeatureKind kind, std::size_t i, double height) {
     if (height >= threshold) result->features.push_back({kind, track, profiles.s_m(begin + i), height});
   };
@@ -298,7 +300,7 @@ void RoadFeatureExtractor::TrackFeatures(const double* z, std::size_t n, std::si
     double* out = bump ? tophat_.data() : blackhat_.data();
     for (std::size_t i = 0; i < n; ++i) {
       const double value = std::max(0.0, bump ? zb[i] - work_b_[i + h] : work_b_[i + h] - zb[i]);
-      out[i] = value >= margin ? value : 0.0;  // below the margin: noise
+      out[i] = value >= margin ? value : 0.0;  // below: noise
     }
   }
 

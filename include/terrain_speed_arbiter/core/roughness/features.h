@@ -23,9 +23,9 @@
 // envelopes the ground over its contact patch); the line test of a step discounts only the part of its
 // residual that is surely noise (rough ground under noise must not pass for a line), so under noise a
 // level change counts as a step from about 8.5 sigma (17 cm at 20 mm, 8.5 cm at 10 mm); every detector
-// value below the noise margin noise_margin_sigmas x sigma (x sqrt(cell / ds) for a map, whose
-// neighbouring samples share a cell's error) is noise, not a feature: it counts 0 and nothing below
-// min_feature_height_m + margin is listed. Without noise (sigma = 0) nothing changes.
+// value below min_feature_height_m plus the noise margin noise_margin_sigmas x sigma (x sqrt(cell / ds)
+// for a map, whose neighbouring samples share a cell's error) cannot be told from noise: it is not
+// listed and counts 0, also in the max_* figures. Without noise (sigma = 0) nothing changes.
 #pragma once
 
 #include <cstddef>
@@ -83,7 +83,7 @@ struct RoadFeatures {
   double max_cross_slope_rad = 0.0;  ///< largest |cross slope| [rad], >= 0 (0 for a single track)
   double max_cross_slope_s_m = 0.0;  ///< where [m]
   double noise_sigma_m = 0.0;   ///< measurement noise the detectors allowed for [m]
-  double noise_margin_m = 0.0;  ///< detector values below this were noise [m]; 0 without noise
+  double noise_margin_m = 0.0;  ///< the noise margin added to min_feature_height_m [m]; 0 without noise
   std::vector<RoadFeature> features;  ///< listed features, by increasing s_m
   /// dim profile samples: grade of the centre line at each sample (positive uphill along s) [rad], NaN on
   /// unknown samples and known stretches too short for the detectors. Near the ends of a stretch the
