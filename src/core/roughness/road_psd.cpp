@@ -596,9 +596,12 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
                       : std::clamp((effective_segments * g - 1.0) / (effective_segments - 1.0), 0.0, 1.0);
     }
   }
-  // Var(sum_k a_k P_k) over bins [lo, hi] with expectations expected[k].
-  const auto linear_variance = [&](const std::vector<double>& a, const std::vector<double>& expected, std::size_t lo,
-                                   std::size_t hi) {
+  root_gamma_.resize(bins);
+  for (std::size_t k = 0; k < bins; ++k) root_gamma_[k] = std::sqrt(gamma_[k]);
+  // sum over bins k, k2 in [lo, hi] of a_k a_k2 x_k y_k2 Cov(P_k, P_k2) / (E_k E_k2): with x = y = E it is
+  // Var(sum_k a_k P_k).
+  const auto bilinear_variance = [&](const std::vector<double>& a, const std::vector<double>& x,
+                                     const std::vector<double>& y, std::size_t lo, std::size_t hi) {
     double sum = 0.0;
     for (std::size_t k = lo; k <= hi; ++k) {
       if (a[k] == 0.0) continue;
@@ -606,12 +609,14 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
       const std::size_t k2_hi = std::min(hi, k + kMaxDk);
       for (std::size_t k2 = k2_lo; k2 <= k2_hi; ++k2) {
         const std::size_t dk = k > k2 ? k - k2 : k2 - k;
-        const double tracks = two_tracks ? 0.5 * (1.0 + std::sqrt(gamma_[k] * gamma_[k2])) : 1.0;
-        sum += a[k] * a[k2] * expected[k] * expected[k2] * tracks * pair_rho2[dk];
+        const double tracks = two_tracks ? 0.5 * (1.0 + root_gamma_[k] * root_gamma_[k2]) : 1.0;
+        sum += a[k] * a[k2] * x[k] * y[k2] * tracks * pair_rho2[dk];
       }
     }
     return sum;
   };
+  const auto linear_variance = [&](const std::vector<double>& a, const std::vector<double>& expected, std::size_t lo,
+                                   std::size_t hi) { return bilinear_variance(a, expected, expected, lo, hi); };
 
   // The fit: E[P_k] = S m_k + N_k with N_k = sum_j c_j Q_jk, the noise spectrum a cosine polynomial of
   // degree J in the sample frequency (noise correlated over at most J neighbouring samples: the map's
@@ -638,13 +643,17 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   weights_.assign(bins, 0.0);
   noise_functional_.assign(bins, 0.0);
 
-  Eigen::VectorXd c = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
-  Eigen::MatrixXd normal_inverse = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J));
+  // At most 9 coefficients (NoiseDegree <= 8): fixed capacity, no allocation.
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 9, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 9, 9>;
+  const auto size = static_cast<Eigen::Index>(J);
+  Vector c = Vector::Zero(size);
+  Matrix normal_inverse = Matrix::Zero(size, size);
   // Fits c on the noise band with the road's leakage (S m_k) removed; with_prior adds the statement.
   const auto fit_noise = [&](double road_m3, const std::vector<double>& m, bool with_prior) {
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J));
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
-    Eigen::VectorXd x(static_cast<Eigen::Index>(J));
+    Matrix normal = Matrix::Zero(size, size);
+    Vector rhs = Vector::Zero(size);
+    Vector x(size);
     for (std::size_t k = k1 + 1; k <= k2; ++k) {
       expected[k] = std::max(floor_m3, road_m3 * m[k] + noise_psd_[k]);
       const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
@@ -656,8 +665,8 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
       normal(0, 0) += 1.0 / stated_var_var;
       rhs(0) += stated_var / stated_var_var;
     }
-    normal_inverse = normal.ldlt().solve(Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(J), static_cast<Eigen::Index>(J)));
-    Eigen::VectorXd fitted = normal_inverse * rhs;
+    normal_inverse = normal.ldlt().solve(Matrix::Identity(size, size));
+    Vector fitted = normal_inverse * rhs;
     if (!(fitted.allFinite() && fitted(0) > 0.0)) fitted.setZero();
     return fitted;
   };
@@ -673,12 +682,12 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   double noise_part_var = 0.0;
   const auto noise_part_variance = [&](bool with_prior) {
     if (!noise_band) return 0.0;
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(J));
+    Vector u = Vector::Zero(size);
     for (std::size_t k = k0; k <= k1; ++k) {
       for (std::size_t j = 0; j < J; ++j) u(static_cast<Eigen::Index>(j)) += weights_[k] * model.q_basis[j][k];
     }
-    const Eigen::VectorXd g = normal_inverse * u;  // d(share)/d(rhs)
-    Eigen::VectorXd x(static_cast<Eigen::Index>(J));
+    const Vector g = normal_inverse * u;  // d(share)/d(rhs)
+    Vector x(size);
     for (std::size_t k = k1 + 1; k <= k2; ++k) {
       const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
       for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = model.q_basis[j][k];
@@ -705,9 +714,16 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     }
     return value;
   };
-  const auto road_variance_at = [&](const std::vector<double>& m, double amplitude_m3) {
-    for (std::size_t k = k0; k <= k1; ++k) expected[k] = std::max(floor_m3, amplitude_m3 * m[k] + noise_psd_[k]);
-    return linear_variance(weights_, expected, k0, k1) + noise_part_var;
+  // The variance of the road fit (weights in weights_) if the true amplitude were S is quadratic in S:
+  // variance_s2 S^2 + variance_s1 S + variance_s0 (the expectations are S m_k + N_k).
+  double variance_s2 = 0.0, variance_s1 = 0.0, variance_s0 = 0.0;
+  const auto road_variance_coefficients = [&](const std::vector<double>& m) {
+    variance_s2 = bilinear_variance(weights_, m, m, k0, k1);
+    variance_s1 = 2.0 * bilinear_variance(weights_, m, noise_psd_, k0, k1);
+    variance_s0 = bilinear_variance(weights_, noise_psd_, noise_psd_, k0, k1) + noise_part_var;
+  };
+  const auto road_variance_at = [&](double amplitude_m3) {
+    return std::max(0.0, (variance_s2 * amplitude_m3 + variance_s1) * amplitude_m3 + variance_s0);
   };
   double profile_var = 0.0;
   const auto solve = [&](const std::vector<double>& m, double* amplitude_m3, double* amplitude_var) {
@@ -740,19 +756,21 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   // 1.96 of its standard deviations (under that amplitude) away. When the lower bound reaches 0 the
   // road is not resolved above the noise: the answer is the upper bound.
   constexpr double kZ95 = 1.959963984540054;
+  constexpr int kBisections = 30;  // the bracket to 1e-9 of its width
   struct Bounded {
     double value = 0.0, low = 0.0, high = 0.0;
     bool limited = false;
   };
   const auto bound = [&](const std::vector<double>& m, double estimate_m3) {
     Bounded b;
-    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(m, amplitude)); };
+    road_variance_coefficients(m);
+    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(amplitude)); };
     const double positive = std::max(estimate_m3, 0.0);
     // Upper: S - z sd(S) = estimate, S in [positive, ...): grow the bracket, then bisect.
     double lo = positive;
     double hi = positive + kZ95 * sd_at(positive) + 1e-300;
     for (int i = 0; i < 60 && hi - kZ95 * sd_at(hi) < estimate_m3; ++i) hi = 2.0 * hi + 1e-300;
-    for (int i = 0; i < 60; ++i) {
+    for (int i = 0; i < kBisections; ++i) {
       const double mid = 0.5 * (lo + hi);
       (mid - kZ95 * sd_at(mid) < estimate_m3 ? lo : hi) = mid;
     }
@@ -766,7 +784,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     }
     lo = 0.0;
     hi = positive;
-    for (int i = 0; i < 60; ++i) {
+    for (int i = 0; i < kBisections; ++i) {
       const double mid = 0.5 * (lo + hi);
       (mid + kZ95 * sd_at(mid) < estimate_m3 ? lo : hi) = mid;
     }

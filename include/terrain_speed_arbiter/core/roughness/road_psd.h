@@ -250,7 +250,8 @@ class RoadPsdEstimator {
   std::vector<std::unique_ptr<internal::WelchModel>> models_;
   // Scratch, grown on first use.
   std::vector<std::complex<double>> buffer_;
-  std::vector<double> power_left_, power_right_, cross_re_, cross_im_, weights_, gamma_, noise_psd_, noise_functional_;
+  std::vector<double> power_left_, power_right_, cross_re_, cross_im_, weights_, gamma_, root_gamma_, noise_psd_,
+      noise_functional_;
   std::vector<std::size_t> segment_start_, segment_piece_;
 };
 
