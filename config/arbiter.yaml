@@ -3,6 +3,7 @@
 
 map_type: grid_map          # grid_map (topic elevation_map) | cloud (terrain_cloud) | octomap (octomap_binary, octomap_full)
 map_layer: elevation        # GridMap layer holding the terrain height [m]
+variance_layer: variance    # GridMap layer holding each cell's height variance [m^2] (elevation_mapping's); "" = none; a map without it is used without (warned once)
 # vehicle_file, database_file, modes_file: set by the launch file (paths into this package by default)
 initial_mode: driving       # active operation mode at start (a name from the modes file)
 rate: 10.0                  # [Hz] speed_limit and speed_limits are published at this rate, input or not
@@ -12,6 +13,7 @@ profile_ds: 0.0             # [m] track sample spacing; 0 = half the map resolut
 max_gap: 0.5                # [m] unknown gaps up to this length are filled linearly
 grid_resolution: 0.1        # [m] cell size when binning a cloud or an octomap (a coarser octree keeps its own)
 cell_statistic: mean        # cell height from its points (cloud) or column tops (octomap): mean | max | min
+fill_holes_max_cells: 2     # unknown runs of up to this many cells along a row or column of the map, between known cells, are filled linearly (every map type); 0 = off, at most 32
 octomap_min_z: -100.0       # [m] octomap columns: occupied voxels below this are ignored
 octomap_max_z: 100.0        # [m] octomap columns: occupied voxels above this are ignored (overhangs, trees)
 map_max_height_above_base: 2.0  # [m] clouds and octomaps: points and voxels higher than this above base_frame are not the ground (ceilings, canopies); raise it where the preview climbs more than this

@@ -17,6 +17,62 @@ HeightGridResult Fail(const std::string& why) {
   return result;
 }
 
+constexpr std::size_t kNoLayer = SIZE_MAX;
+
+// Index of layer `name` in the map, kNoLayer when absent; a failure when it appears more than once.
+Status FindLayer(const grid_map_msgs::GridMap& map, const std::string& name, std::size_t* index) {
+  *index = kNoLayer;
+  for (std::size_t i = 0; i < map.layers.size(); ++i) {
+    if (map.layers[i] != name) continue;
+    if (*index != kNoLayer) return Status::Failure("layer '" + name + "' appears more than once");
+    *index = i;
+  }
+  return Status::Ok();
+}
+
+// Checks a layer's array against the geometry (rows along x, cols along y): grid_map's column-major
+// layout, sizes, strides, offset and value count.
+Status CheckLayer(const std_msgs::Float32MultiArray& array, const std::string& name, std::uint64_t rows,
+                  std::uint64_t cols) {
+  const auto& dims = array.layout.dim;
+  if (dims.size() != 2) {
+    return Status::Failure("layer '" + name + "' has " + std::to_string(dims.size()) + " dimensions, expected 2");
+  }
+  if (dims[0].label == "row_index") {
+    return Status::Failure("layer '" + name + "' is row-major (dim[0] is 'row_index'); grid_map publishes column-major");
+  }
+  if (dims[0].label != "column_index" || dims[1].label != "row_index") {
+    return Status::Failure("layer '" + name + "' has layout labels '" + dims[0].label + "', '" + dims[1].label +
+                           "'; expected 'column_index', 'row_index'");
+  }
+  if (dims[0].size != cols || dims[1].size != rows) {
+    return Status::Failure("layer '" + name + "' is " + std::to_string(dims[1].size) + " rows x " +
+                           std::to_string(dims[0].size) + " columns but the geometry gives " + std::to_string(rows) +
+                           " x " + std::to_string(cols));
+  }
+  if (dims[0].stride != rows * cols || dims[1].stride != rows) {
+    return Status::Failure("layer '" + name + "' has strides " + std::to_string(dims[0].stride) + ", " +
+                           std::to_string(dims[1].stride) + "; expected " + std::to_string(rows * cols) + ", " +
+                           std::to_string(rows));
+  }
+  if (array.layout.data_offset != 0) {
+    return Status::Failure("layer '" + name + "' has data_offset " + std::to_string(array.layout.data_offset) +
+                           "; expected 0");
+  }
+  if (array.data.size() != rows * cols) {
+    return Status::Failure("layer '" + name + "' has " + std::to_string(array.data.size()) + " values, expected " +
+                           std::to_string(rows * cols));
+  }
+  return Status::Ok();
+}
+
+// "R rows x C columns" of a layer whose layout has two dimensions, else "D dimensions".
+std::string LayerSize(const std_msgs::Float32MultiArray& array) {
+  const auto& dims = array.layout.dim;
+  if (dims.size() != 2) return std::to_string(dims.size()) + " dimensions";
+  return std::to_string(dims[1].size) + " rows x " + std::to_string(dims[0].size) + " columns";
+}
+
 }  // namespace
 
 bool GridMapOptions::IsValid(std::string* why) const {
@@ -29,6 +85,13 @@ bool GridMapOptions::IsValid(std::string* why) const {
                             DescribeValue(region_max_y_m) + " m");
   }
   if (region_border_cells < 0) return Invalid(why, "region_border_cells must be >= 0, got " + std::to_string(region_border_cells));
+  if (variance_layer == layer) {
+    return Invalid(why, "variance_layer must name another layer than layer '" + layer + "' (or be empty for none)");
+  }
+  if (fill_holes_max_cells < 0 || fill_holes_max_cells > kMaxFillHolesCells) {
+    return Invalid(why, "fill_holes_max_cells must be in [0, " + std::to_string(kMaxFillHolesCells) + "] cells, got " +
+                            std::to_string(fill_holes_max_cells));
+  }
   return true;
 }
 
@@ -61,42 +124,31 @@ HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const Gr
   if (map.layers.size() != map.data.size()) {
     return Fail(std::to_string(map.layers.size()) + " layers but " + std::to_string(map.data.size()) + " data arrays");
   }
-  std::size_t layer_index = map.layers.size();
-  for (std::size_t i = 0; i < map.layers.size(); ++i) {
-    if (map.layers[i] != options.layer) continue;
-    if (layer_index != map.layers.size()) return Fail("layer '" + options.layer + "' appears more than once");
-    layer_index = i;
-  }
-  if (layer_index == map.layers.size()) {
+  std::size_t layer_index = kNoLayer;
+  Status found = FindLayer(map, options.layer, &layer_index);
+  if (!found.ok) return Fail(found.reason);
+  if (layer_index == kNoLayer) {
     std::string names;
     for (const auto& name : map.layers) names += (names.empty() ? "" : ", ") + name;
     return Fail("no layer '" + options.layer + "' (layers: " + (names.empty() ? "none" : names) + ")");
   }
   const auto& array = map.data[layer_index];
-  const auto& dims = array.layout.dim;
-  if (dims.size() != 2) return Fail("layer '" + options.layer + "' has " + std::to_string(dims.size()) + " dimensions, expected 2");
-  if (dims[0].label == "row_index") {
-    return Fail("layer '" + options.layer + "' is row-major (dim[0] is 'row_index'); grid_map publishes column-major");
+  const Status layer_fits = CheckLayer(array, options.layer, rows, cols);
+  if (!layer_fits.ok) return Fail(layer_fits.reason);
+  std::size_t variance_index = kNoLayer;
+  if (!options.variance_layer.empty()) {
+    found = FindLayer(map, options.variance_layer, &variance_index);
+    if (!found.ok) return Fail(found.reason);
   }
-  if (dims[0].label != "column_index" || dims[1].label != "row_index") {
-    return Fail("layer '" + options.layer + "' has layout labels '" + dims[0].label + "', '" + dims[1].label +
-                "'; expected 'column_index', 'row_index'");
-  }
-  if (dims[0].size != cols || dims[1].size != rows) {
-    return Fail("layer '" + options.layer + "' is " + std::to_string(dims[1].size) + " rows x " +
-                std::to_string(dims[0].size) + " columns but the geometry gives " + std::to_string(rows) + " x " +
-                std::to_string(cols));
-  }
-  if (dims[0].stride != rows * cols || dims[1].stride != rows) {
-    return Fail("layer '" + options.layer + "' has strides " + std::to_string(dims[0].stride) + ", " +
-                std::to_string(dims[1].stride) + "; expected " + std::to_string(rows * cols) + ", " + std::to_string(rows));
-  }
-  if (array.layout.data_offset != 0) {
-    return Fail("layer '" + options.layer + "' has data_offset " + std::to_string(array.layout.data_offset) + "; expected 0");
-  }
-  if (array.data.size() != rows * cols) {
-    return Fail("layer '" + options.layer + "' has " + std::to_string(array.data.size()) + " values, expected " +
-                std::to_string(rows * cols));
+  const std_msgs::Float32MultiArray* variance_array = variance_index == kNoLayer ? nullptr : &map.data[variance_index];
+  if (variance_array != nullptr) {
+    const auto& dims = variance_array->layout.dim;
+    if (dims.size() == 2 && (dims[0].size != cols || dims[1].size != rows)) {
+      return Fail("variance layer '" + options.variance_layer + "' is " + LayerSize(*variance_array) + " but layer '" +
+                  options.layer + "' is " + LayerSize(array) + ": the variances do not belong to the heights");
+    }
+    const Status variance_fits = CheckLayer(*variance_array, options.variance_layer, rows, cols);
+    if (!variance_fits.ok) return Fail(variance_fits.reason);
   }
   if (map.outer_start_index >= rows || map.inner_start_index >= cols) {
     return Fail("start indices (" + std::to_string(map.outer_start_index) + ", " + std::to_string(map.inner_start_index) +
@@ -126,26 +178,50 @@ HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const Gr
   }
   const int x_begin = static_cast<int>(ix0), x_end = static_cast<int>(ix1) + 1;
   const int y_begin = static_cast<int>(iy0), y_end = static_cast<int>(iy1) + 1;
-  result.grid = HeightGrid(NormalizeFrameId(info.header.frame_id), origin_x + x_begin * r, origin_y + y_begin * r, r,
-                           x_end - x_begin, y_end - y_begin, options.max_cells);
+  // A hole inside the region is filled from known cells up to fill_holes_max_cells + 1 beyond it: the
+  // conversion reads that much more, fills, then keeps the region.
+  const int reach = options.fill_holes_max_cells > 0 ? options.fill_holes_max_cells + 1 : 0;
+  const int wx_begin = std::max(0, x_begin - reach), wx_end = static_cast<int>(std::min<std::int64_t>(rows, std::int64_t{x_end} + reach));
+  const int wy_begin = std::max(0, y_begin - reach), wy_end = static_cast<int>(std::min<std::int64_t>(cols, std::int64_t{y_end} + reach));
+  HeightGrid window(NormalizeFrameId(info.header.frame_id), origin_x + wx_begin * r, origin_y + wy_begin * r, r,
+                    wx_end - wx_begin, wy_end - wy_begin, options.max_cells);
+  result.variance_layer_absent = !options.variance_layer.empty() && variance_array == nullptr;
+  if (variance_array != nullptr) window.AddVarianceLayer();
   // Grid cell (ix, iy) is unwrapped cell (row, c) = (rows - 1 - ix, cols - 1 - iy) (rows grow toward
   // -x, columns toward -y), stored at buffer (row + outer, c + inner) mod (rows, cols).
   const std::uint64_t outer = map.outer_start_index;
   const std::uint64_t inner = map.inner_start_index;
-  for (int iy = y_begin; iy < y_end; ++iy) {
+  for (int iy = wy_begin; iy < wy_end; ++iy) {
     const std::uint64_t c = cols - 1 - static_cast<std::uint64_t>(iy);
-    const float* column = array.data.data() + ((c + inner) % cols) * rows;
-    for (int ix = x_begin; ix < x_end; ++ix) {
+    const std::size_t column_offset = static_cast<std::size_t>(((c + inner) % cols) * rows);
+    const float* column = array.data.data() + column_offset;
+    const float* variances = variance_array != nullptr ? variance_array->data.data() + column_offset : nullptr;
+    const bool row_in_region = iy >= y_begin && iy < y_end;
+    for (int ix = wx_begin; ix < wx_end; ++ix) {
       const std::uint64_t row = rows - 1 - static_cast<std::uint64_t>(ix);
-      const float value = column[(row + outer) % rows];
-      if (std::isfinite(value)) {
-        result.grid.set_height(ix - x_begin, iy - y_begin, value);
-        ++result.used;
-      } else {
-        ++result.skipped;
+      const std::size_t k = static_cast<std::size_t>((row + outer) % rows);
+      const float value = column[k];
+      const bool in_region = row_in_region && ix >= x_begin && ix < x_end;
+      if (!std::isfinite(value)) {
+        if (in_region) ++result.skipped;
+        continue;
+      }
+      window.set_height(ix - wx_begin, iy - wy_begin, value);
+      if (in_region) ++result.used;
+      if (variances == nullptr) continue;
+      const float variance = variances[k];
+      if (std::isfinite(variance) && variance >= 0.0f) {
+        window.set_variance_m2(ix - wx_begin, iy - wy_begin, variance);
+      } else if (in_region) {
+        ++result.invalid_variances;
       }
     }
   }
+  FillHoles(&window, options.fill_holes_max_cells);
+  const bool cropped = wx_begin != x_begin || wy_begin != y_begin || wx_end != x_end || wy_end != y_end;
+  result.grid = cropped ? window.SubGrid(x_begin - wx_begin, y_begin - wy_begin, x_end - x_begin, y_end - y_begin)
+                        : std::move(window);
+  result.filled_cells = result.grid.FilledCount();
   if (!whole_map) {
     result.status = Status::Ok();
     return result;

@@ -162,12 +162,18 @@ HeightGridResult TreeToGrid(const Tree& tree, const OctomapGridOptions& options,
       }
     }
   }
+  // A column top is quantized to its voxel: uniform over the voxel's side, variance r^2 / 12.
+  const double quantization_m2 = r * r / 12.0;
   if (std::abs(out_res / r - 1.0) < 1e-9) {
     result.grid = HeightGrid(frame_id, kx_min * r, ky_min * r, r, static_cast<int>(nx), static_cast<int>(ny),
                              options.max_cells);
+    if (options.cell_variance) result.grid.AddVarianceLayer();
     std::vector<float>& heights = result.grid.mutable_heights_m();
+    std::vector<float>& variances = result.grid.mutable_variances_m2();
     for (std::size_t k = 0; k < tops.size(); ++k) {
-      if (std::isfinite(tops[k])) heights[k] = tops[k];
+      if (!std::isfinite(tops[k])) continue;
+      heights[k] = tops[k];
+      if (options.cell_variance) variances[k] = static_cast<float>(quantization_m2);
     }
   } else {
     const GridGeometry geometry = AlignedGeometry((kx_min + 0.5) * r, (kx_max + 0.5) * r, (ky_min + 0.5) * r,
@@ -183,7 +189,9 @@ HeightGridResult TreeToGrid(const Tree& tree, const OctomapGridOptions& options,
       low = std::min(low, top);
       high = std::max(high, top);
     }
-    HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(low) + double(high)));
+    HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(low) + double(high)),
+                                  options.cell_variance ? CellVariance::kPointVariance : CellVariance::kNone,
+                                  quantization_m2);
     for (std::size_t ky = 0; ky < ny; ++ky) {
       for (std::size_t kx = 0; kx < nx; ++kx) {
         const float top = tops[ky * nx + kx];
@@ -194,6 +202,7 @@ HeightGridResult TreeToGrid(const Tree& tree, const OctomapGridOptions& options,
     }
     result.grid = accumulator.Finish(frame_id);
   }
+  result.filled_cells = FillHoles(&result.grid, options.fill_holes_max_cells);
   result.status = Status::Ok();
   return result;
 }
@@ -255,6 +264,10 @@ bool OctomapGridOptions::IsValid(std::string* why) const {
   }
   if (max_nodes == 0) return Invalid(why, "max_nodes must be >= 1");
   if (max_cells == 0) return Invalid(why, "max_cells must be >= 1");
+  if (fill_holes_max_cells < 0 || fill_holes_max_cells > kMaxFillHolesCells) {
+    return Invalid(why, "fill_holes_max_cells must be in [0, " + std::to_string(kMaxFillHolesCells) + "] cells, got " +
+                            std::to_string(fill_holes_max_cells));
+  }
   return true;
 }
 

@@ -207,13 +207,17 @@ HeightGridResult Bin(const CloudView& view, const XyzLayout& layout, const Cloud
     return result;
   }
   // Heights are accumulated relative to the middle of their range (float cells stay exact).
-  HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(min_z) + double(max_z)));
+  const CellVariance variance =
+      options.cell_variance && options.statistic == CellStatistic::kMean ? CellVariance::kSpread : CellVariance::kNone;
+  HeightAccumulator accumulator(geometry, options.statistic, options.max_cells, 0.5 * (double(min_z) + double(max_z)),
+                                variance);
   switch (options.statistic) {
     case CellStatistic::kMean: Accumulate<T, CellStatistic::kMean>(view, layout, options.z_max_m, &accumulator); break;
     case CellStatistic::kMax: Accumulate<T, CellStatistic::kMax>(view, layout, options.z_max_m, &accumulator); break;
     case CellStatistic::kMin: Accumulate<T, CellStatistic::kMin>(view, layout, options.z_max_m, &accumulator); break;
   }
   result.grid = accumulator.Finish(frame_id);
+  result.filled_cells = FillHoles(&result.grid, options.fill_holes_max_cells);
   result.used = finite - accumulator.outside_count();
   result.skipped = skipped + above;
   result.above_band = above;
@@ -245,6 +249,10 @@ bool CloudGridOptions::IsValid(std::string* why) const {
   }
   if (max_cells == 0) return Invalid(why, "max_cells must be >= 1");
   if (std::isnan(z_max_m)) return Invalid(why, "z_max_m must not be NaN");
+  if (fill_holes_max_cells < 0 || fill_holes_max_cells > kMaxFillHolesCells) {
+    return Invalid(why, "fill_holes_max_cells must be in [0, " + std::to_string(kMaxFillHolesCells) + "] cells, got " +
+                            std::to_string(fill_holes_max_cells));
+  }
   return true;
 }
 

@@ -110,6 +110,7 @@ ArbiterDecision Arbiter::Decide(const HeightGrid& grid, const std::vector<Eigen:
     return decision;
   }
   decision.decisions = decider_->Decide(decision.tracks.profiles, workspace);
+  decision.decisions.road.hole_filled_samples = decision.tracks.hole_filled_samples;
   decision.status = Status::Ok();
   return decision;
 }

@@ -1,7 +1,9 @@
 #include "terrain_speed_arbiter/ros/conversions.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "terrain_speed_arbiter/core/decision/speed_profile.h"
@@ -26,6 +28,7 @@ std_msgs::ColorRGBA SpeedColour(double speed_mps, double top_mps) {
 void FillRoadAssessment(const RoadAssessment& road, terrain_speed_arbiter::RoadAssessment* msg) {
   msg->preview_length = road.preview_length_m;
   msg->valid_fraction = road.valid_fraction;
+  msg->hole_filled_samples = static_cast<std::uint32_t>(std::min<std::size_t>(road.hole_filled_samples, UINT32_MAX));
   msg->roughness = road.status.ok ? road.s0_micro_m3 : 0.0;
   msg->road_class = road.status.ok ? ClassName(road.road_class) : std::string();
   msg->sub_level = static_cast<std::uint8_t>(road.status.ok ? road.sub_level : 0);

@@ -364,6 +364,7 @@ bool SpeedArbiterNode::DecideOnce() {
       options.resolution_m = options_.grid_resolution_m;
       options.statistic = ParseCellStatistic(options_.cell_statistic);
       options.z_max_m = band_top_z_m;
+      options.fill_holes_max_cells = options_.fill_holes_max_cells;
       converted = CloudToHeightGrid(*cloud, options);
     } else if (octomap) {
       OctomapGridOptions options;
@@ -375,7 +376,12 @@ bool SpeedArbiterNode::DecideOnce() {
       options.z_min_m = options_.octomap_min_z_m;
       options.z_max_m = std::min(options_.octomap_max_z_m, band_top_z_m);
       if (!(options.z_min_m < options.z_max_m)) options.z_min_m = options.z_max_m - 1.0;  // the vehicle is below octomap_min_z
+      options.fill_holes_max_cells = options_.fill_holes_max_cells;
       converted = OctomapToHeightGrid(*octomap, options);
+    }
+    if (converted.status.ok && converted.filled_cells > 0) {
+      ROS_DEBUG_STREAM("speed_arbiter: " << converted.filled_cells << " cells filled across holes of up to "
+                                         << options_.fill_holes_max_cells << " cells");
     }
     if (converted.status.ok && converted.above_band > 0) {
       ROS_DEBUG_STREAM("speed_arbiter: " << converted.above_band << " points or voxels above z " << band_top_z_m
@@ -424,6 +430,8 @@ bool SpeedArbiterNode::DecideOnce() {
     }
     GridMapOptions options;
     options.layer = options_.map_layer;
+    options.variance_layer = options_.variance_layer;
+    options.fill_holes_max_cells = options_.fill_holes_max_cells;
     options.region_min_x_m = corridor.bounds.min_x_m;
     options.region_max_x_m = corridor.bounds.max_x_m;
     options.region_min_y_m = corridor.bounds.min_y_m;
@@ -436,6 +444,15 @@ bool SpeedArbiterNode::DecideOnce() {
     if (!converted.status.ok) {
       reject_map(converted.status.reason);
       return new_map;
+    }
+    if (converted.variance_layer_absent) {
+      ROS_WARN_STREAM_ONCE("speed_arbiter: the grid_map has no variance layer '"
+                           << options_.variance_layer << "' (variance_layer): its heights are taken without a stated "
+                                                         "noise (set variance_layer to \"\" when the map never has one)");
+    }
+    if (converted.invalid_variances > 0) {
+      ROS_DEBUG_STREAM("speed_arbiter: " << converted.invalid_variances << " cells of layer '" << options_.variance_layer
+                                         << "' are negative, NaN or infinite: their variance is unknown");
     }
     grid_ = std::move(converted.grid);
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/terrain/height_grid.h"
 
 namespace tsa {
 namespace {
@@ -22,6 +23,12 @@ bool ReadDouble(const ros::NodeHandle& nh, const std::string& name, double* valu
     return true;
   }
   return Invalid(why, "parameter ~" + name + ": expected a number");
+}
+
+bool ReadInt(const ros::NodeHandle& nh, const std::string& name, int* value, std::string* why) {
+  if (!nh.hasParam(name)) return true;
+  if (nh.getParam(name, *value)) return true;
+  return Invalid(why, "parameter ~" + name + ": expected an integer");
 }
 
 bool ReadBool(const ros::NodeHandle& nh, const std::string& name, bool* value, std::string* why) {
@@ -46,6 +53,13 @@ bool NodeOptions::IsValid(std::string* why) const {
     return Invalid(why, "map_type: expected grid_map, cloud or octomap, got '" + map_type + "'");
   }
   if (map_layer.empty()) return Invalid(why, "map_layer: expected a layer name");
+  if (variance_layer == map_layer) {
+    return Invalid(why, "variance_layer: expected another layer than map_layer '" + map_layer + "' (or \"\" for none)");
+  }
+  if (fill_holes_max_cells < 0 || fill_holes_max_cells > kMaxFillHolesCells) {
+    return Invalid(why, "fill_holes_max_cells: expected an integer in [0, " + std::to_string(kMaxFillHolesCells) +
+                            "] cells, got " + std::to_string(fill_holes_max_cells));
+  }
   if (vehicle_file.empty()) return Invalid(why, "vehicle_file: expected the path of a vehicle YAML");
   if (database_file.empty()) return Invalid(why, "database_file: expected the path of an acceleration database");
   if (modes_file.empty()) return Invalid(why, "modes_file: expected the path of a modes YAML");
@@ -92,6 +106,8 @@ Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
   ArbiterOptions& a = options->arbiter;
   const bool read =
       ReadString(nh, "map_type", &options->map_type, &why) && ReadString(nh, "map_layer", &options->map_layer, &why) &&
+      ReadString(nh, "variance_layer", &options->variance_layer, &why) &&
+      ReadInt(nh, "fill_holes_max_cells", &options->fill_holes_max_cells, &why) &&
       ReadString(nh, "vehicle_file", &options->vehicle_file, &why) &&
       ReadString(nh, "database_file", &options->database_file, &why) &&
       ReadString(nh, "modes_file", &options->modes_file, &why) &&

@@ -31,13 +31,23 @@ struct GridMapOptions {
   double region_min_y_m = -std::numeric_limits<double>::infinity();
   double region_max_y_m = std::numeric_limits<double>::infinity();
   int region_border_cells = 2;  ///< cells added around the region (bilinear neighbours), >= 0
+  /// Layer holding each cell's height variance [m^2] (elevation_mapping publishes "variance"); empty =
+  /// none, else a name other than `layer`. A map without it is converted without variances
+  /// (HeightGridResult::variance_layer_absent); one of another size than `layer` is refused.
+  std::string variance_layer = "variance";
+  /// Holes of up to this many cells along a row or a column are filled from their neighbours
+  /// (FillHoles), in [0, kMaxFillHolesCells]; 0 = off. With a region, the cells beyond it that a fill
+  /// inside it reads are read too, so the region's cells are those of the whole conversion.
+  int fill_holes_max_cells = 2;
 
   bool IsValid(std::string* why) const;
 };
 
-/// Converts one layer of a GridMap message. Throws std::invalid_argument on invalid options only;
-/// row-major data, layer/data count mismatch, size mismatch and out-of-range start indices are failed
-/// statuses with the reason. `used` counts the finite cells, `skipped` the others (of the region).
+/// Converts one layer of a GridMap message, with the variance layer when the map has it. Throws
+/// std::invalid_argument on invalid options only; row-major data, layer/data count mismatch, size
+/// mismatch (of either layer) and out-of-range start indices are failed statuses with the reason.
+/// `used` counts the finite cells, `skipped` the others (of the region). A negative, NaN or infinite
+/// variance makes that cell's variance unknown, not its height (counted in `invalid_variances`).
 /// The whole message is validated whatever the region. With a region, the grid covers the cells of the
 /// map inside it (same cell boundaries and heights as the whole conversion); a region that misses the
 /// map is a failure with `outside_region` set, and a region of unknown cells only is not a failure

@@ -20,6 +20,13 @@ struct HeightGridResult {
   std::size_t skipped = 0;  ///< inputs left out: non-finite points/cells, points and voxels outside the z band
   std::size_t above_band = 0;  ///< of those, points or occupied voxels above the band's top (ceilings, canopies)
   bool outside_region = false;  ///< failed because the requested region of interest misses the map
+  std::size_t filled_cells = 0;  ///< unknown cells filled across small holes (FillHoles; HeightGrid::filled)
+  /// GridMap: the configured variance layer is not in the map, so the grid states no variance. Not an
+  /// error: only some producers publish one (elevation_mapping does).
+  bool variance_layer_absent = false;
+  /// GridMap: known cells whose stated variance was negative, NaN or infinite; their variance is
+  /// unknown, their height is kept.
+  std::size_t invalid_variances = 0;
 };
 
 }  // namespace tsa

@@ -7,8 +7,10 @@
 //
 // The height of a column is the top of its highest occupied voxel whose centre lies in the z band
 // [z_min_m, z_max_m] (the band keeps canopies and ceilings out). Columns are the octree's voxel columns;
-// with a coarser output resolution each cell reduces the column tops inside it with a CellStatistic.
-// The grid is aligned on multiples of the resolution.
+// with a coarser output resolution each cell reduces the column tops inside it with a CellStatistic
+// (a column centre on a cell boundary belongs to the cell above it, as in every binning:
+// CellCoordinate). The grid is aligned on multiples of the resolution; small holes are then filled
+// (FillHoles) and each cell states its quantization variance.
 #pragma once
 
 #include <cstddef>
@@ -37,6 +39,13 @@ struct OctomapGridOptions {
   CellStatistic statistic = CellStatistic::kMean;  ///< reduces column tops when the cell is coarser
   std::size_t max_nodes = std::size_t{1} << 23;      ///< refuse trees with more nodes (8.4 M, ~200 MB), >= 1
   std::size_t max_cells = kDefaultAdapterMaxCells;   ///< refuse grids needing more cells, >= 1
+  /// State each cell's variance: the voxel quantization of a column top, r^2 / 12 for the octree's
+  /// voxel side r (CellVariance::kPointVariance), divided by the number of column tops a coarser cell
+  /// averages with the mean statistic.
+  bool cell_variance = true;
+  /// Holes of up to this many cells along a row or a column are filled from their neighbours
+  /// (FillHoles), in [0, kMaxFillHolesCells]; 0 = off.
+  int fill_holes_max_cells = 2;
 
   bool IsValid(std::string* why) const;
 };

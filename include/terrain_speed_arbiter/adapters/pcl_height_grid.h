@@ -4,7 +4,9 @@
 // has been checked in 64-bit arithmetic: a malformed message is rejected with a reason, never read
 // out of bounds. Organized (height > 1, row_step with padding) and unorganized clouds are accepted;
 // NaN/Inf points are skipped. The grid is aligned on multiples of the resolution and covers the
-// finite points.
+// finite points; a point on a cell boundary (up to rounding) belongs to the cell above it
+// (CellCoordinate), so a lattice of points at the resolution fills every cell once. Then small holes
+// are filled (FillHoles) and, with the mean statistic, each cell states the variance of its mean.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +29,12 @@ struct CloudGridOptions {
   /// Points above this height are left out and counted in HeightGridResult::above_band: ceilings, canopies
   /// and overhangs are not the ground [m], not NaN.
   double z_max_m = std::numeric_limits<double>::infinity();
+  /// With the mean statistic, state each cell's variance of the mean, s^2 / n from the spread of its n
+  /// points (CellVariance::kSpread; one point: unknown). The other statistics state none.
+  bool cell_variance = true;
+  /// Holes of up to this many cells along a row or a column are filled from their neighbours after
+  /// binning (FillHoles), in [0, kMaxFillHolesCells]; 0 = off.
+  int fill_holes_max_cells = 2;
 
   bool IsValid(std::string* why) const;
 };

@@ -16,6 +16,10 @@ namespace tsa {
 struct NodeOptions {
   std::string map_type = "grid_map";    ///< grid_map | cloud | octomap
   std::string map_layer = "elevation";  ///< GridMap layer holding heights
+  std::string variance_layer = "variance";  ///< GridMap layer holding their variances [m^2]; "" = none
+  /// Holes of up to this many cells along a row or column of the converted map are filled from their
+  /// neighbours (every map type), in [0, kMaxFillHolesCells]; 0 = off
+  int fill_holes_max_cells = 2;
   std::string vehicle_file;             ///< vehicle YAML (required)
   std::string database_file;            ///< acceleration database YAML (required)
   std::string modes_file;               ///< operation modes YAML (required)

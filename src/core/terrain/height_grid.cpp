@@ -52,21 +52,62 @@ HeightGrid::HeightGrid(std::string frame_id, double origin_x_m, double origin_y_
                     std::numeric_limits<float>::quiet_NaN());
 }
 
+void HeightGrid::set_variance_m2(int ix, int iy, float variance_m2) {
+  AddVarianceLayer();
+  variances_m2_[Index(ix, iy)] = variance_m2;
+}
+
+void HeightGrid::AddVarianceLayer() {
+  if (variances_m2_.empty()) variances_m2_.assign(heights_m_.size(), std::numeric_limits<float>::quiet_NaN());
+}
+
+void HeightGrid::set_filled(int ix, int iy, bool filled) {
+  if (filled_.empty()) {
+    if (!filled) return;
+    filled_.assign(heights_m_.size(), 0);
+  }
+  filled_[Index(ix, iy)] = filled ? 1 : 0;
+}
+
+std::size_t HeightGrid::FilledCount() const {
+  return static_cast<std::size_t>(std::count(filled_.begin(), filled_.end(), std::uint8_t{1}));
+}
+
+HeightGrid HeightGrid::SubGrid(int ix0, int iy0, int size_x, int size_y) const {
+  Require(ix0 >= 0 && iy0 >= 0 && size_x >= 1 && size_y >= 1 && ix0 <= size_x_ - size_x && iy0 <= size_y_ - size_y,
+          "SubGrid window", "a non-empty window inside the " + std::to_string(size_x_) + " x " + std::to_string(size_y_) + " cells",
+          std::to_string(size_x) + " x " + std::to_string(size_y) + " cells at (" + std::to_string(ix0) + ", " +
+              std::to_string(iy0) + ")");
+  HeightGrid sub(frame_id_, origin_x_m_ + ix0 * resolution_m_, origin_y_m_ + iy0 * resolution_m_, resolution_m_, size_x,
+                 size_y, heights_m_.size());
+  if (has_variance()) sub.AddVarianceLayer();
+  if (!filled_.empty()) sub.filled_.assign(sub.heights_m_.size(), 0);
+  for (int iy = 0; iy < size_y; ++iy) {
+    const std::size_t from = Index(ix0, iy0 + iy);
+    const std::size_t to = sub.Index(0, iy);
+    std::copy_n(heights_m_.begin() + from, size_x, sub.heights_m_.begin() + to);
+    if (has_variance()) std::copy_n(variances_m2_.begin() + from, size_x, sub.variances_m2_.begin() + to);
+    if (!filled_.empty()) std::copy_n(filled_.begin() + from, size_x, sub.filled_.begin() + to);
+  }
+  return sub;
+}
+
 bool HeightGrid::CellAt(double x_m, double y_m, int* ix, int* iy) const {
   if (empty()) return false;
-  const double fx = std::floor((x_m - origin_x_m_) / resolution_m_);
-  const double fy = std::floor((y_m - origin_y_m_) / resolution_m_);
+  const double inv = 1.0 / resolution_m_;
+  const double fx = std::floor(CellCoordinate(x_m, origin_x_m_, inv));
+  const double fy = std::floor(CellCoordinate(y_m, origin_y_m_, inv));
   if (!(fx >= 0.0 && fx < size_x_ && fy >= 0.0 && fy < size_y_)) return false;
   *ix = static_cast<int>(fx);
   *iy = static_cast<int>(fy);
   return true;
 }
 
-double HeightGrid::Sample(double x_m, double y_m) const {
-  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+HeightSample HeightGrid::SampleDetailed(double x_m, double y_m) const {
+  HeightSample sample;
   int cell_x = 0;
   int cell_y = 0;
-  if (!CellAt(x_m, y_m, &cell_x, &cell_y)) return kUnknown;
+  if (!CellAt(x_m, y_m, &cell_x, &cell_y)) return sample;
   // Continuous index with cell centres at integers, clamped to the outermost centres.
   const double u = std::clamp((x_m - origin_x_m_) / resolution_m_ - 0.5, 0.0, size_x_ - 1.0);
   const double v = std::clamp((y_m - origin_y_m_) / resolution_m_ - 0.5, 0.0, size_y_ - 1.0);
@@ -77,14 +118,36 @@ double HeightGrid::Sample(double x_m, double y_m) const {
   const int ix1 = std::min(ix0 + 1, size_x_ - 1);
   const int iy1 = std::min(iy0 + 1, size_y_ - 1);
   const double weights[4] = {(1.0 - wx) * (1.0 - wy), wx * (1.0 - wy), (1.0 - wx) * wy, wx * wy};
-  const float values[4] = {height(ix0, iy0), height(ix1, iy0), height(ix0, iy1), height(ix1, iy1)};
+  const int xs[4] = {ix0, ix1, ix0, ix1};
+  const int ys[4] = {iy0, iy0, iy1, iy1};
+  bool used[4] = {false, false, false, false};
+  bool any_unknown = false;
   double sum = 0.0;
   for (int k = 0; k < 4; ++k) {
     if (weights[k] == 0.0) continue;
-    if (!std::isfinite(values[k])) return kUnknown;
-    sum += weights[k] * values[k];
+    const float value = height(xs[k], ys[k]);
+    if (!std::isfinite(value)) {
+      any_unknown = true;
+      continue;
+    }
+    used[k] = true;
+    sample.known_weight += weights[k];
+    sum += weights[k] * value;
   }
-  return sum;
+  if (sample.known_weight < kMinKnownWeight) return sample;
+  // With every corner known the weights sum to 1: no division, so a fully known stencil interpolates
+  // exactly as plain bilinear interpolation does.
+  const double w = any_unknown ? sample.known_weight : 1.0;
+  sample.height_m = any_unknown ? sum / w : sum;
+  double variance = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    if (!used[k]) continue;
+    if (filled(xs[k], ys[k])) sample.used_filled = true;
+    const double share = weights[k] / w;
+    variance += share * share * variance_m2(xs[k], ys[k]);  // NaN when unknown or not stated
+  }
+  sample.variance_m2 = has_variance() ? variance : std::numeric_limits<double>::quiet_NaN();
+  return sample;
 }
 
 FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, double half_length_m,
@@ -92,13 +155,19 @@ FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, d
   RequireInRange(half_length_m, 0.0, kMaxFootprintHalfSize_m, "footprint half_length_m");
   RequireInRange(half_width_m, 0.0, kMaxFootprintHalfSize_m, "footprint half_width_m");
   FootprintHeights result;
-  const auto take = [&result](float value) {
+  const auto take = [this, &result](int ix, int iy) {
+    const float value = height(ix, iy);
     if (!std::isfinite(value)) {
       ++result.unknown_cells;
       return;
     }
     if (result.known_cells == 0 || value < result.min_m) result.min_m = value;
-    if (result.known_cells == 0 || value > result.max_m) result.max_m = value;
+    if (result.known_cells == 0 || value > result.max_m) {
+      result.max_m = value;
+      result.max_variance_m2 = variance_m2(ix, iy);
+      result.max_filled = filled(ix, iy);
+    }
+    if (filled(ix, iy)) ++result.filled_cells;
     ++result.known_cells;
   };
   if (!std::isfinite(x_m) || !std::isfinite(y_m) || !std::isfinite(yaw_rad)) {
@@ -138,7 +207,7 @@ FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, d
       if (ix < 0 || iy < 0 || ix >= size_x_ || iy >= size_y_) {
         ++result.unknown_cells;
       } else {
-        take(height(static_cast<int>(ix), static_cast<int>(iy)));
+        take(static_cast<int>(ix), static_cast<int>(iy));
       }
     }
   }
@@ -146,7 +215,7 @@ FootprintHeights HeightGrid::Footprint(double x_m, double y_m, double yaw_rad, d
     int ix = 0;
     int iy = 0;
     if (CellAt(x_m, y_m, &ix, &iy)) {
-      take(height(ix, iy));
+      take(ix, iy);
     } else {
       ++result.unknown_cells;
     }
@@ -172,14 +241,17 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
   // Cell counts are capped far above any accepted grid so the conversion never overflows.
   constexpr double kCap = 4.0e18;
   const auto axis = [&](double lo, double hi, double* origin, std::int64_t* size) {
-    *origin = std::floor(lo * inv) * resolution_m;
-    if (*origin > lo) *origin -= resolution_m;  // floor(lo / r) * r may round above lo
-    const double cells = std::floor((hi - *origin) * inv) + 1.0;
+    // The cell boundary at or just below lo, by the rule of CellCoordinate: lo within the tolerance
+    // below a multiple of the resolution starts the cell at that multiple.
+    *origin = std::floor(lo * inv + kCellBoundaryTolerance) * resolution_m;
+    if (CellCoordinate(lo, *origin, inv) < 0.0) *origin -= resolution_m;  // the product may round above
+    const double cells = std::floor(CellCoordinate(hi, *origin, inv)) + 1.0;
     // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf), and far from 0
-    // the resolution falls below the spacing of doubles so that no origin <= lo is found (cells then
-    // goes negative). Such an axis cannot be gridded: it gets the cap, which every caller refuses
-    // through CellCount().
-    const bool representable = std::isfinite(*origin) && *origin <= lo && cells >= 1.0 && cells < kCap;
+    // the resolution falls below the spacing of doubles so that no origin at or below lo is found
+    // (cells then goes negative). Such an axis cannot be gridded: it gets the cap, which every caller
+    // refuses through CellCount().
+    const bool representable = std::isfinite(*origin) && CellCoordinate(lo, *origin, inv) >= 0.0 && cells >= 1.0 &&
+                               cells < kCap;
     *size = representable ? static_cast<std::int64_t>(cells) : static_cast<std::int64_t>(kCap);
   };
   axis(min_x_m, max_x_m, &geometry.origin_x_m, &geometry.size_x);
@@ -188,9 +260,12 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
 }
 
 HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic statistic, std::size_t max_cells,
-                                     double z_reference_m)
+                                     double z_reference_m, CellVariance variance, double point_variance_m2)
     : geometry_(geometry),
       statistic_(statistic),
+      variance_(variance),
+      point_variance_m2_(point_variance_m2),
+      spread_(variance == CellVariance::kSpread),
       origin_x_m_(geometry.origin_x_m),
       origin_y_m_(geometry.origin_y_m),
       inv_resolution_(1.0 / geometry.resolution_m),
@@ -205,10 +280,21 @@ HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic
   Require(std::isfinite(z_reference_m) && std::abs(z_reference_m) < 1e30, "accumulator z_reference_m",
           "a finite height", z_reference_m);
   RequireGridSize(size_x_d_, size_y_d_, max_cells, "accumulator");
+  Require(!spread_ || statistic == CellStatistic::kMean, "accumulator variance", "kSpread with the mean statistic",
+          CellStatisticName(statistic));
+  if (variance == CellVariance::kPointVariance) {
+    Require(std::isfinite(point_variance_m2) && point_variance_m2 >= 0.0, "accumulator point_variance_m2",
+            "a finite value >= 0", point_variance_m2);
+  }
+  const std::size_t count = static_cast<std::size_t>(geometry.size_x) * static_cast<std::size_t>(geometry.size_y);
+  if (spread_) {
+    spread_cells_.assign(count, SpreadCell{});
+    return;
+  }
   Cell empty;
   if (statistic == CellStatistic::kMax) empty.value = -std::numeric_limits<float>::infinity();
   if (statistic == CellStatistic::kMin) empty.value = std::numeric_limits<float>::infinity();
-  cells_.assign(static_cast<std::size_t>(geometry.size_x) * static_cast<std::size_t>(geometry.size_y), empty);
+  cells_.assign(count, empty);
 }
 
 void HeightAccumulator::Add(double x_m, double y_m, float z_m) {
@@ -223,13 +309,101 @@ HeightGrid HeightAccumulator::Finish(std::string frame_id) const {
   HeightGrid grid(std::move(frame_id), geometry_.origin_x_m, geometry_.origin_y_m, geometry_.resolution_m,
                   static_cast<int>(geometry_.size_x), static_cast<int>(geometry_.size_y), max_cells_);
   std::vector<float>& heights = grid.mutable_heights_m();
+  if (variance_ != CellVariance::kNone) grid.AddVarianceLayer();
+  std::vector<float>& variances = grid.mutable_variances_m2();
+  if (spread_) {
+    for (std::size_t k = 0; k < spread_cells_.size(); ++k) {
+      const SpreadCell& cell = spread_cells_[k];
+      if (cell.count == 0) continue;
+      const double n = cell.count;
+      const double sum = cell.sum;
+      heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + cell.first + sum / n);
+      if (cell.count < 2) continue;  // one point: no spread to tell the noise
+      const double sample_variance = std::max(0.0, (static_cast<double>(cell.sum_squares) - sum * sum / n) / (n - 1.0));
+      variances[k] = static_cast<float>(sample_variance / n);
+    }
+    return grid;
+  }
+  const bool mean = statistic_ == CellStatistic::kMean;
   for (std::size_t k = 0; k < cells_.size(); ++k) {
     const Cell& cell = cells_[k];
     if (cell.count == 0) continue;
-    const double offset = statistic_ == CellStatistic::kMean ? static_cast<double>(cell.value) / cell.count : cell.value;
+    const double offset = mean ? static_cast<double>(cell.value) / cell.count : cell.value;
     heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + offset);
+    if (variance_ == CellVariance::kPointVariance) {
+      variances[k] = static_cast<float>(mean ? point_variance_m2_ / cell.count : point_variance_m2_);
+    }
   }
   return grid;
+}
+
+std::size_t FillHoles(HeightGrid* grid, int max_cells) {
+  Require(grid != nullptr, "FillHoles grid", "a grid", "null");
+  Require(max_cells >= 0 && max_cells <= kMaxFillHolesCells, "FillHoles max_cells",
+          "0 .. " + std::to_string(kMaxFillHolesCells) + " cells", max_cells);
+  if (max_cells == 0 || grid->empty()) return 0;
+  const std::vector<float>& heights = grid->heights_m();
+  if (std::all_of(heights.begin(), heights.end(), [](float h) { return std::isfinite(h); })) return 0;
+  const std::size_t nx = static_cast<std::size_t>(grid->size_x());
+  const std::size_t ny = static_cast<std::size_t>(grid->size_y());
+  const std::size_t run_limit = static_cast<std::size_t>(max_cells);
+  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
+  // Each unknown cell lies in at most one run along its row and one along its column: the row's
+  // estimate is stored first, the column's is then averaged with it.
+  std::vector<float> estimate(heights.size(), kNone);
+  const auto interpolate = [](double z0, double z1, std::size_t k, std::size_t run) {
+    return static_cast<float>(z0 + (z1 - z0) * static_cast<double>(k) / static_cast<double>(run + 1));
+  };
+  for (std::size_t iy = 0; iy < ny; ++iy) {
+    const std::size_t row = iy * nx;
+    std::size_t last_known = nx;  // none yet
+    for (std::size_t ix = 0; ix < nx; ++ix) {
+      if (!std::isfinite(heights[row + ix])) continue;
+      if (last_known != nx) {
+        const std::size_t run = ix - last_known - 1;
+        if (run >= 1 && run <= run_limit) {
+          for (std::size_t k = 1; k <= run; ++k) {
+            estimate[row + last_known + k] = interpolate(heights[row + last_known], heights[row + ix], k, run);
+          }
+        }
+      }
+      last_known = ix;
+    }
+  }
+  // Columns, read row by row (the grid is x-fastest) with the last known row of each column.
+  std::vector<std::size_t> last_known_row(nx, ny);
+  for (std::size_t iy = 0; iy < ny; ++iy) {
+    for (std::size_t ix = 0; ix < nx; ++ix) {
+      if (!std::isfinite(heights[iy * nx + ix])) continue;
+      const std::size_t last = last_known_row[ix];
+      if (last != ny) {
+        const std::size_t run = iy - last - 1;
+        if (run >= 1 && run <= run_limit) {
+          for (std::size_t k = 1; k <= run; ++k) {
+            const std::size_t index = (last + k) * nx + ix;
+            const float along_column = interpolate(heights[last * nx + ix], heights[iy * nx + ix], k, run);
+            const float along_row = estimate[index];
+            estimate[index] = std::isfinite(along_row)
+                                  ? static_cast<float>(0.5 * (static_cast<double>(along_row) + along_column))
+                                  : along_column;
+          }
+        }
+      }
+      last_known_row[ix] = iy;
+    }
+  }
+  std::size_t filled = 0;
+  const bool variance = grid->has_variance();
+  for (std::size_t index = 0; index < estimate.size(); ++index) {
+    if (!std::isfinite(estimate[index])) continue;
+    const int ix = static_cast<int>(index % nx);
+    const int iy = static_cast<int>(index / nx);
+    grid->set_height(ix, iy, estimate[index]);
+    grid->set_filled(ix, iy, true);
+    if (variance) grid->set_variance_m2(ix, iy, std::numeric_limits<float>::quiet_NaN());
+    ++filled;
+  }
+  return filled;
 }
 
 }  // namespace tsa

@@ -212,8 +212,37 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   profiles.ds_m = ds;
   profiles.z_left_m.assign(n, kNaN);
   profiles.z_right_m.assign(n, kNaN);
+  profiles.map_cell_m = grid.resolution_m();
+  const bool stated_noise = grid.has_variance();
+  if (stated_noise) {
+    profiles.noise_var_left_m2.assign(n, kNaN);
+    profiles.noise_var_right_m2.assign(n, kNaN);
+  }
   result.left_xy_m.resize(n);
   result.right_xy_m.resize(n);
+  std::size_t outside_points = 0;
+  // One track point: its height, stated variance and whether it used a filled cell.
+  const auto sample = [&](const Eigen::Vector2d& xy, double yaw, double* z, std::vector<double>* noise, std::size_t k) {
+    int ix = 0;
+    int iy = 0;
+    if (!grid.CellAt(xy.x(), xy.y(), &ix, &iy)) ++outside_points;
+    double variance = kNaN;
+    bool used_filled = false;
+    if (options.sampling == TrackSampling::kBilinear) {
+      const HeightSample at = grid.SampleDetailed(xy.x(), xy.y());
+      *z = at.height_m;
+      variance = at.variance_m2;
+      used_filled = at.used_filled;
+    } else {
+      const FootprintHeights under =
+          grid.Footprint(xy.x(), xy.y(), yaw, options.footprint_half_length_m, options.footprint_half_width_m);
+      *z = under.max_m;
+      variance = under.max_variance_m2;
+      used_filled = under.max_filled;
+    }
+    if (stated_noise) (*noise)[k] = variance;
+    if (used_filled && std::isfinite(*z)) ++result.hole_filled_samples;
+  };
 
   const double half_track = 0.5 * options.track_width_m;
   const double h = options.heading_half_window_m;
@@ -231,16 +260,9 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
     const Eigen::Vector2d right = p - half_track * left_normal;
     result.left_xy_m[k] = left;
     result.right_xy_m[k] = right;
-    if (options.sampling == TrackSampling::kBilinear) {
-      profiles.z_left_m[k] = grid.Sample(left.x(), left.y());
-      profiles.z_right_m[k] = grid.Sample(right.x(), right.y());
-    } else {
-      const double yaw = std::atan2(tangent.y(), tangent.x());
-      profiles.z_left_m[k] = grid.Footprint(left.x(), left.y(), yaw, options.footprint_half_length_m,
-                                            options.footprint_half_width_m).max_m;
-      profiles.z_right_m[k] = grid.Footprint(right.x(), right.y(), yaw, options.footprint_half_length_m,
-                                             options.footprint_half_width_m).max_m;
-    }
+    const double yaw = options.sampling == TrackSampling::kFootprintMax ? std::atan2(tangent.y(), tangent.x()) : 0.0;
+    sample(left, yaw, &profiles.z_left_m[k], &profiles.noise_var_left_m2, k);
+    sample(right, yaw, &profiles.z_right_m[k], &profiles.noise_var_right_m2, k);
   }
 
   FillGaps(&profiles.z_left_m, Track::kLeft, profiles, options.max_gap_m, &result);
@@ -251,12 +273,23 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
       std::any_of(profiles.z_left_m.begin(), profiles.z_left_m.end(), [](double z) { return std::isfinite(z); }) ||
       std::any_of(profiles.z_right_m.begin(), profiles.z_right_m.end(), [](double z) { return std::isfinite(z); });
   if (!any_known) {
-    result.status = Status::Failure("no known height along the tracks: the path lies outside the map (grid x " +
-                                    DescribeValue(grid.origin_x_m()) + " .. " +
-                                    DescribeValue(grid.origin_x_m() + grid.size_x() * grid.resolution_m()) + ", y " +
-                                    DescribeValue(grid.origin_y_m()) + " .. " +
-                                    DescribeValue(grid.origin_y_m() + grid.size_y() * grid.resolution_m()) +
-                                    " m) or over unknown cells only");
+    const std::string bounds = "(grid x " + DescribeValue(grid.origin_x_m()) + " .. " +
+                               DescribeValue(grid.origin_x_m() + grid.size_x() * grid.resolution_m()) + ", y " +
+                               DescribeValue(grid.origin_y_m()) + " .. " +
+                               DescribeValue(grid.origin_y_m() + grid.size_y() * grid.resolution_m()) + " m)";
+    const std::size_t points = 2 * n;
+    const std::size_t inside_points = points - outside_points;
+    std::string why;
+    if (inside_points == 0) {
+      why = "all " + std::to_string(points) + " track points lie outside the map " + bounds;
+    } else if (outside_points == 0) {
+      why = "all " + std::to_string(points) + " track points lie inside the map " + bounds +
+            " but over unknown cells (known fraction of the map " + DescribeValue(grid.KnownFraction()) + ")";
+    } else {
+      why = std::to_string(outside_points) + " of the " + std::to_string(points) + " track points lie outside the map " +
+            bounds + ", the other " + std::to_string(inside_points) + " inside it over unknown cells";
+    }
+    result.status = Status::Failure("no known height along the tracks: " + why);
     return result;
   }
   std::string note;

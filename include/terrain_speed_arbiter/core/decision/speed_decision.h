@@ -9,6 +9,7 @@
 // estimate of the time budget and its clock live in a DecisionWorkspace, one per deciding thread.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -79,6 +80,9 @@ struct RoadAssessment {
   Status status;                    ///< failure ("insufficient data: ...") when the roughness could not be estimated
   double preview_length_m = 0.0;    ///< [m]
   double valid_fraction = 0.0;      ///< [0, 1]
+  /// Preview samples (both tracks) whose height used map cells filled across small holes
+  /// (TrackExtractionResult::hole_filled_samples); 0 for profiles given directly.
+  std::size_t hole_filled_samples = 0;
   double s0_micro_m3 = 0.0;        ///< S(Omega0) [1e-6 m^3] (paper)
   char road_class = '\0';           ///< 'A'..'H' (paper)
   int sub_level = 0;                ///< 1..6 (0 = none)

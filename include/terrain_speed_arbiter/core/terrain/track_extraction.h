@@ -56,15 +56,23 @@ struct UnknownStretch {
 
 /// Result of ExtractTrackProfiles.
 struct TrackExtractionResult {
-  /// Failure with the reason on an unusable path or when no sample is known (path outside the map);
-  /// ok otherwise, with a note when poses were merged or the path ends before the preview length.
+  /// Failure with the reason on an unusable path or when no sample is known (saying whether the track
+  /// points lie outside the map's bounds, inside them over unknown cells, or how many of each); ok
+  /// otherwise, with a note when poses were merged or the path ends before the preview length.
   Status status;
-  TrackProfiles profiles;  ///< s from the path start; NaN where unknown after gap filling
+  /// s from the path start; NaN where unknown after gap filling. map_cell_m is the grid's resolution;
+  /// noise_var_left_m2 / noise_var_right_m2 hold each sample's stated variance when the grid has a
+  /// variance layer (HeightSample::variance_m2, or the highest cell's with kFootprintMax; NaN for
+  /// samples filled across gaps and unknown ones), and are empty otherwise.
+  TrackProfiles profiles;
   std::vector<Eigen::Vector2d> left_xy_m;   ///< dim n: where each left-track sample lies in the grid frame [m]
   std::vector<Eigen::Vector2d> right_xy_m;  ///< dim n: where each right-track sample lies [m]
   double valid_fraction = 0.0;  ///< fraction of samples known on both tracks after gap filling, [0, 1]
   std::vector<UnknownStretch> unknown_stretches;  ///< every stretch left unknown, left track first
   std::size_t filled_samples = 0;     ///< samples filled by linear interpolation across short gaps (both tracks)
+  /// Samples (both tracks) whose height used a cell filled by FillHoles: a corner of their bilinear
+  /// stencil, or with kFootprintMax the footprint's highest cell.
+  std::size_t hole_filled_samples = 0;
   std::size_t merged_duplicates = 0;  ///< path points dropped as duplicates of their predecessor
   double s_vehicle_m = 0.0;           ///< arc length of the path point nearest the vehicle [m]
   double path_length_m = 0.0;         ///< total arc length of the path [m]
