@@ -90,6 +90,22 @@ void BM_CloudToGrid_ScanOrder(benchmark::State& state) { CloudToGrid(state, Scan
 BENCHMARK(BM_CloudToGrid_RandomOrder)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CloudToGrid_ScanOrder)->Arg(0)->Unit(benchmark::kMillisecond);
 
+// The binning alone: no cell variance, no hole filling (what the options default to costs above).
+void BM_CloudToGrid_RandomOrder_BinningOnly(benchmark::State& state) {
+  tsa::CloudGridOptions options;
+  options.statistic = static_cast<tsa::CellStatistic>(state.range(0));
+  options.cell_variance = false;
+  options.fill_holes_max_cells = 0;
+  for (auto _ : state) {
+    tsa::HeightGridResult result = tsa::CloudToHeightGrid(RandomCloud(), options);
+    if (!result.status.ok) state.SkipWithError(result.status.reason.c_str());
+    benchmark::DoNotOptimize(result.grid.heights_m().data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kPoints));
+  state.SetLabel(tsa::CellStatisticName(options.statistic));
+}
+BENCHMARK(BM_CloudToGrid_RandomOrder_BinningOnly)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The bandwidth bound: one streaming pass over the same 16 MB buffer (summing every x, y, z as floats,
 // which the adapter must at least read) and a memcpy of it. items/s = points/s at that bandwidth; the
 // adapter makes two passes (bounds, then binning) plus its random writes into the cells.

@@ -151,20 +151,27 @@ TEST(ExtractTrackProfiles, FillsShortGapsAndReportsLongOnes) {
   const auto result = ExtractTrackProfiles(grid, StraightPath(20.0, 1.0), TrackExtractionOptions{});
   ASSERT_TRUE(result.status.ok) << result.status.reason;
   const TrackProfiles& p = result.profiles;
-  // The short gap is filled along the plane (linear fill of a linear profile is exact).
+  // The short gap (cell centres 5.05 .. 5.25 unknown): the renormalised stencil reads the known side
+  // up to the hole's edges at s = 5.0 and 5.3, within the slope times half a cell of the plane; the five
+  // samples between are filled linearly. Away from the hole the plane is exact.
+  double previous = -1.0;
   for (std::size_t k = 0; k < p.size(); ++k) {
     const double s = p.s_m(k);
-    if (s > 4.8 && s < 5.6) EXPECT_NEAR(p.z_left_m[k], 0.1 * s, 1e-5) << s;
+    if (s <= 4.8 || s >= 5.6) continue;
+    const bool by_the_hole = s > 4.95 + 1e-9 && s < 5.35 - 1e-9;
+    EXPECT_NEAR(p.z_left_m[k], 0.1 * s, by_the_hole ? 0.1 * 0.05 + 1e-6 : 1e-5) << s;
+    EXPECT_GE(p.z_left_m[k], previous) << s;
+    previous = p.z_left_m[k];
   }
-  EXPECT_GT(result.filled_samples, 0u);
+  EXPECT_EQ(result.filled_samples, 5u);
   // The long one stays unknown and is reported on the left track with its extent.
   ASSERT_EQ(result.unknown_stretches.size(), 1u);
   const UnknownStretch& stretch = result.unknown_stretches.front();
   EXPECT_EQ(stretch.track, Track::kLeft);
-  // Bilinear stencils reach half a cell into the hole from either side: known up to s = 9.95 and from 12.05.
-  EXPECT_GE(stretch.s_begin_m, 9.95 - 1e-9);
-  EXPECT_LE(stretch.s_begin_m, 10.0 + 1e-9);
-  EXPECT_NEAR(stretch.s_end_m, 12.0, 1e-9);
+  // Samples are known while the known cells hold at least half the stencil's weight: up to the cell
+  // boundaries at s = 10 and 12; unknown from the first unknown cell centre to the last.
+  EXPECT_NEAR(stretch.s_begin_m, 10.05, 1e-9);
+  EXPECT_NEAR(stretch.s_end_m, 11.95, 1e-9);
   EXPECT_NEAR(result.valid_fraction, 1.0 - static_cast<double>(stretch.samples) / p.size(), 1e-12);
   EXPECT_LT(result.valid_fraction, 0.92);
   // With max_gap 0 nothing is filled.

@@ -108,6 +108,7 @@ HeightSample HeightGrid::SampleDetailed(double x_m, double y_m) const {
   int cell_x = 0;
   int cell_y = 0;
   if (!CellAt(x_m, y_m, &cell_x, &cell_y)) return sample;
+  sample.inside = true;
   // Continuous index with cell centres at integers, clamped to the outermost centres.
   const double u = std::clamp((x_m - origin_x_m_) / resolution_m_ - 0.5, 0.0, size_x_ - 1.0);
   const double v = std::clamp((y_m - origin_y_m_) / resolution_m_ - 0.5, 0.0, size_y_ - 1.0);
@@ -289,6 +290,7 @@ HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic
   const std::size_t count = static_cast<std::size_t>(geometry.size_x) * static_cast<std::size_t>(geometry.size_y);
   if (spread_) {
     spread_cells_.assign(count, SpreadCell{});
+    spread_counts_.assign(count, 0);
     return;
   }
   Cell empty;
@@ -313,13 +315,14 @@ HeightGrid HeightAccumulator::Finish(std::string frame_id) const {
   std::vector<float>& variances = grid.mutable_variances_m2();
   if (spread_) {
     for (std::size_t k = 0; k < spread_cells_.size(); ++k) {
+      const std::uint32_t count = spread_counts_[k];
+      if (count == 0) continue;
       const SpreadCell& cell = spread_cells_[k];
-      if (cell.count == 0) continue;
-      const double n = cell.count;
-      const double sum = cell.sum;
-      heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + cell.first + sum / n);
-      if (cell.count < 2) continue;  // one point: no spread to tell the noise
-      const double sample_variance = std::max(0.0, (static_cast<double>(cell.sum_squares) - sum * sum / n) / (n - 1.0));
+      const double n = count;
+      const double mean = cell.sum / n;
+      heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + mean);
+      if (count < 2) continue;  // one point: no spread to tell the noise
+      const double sample_variance = std::max(0.0, (cell.sum_squares - cell.sum * mean) / (n - 1.0));
       variances[k] = static_cast<float>(sample_variance / n);
     }
     return grid;
@@ -343,67 +346,78 @@ std::size_t FillHoles(HeightGrid* grid, int max_cells) {
           "0 .. " + std::to_string(kMaxFillHolesCells) + " cells", max_cells);
   if (max_cells == 0 || grid->empty()) return 0;
   const std::vector<float>& heights = grid->heights_m();
-  if (std::all_of(heights.begin(), heights.end(), [](float h) { return std::isfinite(h); })) return 0;
   const std::size_t nx = static_cast<std::size_t>(grid->size_x());
   const std::size_t ny = static_cast<std::size_t>(grid->size_y());
   const std::size_t run_limit = static_cast<std::size_t>(max_cells);
-  constexpr float kNone = std::numeric_limits<float>::quiet_NaN();
-  // Each unknown cell lies in at most one run along its row and one along its column: the row's
-  // estimate is stored first, the column's is then averaged with it.
-  std::vector<float> estimate(heights.size(), kNone);
-  const auto interpolate = [](double z0, double z1, std::size_t k, std::size_t run) {
-    return static_cast<float>(z0 + (z1 - z0) * static_cast<double>(k) / static_cast<double>(run + 1));
+  // The estimates of the cells in qualifying runs, by cell index: each unknown cell lies in at most one
+  // run along its row and one along its column.
+  struct Estimate {
+    std::size_t index;
+    float height_m;
+    bool operator<(const Estimate& other) const { return index < other.index; }
   };
+  std::vector<Estimate> along_rows;
+  std::vector<Estimate> along_columns;
+  const auto known = [&heights](std::size_t index) { return std::isfinite(heights[index]); };
+  const auto interpolate = [](float z0, float z1, std::size_t k, std::size_t run) {
+    return static_cast<float>(z0 + (static_cast<double>(z1) - z0) * static_cast<double>(k) / static_cast<double>(run + 1));
+  };
+  // One scan of the grid; the work is per unknown run, so a mostly known grid costs one read per cell.
   for (std::size_t iy = 0; iy < ny; ++iy) {
     const std::size_t row = iy * nx;
-    std::size_t last_known = nx;  // none yet
     for (std::size_t ix = 0; ix < nx; ++ix) {
-      if (!std::isfinite(heights[row + ix])) continue;
-      if (last_known != nx) {
-        const std::size_t run = ix - last_known - 1;
-        if (run >= 1 && run <= run_limit) {
-          for (std::size_t k = 1; k <= run; ++k) {
-            estimate[row + last_known + k] = interpolate(heights[row + last_known], heights[row + ix], k, run);
-          }
+      if (known(row + ix)) continue;
+      const std::size_t begin = ix;
+      while (ix < nx && !known(row + ix)) ++ix;
+      const std::size_t run = ix - begin;
+      if (begin > 0 && ix < nx && run <= run_limit) {
+        for (std::size_t k = 1; k <= run; ++k) {
+          along_rows.push_back({row + begin + k - 1, interpolate(heights[row + begin - 1], heights[row + ix], k, run)});
         }
       }
-      last_known = ix;
-    }
-  }
-  // Columns, read row by row (the grid is x-fastest) with the last known row of each column.
-  std::vector<std::size_t> last_known_row(nx, ny);
-  for (std::size_t iy = 0; iy < ny; ++iy) {
-    for (std::size_t ix = 0; ix < nx; ++ix) {
-      if (!std::isfinite(heights[iy * nx + ix])) continue;
-      const std::size_t last = last_known_row[ix];
-      if (last != ny) {
-        const std::size_t run = iy - last - 1;
-        if (run >= 1 && run <= run_limit) {
-          for (std::size_t k = 1; k <= run; ++k) {
-            const std::size_t index = (last + k) * nx + ix;
-            const float along_column = interpolate(heights[last * nx + ix], heights[iy * nx + ix], k, run);
-            const float along_row = estimate[index];
-            estimate[index] = std::isfinite(along_row)
-                                  ? static_cast<float>(0.5 * (static_cast<double>(along_row) + along_column))
-                                  : along_column;
-          }
+      // The column runs that start in this row: below a known cell, ended by one at most run_limit below.
+      for (std::size_t cx = begin; cx < ix && iy > 0; ++cx) {
+        if (!known(row - nx + cx)) continue;
+        const std::size_t end_row = std::min(ny, iy + run_limit + 1);
+        std::size_t below = iy + 1;
+        while (below < end_row && !known(below * nx + cx)) ++below;
+        if (below == end_row) continue;  // longer than run_limit, or reaching the grid's edge
+        const std::size_t column_run = below - iy;
+        for (std::size_t k = 1; k <= column_run; ++k) {
+          along_columns.push_back({(iy + k - 1) * nx + cx,
+                                   interpolate(heights[row - nx + cx], heights[below * nx + cx], k, column_run)});
         }
       }
-      last_known_row[ix] = iy;
     }
   }
-  std::size_t filled = 0;
+  if (along_rows.empty() && along_columns.empty()) return 0;
+  std::sort(along_columns.begin(), along_columns.end());  // along_rows is in index order already
+  // Merge by index: a cell filled both ways gets the mean of its two estimates.
+  std::vector<Estimate> filled;
+  filled.reserve(along_rows.size() + along_columns.size());
+  std::size_t r = 0;
+  std::size_t c = 0;
+  while (r < along_rows.size() || c < along_columns.size()) {
+    if (c == along_columns.size() || (r < along_rows.size() && along_rows[r].index < along_columns[c].index)) {
+      filled.push_back(along_rows[r++]);
+    } else if (r == along_rows.size() || along_columns[c].index < along_rows[r].index) {
+      filled.push_back(along_columns[c++]);
+    } else {
+      const double mean = 0.5 * (static_cast<double>(along_rows[r].height_m) + along_columns[c].height_m);
+      filled.push_back({along_rows[r].index, static_cast<float>(mean)});
+      ++r;
+      ++c;
+    }
+  }
   const bool variance = grid->has_variance();
-  for (std::size_t index = 0; index < estimate.size(); ++index) {
-    if (!std::isfinite(estimate[index])) continue;
-    const int ix = static_cast<int>(index % nx);
-    const int iy = static_cast<int>(index / nx);
-    grid->set_height(ix, iy, estimate[index]);
+  for (const Estimate& estimate : filled) {
+    const int ix = static_cast<int>(estimate.index % nx);
+    const int iy = static_cast<int>(estimate.index / nx);
+    grid->set_height(ix, iy, estimate.height_m);
     grid->set_filled(ix, iy, true);
     if (variance) grid->set_variance_m2(ix, iy, std::numeric_limits<float>::quiet_NaN());
-    ++filled;
   }
-  return filled;
+  return filled.size();
 }
 
 }  // namespace tsa

@@ -223,17 +223,18 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   std::size_t outside_points = 0;
   // One track point: its height, stated variance and whether it used a filled cell.
   const auto sample = [&](const Eigen::Vector2d& xy, double yaw, double* z, std::vector<double>* noise, std::size_t k) {
-    int ix = 0;
-    int iy = 0;
-    if (!grid.CellAt(xy.x(), xy.y(), &ix, &iy)) ++outside_points;
     double variance = kNaN;
     bool used_filled = false;
     if (options.sampling == TrackSampling::kBilinear) {
       const HeightSample at = grid.SampleDetailed(xy.x(), xy.y());
+      if (!at.inside) ++outside_points;
       *z = at.height_m;
       variance = at.variance_m2;
       used_filled = at.used_filled;
     } else {
+      int ix = 0;
+      int iy = 0;
+      if (!grid.CellAt(xy.x(), xy.y(), &ix, &iy)) ++outside_points;
       const FootprintHeights under =
           grid.Footprint(xy.x(), xy.y(), yaw, options.footprint_half_length_m, options.footprint_half_width_m);
       *z = under.max_m;

@@ -66,6 +66,7 @@ struct HeightSample {
   double variance_m2 = std::numeric_limits<double>::quiet_NaN();
   double known_weight = 0.0;  ///< W: the bilinear weight of the known corners, in [0, 1]
   bool used_filled = false;   ///< a corner used (known, weight > 0) is a cell filled by FillHoles
+  bool inside = false;        ///< the point lies in the grid (HeightGrid::CellAt)
 };
 
 /// A regular grid of terrain heights in one frame. A default-constructed grid is empty (0 x 0).
@@ -229,8 +230,8 @@ class HeightAccumulator {
   /// Throws std::invalid_argument on a bad geometry, more than max_cells cells, a non-finite
   /// z_reference_m, kSpread with another statistic than kMean, or a point_variance_m2 that is not
   /// finite and >= 0 with kPointVariance. Cells hold float sums of z - z_reference_m (8-byte cells keep
-  /// the hot loop in cache; 16 bytes with kSpread, which also keeps sums of squares relative to each
-  /// cell's first point); a reference near the points' heights [m] keeps them exact to well below a
+  /// the hot loop in cache; with kSpread, 16-byte cells of double sums and squares and the counts
+  /// apart); a reference near the points' heights [m] keeps them exact to well below a
   /// millimetre even for map frames at an altitude of kilometres.
   HeightAccumulator(const GridGeometry& geometry, CellStatistic statistic,
                     std::size_t max_cells = HeightGrid::kDefaultMaxCells, double z_reference_m = 0.0,
@@ -253,13 +254,14 @@ class HeightAccumulator {
     const std::size_t index = static_cast<std::size_t>(fy) * size_x_ + static_cast<std::size_t>(fx);
     const float dz = z_m - z_reference_f_;
     if (kStatistic == CellStatistic::kMean && spread_) {
-      // Sums relative to the cell's first point: the squares stay exact in float whatever the height.
+      // Double sums: the spread of a few millimetres stays exact beside heights metres from the
+      // reference. Few operations wait on the cell's (often cache-missing) load, so that many points
+      // stay in flight.
       SpreadCell& cell = spread_cells_[index];
-      cell.first = cell.count == 0 ? dz : cell.first;
-      const float d = dz - cell.first;
+      const double d = dz;
       cell.sum += d;
       cell.sum_squares += d * d;
-      ++cell.count;
+      ++spread_counts_[index];
       return;
     }
     Cell& cell = cells_[index];
@@ -286,11 +288,9 @@ class HeightAccumulator {
     float value = 0.0f;      // of z - z_reference: sum for kMean, extreme for kMax/kMin (set by the constructor)
     std::uint32_t count = 0;
   };
-  struct SpreadCell {        // kSpread: sums of d = (z - z_reference) - first
-    float first = 0.0f;      // z - z_reference of the cell's first point
-    float sum = 0.0f;
-    float sum_squares = 0.0f;
-    std::uint32_t count = 0;
+  struct SpreadCell {        // kSpread: sums of z - z_reference and of its square; counts apart
+    double sum = 0.0;
+    double sum_squares = 0.0;
   };
   GridGeometry geometry_;
   CellStatistic statistic_;
@@ -308,6 +308,7 @@ class HeightAccumulator {
   std::size_t outside_count_ = 0;
   std::vector<Cell> cells_;              // empty with kSpread
   std::vector<SpreadCell> spread_cells_;  // kSpread only
+  std::vector<std::uint32_t> spread_counts_;  // kSpread only: points per cell
 };
 
 }  // namespace tsa
