@@ -219,6 +219,159 @@ TEST(ExtractTrackProfiles, FootprintSamplingSeesANarrowBump) {
   EXPECT_NEAR(footprint_max, 0.2, 1e-6);
 }
 
+TEST(ExtractTrackProfiles, OneUnknownCellDoesNotMakeTheTrackUnknown) {
+  HeightGrid grid = PlaneGrid(0.0, 0.05, 0.0);
+  // Under the left track (y = 0.8, between the rows centred at 0.75 and 0.85): one unknown cell.
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(6.02, 0.82, &ix, &iy));
+  grid.set_height(ix, iy, std::numeric_limits<float>::quiet_NaN());
+  TrackExtractionOptions options;
+  options.max_gap_m = 0.0;  // no gap filling: every sample must be known from the grid itself
+  const auto result = ExtractTrackProfiles(grid, StraightPath(12.0, 1.0), options);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_DOUBLE_EQ(result.valid_fraction, 1.0);
+  EXPECT_TRUE(result.unknown_stretches.empty());
+  // The samples whose stencil holds the cell take the other corners' heights, renormalised: on a slope
+  // along x they are off by at most the slope times half a cell.
+  for (std::size_t k = 0; k < result.profiles.size(); ++k) {
+    EXPECT_NEAR(result.profiles.z_left_m[k], 0.05 * result.left_xy_m[k].x(), 0.05 * 0.05 + 1e-6) << result.profiles.s_m(k);
+  }
+  // A track right over the cell's centre loses only the samples where the cell holds more than half the
+  // weight (within half a cell of its centre along the track), and the gap filling bridges them.
+  const double centre_y = grid.CellCenterY(iy);
+  const auto over = ExtractTrackProfiles(grid, StraightPath(12.0, 1.0, centre_y - 0.8), options);
+  ASSERT_TRUE(over.status.ok) << over.status.reason;
+  ASSERT_EQ(over.unknown_stretches.size(), 1u);
+  EXPECT_LE(over.unknown_stretches[0].samples, 2u);
+  const auto bridged = ExtractTrackProfiles(grid, StraightPath(12.0, 1.0, centre_y - 0.8), TrackExtractionOptions{});
+  EXPECT_DOUBLE_EQ(bridged.valid_fraction, 1.0);
+}
+
+TEST(ExtractTrackProfiles, StatesTheGridsCellAndNoiseVariancePerSample) {
+  HeightGrid grid = PlaneGrid(0.1, 0.0, 0.0);
+  // Without a variance layer the profile states no noise.
+  const auto plain = ExtractTrackProfiles(grid, StraightPath(10.0, 1.0, 0.03), TrackExtractionOptions{});
+  ASSERT_TRUE(plain.status.ok);
+  EXPECT_DOUBLE_EQ(plain.profiles.map_cell_m, 0.1);
+  EXPECT_FALSE(plain.profiles.has_stated_noise());
+  // A variance growing with x: 1e-4 (1 + 0.1 ix) [m^2].
+  grid.AddVarianceLayer();
+  for (int cy = 0; cy < grid.size_y(); ++cy) {
+    for (int cx = 0; cx < grid.size_x(); ++cx) grid.set_variance_m2(cx, cy, static_cast<float>(1e-4 * (1.0 + 0.1 * cx)));
+  }
+  // A 0.4 m hole under the right track near x = 5, larger than a cell: samples there are gap-filled.
+  int hx = 0;
+  int hy = 0;
+  ASSERT_TRUE(grid.CellAt(5.0, -0.77, &hx, &hy));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int k = 0; k < 4; ++k) grid.set_height(hx + k, hy + dy, std::numeric_limits<float>::quiet_NaN());
+  }
+  const auto result = ExtractTrackProfiles(grid, StraightPath(10.0, 1.0, 0.03), TrackExtractionOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  const TrackProfiles& p = result.profiles;
+  EXPECT_EQ(p.Inconsistency(), "");
+  ASSERT_TRUE(p.has_stated_noise());
+  ASSERT_EQ(p.noise_var_left_m2.size(), p.size());
+  ASSERT_EQ(p.noise_var_right_m2.size(), p.size());
+  EXPECT_GT(result.filled_samples, 0u);
+  std::size_t checked = 0;
+  std::size_t gap_filled = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    // The left track at y = 0.83: row weights 0.2 (iy0, centre 0.75) and 0.8 (iy0 + 1); the variance
+    // does not change across rows, so along x: (1 - wx)^2 v(ix0) + wx^2 v(ix0 + 1) times the rows'
+    // 0.2^2 + 0.8^2.
+    const double x = result.left_xy_m[k].x();
+    const double u = (x - grid.origin_x_m()) / grid.resolution_m() - 0.5;
+    const int ix0 = static_cast<int>(std::floor(u));
+    const double wx = u - ix0;
+    const double vx = (1.0 - wx) * (1.0 - wx) * grid.variance_m2(ix0, 0) + wx * wx * grid.variance_m2(ix0 + 1, 0);
+    EXPECT_NEAR(p.noise_var_left_m2[k], vx * (0.2 * 0.2 + 0.8 * 0.8), 1e-9) << p.s_m(k);
+    ++checked;
+    if (std::isfinite(p.z_right_m[k]) && std::isnan(p.noise_var_right_m2[k])) ++gap_filled;
+  }
+  EXPECT_EQ(checked, p.size());
+  // The right track's gap-filled samples (and those whose stencil used no known corner) state none.
+  EXPECT_EQ(gap_filled, result.filled_samples);
+}
+
+TEST(ExtractTrackProfiles, CountsTheSamplesThatUsedHoleFilledCells) {
+  HeightGrid grid = PlaneGrid(0.0, 0.02, 0.0);
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(4.02, 0.82, &ix, &iy));  // under the left track, cell centre (4.05, 0.85)
+  grid.set_height(ix, iy, std::numeric_limits<float>::quiet_NaN());
+  ASSERT_EQ(FillHoles(&grid, 2), 1u);
+  TrackExtractionOptions options;
+  options.ds_m = 0.05;
+  const auto result = ExtractTrackProfiles(grid, StraightPath(10.0, 1.0), options);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  // The stencils holding the cell with a weight > 0: x within one cell of 4.05, i.e. the samples at
+  // x = 4.0, 4.05 and 4.1; the right track never reaches it.
+  EXPECT_EQ(result.hole_filled_samples, 3u);
+  EXPECT_DOUBLE_EQ(result.valid_fraction, 1.0);
+  EXPECT_EQ(result.filled_samples, 0u);  // no gap filling was needed
+  // The footprint's highest cell is the filled one where the filled cell is the highest under it.
+  grid.set_height(ix, iy, 1.0f);
+  options.sampling = TrackSampling::kFootprintMax;
+  const auto footprint = ExtractTrackProfiles(grid, StraightPath(10.0, 1.0), options);
+  ASSERT_TRUE(footprint.status.ok);
+  EXPECT_GT(footprint.hole_filled_samples, 0u);
+  for (std::size_t k = 0; k < footprint.profiles.size(); ++k) {
+    if (std::abs(footprint.left_xy_m[k].x() - 4.05) < 0.05) EXPECT_FLOAT_EQ(footprint.profiles.z_left_m[k], 1.0f);
+  }
+}
+
+TEST(ExtractTrackProfiles, FootprintSamplingStatesTheHighestCellsVariance) {
+  HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
+  grid.AddVarianceLayer();
+  for (int iy = 0; iy < grid.size_y(); ++iy) {
+    for (int ix = 0; ix < grid.size_x(); ++ix) grid.set_variance_m2(ix, iy, 1e-4f);
+  }
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(3.02, 0.82, &ix, &iy));
+  grid.set_height(ix, iy, 0.1f);  // a bump whose variance is larger
+  grid.set_variance_m2(ix, iy, 9e-4f);
+  TrackExtractionOptions options;
+  options.sampling = TrackSampling::kFootprintMax;
+  options.ds_m = 0.05;
+  const auto result = ExtractTrackProfiles(grid, StraightPath(6.0, 1.0), options);
+  ASSERT_TRUE(result.status.ok);
+  ASSERT_TRUE(result.profiles.has_stated_noise());
+  bool saw_bump = false;
+  for (std::size_t k = 0; k < result.profiles.size(); ++k) {
+    const bool bump = result.profiles.z_left_m[k] > 0.05;
+    saw_bump = saw_bump || bump;
+    EXPECT_FLOAT_EQ(static_cast<float>(result.profiles.noise_var_left_m2[k]), bump ? 9e-4f : 1e-4f) << k;
+  }
+  EXPECT_TRUE(saw_bump);
+}
+
+TEST(ExtractTrackProfiles, NoKnownHeightSaysWhetherThePathLeftTheMapOrCrossesUnknownCells) {
+  // A map of unknown cells only, with the path in its middle (a cloud binned into holes).
+  const HeightGrid unknown("map", -10.0, -20.0, 0.1, 500, 400);
+  const auto inside = ExtractTrackProfiles(unknown, StraightPath(10.0, 1.0), TrackExtractionOptions{});
+  ASSERT_FALSE(inside.status.ok);
+  EXPECT_NE(inside.status.reason.find("lie inside the map"), std::string::npos) << inside.status.reason;
+  EXPECT_NE(inside.status.reason.find("over unknown cells"), std::string::npos) << inside.status.reason;
+  EXPECT_EQ(inside.status.reason.find("outside"), std::string::npos) << inside.status.reason;
+  EXPECT_NE(inside.status.reason.find("all 402 track points"), std::string::npos) << inside.status.reason;
+  // A known map the path misses.
+  const HeightGrid known = PlaneGrid(0.0, 0.0, 0.0);
+  const auto outside = ExtractTrackProfiles(known, {{100.0, 100.0}, {110.0, 100.0}}, TrackExtractionOptions{});
+  ASSERT_FALSE(outside.status.ok);
+  EXPECT_NE(outside.status.reason.find("all 402 track points lie outside the map (grid x -10 .. 40, y -20 .. 20 m)"),
+            std::string::npos)
+      << outside.status.reason;
+  // Half in, half out: the counts of both.
+  const auto both = ExtractTrackProfiles(unknown, {{35.0, 0.0}, {45.0, 0.0}}, TrackExtractionOptions{});
+  ASSERT_FALSE(both.status.ok);
+  EXPECT_NE(both.status.reason.find(" of the 402 track points lie outside the map"), std::string::npos)
+      << both.status.reason;
+  EXPECT_NE(both.status.reason.find("inside it over unknown cells"), std::string::npos) << both.status.reason;
+}
+
 TEST(ExtractTrackProfiles, RejectsBadPathsWithAReason) {
   const HeightGrid grid = PlaneGrid(0.0, 0.0, 0.0);
   const TrackExtractionOptions options;

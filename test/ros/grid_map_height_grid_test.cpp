@@ -76,7 +76,9 @@ TEST(GridMapToHeightGrid, UnwrappedOriginCellIsAtThePlusXPlusYCorner) {
   auto map = MakeGridMap(6, 4, 0.5, 0.0, 0.0, 2, 3, [](double, double) { return 0.0; });
   map.data[1].data[3 * 6 + 2] = 7.0f;
   map.data[1].data[0] = std::numeric_limits<float>::quiet_NaN();
-  const HeightGridResult result = GridMapToHeightGrid(map, GridMapOptions{});
+  GridMapOptions options;
+  options.fill_holes_max_cells = 0;  // the unknown cell stays unknown
+  const HeightGridResult result = GridMapToHeightGrid(map, options);
   ASSERT_TRUE(result.status.ok) << result.status.reason;
   int ix = 0;
   int iy = 0;
@@ -91,9 +93,14 @@ TEST(GridMapToHeightGrid, ReadsTheNamedLayer) {
   const auto map = MakeGridMap(5, 5, 0.2, 0.0, 0.0, 0, 0, kSlope);
   GridMapOptions options;
   options.layer = "variance";
+  options.variance_layer = "";  // the variances read as heights, with no variance of their own
   const auto result = GridMapToHeightGrid(map, options);
   ASSERT_TRUE(result.status.ok);
   EXPECT_FLOAT_EQ(result.grid.height(2, 2), 99.0f);
+  EXPECT_FALSE(result.grid.has_variance());
+  EXPECT_FALSE(result.variance_layer_absent);
+  options.variance_layer = "variance";  // one layer cannot be both
+  EXPECT_THROW(GridMapToHeightGrid(map, options), std::invalid_argument);
   options.layer = "";
   EXPECT_THROW(GridMapToHeightGrid(map, options), std::invalid_argument);
 }
@@ -285,6 +292,164 @@ TEST(GridMapToHeightGrid, CorridorGivesTheTracksOfTheWholeMap) {
     }
     EXPECT_GT(known, a.profiles.size()) << "trial " << trial << ": the path should cross known terrain";
   }
+}
+
+// elevation_mapping's variance layer: each known cell's variance, through the track extraction's
+// bilinear weights into the profiles' stated noise.
+TEST(GridMapToHeightGrid, TheVarianceLayerReachesTheProfilesNoise) {
+  tsa_test::GridMapGeometry geometry;
+  geometry.rows = 80;
+  geometry.cols = 40;
+  geometry.resolution_m = 0.1;
+  geometry.center_x_m = 2.0;  // x -2 .. 6, y -2 .. 2
+  geometry.outer_start_index = 13;
+  geometry.inner_start_index = 7;
+  grid_map_msgs::GridMap map = tsa_test::GridMapWithoutLayers(geometry);
+  // Unwrapped row r is centred at x = 6 - (r + 0.5) 0.1: grid column ix = 79 - r.
+  tsa_test::AddGridMapLayer(&map, geometry, "elevation", [](int r, int) { return 0.01f * static_cast<float>(r); });
+  tsa_test::AddGridMapLayer(&map, geometry, "variance", [](int r, int) { return 1e-4f * static_cast<float>(1 + (79 - r) % 5); });
+  const HeightGridResult converted = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_TRUE(converted.status.ok) << converted.status.reason;
+  ASSERT_TRUE(converted.grid.has_variance());
+  EXPECT_FALSE(converted.variance_layer_absent);
+  EXPECT_FLOAT_EQ(converted.grid.variance_m2(12, 3), 1e-4f * 3);
+  // A straight path along x at y = 0.03: the tracks at y = 0.83 and -0.77 lie 0.8 cell above a row
+  // centre (rows weigh 0.2 and 0.8, of the same variance); along x the weights (1 - wx) and wx of
+  // columns ix0, ix0 + 1.
+  std::vector<Eigen::Vector2d> path = {{-1.0, 0.03}, {5.0, 0.03}};
+  TrackExtractionOptions options;
+  options.ds_m = 0.07;
+  const TrackExtractionResult tracks = ExtractTrackProfiles(converted.grid, path, options);
+  ASSERT_TRUE(tracks.status.ok) << tracks.status.reason;
+  ASSERT_TRUE(tracks.profiles.has_stated_noise());
+  EXPECT_DOUBLE_EQ(tracks.profiles.map_cell_m, 0.1);
+  const auto column_variance = [](int ix) { return 1e-4 * (1 + ix % 5); };
+  for (std::size_t k = 0; k < tracks.profiles.size(); ++k) {
+    const double u = (tracks.left_xy_m[k].x() + 2.0) / 0.1 - 0.5;
+    const int ix0 = static_cast<int>(std::floor(u));
+    const double wx = u - ix0;
+    const double along_x = (1 - wx) * (1 - wx) * column_variance(ix0) + wx * wx * column_variance(ix0 + 1);
+    const double expected = along_x * (0.2 * 0.2 + 0.8 * 0.8);
+    EXPECT_NEAR(tracks.profiles.noise_var_left_m2[k], expected, 1e-6 * expected) << k;
+    EXPECT_NEAR(tracks.profiles.noise_var_right_m2[k], expected, 1e-6 * expected) << k;
+  }
+}
+
+TEST(GridMapToHeightGrid, UnusableVariancesAreUnknownButTheirHeightsStay) {
+  auto map = MakeGridMap(8, 6, 0.1, 1.0, 1.0, 2, 1, kSlope);
+  auto& variances = map.data[0].data;  // layer "variance", 99 everywhere
+  variances[3] = std::numeric_limits<float>::quiet_NaN();
+  variances[10] = -0.01f;
+  variances[20] = std::numeric_limits<float>::infinity();
+  variances[30] = 0.0f;  // a variance of zero is a statement, not a fault
+  const HeightGridResult result = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_EQ(result.invalid_variances, 3u);
+  EXPECT_EQ(result.used, 48u);
+  EXPECT_DOUBLE_EQ(result.grid.KnownFraction(), 1.0);
+  std::size_t unknown = 0;
+  std::size_t zero = 0;
+  for (const float v : result.grid.variances_m2()) {
+    if (std::isnan(v)) ++unknown;
+    if (v == 0.0f) ++zero;
+  }
+  EXPECT_EQ(unknown, 3u);
+  EXPECT_EQ(zero, 1u);
+}
+
+TEST(GridMapToHeightGrid, AVarianceLayerOfAnotherSizeRefusesTheMap) {
+  auto map = MakeGridMap(8, 6, 0.1, 1.0, 1.0, 0, 0, kSlope);
+  auto& dims = map.data[0].layout.dim;  // the variance layer
+  dims[0].size = 5;
+  dims[0].stride = 8 * 5;
+  map.data[0].data.resize(8 * 5);
+  const HeightGridResult result = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_FALSE(result.status.ok);
+  EXPECT_NE(result.status.reason.find("variance layer 'variance' is 8 rows x 5 columns but layer 'elevation' is 8 rows x 6 columns"),
+            std::string::npos)
+      << result.status.reason;
+  // Malformed otherwise (labels), it is refused too; with no variance layer configured it is not read.
+  auto labels = MakeGridMap(8, 6, 0.1, 1.0, 1.0, 0, 0, kSlope);
+  labels.data[0].layout.dim[1].label = "rows";
+  const HeightGridResult mislabelled = GridMapToHeightGrid(labels, GridMapOptions{});
+  ASSERT_FALSE(mislabelled.status.ok);
+  EXPECT_NE(mislabelled.status.reason.find("layer 'variance' has layout labels"), std::string::npos) << mislabelled.status.reason;
+  GridMapOptions without;
+  without.variance_layer = "";
+  EXPECT_TRUE(GridMapToHeightGrid(map, without).status.ok);
+  // A variance layer named twice is as ambiguous as an elevation layer named twice.
+  auto twice = MakeGridMap(8, 6, 0.1, 1.0, 1.0, 0, 0, kSlope);
+  twice.layers.push_back("variance");
+  twice.data.push_back(twice.data[0]);
+  EXPECT_NE(GridMapToHeightGrid(twice, GridMapOptions{}).status.reason.find("'variance' appears more than once"),
+            std::string::npos);
+}
+
+TEST(GridMapToHeightGrid, AMapWithoutTheConfiguredVarianceLayerIsUsedAndSaysSo) {
+  auto map = MakeGridMap(8, 6, 0.1, 1.0, 1.0, 0, 0, kSlope);
+  map.layers.erase(map.layers.begin());  // drop "variance"
+  map.data.erase(map.data.begin());
+  const HeightGridResult result = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  EXPECT_TRUE(result.variance_layer_absent);
+  EXPECT_FALSE(result.grid.has_variance());
+  GridMapOptions none;
+  none.variance_layer = "";
+  EXPECT_FALSE(GridMapToHeightGrid(map, none).variance_layer_absent);
+}
+
+TEST(GridMapToHeightGrid, FillsSmallHolesAndARegionKeepsTheWholeMapsFill) {
+  // Single unknown cells and pairs scattered over the map, a 3 x 3 hole that stays.
+  const auto surface = [](double x, double y) {
+    const int cx = static_cast<int>(std::floor(x * 10.0));
+    const int cy = static_cast<int>(std::floor(y * 10.0));
+    if ((cx * 7 + cy * 13) % 11 == 0) return std::numeric_limits<double>::quiet_NaN();
+    if (cx >= 20 && cx < 23 && cy >= -5 && cy < -2) return std::numeric_limits<double>::quiet_NaN();
+    return 0.03 * x + 0.02 * std::sin(4.0 * y);
+  };
+  const auto map = MakeGridMap(60, 45, 0.1, 4.0, -2.0, 17, 29, surface);
+  const HeightGridResult whole = GridMapToHeightGrid(map, GridMapOptions{});
+  ASSERT_TRUE(whole.status.ok) << whole.status.reason;
+  EXPECT_GT(whole.filled_cells, 100u);
+  EXPECT_EQ(whole.filled_cells, whole.grid.FilledCount());
+  EXPECT_EQ(whole.used + whole.filled_cells + 9, whole.grid.cell_count());  // every cell but the 3 x 3
+  GridMapOptions off;
+  off.fill_holes_max_cells = 0;
+  EXPECT_EQ(GridMapToHeightGrid(map, off).filled_cells, 0u);
+  // Regions: the same heights and flags as the whole conversion, though their edges cut runs.
+  for (const double x0 : {2.03, 2.58, 3.91}) {
+    GridMapOptions options;
+    options.region_min_x_m = x0;
+    options.region_max_x_m = x0 + 1.17;
+    options.region_min_y_m = -3.02;
+    options.region_max_y_m = -1.55;
+    options.region_border_cells = 1;
+    const HeightGridResult part = GridMapToHeightGrid(map, options);
+    ASSERT_TRUE(part.status.ok) << part.status.reason;
+    const int dx = static_cast<int>(std::lround((part.grid.origin_x_m() - whole.grid.origin_x_m()) / 0.1));
+    const int dy = static_cast<int>(std::lround((part.grid.origin_y_m() - whole.grid.origin_y_m()) / 0.1));
+    std::size_t filled = 0;
+    for (int iy = 0; iy < part.grid.size_y(); ++iy) {
+      for (int ix = 0; ix < part.grid.size_x(); ++ix) {
+        const float expected = whole.grid.height(ix + dx, iy + dy);
+        if (std::isnan(expected)) {
+          EXPECT_TRUE(std::isnan(part.grid.height(ix, iy))) << ix << ", " << iy;
+        } else {
+          EXPECT_EQ(part.grid.height(ix, iy), expected) << ix << ", " << iy;
+        }
+        EXPECT_EQ(part.grid.filled(ix, iy), whole.grid.filled(ix + dx, iy + dy)) << ix << ", " << iy;
+        EXPECT_EQ(part.grid.variance_m2(ix, iy) == part.grid.variance_m2(ix, iy),
+                  whole.grid.variance_m2(ix + dx, iy + dy) == whole.grid.variance_m2(ix + dx, iy + dy));
+        if (part.grid.filled(ix, iy)) ++filled;
+      }
+    }
+    EXPECT_EQ(part.filled_cells, filled);
+    EXPECT_GT(filled, 0u) << x0;
+    EXPECT_EQ(part.used + part.skipped, part.grid.cell_count());
+  }
+  GridMapOptions bad;
+  bad.fill_holes_max_cells = kMaxFillHolesCells + 1;
+  EXPECT_THROW(GridMapToHeightGrid(map, bad), std::invalid_argument);
 }
 
 }  // namespace
