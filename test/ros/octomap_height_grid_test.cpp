@@ -168,6 +168,70 @@ TEST(OctomapToHeightGrid, CoarserCellsReduceTheColumnTops) {
   EXPECT_NE(finer.status.reason.find("finer than the octree's voxels"), std::string::npos);
 }
 
+// A column top is quantized to its voxel: variance r^2 / 12, divided by the number of column tops a
+// coarser cell averages.
+TEST(OctomapToHeightGrid, CellsStateTheVoxelQuantizationVariance) {
+  const octomap::OcTree tree = SmallTree();
+  const double quantization = 0.1 * 0.1 / 12.0;
+  const auto native = OctomapToHeightGrid(ToMessage(tree, true), BelowTwoMetres());
+  ASSERT_TRUE(native.status.ok) << native.status.reason;
+  ASSERT_TRUE(native.grid.has_variance());
+  for (const float v : native.grid.variances_m2()) EXPECT_NEAR(v, quantization, 1e-9);
+  OctomapGridOptions options = BelowTwoMetres();
+  options.resolution_m = 0.2;
+  const auto mean = OctomapToHeightGrid(ToMessage(tree, true), options);
+  ASSERT_TRUE(mean.status.ok) << mean.status.reason;
+  EXPECT_NEAR(mean.grid.variance_m2(2, 1), quantization / 4.0, 1e-9);  // four column tops averaged
+  options.statistic = CellStatistic::kMax;
+  EXPECT_NEAR(OctomapToHeightGrid(ToMessage(tree, true), options).grid.variance_m2(2, 1), quantization, 1e-9);
+  options.cell_variance = false;
+  EXPECT_FALSE(OctomapToHeightGrid(ToMessage(tree, true), options).grid.has_variance());
+}
+
+// 0.04 m voxels into 0.1 m cells: the column centres 0.02, 0.06, 0.10, ... fall on every other cell
+// boundary (0.1, 0.3, ...), and belong to the cell above it, so the cells average 2, 3, 2, 3 columns.
+TEST(OctomapToHeightGrid, ColumnCentresOnACellBoundaryBelongToTheCellAbove) {
+  octomap::OcTree tree(0.04);
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 5; ++j) Occupy(&tree, 0.02 + 0.04 * i, 0.02 + 0.04 * j, 0.02);
+  }
+  OctomapGridOptions options;
+  options.resolution_m = 0.1;
+  options.fill_holes_max_cells = 0;
+  const auto result = OctomapToHeightGrid(ToMessage(tree, true), options);
+  ASSERT_TRUE(result.status.ok) << result.status.reason;
+  ASSERT_EQ(result.grid.size_x(), 4);
+  ASSERT_EQ(result.grid.size_y(), 2);
+  const double quantization = 0.04 * 0.04 / 12.0;
+  const int columns[4] = {2, 3, 2, 3};
+  for (int ix = 0; ix < 4; ++ix) {
+    EXPECT_NEAR(result.grid.variance_m2(ix, 0), quantization / (columns[ix] * 2), 1e-12) << ix;  // rows: 0.02, 0.06
+    EXPECT_NEAR(result.grid.variance_m2(ix, 1), quantization / (columns[ix] * 3), 1e-12) << ix;  // 0.10, 0.14, 0.18
+  }
+}
+
+TEST(OctomapToHeightGrid, FillsAMissingColumn) {
+  octomap::OcTree tree(0.1);
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      if (i == 2 && j == 3) continue;  // one column without ground
+      Occupy(&tree, 0.05 + 0.1 * i, 0.05 + 0.1 * j, 0.05 + 0.1 * i);
+    }
+  }
+  const auto filled = OctomapToHeightGrid(ToMessage(tree, true), OctomapGridOptions{});
+  ASSERT_TRUE(filled.status.ok) << filled.status.reason;
+  EXPECT_EQ(filled.filled_cells, 1u);
+  EXPECT_TRUE(filled.grid.filled(2, 3));
+  EXPECT_NEAR(filled.grid.height(2, 3), 0.3, 1e-5);  // the ground's top between its neighbours
+  EXPECT_TRUE(std::isnan(filled.grid.variance_m2(2, 3)));
+  EXPECT_DOUBLE_EQ(filled.grid.KnownFraction(), 1.0);
+  OctomapGridOptions off;
+  off.fill_holes_max_cells = 0;
+  const auto unfilled = OctomapToHeightGrid(ToMessage(tree, true), off);
+  EXPECT_EQ(unfilled.filled_cells, 0u);
+  EXPECT_TRUE(std::isnan(unfilled.grid.height(2, 3)));
+}
+
 TEST(LoadOctomapFile, ReadsBtAndOtFiles) {
   const octomap::OcTree tree = SmallTree();
   const std::string bt = TempPath("map.bt");
@@ -360,6 +424,10 @@ TEST(OctomapGridOptions, RejectsInvalidValues) {
   options = {};
   options.max_nodes = 0;
   EXPECT_THROW(OctomapToHeightGrid(ToMessage(SmallTree(), true), options), std::invalid_argument);
+  options = {};
+  options.fill_holes_max_cells = kMaxFillHolesCells + 1;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("fill_holes_max_cells must be in [0, 32] cells, got 33"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@
 #include <pcl/point_types.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <sensor_msgs/PointField.h>
+
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
 
 #include <unistd.h>
 
@@ -303,6 +306,145 @@ TEST(CloudToHeightGrid, ATooFineResolutionFailsOnCellCount) {
   EXPECT_NE(result.status.reason.find("more than max_cells"), std::string::npos) << result.status.reason;
 }
 
+// x, y, z of one type (float32 or float64) at offsets 0, 1, 2 values, point_step 3 values.
+template <typename T>
+sensor_msgs::PointCloud2 TypedCloud(const std::vector<std::array<double, 3>>& points) {
+  const std::uint8_t datatype = sizeof(T) == 4 ? 7 : 8;
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header.frame_id = "map";
+  cloud.fields = {Field("x", 0, datatype), Field("y", sizeof(T), datatype), Field("z", 2 * sizeof(T), datatype)};
+  cloud.point_step = 3 * sizeof(T);
+  cloud.width = static_cast<std::uint32_t>(points.size());
+  cloud.height = 1;
+  cloud.row_step = cloud.width * cloud.point_step;
+  cloud.data.resize(cloud.row_step);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const T xyz[3] = {static_cast<T>(points[i][0]), static_cast<T>(points[i][1]), static_cast<T>(points[i][2])};
+    std::memcpy(cloud.data.data() + i * cloud.point_step, xyz, sizeof(xyz));
+  }
+  return cloud;
+}
+
+// What grid_map's cloud conversion or a 0.1 m voxel filter publishes: a lattice at exactly the
+// resolution, its points on the cell boundaries up to rounding. Every cell gets one point, with the
+// hole filling off, for float32 and float64 and lattices anywhere.
+TEST(CloudToHeightGrid, ALatticeAtTheResolutionIsFullyKnown) {
+  struct Case {
+    double x0_m, y0_m;
+    bool float64;
+  };
+  const Case cases[] = {{0.0, 0.0, false},    {12.3, -7.7, false},     {-7.7, 12.3, false},
+                        {1000.0, 1000.0, false}, {0.0, 0.0, true},     {12.3, -7.7, true},
+                        {1000.1, -999.9, true}, {1e5, 1e5 + 0.3, true}, {-123456.7, 54321.2, true}};
+  CloudGridOptions options;
+  options.fill_holes_max_cells = 0;
+  for (const Case& c : cases) {
+    std::vector<std::array<double, 3>> points;
+    for (int j = 0; j < 80; ++j) {
+      for (int i = 0; i < 120; ++i) points.push_back({c.x0_m + i * 0.1, c.y0_m + 0.1 * j, 0.01 * i});
+    }
+    const auto result = c.float64 ? CloudToHeightGrid(TypedCloud<double>(points), options)
+                                  : CloudToHeightGrid(TypedCloud<float>(points), options);
+    const std::string what = std::to_string(c.x0_m) + ", " + std::to_string(c.y0_m) + (c.float64 ? " float64" : " float32");
+    ASSERT_TRUE(result.status.ok) << what << ": " << result.status.reason;
+    EXPECT_EQ(result.grid.size_x(), 120) << what;
+    EXPECT_EQ(result.grid.size_y(), 80) << what;
+    EXPECT_DOUBLE_EQ(result.grid.KnownFraction(), 1.0) << what;
+    EXPECT_EQ(result.used, points.size()) << what;
+    // One point per cell: the cell keeps its point's height, so column ix holds 0.01 ix.
+    EXPECT_NEAR(result.grid.height(37, 11), 0.37, 1e-6) << what;
+    EXPECT_EQ(result.filled_cells, 0u);
+  }
+}
+
+// The same lattice jittered by +-5 cm: about a third of the cells get no point. Hole filling brings the
+// cells within the lattice's extent to >= 99 % known (the fringe of cells beyond it, which only the
+// outermost points jitter into, stays sparse) and a 30 m path's samples to >= 95 % valid.
+TEST(CloudToHeightGrid, AJitteredLatticeIsKnownAfterHoleFilling) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  std::vector<std::array<double, 3>> points;
+  const auto height = [](double x, double y) { return 0.02 * x + 0.05 * std::sin(0.7 * y) + 0.01 * std::cos(3.0 * x); };
+  for (int j = 0; j < 80; ++j) {
+    for (int i = 0; i < 360; ++i) {
+      const double x = 12.3 + 0.1 * i + jitter(rng);
+      const double y = -7.7 + 0.1 * j + jitter(rng);
+      points.push_back({x, y, height(x, y)});
+    }
+  }
+  const auto cloud = TypedCloud<float>(points);
+  CloudGridOptions unfilled;
+  unfilled.fill_holes_max_cells = 0;
+  const HeightGridResult raw = CloudToHeightGrid(cloud, unfilled);
+  ASSERT_TRUE(raw.status.ok) << raw.status.reason;
+  EXPECT_LT(raw.grid.KnownFraction(), 0.75);  // (3/4)^4 of the cells get none of their four points
+  const HeightGridResult filled = CloudToHeightGrid(cloud, CloudGridOptions{});
+  ASSERT_TRUE(filled.status.ok) << filled.status.reason;
+  const auto known_within_lattice = [](const HeightGrid& grid) {
+    std::size_t cells = 0;
+    std::size_t known = 0;
+    for (int iy = 0; iy < grid.size_y(); ++iy) {
+      for (int ix = 0; ix < grid.size_x(); ++ix) {
+        const double x = grid.CellCenterX(ix);
+        const double y = grid.CellCenterY(iy);
+        if (x < 12.3 || x > 12.3 + 35.9 || y < -7.7 || y > -7.7 + 7.9) continue;
+        ++cells;
+        if (std::isfinite(grid.height(ix, iy))) ++known;
+      }
+    }
+    return static_cast<double>(known) / static_cast<double>(cells);
+  };
+  EXPECT_LT(known_within_lattice(raw.grid), 0.75);
+  EXPECT_GE(known_within_lattice(filled.grid), 0.99);
+  EXPECT_GE(filled.grid.KnownFraction(), 0.98);  // the whole grid, fringe included
+  EXPECT_EQ(filled.filled_cells, filled.grid.FilledCount());
+  EXPECT_EQ(static_cast<double>(filled.filled_cells),
+            std::round((filled.grid.KnownFraction() - raw.grid.KnownFraction()) * filled.grid.cell_count()));
+  // 30 m along the strip, with a gentle curve.
+  std::vector<Eigen::Vector2d> path;
+  for (double x = 13.5; x <= 46.0; x += 0.5) path.emplace_back(x, -3.7 + 0.8 * std::sin(x / 6.0));
+  TrackExtractionOptions tracks;
+  tracks.preview_length_m = 30.0;
+  const TrackExtractionResult on_raw = ExtractTrackProfiles(raw.grid, path, tracks);
+  const TrackExtractionResult on_filled = ExtractTrackProfiles(filled.grid, path, tracks);
+  ASSERT_TRUE(on_filled.status.ok) << on_filled.status.reason;
+  EXPECT_NEAR(on_filled.profiles.length_m(), 30.0, 0.06);
+  EXPECT_GE(on_filled.valid_fraction, 0.95);
+  EXPECT_GT(on_filled.hole_filled_samples, 0u);
+  EXPECT_GE(on_filled.valid_fraction, on_raw.valid_fraction);
+  // The heights stay close to the terrain: cell means of points spread over a cell, interpolated.
+  double sum_squares = 0.0;
+  std::size_t known = 0;
+  for (std::size_t k = 0; k < on_filled.profiles.size(); ++k) {
+    const double z = on_filled.profiles.z_left_m[k];
+    if (!std::isfinite(z)) continue;
+    const double e = z - height(on_filled.left_xy_m[k].x(), on_filled.left_xy_m[k].y());
+    sum_squares += e * e;
+    ++known;
+  }
+  EXPECT_LT(std::sqrt(sum_squares / known), 0.005);
+}
+
+TEST(CloudToHeightGrid, TheMeanStatesTheVarianceOfEachCellsMean) {
+  // Cell (0, 0) holds z 1, 3, 2: mean 2, sample variance 1, variance of the mean 1/3. Cells of one
+  // point state no variance.
+  const auto cloud = MakeCloud(SamplePoints(), 6);
+  const HeightGridResult mean = CloudToHeightGrid(cloud, HalfMetre());
+  ASSERT_TRUE(mean.status.ok) << mean.status.reason;
+  ASSERT_TRUE(mean.grid.has_variance());
+  EXPECT_NEAR(mean.grid.variance_m2(0, 0), 1.0 / 3.0, 1e-6);
+  EXPECT_TRUE(std::isnan(mean.grid.variance_m2(1, 0)));
+  EXPECT_TRUE(std::isnan(mean.grid.variance_m2(0, 1)));
+  CloudGridOptions options = HalfMetre();
+  options.statistic = CellStatistic::kMax;
+  EXPECT_FALSE(CloudToHeightGrid(cloud, options).grid.has_variance());
+  options.statistic = CellStatistic::kMean;
+  options.cell_variance = false;
+  const HeightGridResult without = CloudToHeightGrid(cloud, options);
+  EXPECT_FALSE(without.grid.has_variance());
+  EXPECT_FLOAT_EQ(without.grid.height(0, 0), mean.grid.height(0, 0));
+}
+
 TEST(CloudToHeightGrid, RejectsInvalidOptions) {
   CloudGridOptions options;
   options.resolution_m = std::nan("");
@@ -312,6 +454,12 @@ TEST(CloudToHeightGrid, RejectsInvalidOptions) {
   std::string why;
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_NE(why.find("max_cells"), std::string::npos);
+  options = CloudGridOptions{};
+  options.fill_holes_max_cells = -1;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("fill_holes_max_cells must be in [0, 32] cells, got -1"), std::string::npos) << why;
+  options.fill_holes_max_cells = 33;
+  EXPECT_THROW(CloudToHeightGrid(MakeCloud(SamplePoints(), 6), options), std::invalid_argument);
 }
 
 }  // namespace
