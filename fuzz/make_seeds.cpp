@@ -113,8 +113,9 @@ std::vector<std::uint8_t> Structured(const sensor_msgs::PointCloud2& cloud, std:
 }
 
 // The input form of grid_map_fuzz.cpp: rows x cols at 0.5 m, column-major, with start indices.
+// layer_options: bits 2-5 of the layer byte (the variance layer named, the hole filling).
 std::vector<std::uint8_t> GridMapSeed(int rows, int cols, std::uint16_t outer, std::uint16_t inner, bool two_layers,
-                                      bool with_nan) {
+                                      bool with_nan, std::uint8_t layer_options = 0) {
   tsa_fuzz::ByteWriter w;
   const double r = 0.5;
   w.F64(r);
@@ -125,7 +126,7 @@ std::vector<std::uint8_t> GridMapSeed(int rows, int cols, std::uint16_t outer, s
   w.U16(outer);
   w.U16(inner);
   const int layers = two_layers ? 2 : 1;
-  w.U8(static_cast<std::uint8_t>(layers));
+  w.U8(static_cast<std::uint8_t>(layers | layer_options));
   if (two_layers) w.U8(1);  // variance first, elevation second
   w.U8(0);
   w.U8(static_cast<std::uint8_t>(layers));
@@ -325,7 +326,8 @@ int main(int argc, char** argv) {
   const fs::path out = argv[1];
 
   const CloudSpec clouds[] = {
-      {0, 16, 1, false, 0, false}, {4, 4, 3, false, 8, true}, {7, 5, 2, true, 0, false}, {11, 3, 3, true, 16, true}};
+      {0, 16, 1, false, 0, false}, {4, 4, 3, false, 8, true}, {7, 5, 2, true, 0, false}, {11, 3, 3, true, 16, true},
+      {24, 6, 5, false, 0, true}, {75, 5, 4, true, 0, true}};  // hole filling on (seq / 12 % 4 = 2, 2)
   Corpus wire(out, "pointcloud2_wire");
   Corpus fields(out, "pointcloud2_fields");
   std::vector<sensor_msgs::PointCloud2> made_clouds;
@@ -333,6 +335,7 @@ int main(int argc, char** argv) {
     const auto cloud = MakeCloud(spec);
     wire.Add(Serialize(cloud));
     fields.Add(Structured(cloud, static_cast<std::uint8_t>((spec.seq % 3) << 1 | (spec.seq % 4) << 3)));
+    fields.Add(Structured(cloud, static_cast<std::uint8_t>((spec.seq % 3) << 1 | 2 << 5)));  // holes filled
     made_clouds.push_back(cloud);
   }
   AddWireCheckSeeds(out, made_clouds);
@@ -341,6 +344,8 @@ int main(int argc, char** argv) {
   grid_map.Add(GridMapSeed(4, 3, 0, 0, false, false));
   grid_map.Add(GridMapSeed(4, 3, 1, 2, false, true));
   grid_map.Add(GridMapSeed(2, 5, 1, 4, true, false));
+  grid_map.Add(GridMapSeed(6, 5, 2, 3, true, true, 2 << 4));            // variance layer, holes filled
+  grid_map.Add(GridMapSeed(6, 5, 0, 0, false, true, 3 << 2 | 1 << 4));  // variance layer named but absent
 
   Corpus binary(out, "octomap_binary");
   Corpus full(out, "octomap_full");

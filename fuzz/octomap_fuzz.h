@@ -3,7 +3,7 @@
 //
 // Input layout (fuzz_input.h, little-endian): u8 id (index into kIds), u8 output resolution (0 = the
 // octree's, k = the octree's * (1 + k / 32)), u8 band (0 = unbounded, else the f32 pair below), u8
-// statistic (mod 3), f64 octree resolution, f32 z_min, f32 z_max; the rest is the octree stream.
+// statistic (mod 3; bits 2-3: hole filling, 0 = off, else 1 .. 3 cells), f64 octree resolution, f32 z_min, f32 z_max; the rest is the octree stream.
 // max_nodes is 2^16 and max_cells 2^20 so each run stays small (the checks are the same).
 #pragma once
 
@@ -38,7 +38,8 @@ inline int FuzzOctomap(const std::uint8_t* data, std::size_t size, bool binary) 
   tsa::OctomapGridOptions options;
   options.max_nodes = std::size_t{1} << 16;
   options.max_cells = std::size_t{1} << 20;
-  options.statistic = static_cast<tsa::CellStatistic>(statistic % 3);
+  options.statistic = static_cast<tsa::CellStatistic>((statistic & 3) % 3);
+  options.fill_holes_max_cells = (statistic >> 2) & 3;
   if (out_resolution != 0 && std::isfinite(map.resolution) && map.resolution > 0.0) {
     options.resolution_m = map.resolution * (1.0 + out_resolution / 32.0);
     if (!std::isfinite(options.resolution_m)) options.resolution_m = 0.0;

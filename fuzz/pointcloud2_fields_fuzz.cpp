@@ -1,7 +1,7 @@
 // sensor_msgs/PointCloud2 built field by field -> CloudToHeightGrid.
 //
 // Input layout (fuzz_input.h, little-endian): u8 flags (bit 0 is_bigendian, bits 1-2 statistic,
-// bits 3-4 resolution), u32 height, u32 width, u32 point_step, u32 row_step, u8 field count (mod 8),
+// bits 3-4 resolution, bits 5-6 hole filling: 0 = off, else 1 .. 3 cells, bit 7 no cell variance), u32 height, u32 width, u32 point_step, u32 row_step, u8 field count (mod 8),
 // then per field u8 name (index into kNames), u32 offset, u8 datatype, u32 count; the rest is data.
 // The sizes are free, so every size check of the adapter is reached without the wire format's
 // length prefixes in the way.
@@ -40,6 +40,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.statistic = static_cast<tsa::CellStatistic>(((flags >> 1) & 3) % 3);
   options.resolution_m = kResolutions_m[(flags >> 3) & 3];
   options.max_cells = std::size_t{1} << 20;
+  options.fill_holes_max_cells = (flags >> 5) & 3;
+  options.cell_variance = (flags & 0x80) == 0;
   tsa_fuzz::CheckHeightGridResult(tsa::CloudToHeightGrid(cloud, options));
   return 0;
 }

@@ -2,7 +2,8 @@
 //
 // The input is a serialized PointCloud2 (ros::serialization, as roscpp hands it to the callback).
 // Options come from header.seq (a field the adapter ignores): statistic = seq % 3, resolution from a
-// table by (seq / 3) % 4. max_cells is 2^20 (the checks are the same as with the default, each run
+// table by (seq / 3) % 4, hole filling (seq / 12) % 4 cells (0 = off), no cell variance when
+// (seq / 48) % 2 is 1. max_cells is 2^20 (the checks are the same as with the default, each run
 // stays small).
 #include <cstddef>
 #include <cstdint>
@@ -70,6 +71,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.statistic = static_cast<tsa::CellStatistic>(cloud.header.seq % 3);
   options.resolution_m = kResolutions_m[(cloud.header.seq / 3) % 4];
   options.max_cells = std::size_t{1} << 20;
+  options.fill_holes_max_cells = static_cast<int>((cloud.header.seq / 12) % 4);
+  options.cell_variance = (cloud.header.seq / 48) % 2 == 0;
   tsa_fuzz::CheckHeightGridResult(tsa::CloudToHeightGrid(cloud, options));
   return 0;
 }

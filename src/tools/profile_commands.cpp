@@ -22,7 +22,7 @@ std::string Extension(const std::string& path) {
 
 int RunProfile(const CommandLine& args) {
   args.RejectUnknown({"map", "path", "out", "track-width", "resolution", "ds", "preview", "max-gap", "statistic", "z-min",
-                      "z-max"});
+                      "z-max", "fill-holes"});
   const std::string map_path = args.String("map");
   const std::string path_file = args.String("path");
   const std::string out_path = args.String("out");
@@ -32,12 +32,18 @@ int RunProfile(const CommandLine& args) {
   }
   const double resolution_m = args.Number("resolution", 0.1);
   const CellStatistic statistic = ParseCellStatistic(args.String("statistic", "mean"));
+  const long long fill_holes = args.Integer("fill-holes", 2);
+  if (fill_holes > kMaxFillHolesCells) {
+    throw std::invalid_argument("--fill-holes: expected 0 .. " + std::to_string(kMaxFillHolesCells) + " cells, got " +
+                                std::to_string(fill_holes));
+  }
 
   HeightGridResult map;
   if (extension == ".pcd") {
     CloudGridOptions options;
     options.resolution_m = resolution_m;
     options.statistic = statistic;
+    options.fill_holes_max_cells = static_cast<int>(fill_holes);
     RequireValid(options, "--resolution");
     map = LoadPcdHeightGrid(map_path, options);
   } else {
@@ -46,6 +52,7 @@ int RunProfile(const CommandLine& args) {
     options.statistic = statistic;
     options.z_min_m = args.Number("z-min", options.z_min_m);
     options.z_max_m = args.Number("z-max", options.z_max_m);
+    options.fill_holes_max_cells = static_cast<int>(fill_holes);
     RequireValid(options, "octree options");
     map = LoadOctomapFile(map_path, options, "map");
   }
@@ -80,10 +87,12 @@ int RunProfile(const CommandLine& args) {
   json.Field("resolution_m", map.grid.resolution_m()).Field("origin_x_m", map.grid.origin_x_m());
   json.Field("origin_y_m", map.grid.origin_y_m()).Field("known_fraction", map.grid.KnownFraction());
   json.Field("inputs_used", map.used).Field("inputs_skipped", map.skipped);
+  json.Field("filled_cells", map.filled_cells).Field("stated_variance", map.grid.has_variance());
   json.EndObject();
   json.Field("samples", result.profiles.size()).Field("ds_m", result.profiles.ds_m);
   json.Field("length_m", result.profiles.length_m()).Field("path_length_m", result.path_length_m);
   json.Field("valid_fraction", result.valid_fraction).Field("filled_samples", result.filled_samples);
+  json.Field("hole_filled_samples", result.hole_filled_samples);
   json.Key("unknown_stretches").BeginArray();
   for (const UnknownStretch& stretch : result.unknown_stretches) {
     json.BeginObject();

@@ -24,7 +24,7 @@ const Command kCommands[] = {
     {"profile", "left/right wheel-track height profiles of a path over a map file",
      "tsa profile --map FILE (.pcd | .bt | .ot) --path FILE.csv --out FILE.csv [--track-width 1.6]\n"
      "       [--resolution 0.1] [--ds S] [--preview 30] [--max-gap 0.5] [--statistic mean|max|min]\n"
-     "       [--z-min Z] [--z-max Z]\n\n"
+     "       [--z-min Z] [--z-max Z] [--fill-holes N]\n\n"
      "  --map         point cloud (.pcd) or OctoMap (.bt binary, .ot full), heights in its frame\n"
      "  --path        CSV with header x,y: the path in the map's frame [m], any spacing\n"
      "  --out         output CSV s,z_left,z_right [m], s from 0 at the path start, nan = unknown\n"
@@ -34,8 +34,11 @@ const Command kCommands[] = {
      "  --preview     length of path sampled [m] (30)\n"
      "  --max-gap     unknown stretches up to this length are filled linearly [m] (0.5)\n"
      "  --statistic   cell height from its points or voxel columns: mean (default), max or min\n"
-     "  --z-min/--z-max  octree only: voxels whose centre lies outside [z-min, z-max] are ignored [m]\n\n"
-     "Prints a JSON summary (grid, samples, valid fraction, unknown stretches); exit 1 when the map,\n"
+     "  --z-min/--z-max  octree only: voxels whose centre lies outside [z-min, z-max] are ignored [m]\n"
+     "  --fill-holes  unknown runs of up to N cells along a row or column of the grid, between known\n"
+     "                cells, are filled linearly (2; 0 = off, at most 32)\n\n"
+     "Prints a JSON summary (grid with its filled cells and stated variance, samples, valid fraction,\n"
+     "samples that used filled cells, unknown stretches); exit 1 when the map,\n"
      "the path or the extraction fails, with the reason on stderr.",
      RunProfile, ""},
     {"build-db", "build the acceleration database by simulating random roads over roughness and speed",

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <atomic>
 #include <cmath>
 #include <thread>
@@ -143,6 +145,27 @@ TEST(Arbiter, DecidesEveryModeFromAGridAPathAndTheVehiclePosition) {
   for (const Eigen::Vector2d& p : decision.tracks.left_xy_m) {
     EXPECT_TRUE(p.x() >= corridor.bounds.min_x_m && p.x() <= corridor.bounds.max_x_m && p.y() <= corridor.bounds.max_y_m);
   }
+}
+
+// The road carries the tracks' count of samples that used hole-filled cells (RoadAssessment.msg).
+TEST(Arbiter, TheRoadCountsTheSamplesThatUsedFilledCells) {
+  const ArbiterLoadResult loaded = Arbiter::Load(ReferenceFiles(), ArbiterOptions{});
+  ASSERT_TRUE(loaded.arbiter) << loaded.status.reason << loaded.database.reason;
+  HeightGrid grid = RoadGrid();
+  DecisionWorkspace workspace(DecisionClock::Modelled());
+  const ArbiterDecision whole = loaded.arbiter->Decide(grid, StraightPath(), Eigen::Vector2d(5.0, 0.0), &workspace);
+  ASSERT_TRUE(whole.status.ok) << whole.status.reason;
+  EXPECT_EQ(whole.decisions.road.hole_filled_samples, 0u);
+  // A crack one cell wide across the road at x = 12 m, filled.
+  int ix = 0;
+  int iy = 0;
+  ASSERT_TRUE(grid.CellAt(12.0, 0.0, &ix, &iy));
+  for (int row = 0; row < grid.size_y(); ++row) grid.set_height(ix, row, std::numeric_limits<float>::quiet_NaN());
+  ASSERT_EQ(FillHoles(&grid, 2), static_cast<std::size_t>(grid.size_y()));
+  const ArbiterDecision cracked = loaded.arbiter->Decide(grid, StraightPath(), Eigen::Vector2d(5.0, 0.0), &workspace);
+  ASSERT_TRUE(cracked.status.ok) << cracked.status.reason;
+  EXPECT_GT(cracked.tracks.hole_filled_samples, 0u);
+  EXPECT_EQ(cracked.decisions.road.hole_filled_samples, cracked.tracks.hole_filled_samples);
 }
 
 TEST(Arbiter, APathOffTheMapIsAFailedDecisionNotASpeed) {

@@ -97,6 +97,12 @@ TEST(BadParams, TheNodeRefusesToStartNamingTheParameter) {
       {"/bad_modes_file", "modes_file", XmlRpc::XmlRpcValue(dir + "/bad_modes.yaml"), "modes_file: "},
       {"/no_modes_file", "modes_file", XmlRpc::XmlRpcValue(dir + "/none.yaml"), "modes_file: "},
       {"/bad_vehicle", "vehicle_file", XmlRpc::XmlRpcValue(dir + "/heavy.yaml"), "vehicle_file: "},
+      {"/bad_fill", "fill_holes_max_cells", XmlRpc::XmlRpcValue(-1), "fill_holes_max_cells: expected an integer in [0, 32] cells, got -1"},
+      {"/big_fill", "fill_holes_max_cells", XmlRpc::XmlRpcValue(100), "fill_holes_max_cells: expected an integer in [0, 32] cells, got 100"},
+      {"/bad_fill_type", "fill_holes_max_cells", XmlRpc::XmlRpcValue(2.5), "parameter ~fill_holes_max_cells: expected an integer"},
+      {"/bad_variance_layer", "variance_layer", XmlRpc::XmlRpcValue(std::string("elevation")),
+       "variance_layer: expected another layer than map_layer 'elevation'"},
+      {"/bad_variance_type", "variance_layer", XmlRpc::XmlRpcValue(3), "parameter ~variance_layer: expected a string"},
   };
   for (const BadParam& c : cases) {
     SetGoodParams(c.ns);

@@ -13,6 +13,8 @@
 #include <terrain_speed_arbiter/SpeedLimit.h>
 #include <terrain_speed_arbiter/SpeedLimits.h>
 
+#include "terrain_speed_arbiter/ros/conversions.h"
+
 template <typename Message>
 std::string Md5Of() {
   return ros::message_traits::MD5Sum<Message>::value();
@@ -54,6 +56,46 @@ TEST(Messages, SpeedLimitsCarriesStatusAndSourceConstants) {
   ros::serialization::deserialize(in, decoded);
   EXPECT_EQ(decoded.limits.size(), 4u);
   EXPECT_EQ(decoded.profile_speed, limits.profile_speed);
+}
+
+// The package's own messages: a consumer built against another definition does not connect, so a
+// change of fields shows here (and must come with the consumers' update).
+TEST(MessageMd5, OwnMessagesArePinned) {
+  EXPECT_EQ(Md5Of<terrain_speed_arbiter::RoadAssessment>(), "4cc2dde665b98394bc514f83825b6a55");
+  EXPECT_EQ(Md5Of<terrain_speed_arbiter::SpeedLimits>(), "a1fb9dc732a0bac600d19ed8e4ccc21d");
+}
+
+TEST(Messages, RoadAssessmentCarriesHoleFillingAndNoiseFields) {
+  terrain_speed_arbiter::RoadAssessment road;
+  // Defaults: no hole-filled samples, no noise estimate.
+  EXPECT_EQ(road.hole_filled_samples, 0u);
+  EXPECT_EQ(road.noise_sigma, 0.0);
+  EXPECT_FALSE(road.noise_limited);
+  EXPECT_EQ(road.noise_source, "");
+  road.hole_filled_samples = 17;
+  road.noise_sigma = 0.012;
+  road.noise_limited = true;
+  road.noise_source = "map";
+  const uint32_t size = ros::serialization::serializationLength(road);
+  std::vector<uint8_t> buffer(size);
+  ros::serialization::OStream out(buffer.data(), size);
+  ros::serialization::serialize(out, road);
+  terrain_speed_arbiter::RoadAssessment decoded;
+  ros::serialization::IStream in(buffer.data(), size);
+  ros::serialization::deserialize(in, decoded);
+  EXPECT_EQ(decoded.hole_filled_samples, 17u);
+  EXPECT_EQ(decoded.noise_sigma, 0.012);
+  EXPECT_TRUE(decoded.noise_limited);
+  EXPECT_EQ(decoded.noise_source, "map");
+  // From the core's assessment: the hole-filled samples; the noise fields keep their defaults.
+  tsa::RoadAssessment assessed;
+  assessed.hole_filled_samples = 23;
+  terrain_speed_arbiter::RoadAssessment filled;
+  tsa::FillRoadAssessment(assessed, &filled);
+  EXPECT_EQ(filled.hole_filled_samples, 23u);
+  EXPECT_EQ(filled.noise_sigma, 0.0);
+  EXPECT_FALSE(filled.noise_limited);
+  EXPECT_EQ(filled.noise_source, "");
 }
 
 TEST(Messages, SetModeServiceHasRequestAndResponse) {

@@ -37,12 +37,39 @@ class ProfileCommand : public tsa_test::CommandTest {
       }
     }
     ASSERT_EQ(pcl::io::savePCDFileBinary(Path("terrain.pcd"), cloud), 0);
+    // The same cloud without the points of the cell column x in [5.0, 5.1): a one-cell crack across.
+    pcl::PointCloud<pcl::PointXYZ> cracked;
+    for (const auto& p : cloud) {
+      if (!(p.x > 5.0f && p.x < 5.1f)) cracked.push_back(p);
+    }
+    ASSERT_EQ(pcl::io::savePCDFileBinary(Path("cracked.pcd"), cracked), 0);
     ASSERT_TRUE(tree.writeBinaryConst(Path("terrain.bt")));
     ASSERT_TRUE(tree.write(Path("terrain.ot")));
     std::ofstream(Path("path.csv")) << "x,y\n1,0\n11,0\n";
     std::ofstream(Path("outside.csv")) << "x,y\n100,100\n110,100\n";
   }
 };
+
+TEST_F(ProfileCommand, FillsHolesAndCountsThem) {
+  const std::string maps = " --path " + Path("path.csv") + " --out " + Path("c.csv") + " --max-gap 0";
+  ASSERT_EQ(Run("profile --map " + Path("cracked.pcd") + maps), 0) << Read("err.txt");
+  std::string json = Read("out.txt");
+  EXPECT_NE(json.find("\"filled_cells\":60"), std::string::npos) << json;  // the crack, 60 cells long
+  EXPECT_NE(json.find("\"stated_variance\":true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"valid_fraction\":1"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"hole_filled_samples\":6"), std::string::npos) << json;  // x = 5.0, 5.05, 5.1 on both tracks
+  const auto read = tsa::ReadProfileCsv(Path("c.csv"));
+  ASSERT_TRUE(read.status.ok) << read.status.reason;
+  for (std::size_t k = 0; k < read.profiles.size(); ++k) EXPECT_NEAR(read.profiles.z_left_m[k], 0.1 * (1.0 + read.profiles.s_m(k)), 1e-4);
+  // Without filling the crack's samples stay unknown (no gap filling either).
+  ASSERT_EQ(Run("profile --map " + Path("cracked.pcd") + maps + " --fill-holes 0"), 0) << Read("err.txt");
+  json = Read("out.txt");
+  EXPECT_NE(json.find("\"filled_cells\":0"), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"valid_fraction\":1"), std::string::npos) << json;
+  EXPECT_EQ(Run("profile --map " + Path("cracked.pcd") + maps + " --fill-holes 33"), 2);
+  EXPECT_NE(Read("err.txt").find("--fill-holes: expected 0 .. 32 cells, got 33"), std::string::npos) << Read("err.txt");
+  EXPECT_EQ(Run("profile --map " + Path("cracked.pcd") + maps + " --fill-holes -1"), 2);
+}
 
 TEST_F(ProfileCommand, WritesTheTrackProfilesOfACloud) {
   ASSERT_EQ(Run("profile --map " + Path("terrain.pcd") + " --path " + Path("path.csv") + " --out " + Path("p.csv")), 0)
