@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstring>
 #include <stdexcept>
 
 #include "terrain_speed_arbiter/core/common/check.h"
@@ -140,6 +141,7 @@ HeightSample HeightGrid::SampleDetailed(double x_m, double y_m) const {
   // exactly as plain bilinear interpolation does.
   const double w = any_unknown ? sample.known_weight : 1.0;
   sample.height_m = any_unknown ? sum / w : sum;
+  if (!has_variance() && filled_.empty()) return sample;
   double variance = 0.0;
   for (int k = 0; k < 4; ++k) {
     if (!used[k]) continue;
@@ -349,30 +351,51 @@ std::size_t FillHoles(HeightGrid* grid, int max_cells) {
   const std::size_t nx = static_cast<std::size_t>(grid->size_x());
   const std::size_t ny = static_cast<std::size_t>(grid->size_y());
   const std::size_t run_limit = static_cast<std::size_t>(max_cells);
-  // The estimates of the cells in qualifying runs, by cell index: each unknown cell lies in at most one
-  // run along its row and one along its column.
   struct Estimate {
     std::size_t index;
     float height_m;
-    bool operator<(const Estimate& other) const { return index < other.index; }
   };
-  std::vector<Estimate> along_rows;
-  std::vector<Estimate> along_columns;
   const auto known = [&heights](std::size_t index) { return std::isfinite(heights[index]); };
   const auto interpolate = [](float z0, float z1, std::size_t k, std::size_t run) {
     return static_cast<float>(z0 + (static_cast<double>(z1) - z0) * static_cast<double>(k) / static_cast<double>(run + 1));
   };
-  // One scan of the grid; the work is per unknown run, so a mostly known grid costs one read per cell.
+  // Sixteen cells known, tested without a branch per cell (the common case of a mostly known grid).
+  constexpr std::size_t kBlock = 16;
+  const auto block_known = [&heights](std::size_t index) {
+    std::uint32_t unknown = 0;
+    for (std::size_t k = 0; k < kBlock; ++k) {
+      std::uint32_t bits = 0;
+      std::memcpy(&bits, &heights[index + k], sizeof bits);
+      unknown |= static_cast<std::uint32_t>((bits & 0x7f800000u) == 0x7f800000u);  // NaN or Inf
+    }
+    return unknown == 0;
+  };
+  // Each unknown cell lies in at most one run along its row and one along its column. Rows are read in
+  // order; a column run found in row iy holds cells of rows iy .. iy + run_limit - 1, whose estimates
+  // wait in `ahead` until their row is done, so the estimates come out in index order. Every estimate
+  // is computed from the grid as it is and applied at the end.
+  std::vector<std::vector<Estimate>> ahead(run_limit + 1);
+  std::vector<Estimate> along_row;
+  std::vector<Estimate> filled;
   for (std::size_t iy = 0; iy < ny; ++iy) {
     const std::size_t row = iy * nx;
-    for (std::size_t ix = 0; ix < nx; ++ix) {
-      if (known(row + ix)) continue;
+    along_row.clear();
+    std::size_t ix = 0;
+    while (ix < nx) {
+      // Skip known cells: a block at a time, then the block holding an unknown one cell at a time.
+      if (ix + kBlock <= nx && block_known(row + ix)) {
+        ix += kBlock;
+        continue;
+      }
+      const std::size_t block_end = std::min(nx, ix + kBlock);
+      while (ix < block_end && known(row + ix)) ++ix;
+      if (ix == block_end) continue;
       const std::size_t begin = ix;
       while (ix < nx && !known(row + ix)) ++ix;
       const std::size_t run = ix - begin;
       if (begin > 0 && ix < nx && run <= run_limit) {
         for (std::size_t k = 1; k <= run; ++k) {
-          along_rows.push_back({row + begin + k - 1, interpolate(heights[row + begin - 1], heights[row + ix], k, run)});
+          along_row.push_back({row + begin + k - 1, interpolate(heights[row + begin - 1], heights[row + ix], k, run)});
         }
       }
       // The column runs that start in this row: below a known cell, ended by one at most run_limit below.
@@ -384,38 +407,39 @@ std::size_t FillHoles(HeightGrid* grid, int max_cells) {
         if (below == end_row) continue;  // longer than run_limit, or reaching the grid's edge
         const std::size_t column_run = below - iy;
         for (std::size_t k = 1; k <= column_run; ++k) {
-          along_columns.push_back({(iy + k - 1) * nx + cx,
-                                   interpolate(heights[row - nx + cx], heights[below * nx + cx], k, column_run)});
+          ahead[(iy + k - 1) % ahead.size()].push_back(
+              {(iy + k - 1) * nx + cx, interpolate(heights[row - nx + cx], heights[below * nx + cx], k, column_run)});
         }
       }
     }
-  }
-  if (along_rows.empty() && along_columns.empty()) return 0;
-  std::sort(along_columns.begin(), along_columns.end());  // along_rows is in index order already
-  // Merge by index: a cell filled both ways gets the mean of its two estimates.
-  std::vector<Estimate> filled;
-  filled.reserve(along_rows.size() + along_columns.size());
-  std::size_t r = 0;
-  std::size_t c = 0;
-  while (r < along_rows.size() || c < along_columns.size()) {
-    if (c == along_columns.size() || (r < along_rows.size() && along_rows[r].index < along_columns[c].index)) {
-      filled.push_back(along_rows[r++]);
-    } else if (r == along_rows.size() || along_columns[c].index < along_rows[r].index) {
-      filled.push_back(along_columns[c++]);
-    } else {
-      const double mean = 0.5 * (static_cast<double>(along_rows[r].height_m) + along_columns[c].height_m);
-      filled.push_back({along_rows[r].index, static_cast<float>(mean)});
-      ++r;
-      ++c;
+    // This row's estimates: along the row (in order of x) and along the columns (sorted here).
+    std::vector<Estimate>& along_column = ahead[iy % ahead.size()];
+    std::sort(along_column.begin(), along_column.end(),
+              [](const Estimate& a, const Estimate& b) { return a.index < b.index; });
+    std::size_t r = 0;
+    std::size_t c = 0;
+    while (r < along_row.size() || c < along_column.size()) {
+      if (c == along_column.size() || (r < along_row.size() && along_row[r].index < along_column[c].index)) {
+        filled.push_back(along_row[r++]);
+      } else if (r == along_row.size() || along_column[c].index < along_row[r].index) {
+        filled.push_back(along_column[c++]);
+      } else {  // both ways: the mean
+        const double mean = 0.5 * (static_cast<double>(along_row[r].height_m) + along_column[c].height_m);
+        filled.push_back({along_row[r].index, static_cast<float>(mean)});
+        ++r;
+        ++c;
+      }
     }
+    along_column.clear();
   }
-  const bool variance = grid->has_variance();
+  if (filled.empty()) return 0;
+  std::vector<float>& out = grid->mutable_heights_m();
+  std::vector<std::uint8_t>& flags = grid->mutable_filled_flags();
+  std::vector<float>& variances = grid->mutable_variances_m2();  // empty without a variance layer
   for (const Estimate& estimate : filled) {
-    const int ix = static_cast<int>(estimate.index % nx);
-    const int iy = static_cast<int>(estimate.index / nx);
-    grid->set_height(ix, iy, estimate.height_m);
-    grid->set_filled(ix, iy, true);
-    if (variance) grid->set_variance_m2(ix, iy, std::numeric_limits<float>::quiet_NaN());
+    out[estimate.index] = estimate.height_m;
+    flags[estimate.index] = 1;
+    if (!variances.empty()) variances[estimate.index] = std::numeric_limits<float>::quiet_NaN();
   }
   return filled.size();
 }

@@ -122,6 +122,11 @@ class HeightGrid {
   void set_filled(int ix, int iy, bool filled);
   /// Empty when no cell was ever marked, else dim size_x * size_y, 1 = filled.
   const std::vector<std::uint8_t>& filled_flags() const { return filled_; }
+  /// The flags for writing, dim size_x * size_y (allocated, all 0, on the first call).
+  std::vector<std::uint8_t>& mutable_filled_flags() {
+    if (filled_.empty()) filled_.assign(heights_m_.size(), 0);
+    return filled_;
+  }
   /// Number of cells marked as filled.
   std::size_t FilledCount() const;
 
