@@ -188,36 +188,47 @@ HeightGridResult GridMapToHeightGrid(const grid_map_msgs::GridMap& map, const Gr
   result.variance_layer_absent = !options.variance_layer.empty() && variance_array == nullptr;
   if (variance_array != nullptr) window.AddVarianceLayer();
   // Grid cell (ix, iy) is unwrapped cell (row, c) = (rows - 1 - ix, cols - 1 - iy) (rows grow toward
-  // -x, columns toward -y), stored at buffer (row + outer, c + inner) mod (rows, cols).
+  // -x, columns toward -y), stored at buffer (row + outer, c + inner) mod (rows, cols): along ix the
+  // buffer index steps down by one, wrapping from 0 to rows - 1.
   const std::uint64_t outer = map.outer_start_index;
   const std::uint64_t inner = map.inner_start_index;
+  const std::size_t window_x = static_cast<std::size_t>(wx_end - wx_begin);
+  float* heights = window.mutable_heights_m().data();
+  float* stated = variance_array != nullptr ? window.mutable_variances_m2().data() : nullptr;
+  const std::uint64_t first_k = (rows - 1 - static_cast<std::uint64_t>(wx_begin) + outer) % rows;
+  std::size_t used = 0;
+  std::size_t window_known = 0;  // in the whole window: no hole to fill when all are known
+  std::size_t invalid_variances = 0;
   for (int iy = wy_begin; iy < wy_end; ++iy) {
     const std::uint64_t c = cols - 1 - static_cast<std::uint64_t>(iy);
     const std::size_t column_offset = static_cast<std::size_t>(((c + inner) % cols) * rows);
     const float* column = array.data.data() + column_offset;
     const float* variances = variance_array != nullptr ? variance_array->data.data() + column_offset : nullptr;
+    float* out = heights + static_cast<std::size_t>(iy - wy_begin) * window_x;
+    float* out_variance = stated != nullptr ? stated + static_cast<std::size_t>(iy - wy_begin) * window_x : nullptr;
     const bool row_in_region = iy >= y_begin && iy < y_end;
-    for (int ix = wx_begin; ix < wx_end; ++ix) {
-      const std::uint64_t row = rows - 1 - static_cast<std::uint64_t>(ix);
-      const std::size_t k = static_cast<std::size_t>((row + outer) % rows);
+    std::uint64_t k = first_k;
+    for (int ix = wx_begin; ix < wx_end; ++ix, k = k == 0 ? rows - 1 : k - 1) {
       const float value = column[k];
+      if (!std::isfinite(value)) continue;
       const bool in_region = row_in_region && ix >= x_begin && ix < x_end;
-      if (!std::isfinite(value)) {
-        if (in_region) ++result.skipped;
-        continue;
-      }
-      window.set_height(ix - wx_begin, iy - wy_begin, value);
-      if (in_region) ++result.used;
+      used += in_region ? 1 : 0;
+      ++window_known;
+      out[ix - wx_begin] = value;
       if (variances == nullptr) continue;
       const float variance = variances[k];
       if (std::isfinite(variance) && variance >= 0.0f) {
-        window.set_variance_m2(ix - wx_begin, iy - wy_begin, variance);
+        out_variance[ix - wx_begin] = variance;
       } else if (in_region) {
-        ++result.invalid_variances;
+        ++invalid_variances;
       }
     }
   }
-  FillHoles(&window, options.fill_holes_max_cells);
+  result.used = used;
+  result.skipped = static_cast<std::size_t>(x_end - x_begin) * static_cast<std::size_t>(y_end - y_begin) - used;
+  result.invalid_variances = invalid_variances;
+  const std::size_t window_unknown = window.cell_count() - window_known;
+  if (window_unknown > 0) FillHoles(&window, options.fill_holes_max_cells);
   const bool cropped = wx_begin != x_begin || wy_begin != y_begin || wx_end != x_end || wy_end != y_end;
   result.grid = cropped ? window.SubGrid(x_begin - wx_begin, y_begin - wy_begin, x_end - x_begin, y_end - y_begin)
                         : std::move(window);
