@@ -16,4 +16,4 @@ float64 max_grade         # [rad] largest magnitude of the longitudinal slope al
 float64 max_cross_slope   # [rad] largest magnitude of the left-right slope across the track width
 float64 noise_sigma       # [m] standard deviation of the height measurement noise the roughness estimate used; 0 when none
 bool noise_limited        # true when the noise swamps the road: roughness is then an upper bound
-string noise_source       # where noise_sigma came from: "map" (stated by the map), "profile" (estimated from the profile), "" when not estimated
+string noise_source       # where noise_sigma came from: "stated" (the map's variances with the profile's estimate), "profile" (the profile's own), "none"; "" when not estimated

@@ -37,6 +37,9 @@ void FillRoadAssessment(const RoadAssessment& road, terrain_speed_arbiter::RoadA
   msg->max_step_height = road.max_step_height_m;
   msg->max_grade = road.max_grade_rad;
   msg->max_cross_slope = road.max_cross_slope_rad;
+  msg->noise_sigma = road.status.ok ? road.psd.noise_sigma_m : 0.0;
+  msg->noise_limited = road.status.ok && road.psd.noise_limited;
+  msg->noise_source = road.status.ok ? NoiseSourceName(road.psd.noise_source) : std::string();
 }
 
 void FillSpeedLimits(const SpeedDecisions& decisions, const std::string& active_mode, terrain_speed_arbiter::SpeedLimits* msg) {

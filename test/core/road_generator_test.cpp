@@ -139,8 +139,15 @@ TEST(RoadGenerator, CoherencyOfTheFourierCoefficientsIsTheModels) {
   }
 }
 
+// The Welch coherence of 6.4 m segments (128 samples): the figures below are those segments' bins.
+RoadPsdOptions ShortSegments() {
+  RoadPsdOptions options;
+  options.max_segment_length_m = options.segment_length_m;
+  return options;
+}
+
 TEST(RoadGenerator, WelchCoherenceFallsWithFrequency) {
-  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadPsdEstimator estimator(ShortSegments(), 0.05);
   RoadGeneratorOptions options;
   options.length_m = 400.0;
   RoadGenerator generator(RoadPsdModel::Paper(4096.0), options);
@@ -171,7 +178,8 @@ TEST(RoadGenerator, IdenticalAndIndependentCoherence) {
   for (std::size_t i = 0; i < same.size(); ++i) ASSERT_NEAR(same.z_left_m[i], same.z_right_m[i], 1e-12);
   options.length_m = 200.0;
   options.coherence = CoherenceModel::kIndependent;
-  const RoadPsdEstimate estimate = EstimateRoadPsd(GenerateRandomRoad(RoadPsdModel::Paper(1024.0), options, 3));
+  const RoadPsdEstimate estimate =
+      EstimateRoadPsd(GenerateRandomRoad(RoadPsdModel::Paper(1024.0), options, 3), ShortSegments());
   ASSERT_TRUE(estimate.status.ok);
   EXPECT_LT(estimate.coherence_low, 0.08);
 }

@@ -148,7 +148,7 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   SpeedDecider decider = MakeDecider(options);
   // Rough enough that patrol's database answer is below the unknown-terrain speed, passable (no step or
   // bump above the vehicle's 0.36 m).
-  const TrackProfiles rough = RandomRoad(20000.0, 30.0, 21);
+  const TrackProfiles rough = RandomRoad(26000.0, 30.0, 21);
   TrackProfiles bumped = rough;
   for (std::size_t k = 0; k < bumped.size(); ++k) {
     if (std::abs(bumped.s_m(k) - 15.0) <= 0.25) {

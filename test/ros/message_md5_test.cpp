@@ -75,7 +75,7 @@ TEST(Messages, RoadAssessmentCarriesHoleFillingAndNoiseFields) {
   road.hole_filled_samples = 17;
   road.noise_sigma = 0.012;
   road.noise_limited = true;
-  road.noise_source = "map";
+  road.noise_source = "stated";
   const uint32_t size = ros::serialization::serializationLength(road);
   std::vector<uint8_t> buffer(size);
   ros::serialization::OStream out(buffer.data(), size);
@@ -86,13 +86,23 @@ TEST(Messages, RoadAssessmentCarriesHoleFillingAndNoiseFields) {
   EXPECT_EQ(decoded.hole_filled_samples, 17u);
   EXPECT_EQ(decoded.noise_sigma, 0.012);
   EXPECT_TRUE(decoded.noise_limited);
-  EXPECT_EQ(decoded.noise_source, "map");
-  // From the core's assessment: the hole-filled samples; the noise fields keep their defaults.
+  EXPECT_EQ(decoded.noise_source, "stated");
+  // From the core's assessment: the hole-filled samples and the roughness estimate's noise.
   tsa::RoadAssessment assessed;
+  assessed.status = tsa::Status::Ok();
   assessed.hole_filled_samples = 23;
+  assessed.psd.noise_sigma_m = 0.018;
+  assessed.psd.noise_limited = true;
+  assessed.psd.noise_source = tsa::NoiseSource::kProfile;
   terrain_speed_arbiter::RoadAssessment filled;
   tsa::FillRoadAssessment(assessed, &filled);
   EXPECT_EQ(filled.hole_filled_samples, 23u);
+  EXPECT_EQ(filled.noise_sigma, 0.018);
+  EXPECT_TRUE(filled.noise_limited);
+  EXPECT_EQ(filled.noise_source, "profile");
+  // No estimate (a failed assessment): the noise fields stay empty.
+  assessed.status = tsa::Status::Failure("insufficient data: test");
+  tsa::FillRoadAssessment(assessed, &filled);
   EXPECT_EQ(filled.noise_sigma, 0.0);
   EXPECT_FALSE(filled.noise_limited);
   EXPECT_EQ(filled.noise_source, "");

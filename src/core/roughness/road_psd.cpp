@@ -630,7 +630,8 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const std::vector<double>& P = r.psd_m3;
   double peak_psd = 0.0;
   for (std::size_t k = k0; k <= k2; ++k) peak_psd = std::max(peak_psd, P[k]);
-  const double floor_m3 = std::max(1e-300, 1e-12 * peak_psd);
+  // Expectations are floored (an exact constant profile has none) so that every weight stays finite.
+  const double floor_m3 = std::max(1e-30, 1e-12 * peak_psd);
   const bool stated = stated_count > 0 && 2 * stated_count >= segment_samples_total;
   const double stated_var = stated ? stated_sum_m2 / static_cast<double>(stated_count) : 0.0;
   const double stated_var_var =
@@ -667,14 +668,20 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     }
     normal_inverse = normal.ldlt().solve(Matrix::Identity(size, size));
     Vector fitted = normal_inverse * rhs;
-    if (!(fitted.allFinite() && fitted(0) > 0.0)) fitted.setZero();
+    if (!(normal_inverse.allFinite() && fitted.allFinite())) {
+      // No noise resolved (an exact profile: the noise band holds nothing to fit).
+      fitted.setZero();
+      normal_inverse.setZero();
+    }
+    // A negative estimate is kept: clamping it at 0 would bias the noise up and the road down on exact
+    // profiles; subtracting it as it is keeps S unbiased (and errs towards the rougher road).
     return fitted;
   };
   const auto set_noise_psd = [&]() {
     for (std::size_t k = k0; k <= k2; ++k) {
       double value = 0.0;
       for (std::size_t j = 0; j < J; ++j) value += c(static_cast<Eigen::Index>(j)) * model.q_basis[j][k];
-      noise_psd_[k] = std::max(0.0, value);  // a negative noise estimate is not added to the road
+      noise_psd_[k] = value;
     }
   };
   // Variance of the noise term the road fit (weights in weights_) subtracts: through the noise band's
