@@ -252,9 +252,12 @@ struct WelchModel {
   double window_power = 0.0;  // sum of w^2
   std::vector<double> m_paper;  // dim n/2 + 1: expected Welch value for S(Omega0) = 1 m^3 (0 outside the bands)
   std::vector<double> m_iso;    // the same for Gd(n0) = 1 m^3
-  // Noise basis j = 0..J: the expected Welch value of a noise spectrum 2 ds cos(2 pi j f ds) [m^3 per
-  // m^2] (j = 0: white noise of unit variance per sample), dim J + 1 of dim n/2 + 1.
+  // Noise shapes, each the expected Welch value of a noise of unit variance per sample [m^3 per m^2],
+  // dim n/2 + 1: for direct samples one (white); for a map two, the sampling phases at the ends of the
+  // range (samples on cell centres, and a quarter cell off them), whose non-negative combinations cover
+  // every offset of a track to the cells.
   std::vector<std::vector<double>> q_basis;
+  std::vector<std::vector<double>> q_single;  // one shape: white, or the mean of the map's two
   std::vector<double> rho2;     // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
   std::shared_ptr<const Fft> fft;
 
@@ -267,12 +270,31 @@ namespace {
 
 double Sinc(double x) { return std::fabs(x) < 1e-8 ? 1.0 : std::sin(x) / x; }
 
-// Degree of the noise's cosine polynomial: noise correlated over the samples that share a cell
-// (linear interpolation between cells h apart reaches 2 h / ds - 1 neighbours), 0 (white) for direct
-// samples, at most 8.
-std::size_t NoiseDegree(double ds_m, double map_cell_m) {
-  if (map_cell_m < 0.25 * ds_m) return 0;
-  return static_cast<std::size_t>(std::min(8.0, std::max(1.0, std::ceil(2.0 * map_cell_m / ds_m - 1e-9) - 1.0)));
+// Autocorrelation, lags 0.. (normalised to lag 0), of independent unit cell errors linearly
+// interpolated between cell centres h apart and sampled every ds, the first sample `phase` cells from
+// a centre: averaged over the samples of a long run.
+std::vector<double> InterpolatedNoiseCorrelation(double ds_m, double map_cell_m, double phase) {
+  const double step = ds_m / map_cell_m;  // cells per sample
+  const std::size_t lags = static_cast<std::size_t>(std::ceil(2.0 / step)) + 1;
+  const std::size_t samples = 512;
+  std::vector<double> r(lags, 0.0);
+  const auto weight = [](double u, long cell) {  // weight of cell `cell` at position u [cells]
+    const double d = std::fabs(u - static_cast<double>(cell));
+    return d < 1.0 ? 1.0 - d : 0.0;
+  };
+  for (std::size_t i = 0; i < samples; ++i) {
+    const double u = phase + static_cast<double>(i) * step;
+    for (std::size_t lag = 0; lag < lags; ++lag) {
+      const double v = u + static_cast<double>(lag) * step;
+      const long first = static_cast<long>(std::floor(u));
+      double sum = 0.0;
+      for (long cell = first; cell <= first + 1; ++cell) sum += weight(u, cell) * weight(v, cell);
+      r[lag] += sum;
+    }
+  }
+  const double r0 = r[0];
+  for (double& value : r) value /= r0;
+  return r;
 }
 
 // Power of the road's height after linear interpolation between cell centres h apart (sinc^4).
@@ -314,7 +336,15 @@ std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, dou
   const std::size_t bins = n / 2 + 1;
   w.m_paper.assign(bins, 0.0);
   w.m_iso.assign(bins, 0.0);
-  w.q_basis.assign(NoiseDegree(ds_m, map_cell_m) + 1, std::vector<double>(bins, 0.0));
+  // The noise shapes as autocorrelations: one-sided PSD 2 ds (r_0 + 2 sum_j r_j cos(2 pi j f ds)).
+  std::vector<std::vector<double>> correlations;
+  if (map_cell_m < 0.25 * ds_m) {
+    correlations.push_back({1.0});
+  } else {
+    correlations.push_back(InterpolatedNoiseCorrelation(ds_m, map_cell_m, 0.0));
+    correlations.push_back(InterpolatedNoiseCorrelation(ds_m, map_cell_m, 0.25));
+  }
+  w.q_basis.assign(correlations.size(), std::vector<double>(bins, 0.0));
   const std::size_t points = (n / 2) * kResponsePointsPerBin;
   const double step_cpm = nyquist_cpm / static_cast<double>(points);
   std::vector<double> cos_part(n), sin_part(n), cos_detrended(n), sin_detrended(n);
@@ -345,10 +375,19 @@ std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, dou
       const double response = 2.0 * ds_m * 0.25 * (std::norm(zk + zm) + std::norm(zk - zm)) / w.window_power;
       w.m_paper[k] += paper * response;
       w.m_iso[k] += iso * response;
-      for (std::size_t j = 0; j < w.q_basis.size(); ++j) {
-        w.q_basis[j][k] += 2.0 * ds_m * std::cos(2.0 * kPi * static_cast<double>(j) * f_cpm * ds_m) * step_cpm * response;
+      for (std::size_t b = 0; b < correlations.size(); ++b) {
+        double shape = 0.0;
+        for (std::size_t j = 0; j < correlations[b].size(); ++j) {
+          shape += (j == 0 ? 1.0 : 2.0) * correlations[b][j] * std::cos(2.0 * kPi * static_cast<double>(j) * f_cpm * ds_m);
+        }
+        w.q_basis[b][k] += 2.0 * ds_m * shape * step_cpm * response;
       }
     }
+  }
+
+  w.q_single.assign(1, std::vector<double>(bins, 0.0));
+  for (std::size_t k = 0; k < bins; ++k) {
+    for (const auto& shape : w.q_basis) w.q_single[0][k] += shape[k] / static_cast<double>(w.q_basis.size());
   }
 
   // Correlation of periodogram terms of two segments `shift` samples apart, `dk` bins apart
@@ -626,7 +665,10 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const std::size_t k0 = model.k_first;
   const std::size_t k1 = model.k_last;
   const std::size_t k2 = model.k_noise_last;
-  const std::size_t J = model.q_basis.size();
+  // The noise shapes in use: the model's, or its single mean shape when a combination would need a
+  // negative weight (no noise spectrum is that; a steep road spectrum must not pass for noise).
+  const std::vector<std::vector<double>>* basis = &model.q_basis;
+  std::size_t J = basis->size();
   const std::vector<double>& P = r.psd_m3;
   double peak_psd = 0.0;
   for (std::size_t k = k0; k <= k2; ++k) peak_psd = std::max(peak_psd, P[k]);
@@ -637,17 +679,17 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const double stated_var_var =
       stated ? std::pow(options_.stated_noise_relative_sigma * std::max(stated_var, floor_m3 / (2.0 * ds_m_)), 2.0) : 0.0;
   // The noise band must hold several bins per coefficient.
-  const bool noise_band = k2 >= k1 + 4 * J;
+  const bool noise_band = k2 >= k1 + 8;
   const auto track_factor = [&](std::size_t k) { return two_tracks ? 0.5 * (1.0 + gamma_[k]) : 1.0; };
   std::vector<double> expected(bins, 0.0);
   noise_psd_.assign(bins, 0.0);
   weights_.assign(bins, 0.0);
   noise_functional_.assign(bins, 0.0);
 
-  // At most 9 coefficients (NoiseDegree <= 8): fixed capacity, no allocation.
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 9, 1>;
-  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 9, 9>;
-  const auto size = static_cast<Eigen::Index>(J);
+  // At most two shapes: fixed capacity, no allocation.
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 2, 2>;
+  Eigen::Index size = static_cast<Eigen::Index>(J);
   Vector c = Vector::Zero(size);
   Matrix normal_inverse = Matrix::Zero(size, size);
   // Fits c on the noise band with the road's leakage (S m_k) removed; with_prior adds the statement.
@@ -658,13 +700,14 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     for (std::size_t k = k1 + 1; k <= k2; ++k) {
       expected[k] = std::max(floor_m3, road_m3 * m[k] + noise_psd_[k]);
       const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
-      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = model.q_basis[j][k];
+      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = (*basis)[j][k];
       normal.noalias() += w * x * x.transpose();
       rhs.noalias() += w * (P[k] - road_m3 * m[k]) * x;
     }
     if (with_prior) {
-      normal(0, 0) += 1.0 / stated_var_var;
-      rhs(0) += stated_var / stated_var_var;
+      // Every shape has unit variance per sample: the statement is on the sum of the coefficients.
+      normal.array() += 1.0 / stated_var_var;
+      rhs.array() += stated_var / stated_var_var;
     }
     normal_inverse = normal.ldlt().solve(Matrix::Identity(size, size));
     Vector fitted = normal_inverse * rhs;
@@ -680,7 +723,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const auto set_noise_psd = [&]() {
     for (std::size_t k = k0; k <= k2; ++k) {
       double value = 0.0;
-      for (std::size_t j = 0; j < J; ++j) value += c(static_cast<Eigen::Index>(j)) * model.q_basis[j][k];
+      for (std::size_t j = 0; j < J; ++j) value += c(static_cast<Eigen::Index>(j)) * (*basis)[j][k];
       noise_psd_[k] = value;
     }
   };
@@ -691,17 +734,17 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     if (!noise_band) return 0.0;
     Vector u = Vector::Zero(size);
     for (std::size_t k = k0; k <= k1; ++k) {
-      for (std::size_t j = 0; j < J; ++j) u(static_cast<Eigen::Index>(j)) += weights_[k] * model.q_basis[j][k];
+      for (std::size_t j = 0; j < J; ++j) u(static_cast<Eigen::Index>(j)) += weights_[k] * (*basis)[j][k];
     }
     const Vector g = normal_inverse * u;  // d(share)/d(rhs)
     Vector x(size);
     for (std::size_t k = k1 + 1; k <= k2; ++k) {
       const double w = 1.0 / (expected[k] * expected[k] * pair_rho2[0] * track_factor(k));
-      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = model.q_basis[j][k];
+      for (std::size_t j = 0; j < J; ++j) x(static_cast<Eigen::Index>(j)) = (*basis)[j][k];
       noise_functional_[k] = w * g.dot(x);
     }
     double variance = linear_variance(noise_functional_, expected, k1 + 1, k2);
-    if (with_prior) variance += std::pow(g(0) / stated_var_var, 2.0) * stated_var_var;
+    if (with_prior) variance += std::pow(g.sum() / stated_var_var, 2.0) * stated_var_var;
     return variance;
   };
   // Fits the amplitude of shape m over the road band with the noise subtracted; weights_ keeps the
@@ -733,16 +776,28 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     return std::max(0.0, (variance_s2 * amplitude_m3 + variance_s1) * amplitude_m3 + variance_s0);
   };
   double profile_var = 0.0;
+  const auto use_basis = [&](const std::vector<std::vector<double>>* shapes) {
+    basis = shapes;
+    J = shapes->size();
+    size = static_cast<Eigen::Index>(J);
+    c = Vector::Zero(size);
+    normal_inverse = Matrix::Zero(size, size);
+  };
   const auto solve = [&](const std::vector<double>& m, double* amplitude_m3, double* amplitude_var) {
     double a = 0.0;
     for (std::size_t k = k0; k <= k1; ++k) a += P[k] / m[k];
     a /= static_cast<double>(k1 - k0 + 1);
-    c.setZero();
-    if (stated) c(0) = stated_var;
+    use_basis(&model.q_basis);
+    if (!noise_band) use_basis(&model.q_single);
+    if (stated) c.setConstant(stated_var / static_cast<double>(J));
     std::fill(noise_psd_.begin(), noise_psd_.end(), 0.0);
     for (int iteration = 0; iteration < 6; ++iteration) {
       if (noise_band) {
         c = fit_noise(std::max(a, 0.0), m, stated);
+        if (J > 1 && (c.array() < 0.0).any()) {
+          use_basis(&model.q_single);
+          c = fit_noise(std::max(a, 0.0), m, stated);
+        }
       }
       set_noise_psd();
       const double weight_amplitude = std::max(a, 1e-6 * noise_psd_[k1] / std::max(m[k1], 1e-300));
@@ -752,7 +807,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     if (!noise_band && stated) {
       // Only the statement: its uncertainty enters through the white shape it is subtracted with.
       double share = 0.0;
-      for (std::size_t k = k0; k <= k1; ++k) share += weights_[k] * model.q_basis[0][k];
+      for (std::size_t k = k0; k <= k1; ++k) share += weights_[k] * model.q_single[0][k];
       noise_part_var = share * share * stated_var_var;
     }
     for (std::size_t k = k0; k <= k1; ++k) expected[k] = std::max(floor_m3, a * m[k] + noise_psd_[k]);
@@ -802,11 +857,11 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   double s_m3 = 0.0, s_var = 0.0;
   solve(model.m_paper, &s_m3, &s_var);
   const Bounded s_bounds = bound(model.m_paper, s_m3);
-  const double noise_var = c(0);
+  const double noise_var = c.sum();
   for (std::size_t k = k0; k <= k2; ++k) r.noise_psd_m3[k] = noise_psd_[k];
   if (noise_band && stated) {
     // The profile's own estimate, reported beside the combined one.
-    profile_var = fit_noise(std::max(s_m3, 0.0), model.m_paper, false)(0);
+    profile_var = fit_noise(std::max(s_m3, 0.0), model.m_paper, false).sum();
   } else if (noise_band) {
     profile_var = noise_var;
   }
