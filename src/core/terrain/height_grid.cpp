@@ -247,6 +247,7 @@ GridGeometry AlignedGeometry(double min_x_m, double max_x_m, double min_y_m, dou
     // The cell boundary at or just below lo, by the rule of CellCoordinate: lo within the tolerance
     // below a multiple of the resolution starts the cell at that multiple.
     *origin = std::floor(lo * inv + kCellBoundaryTolerance) * resolution_m;
+    if (CellCoordinate(lo, *origin, inv) >= 1.0) *origin += resolution_m;  // the product may round below
     if (CellCoordinate(lo, *origin, inv) < 0.0) *origin -= resolution_m;  // the product may round above
     const double cells = std::floor(CellCoordinate(hi, *origin, inv)) + 1.0;
     // A resolution too fine for the bounds overflows here (inf, or NaN from inf - inf), and far from 0
@@ -269,9 +270,9 @@ HeightAccumulator::HeightAccumulator(const GridGeometry& geometry, CellStatistic
       variance_(variance),
       point_variance_m2_(point_variance_m2),
       spread_(variance == CellVariance::kSpread),
-      origin_x_m_(geometry.origin_x_m),
-      origin_y_m_(geometry.origin_y_m),
       inv_resolution_(1.0 / geometry.resolution_m),
+      start_x_m_(CellStart(geometry.origin_x_m, inv_resolution_)),
+      start_y_m_(CellStart(geometry.origin_y_m, inv_resolution_)),
       size_x_d_(static_cast<double>(geometry.size_x)),
       size_y_d_(static_cast<double>(geometry.size_y)),
       z_reference_f_(static_cast<float>(z_reference_m)),
@@ -320,12 +321,16 @@ HeightGrid HeightAccumulator::Finish(std::string frame_id) const {
       const std::uint32_t count = spread_counts_[k];
       if (count == 0) continue;
       const SpreadCell& cell = spread_cells_[k];
+      if (count == 1) {  // one point: no spread to tell the noise
+        heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + cell.sum);
+        continue;
+      }
+      // One division: mean = sum / n, variance of the mean = (squares - sum * mean) / ((n - 1) n).
       const double n = count;
-      const double mean = cell.sum / n;
+      const double inverse = 1.0 / (n * (n - 1.0));
+      const double mean = cell.sum * (n - 1.0) * inverse;
       heights[k] = static_cast<float>(static_cast<double>(z_reference_f_) + mean);
-      if (count < 2) continue;  // one point: no spread to tell the noise
-      const double sample_variance = std::max(0.0, (cell.sum_squares - cell.sum * mean) / (n - 1.0));
-      variances[k] = static_cast<float>(sample_variance / n);
+      variances[k] = static_cast<float>(std::max(0.0, (cell.sum_squares - cell.sum * mean) * inverse));
     }
     return grid;
   }

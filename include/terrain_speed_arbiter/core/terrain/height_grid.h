@@ -25,11 +25,18 @@ namespace tsa {
 /// adding it is exact near the boundaries.
 constexpr double kCellBoundaryTolerance = 1.0 / 256.0;
 
-/// The continuous cell coordinate of x along one axis whose cell 0 starts at origin_m: cell k holds the
-/// coordinates in [k, k + 1). Every binning (HeightAccumulator, AlignedGeometry, HeightGrid::CellAt)
-/// computes it with this arithmetic, so a point lands in the same cell wherever it is binned.
+/// Where the binning rule starts cell 0 of an axis whose cells are aligned at origin_m: the boundary
+/// lowered by kCellBoundaryTolerance cells.
+inline double CellStart(double origin_m, double inv_resolution) {
+  return origin_m - kCellBoundaryTolerance / inv_resolution;
+}
+
+/// The continuous cell coordinate of x along one axis whose cell 0 is aligned at origin_m: cell k holds
+/// the coordinates in [k, k + 1). Every binning (HeightAccumulator, AlignedGeometry, HeightGrid::CellAt)
+/// computes it with this arithmetic (the accumulator with CellStart computed once), so a point lands in
+/// the same cell wherever it is binned.
 inline double CellCoordinate(double x_m, double origin_m, double inv_resolution) {
-  return (x_m - origin_m) * inv_resolution + kCellBoundaryTolerance;
+  return (x_m - CellStart(origin_m, inv_resolution)) * inv_resolution;
 }
 
 /// How a cell's height is made from the points that fall into it.
@@ -250,8 +257,8 @@ class HeightAccumulator {
   template <CellStatistic kStatistic>
   void AddAs(double x_m, double y_m, float z_m) {
     // In range the index is non-negative, so truncation is floor (and cheaper than a libm call).
-    const double fx = CellCoordinate(x_m, origin_x_m_, inv_resolution_);
-    const double fy = CellCoordinate(y_m, origin_y_m_, inv_resolution_);
+    const double fx = (x_m - start_x_m_) * inv_resolution_;  // CellCoordinate, its CellStart computed once
+    const double fy = (y_m - start_y_m_) * inv_resolution_;
     if (!(fx >= 0.0 && fx < size_x_d_ && fy >= 0.0 && fy < size_y_d_)) {
       ++outside_count_;
       return;
@@ -302,9 +309,9 @@ class HeightAccumulator {
   CellVariance variance_;
   double point_variance_m2_;
   bool spread_;
-  double origin_x_m_;
-  double origin_y_m_;
   double inv_resolution_;
+  double start_x_m_;  // CellStart of each axis
+  double start_y_m_;
   double size_x_d_;
   double size_y_d_;
   float z_reference_f_;
