@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <xmlrpcpp/XmlRpcValue.h>
+
 #include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/terrain/height_grid.h"
 
@@ -25,9 +27,14 @@ bool ReadDouble(const ros::NodeHandle& nh, const std::string& name, double* valu
   return Invalid(why, "parameter ~" + name + ": expected a number");
 }
 
+// Only an integer: roscpp's getParam(int) would round a number such as 2.5 silently.
 bool ReadInt(const ros::NodeHandle& nh, const std::string& name, int* value, std::string* why) {
   if (!nh.hasParam(name)) return true;
-  if (nh.getParam(name, *value)) return true;
+  XmlRpc::XmlRpcValue raw;
+  if (nh.getParam(name, raw) && raw.getType() == XmlRpc::XmlRpcValue::TypeInt) {
+    *value = static_cast<int>(raw);
+    return true;
+  }
   return Invalid(why, "parameter ~" + name + ": expected an integer");
 }
 

@@ -21,8 +21,7 @@ namespace tsa {
 
 /// A coordinate less than this fraction of a cell below a cell boundary belongs to the cell above the
 /// boundary. It covers the rounding of the coordinates of points that sit on the boundaries: float32
-/// coordinates up to 8 km from the origin at 0.1 m cells, float64 everywhere. A power of two, so that
-/// adding it is exact near the boundaries.
+/// coordinates up to 8 km from the origin at 0.1 m cells, float64 everywhere (0.39 mm at 0.1 m cells).
 constexpr double kCellBoundaryTolerance = 1.0 / 256.0;
 
 /// Where the binning rule starts cell 0 of an axis whose cells are aligned at origin_m: the boundary
@@ -156,7 +155,7 @@ class HeightGrid {
   HeightSample SampleDetailed(double x_m, double y_m) const;
   /// SampleDetailed(x, y).height_m.
   double Sample(double x_m, double y_m) const { return SampleDetailed(x_m, y_m).height_m; }
-  /// The least weight of known corners with which Sample gives a height (a majority of the stencil).
+  /// The least weight of known corners with which Sample gives a height (half the stencil).
   static constexpr double kMinKnownWeight = 0.5;
 
   /// Largest footprint half size accepted by Footprint [m] (a wheel patch is well below it).
