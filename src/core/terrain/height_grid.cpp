@@ -49,6 +49,9 @@ HeightGrid::HeightGrid(std::string frame_id, double origin_x_m, double origin_y_
   RequireGridSize(size_x, size_y, max_cells, "height grid");
   size_x_ = size_x;
   size_y_ = size_y;
+  inv_resolution_ = 1.0 / resolution_m;
+  start_x_m_ = CellStart(origin_x_m, inv_resolution_);
+  start_y_m_ = CellStart(origin_y_m, inv_resolution_);
   heights_m_.assign(static_cast<std::size_t>(size_x) * static_cast<std::size_t>(size_y),
                     std::numeric_limits<float>::quiet_NaN());
 }
@@ -95,9 +98,9 @@ HeightGrid HeightGrid::SubGrid(int ix0, int iy0, int size_x, int size_y) const {
 
 bool HeightGrid::CellAt(double x_m, double y_m, int* ix, int* iy) const {
   if (empty()) return false;
-  const double inv = 1.0 / resolution_m_;
-  const double fx = std::floor(CellCoordinate(x_m, origin_x_m_, inv));
-  const double fy = std::floor(CellCoordinate(y_m, origin_y_m_, inv));
+  // CellCoordinate with the axes' CellStart computed once.
+  const double fx = std::floor((x_m - start_x_m_) * inv_resolution_);
+  const double fy = std::floor((y_m - start_y_m_) * inv_resolution_);
   if (!(fx >= 0.0 && fx < size_x_ && fy >= 0.0 && fy < size_y_)) return false;
   *ix = static_cast<int>(fx);
   *iy = static_cast<int>(fy);

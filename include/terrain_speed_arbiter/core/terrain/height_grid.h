@@ -183,6 +183,9 @@ class HeightGrid {
   double resolution_m_ = 0.0;
   int size_x_ = 0;
   int size_y_ = 0;
+  double inv_resolution_ = 0.0;  // 1 / resolution_m_
+  double start_x_m_ = 0.0;       // CellStart of each axis, for CellAt
+  double start_y_m_ = 0.0;
   std::vector<float> heights_m_;
   std::vector<float> variances_m2_;  // empty = the map states no variance
   std::vector<std::uint8_t> filled_;  // empty = no cell filled
