@@ -205,15 +205,14 @@ struct WelchModel;
 /// segments. The expected Welch value of bin k is modelled as S m_k + N_k: m_k the paper's shape
 /// integrated against the bin's exact response (window leakage and detrend included) after the map's
 /// transfer function (linear interpolation between cells of map_cell_m: sinc^4), N_k the same for the
-/// measurement noise, whose spectrum is a cosine polynomial of degree J in the sample frequency (noise
-/// correlated over at most J neighbouring samples; J = 0, white, for direct samples; J = 2 map_cell /
-/// ds - 1 for a map, whose interpolation spreads each cell's error over its neighbours, whatever the
-/// track's offset to the cells): measured spectrum = road spectrum times the map's
+/// measurement noise: white for direct samples; for a map, interpolated cell errors, a non-negative
+/// combination of the spectra of the two extreme offsets of the track to the cells (on the centres, a
+/// quarter cell off) or their mean: measured spectrum = road spectrum times the map's
 /// transfer function plus the noise spectrum, the additive-noise model of spectral estimation
 /// (Bendat & Piersol, Random Data, 4th ed., Wiley 2010), with the averaging of Welch (1967, IEEE
 /// Trans. Audio Electroacoust. 15(2), 70-73).
 /// The noise coefficients are fitted on the noise band (above max_frequency_cpm), the map's stated
-/// variance a prior on the per-sample variance when there is one; S is fitted on the road band by iterated weighted least squares with weights
+/// variance a prior on their sum (the variance per sample) when there is one; S is fitted on the road band by iterated weighted least squares with weights
 /// 1/E[P_k]^2 (Whittle's approximation to the likelihood of averaged periodograms), the noise
 /// term subtracted. Without noise this is the ratio of means mean_k(P_k / m_k). Var(S) comes from
 /// the correlation of the terms (adjacent bins and overlapping segments through the window, left and
