@@ -82,6 +82,19 @@ foreach(node_source ${TSA_NODE_SOURCES})
   list(APPEND TSA_NODES ${node_name})
 endforeach()
 
+# The virtual lidar over a known terrain (test/support/virtual_lidar.h, doc/virtual_lidar.md): a static
+# library of test support, linked by the tests, rostests and benchmarks whose name holds "lidar"; built
+# only for them and not installed.
+add_library(${PROJECT_NAME}_virtual_lidar STATIC EXCLUDE_FROM_ALL test/support/virtual_lidar.cpp)
+target_link_libraries(${PROJECT_NAME}_virtual_lidar ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_virtual_lidar ${catkin_EXPORTED_TARGETS})
+target_compile_options(${PROJECT_NAME}_virtual_lidar PRIVATE -Wall -Wextra)
+function(tsa_link_virtual_lidar target name)
+  if(name MATCHES "lidar")
+    target_link_libraries(${target} ${PROJECT_NAME}_virtual_lidar)
+  endif()
+endfunction()
+
 # Benchmarks (Google Benchmark): bench/*_bench.cpp, one executable per stage, run by `make bench`.
 # Optional: without Google Benchmark (libbenchmark-dev), or with -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON,
 # they are not built. The dynamics benchmark also steps MuJoCo (TSA_MUJOCO_FOUND, cmake/core.cmake) on the
@@ -103,6 +116,7 @@ foreach(bench_source ${TSA_BENCH_SOURCES})
   endif()
   add_executable(${bench_name} ${bench_source})
   target_link_libraries(${bench_name} ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core benchmark::benchmark)
+  tsa_link_virtual_lidar(${bench_name} ${bench_name})
   target_compile_definitions(${bench_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(bench_name STREQUAL "dynamics_bench")
     target_link_libraries(${bench_name} mujoco::mujoco)
@@ -133,6 +147,7 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(test_name ${test_source} NAME_WE)
     tsa_add_test_executable(ros_${test_name} ${test_source})
     target_link_libraries(ros_${test_name} ${PROJECT_NAME}_ros ${PROJECT_NAME}_adapters ${catkin_LIBRARIES})
+    tsa_link_virtual_lidar(ros_${test_name} ${test_name})
     target_compile_definitions(ros_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(ros_${test_name} ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
   endforeach()
@@ -153,6 +168,7 @@ if(CATKIN_ENABLE_TESTING)
     if(EXISTS ${PROJECT_SOURCE_DIR}/test/ros/${test_name}_rostest.cpp)
       add_rostest_gtest(rostest_${test_name} ${test_file} test/ros/${test_name}_rostest.cpp)
       target_link_libraries(rostest_${test_name} ${PROJECT_NAME}_ros ${catkin_LIBRARIES})
+      tsa_link_virtual_lidar(rostest_${test_name} ${test_name})
       target_compile_definitions(rostest_${test_name} PRIVATE TSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
       add_dependencies(rostest_${test_name} ${TSA_NODES} ${PROJECT_NAME}_generate_messages_cpp)
     else()

@@ -1,0 +1,162 @@
+// Maps as a lidar makes them (test/support/virtual_lidar.h, doc/virtual_lidar.md): a 32-beam lidar 1.5 m
+// up with 2 cm of range noise on a vehicle driving at 3 m/s; the map of its scans over the last 20 m of
+// travel, binned by CloudToHeightGrid at 0.1 m, sampled by ExtractTrackProfiles over the 30 m preview
+// ahead of the vehicle, against the known terrain's exact heights at the extracted track points.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "../support/virtual_lidar.h"
+#include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
+#include "terrain_speed_arbiter/core/roughness/road_psd.h"
+#include "terrain_speed_arbiter/core/terrain/track_extraction.h"
+
+namespace tsa_test {
+namespace {
+
+constexpr double kDs = 0.05;            // road samples and track samples [m]
+constexpr double kResolution = 0.1;     // map cells [m]
+constexpr double kPreview = 30.0;       // [m]
+constexpr double kTrackWidth = 1.6;     // [m]
+constexpr double kVehicleS = 20.0;      // the vehicle drives from 0 to here: 20 m of scans [m]
+constexpr double kBin = 2.0;            // distance bins of the printed table [m]
+
+struct Scenario {
+  char road_class = 'D';
+  std::uint64_t seed = 1;
+  bool curved = false;      // an arc of radius 150 m turning left instead of a straight path
+  bool obstacles = false;   // a cosine bump on the left track and a step on both, in the preview
+  bool forward_window = false;  // cast only azimuths within +-30 deg of ahead (the preview's points are the same)
+};
+
+struct Outcome {
+  tsa::TrackExtractionResult tracks;
+  std::vector<double> truth_left_m, truth_right_m;  // exact heights at the extracted track points
+  double rms_m = 0.0;                // both tracks, known samples
+  double valid_fraction = 0.0;
+  std::vector<double> bin_valid;     // per kBin of distance ahead
+  std::vector<double> bin_rms_m;
+  std::size_t map_points = 0;
+  double known_cells = 0.0;
+  double lidar_s = 0.0, rest_s = 0.0;  // wall times [s]
+};
+
+tsa::TrackProfiles Road(const Scenario& scenario) {
+  tsa::RoadGeneratorOptions options;
+  options.s_start_m = -70.0;
+  options.length_m = kVehicleS + kPreview + 140.0;
+  options.ds_m = kDs;
+  tsa::TrackProfiles road = tsa::GenerateRandomRoad(tsa::RoadPsdModel::PaperClassAverage(scenario.road_class), options, scenario.seed);
+  if (scenario.obstacles) {
+    RoadObstacle bump;
+    bump.shape.shape = tsa::BumpShape::kCosine;
+    bump.shape.tracks = tsa::BumpTracks::kLeft;
+    bump.shape.height_m = 0.15;
+    bump.shape.length_m = 0.8;
+    bump.s_m = kVehicleS + 8.0;
+    AddObstacle(&road, bump);
+    RoadObstacle step;
+    step.shape.shape = tsa::BumpShape::kStep;
+    step.shape.height_m = 0.1;
+    step.s_m = kVehicleS + 17.0;
+    AddObstacle(&road, step);
+  }
+  return road;
+}
+
+Outcome RunScenario(const Scenario& scenario) {
+  const TerrainPath path = scenario.curved ? TerrainPath::Arc({0.0, 0.0}, 0.0, 1.0 / 150.0) : TerrainPath::Straight();
+  const KnownTerrain terrain(path, Road(scenario), kTrackWidth);
+  LidarOptions lidar;  // 32 beams, 0.2 deg, 10 Hz, 1.5 m, 100 m, 2 cm
+  lidar.seed = 100 + scenario.seed;
+  if (scenario.forward_window) {
+    lidar.azimuth_min_deg = -30.0;
+    lidar.azimuth_max_deg = 30.0;
+  }
+  DriveOptions drive;  // 3 m/s, 20 m of scans
+  Outcome out;
+  const auto t0 = std::chrono::steady_clock::now();
+  LidarDrive car(&terrain, lidar, drive);
+  car.DriveTo(kVehicleS);
+  const sensor_msgs::PointCloud2 cloud = car.Map();
+  const auto t1 = std::chrono::steady_clock::now();
+  out.map_points = car.map_points();
+
+  tsa::CloudGridOptions grid_options;
+  grid_options.resolution_m = kResolution;
+  const tsa::HeightGridResult grid = tsa::CloudToHeightGrid(cloud, grid_options);
+  EXPECT_TRUE(grid.status.ok) << grid.status.reason;
+  out.known_cells = grid.grid.KnownFraction() * static_cast<double>(grid.grid.cell_count());
+  tsa::TrackExtractionOptions track_options;
+  track_options.track_width_m = kTrackWidth;
+  track_options.ds_m = kDs;
+  track_options.preview_length_m = kPreview;
+  const std::vector<Eigen::Vector2d> path_xy = path.Points(-5.0, kVehicleS + kPreview + 10.0, 0.5);
+  const Eigen::Vector2d vehicle = path.Point(car.vehicle_s_m());
+  out.tracks = tsa::ExtractTrackProfiles(grid.grid, path_xy, track_options, &vehicle);
+  EXPECT_TRUE(out.tracks.status.ok) << out.tracks.status.reason;
+  out.rest_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  out.lidar_s = std::chrono::duration<double>(t1 - t0).count();
+
+  const tsa::TrackProfiles& p = out.tracks.profiles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.truth_left_m.push_back(terrain.Height(out.tracks.left_xy_m[i].x(), out.tracks.left_xy_m[i].y()));
+    out.truth_right_m.push_back(terrain.Height(out.tracks.right_xy_m[i].x(), out.tracks.right_xy_m[i].y()));
+  }
+  std::vector<double> measured = p.z_left_m, truth = out.truth_left_m;
+  measured.insert(measured.end(), p.z_right_m.begin(), p.z_right_m.end());
+  truth.insert(truth.end(), out.truth_right_m.begin(), out.truth_right_m.end());
+  out.rms_m = RmsDifference(measured, truth);
+  out.valid_fraction = out.tracks.valid_fraction;
+  const std::size_t bins = static_cast<std::size_t>(std::ceil(kPreview / kBin));
+  out.bin_valid.assign(bins, 0.0);
+  out.bin_rms_m.assign(bins, 0.0);
+  std::vector<std::size_t> count(bins, 0), known(bins, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t b = std::min(bins - 1, static_cast<std::size_t>(static_cast<double>(i) * kDs / kBin));
+    ++count[b];
+    if (!std::isfinite(p.z_left_m[i]) || !std::isfinite(p.z_right_m[i])) continue;
+    ++known[b];
+    out.bin_rms_m[b] += std::pow(p.z_left_m[i] - out.truth_left_m[i], 2) + std::pow(p.z_right_m[i] - out.truth_right_m[i], 2);
+  }
+  for (std::size_t b = 0; b < bins; ++b) {
+    out.bin_valid[b] = count[b] ? static_cast<double>(known[b]) / static_cast<double>(count[b]) : 0.0;
+    out.bin_rms_m[b] = known[b] ? std::sqrt(out.bin_rms_m[b] / (2.0 * static_cast<double>(known[b]))) : std::nan("");
+  }
+  return out;
+}
+
+std::string Describe(const Scenario& s) {
+  return std::string("class ") + s.road_class + ", seed " + std::to_string(s.seed) + (s.curved ? ", arc R 150 m" : ", straight") +
+         (s.obstacles ? ", bump + step" : "");
+}
+
+void Print(const Scenario& scenario, const Outcome& out) {
+  std::printf("%s: RMS %.1f mm, valid %.1f %%, filled %zu, %zu map points, %.0f known cells, lidar %.1f s, grid + tracks %.2f s\n",
+              Describe(scenario).c_str(), 1e3 * out.rms_m, 100.0 * out.valid_fraction, out.tracks.filled_samples,
+              out.map_points, out.known_cells, out.lidar_s, out.rest_s);
+  std::printf("  ahead [m]   valid [%%]  RMS [mm]\n");
+  for (std::size_t b = 0; b < out.bin_valid.size(); ++b) {
+    std::printf("  %4.0f-%-4.0f  %7.1f  %8.1f\n", b * kBin, (b + 1) * kBin, 100.0 * out.bin_valid[b], 1e3 * out.bin_rms_m[b]);
+  }
+  for (const tsa::UnknownStretch& u : out.tracks.unknown_stretches) {
+    std::printf("  unknown %s %.2f..%.2f m (%zu samples)\n", u.track == tsa::Track::kLeft ? "left" : "right",
+                u.s_begin_m - out.tracks.s_vehicle_m, u.s_end_m - out.tracks.s_vehicle_m, u.samples);
+  }
+  std::fflush(stdout);
+}
+
+TEST(LidarMap, TrackHeightsAgainstTheTruth) {
+  for (const Scenario& scenario : {Scenario{'D', 1, false, false, true}, Scenario{'D', 1, false, false, false}, Scenario{'B', 2, false, false, true}, Scenario{'E', 3, false, false, true}, Scenario{'E', 3, true, false, true}}) {
+    const Outcome out = RunScenario(scenario);
+    Print(scenario, out);
+  }
+}
+
+}  // namespace
+}  // namespace tsa_test
