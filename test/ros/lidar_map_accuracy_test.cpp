@@ -158,5 +158,39 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
   }
 }
 
+// The paper's class of S(Omega0) from 30 m previews of lidar maps: classes B to E, five roads each.
+TEST(LidarMap, RoughnessClassOfThePreview) {
+  int right = 0, right_exact = 0, total = 0;
+  for (char road_class : {'B', 'C', 'D', 'E'}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      Scenario scenario;
+      scenario.road_class = road_class;
+      scenario.seed = 10 * seed + static_cast<std::uint64_t>(road_class - 'A');
+      scenario.forward_window = true;
+      const Outcome out = RunScenario(scenario);
+      tsa::TrackProfiles preview = out.tracks.profiles;
+      if (preview.map_cell_m == 0.0) preview.map_cell_m = kResolution;
+      const tsa::RoadPsdEstimate estimate = tsa::EstimateRoadPsd(preview);
+      tsa::TrackProfiles exact = preview;
+      exact.z_left_m = out.truth_left_m;
+      exact.z_right_m = out.truth_right_m;
+      exact.map_cell_m = 0.0;
+      exact.noise_var_left_m2.clear();
+      exact.noise_var_right_m2.clear();
+      const tsa::RoadPsdEstimate ideal = tsa::EstimateRoadPsd(exact);
+      ++total;
+      right += estimate.status.ok && estimate.level.road_class == road_class;
+      right_exact += ideal.status.ok && ideal.level.road_class == road_class;
+      std::printf("class %c seed %2lu: lidar map S0 %8.1f (%c, noise %.1f mm, %s), exact tracks S0 %8.1f (%c), valid %.1f %%, RMS %.1f mm\n",
+                  road_class, static_cast<unsigned long>(scenario.seed), estimate.s0_micro_m3,
+                  estimate.level.road_class ? estimate.level.road_class : '-', 1e3 * estimate.noise_sigma_m,
+                  estimate.status.ok ? "ok" : estimate.status.reason.c_str(), ideal.s0_micro_m3,
+                  ideal.level.road_class ? ideal.level.road_class : '-', 100.0 * out.valid_fraction, 1e3 * out.rms_m);
+      std::fflush(stdout);
+    }
+  }
+  std::printf("class right on %d / %d previews of lidar maps (%d / %d on the exact tracks)\n", right, total, right_exact, total);
+}
+
 }  // namespace
 }  // namespace tsa_test

@@ -163,6 +163,8 @@ KnownTerrain::KnownTerrain(TerrainPath path, tsa::TrackProfiles tracks, double t
     }
     levels_.push_back(std::move(level));
   }
+  spans_.assign(levels_.size(), 1);
+  for (std::size_t level = 1; level < levels_.size(); ++level) spans_[level] = spans_[level - 1] * kBlock;
 }
 
 HeightBounds KnownTerrain::StretchBounds(long stretch) const {
@@ -221,8 +223,8 @@ double KnownTerrain::CrossingT(const Eigen::Vector3d& origin_m, const Eigen::Vec
   const Eigen::Vector2d o = origin_m.head<2>();
   const Eigen::Vector2d h = direction.head<2>();
   if (path_.is_straight()) {
-    const Eigen::Vector2d tangent = path_.Point(1.0) - path_.Point(0.0);
-    return (tracks_.s_m(sample) - path_.Coordinates(o).x()) / h.dot(tangent);
+    const Eigen::Vector2d& tangent = path_.start_tangent();
+    return (tracks_.s_m(sample) - (o - path_.start_m()).dot(tangent)) / h.dot(tangent);
   }
   // The half-line from the circle's centre through the path point of that sample (the ray meets the
   // whole line once; on its other half it is at the opposite angle, which is not a crossing of s).
@@ -279,14 +281,12 @@ double KnownTerrain::MarchPiece(const Eigen::Vector3d& origin_m, const Eigen::Ve
   const double u = std::floor((sd_begin.x() - s0) / ds);
   long entry = static_cast<long>(std::clamp(u, -1.0, static_cast<double>(n) - 1.0)) + 1;
   const std::size_t top = levels_.size() - 1;
-  std::vector<std::size_t> spans(levels_.size(), 1);
-  for (std::size_t level = 1; level <= top; ++level) spans[level] = spans[level - 1] * kBlock;
   // From the top level down until a block the ray passes above (skipped, then one level up again) or a
   // single stretch that needs the search.
   std::size_t level = top;
   double t = t_begin;
   while (t < t_end && entry >= 0 && entry <= static_cast<long>(n)) {
-    const std::size_t span = spans[level];
+    const std::size_t span = spans_[level];
     const std::size_t block = static_cast<std::size_t>(entry) / span;
     const long first = static_cast<long>(block * span);
     const long past = first + static_cast<long>(span);  // one past the block's last entry

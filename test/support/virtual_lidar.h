@@ -58,6 +58,8 @@ class TerrainPath {
   /// nav_msgs/Path or tsa::ExtractTrackProfiles.
   std::vector<Eigen::Vector2d> Points(double s_begin_m, double s_end_m, double spacing_m) const;
 
+  const Eigen::Vector2d& start_m() const { return start_m_; }
+  const Eigen::Vector2d& start_tangent() const { return tangent_; }  ///< unit heading at the start
   // The arc's geometry (meaningless for a straight path).
   double radius_m() const { return radius_m_; }
   const Eigen::Vector2d& centre_m() const { return centre_m_; }
@@ -146,6 +148,7 @@ class KnownTerrain {
   // j * kBlock^k .. (j + 1) * kBlock^k - 1; the last level has one block holding everything, the
   // constant continuations beyond the ends included.
   std::vector<std::vector<HeightBounds>> levels_;
+  std::vector<std::size_t> spans_;  // spans_[k]: entries of level 0 in a block of level k, kBlock^k
   std::vector<Eigen::Vector2d> radial_;  // arc: from the centre to the path point of each sample [m]
 };
 
