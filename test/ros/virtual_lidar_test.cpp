@@ -292,6 +292,44 @@ TEST(VirtualLidar, AzimuthWindowGivesTheRotationsOwnPoints) {
   EXPECT_GT(inside, 61u * 20u);
 }
 
+TEST(TerrainGridMap, CellMeansNoiseAndVariance) {
+  const KnownTerrain terrain(TerrainPath::Straight(), RoughRoad(-10.0, 60.0, 8));
+  GridMapGeometry geometry;
+  geometry.rows = 400;
+  geometry.cols = 40;
+  geometry.center_x_m = 20.0;
+  geometry.outer_start_index = 7;
+  const grid_map_msgs::GridMap exact = TerrainGridMap(terrain, geometry);
+  const grid_map_msgs::GridMap centres = TerrainGridMap(terrain, geometry, 0.0, 1, "", 1);
+  const grid_map_msgs::GridMap fine = TerrainGridMap(terrain, geometry, 0.0, 1, "", 32);
+  const grid_map_msgs::GridMap noisy = TerrainGridMap(terrain, geometry, 0.01, 3, "variance");
+  ASSERT_EQ(noisy.layers, (std::vector<std::string>{"elevation", "variance"}));
+  // Unwrapped cell (r, c) sits at buffer index ((r + outer) mod rows) + c * rows (inner start 0).
+  const auto at = [&](const grid_map_msgs::GridMap& m, std::size_t layer, int r, int c) {
+    return m.data[layer].data[static_cast<std::size_t>(c) * geometry.rows + (r + geometry.outer_start_index) % geometry.rows];
+  };
+  double sum2 = 0.0;
+  int n = 0;
+  for (int r = 0; r < geometry.rows; r += 3) {
+    for (int c = 0; c < geometry.cols; c += 3) {
+      const double x = 40.0 - (r + 0.5) * 0.1, y = 2.0 - (c + 0.5) * 0.1;
+      EXPECT_NEAR(at(centres, 0, r, c), terrain.Height(x, y), 1e-6);
+      // The 8 x 8 lattice's mean is the cell's mean: a 32 x 32 lattice agrees.
+      EXPECT_NEAR(at(exact, 0, r, c), at(fine, 0, r, c), 1e-3);
+      sum2 += std::pow(at(noisy, 0, r, c) - at(exact, 0, r, c), 2);
+      ++n;
+      EXPECT_FLOAT_EQ(at(noisy, 1, r, c), 1e-4f);
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.01, 0.01 * 4.0 / std::sqrt(2.0 * n));
+  // On a plane the mean of a cell is its centre's height.
+  tsa::TrackProfiles ramp = FlatRoad(-10.0, 60.0, kDs);
+  for (std::size_t i = 0; i < ramp.size(); ++i) ramp.z_left_m[i] = ramp.z_right_m[i] = 0.03 * ramp.s_m(i);
+  const KnownTerrain plane(TerrainPath::Straight(), ramp);
+  const grid_map_msgs::GridMap plane_map = TerrainGridMap(plane, geometry);
+  EXPECT_NEAR(at(plane_map, 0, 11, 5), 0.03 * (40.0 - 11.5 * 0.1), 1e-6);
+}
+
 TEST(LidarDrive, ExactReturnsLieOnTheTerrainAndTheMapKeepsItsHistory) {
   const KnownTerrain terrain(TerrainPath::Arc({0.0, 0.0}, 0.0, 1.0 / 150.0), RoughRoad(-80.0, 200.0, 6));
   LidarOptions lidar;

@@ -8,7 +8,6 @@
 
 #include <Eigen/Geometry>
 
-#include "map_messages.h"
 #include "terrain_speed_arbiter/core/common/units.h"
 
 namespace tsa_test {
@@ -520,6 +519,32 @@ sensor_msgs::PointCloud2 OrganizedScanCloud(const LidarScan& scan, const std::st
     }
   }
   return cloud;
+}
+
+grid_map_msgs::GridMap TerrainGridMap(const KnownTerrain& terrain, const GridMapGeometry& geometry, double noise_sigma_m,
+                                      std::uint64_t seed, const std::string& variance_layer, int subsamples) {
+  Require(noise_sigma_m >= 0.0 && std::isfinite(noise_sigma_m), "TerrainGridMap: noise_sigma_m must be finite and >= 0");
+  Require(subsamples >= 1, "TerrainGridMap: subsamples must be >= 1");
+  grid_map_msgs::GridMap map = GridMapWithoutLayers(geometry);
+  const double half_x_m = 0.5 * geometry.rows * geometry.resolution_m;
+  const double half_y_m = 0.5 * geometry.cols * geometry.resolution_m;
+  const double step_m = geometry.resolution_m / subsamples;
+  tsa::NormalSampler normal(Mix(seed));
+  AddGridMapLayer(&map, geometry, "elevation", [&](int r, int c) {
+    // The cell's corner at its lowest x and y (row and column indices grow toward -x and -y).
+    const double x0 = geometry.center_x_m + half_x_m - (r + 1) * geometry.resolution_m;
+    const double y0 = geometry.center_y_m + half_y_m - (c + 1) * geometry.resolution_m;
+    double sum_m = 0.0;
+    for (int i = 0; i < subsamples; ++i) {
+      for (int j = 0; j < subsamples; ++j) sum_m += terrain.Height(x0 + (i + 0.5) * step_m, y0 + (j + 0.5) * step_m);
+    }
+    return static_cast<float>(sum_m / (subsamples * subsamples) + noise_sigma_m * normal.Next());
+  });
+  if (!variance_layer.empty()) {
+    const float variance_m2 = static_cast<float>(noise_sigma_m * noise_sigma_m);
+    AddGridMapLayer(&map, geometry, variance_layer, [variance_m2](int, int) { return variance_m2; });
+  }
+  return map;
 }
 
 double RmsDifference(const std::vector<double>& a, const std::vector<double>& b) {

@@ -27,6 +27,8 @@
 #include <Eigen/Core>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "map_messages.h"
+
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
 
@@ -265,6 +267,14 @@ class LidarDrive {
 /// One scan as an organized PointCloud2 (height = beams, width = columns, float32 x, y, z), NaN where no
 /// return, is_dense false when any ray met nothing.
 sensor_msgs::PointCloud2 OrganizedScanCloud(const LidarScan& scan, const std::string& frame_id = "map");
+
+/// The terrain as a grid map of `geometry` (map_messages.h): layer "elevation" holds each cell's mean
+/// height, the mean of the exact heights on a subsamples x subsamples lattice spread evenly over the cell
+/// (1: the height at its centre), plus Gaussian noise of noise_sigma_m (>= 0) [m], drawn from `seed` (one
+/// draw per cell, by columns then rows of the unwrapped grid); with a non-empty `variance_layer` that
+/// layer holds noise_sigma_m^2 [m^2] in every cell.
+grid_map_msgs::GridMap TerrainGridMap(const KnownTerrain& terrain, const GridMapGeometry& geometry, double noise_sigma_m = 0.0,
+                                      std::uint64_t seed = 1, const std::string& variance_layer = "", int subsamples = 8);
 
 /// Root mean square of the finite differences a - b over the samples where both are finite [m]; NaN when none.
 double RmsDifference(const std::vector<double>& a, const std::vector<double>& b);
