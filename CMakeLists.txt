@@ -175,14 +175,17 @@ if(CATKIN_ENABLE_TESTING)
       add_rostest(${test_file} DEPENDENCIES ${TSA_NODES})
     endif()
   endforeach()
-  # The lidar-fed arbiter's check in test/ros/lidar_map_decisions_rostest.cpp waits for the maps' hole
-  # filling (doc/virtual_lidar.md): off, that test prints its figures and reports itself skipped.
-  option(${PROJECT_NAME}_CHECK_LIDAR_DECISIONS "rostest lidar_map_decisions: also check the limits of the arbiter fed by the virtual lidar" OFF)
-  if(TARGET rostest_lidar_map_decisions)
-    if(${PROJECT_NAME}_CHECK_LIDAR_DECISIONS)
-      target_compile_definitions(rostest_lidar_map_decisions PRIVATE TSA_CHECK_LIDAR_DECISIONS=1)
-    else()
-      target_compile_definitions(rostest_lidar_map_decisions PRIVATE TSA_CHECK_LIDAR_DECISIONS=0)
+  # The lidar map targets that wait for the maps' hole filling and deterministic cell boundaries
+  # (doc/virtual_lidar.md): off, lidar_map_accuracy_test prints them and lidar_map_decisions reports its
+  # lidar-fed check skipped; on, both assert them.
+  option(${PROJECT_NAME}_LIDAR_MAP_TARGETS "assert the lidar map targets (valid fraction, roughness class, lidar-fed limits)" OFF)
+  foreach(target ros_lidar_map_accuracy_test rostest_lidar_map_decisions)
+    if(TARGET ${target})
+      if(${PROJECT_NAME}_LIDAR_MAP_TARGETS)
+        target_compile_definitions(${target} PRIVATE TSA_LIDAR_MAP_TARGETS=1)
+      else()
+        target_compile_definitions(${target} PRIVATE TSA_LIDAR_MAP_TARGETS=0)
+      endif()
     endif()
-  endif()
+  endforeach()
 endif()

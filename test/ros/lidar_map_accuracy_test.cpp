@@ -151,16 +151,62 @@ void Print(const Scenario& scenario, const Outcome& out) {
   std::fflush(stdout);
 }
 
-TEST(LidarMap, TrackHeightsAgainstTheTruth) {
-  for (const Scenario& scenario : {Scenario{'D', 1, false, false, true}, Scenario{'D', 1, false, false, false}, Scenario{'B', 2, false, false, true}, Scenario{'E', 3, false, false, true}, Scenario{'E', 3, true, false, true}}) {
-    const Outcome out = RunScenario(scenario);
-    Print(scenario, out);
+// Where the valid fraction first falls below 95 % in a kBin of distance ahead [m]; the preview's length
+// when it never does.
+double ValidDropsAtM(const Outcome& out) {
+  for (std::size_t b = 0; b < out.bin_valid.size(); ++b) {
+    if (out.bin_valid[b] < 0.95) return static_cast<double>(b) * kBin;
   }
+  return kPreview;
+}
+
+// The targets that need the maps' work (deterministic cell boundaries, hole filling, the sampler's
+// tolerance of one unknown corner) are asserted with terrain_speed_arbiter_LIDAR_MAP_TARGETS on; off,
+// they are printed (doc/virtual_lidar.md, What waits).
+#if TSA_LIDAR_MAP_TARGETS
+constexpr bool kAssertMapTargets = true;
+#else
+constexpr bool kAssertMapTargets = false;
+#endif
+
+TEST(LidarMap, TrackHeightsAgainstTheTruth) {
+  const Scenario scenarios[] = {
+      {'D', 1, false, false, false},  // the whole rotation, straight
+      {'D', 1, false, false, true},   // the same through the window ahead
+      {'E', 3, true, false, true},    // an arc of radius 150 m
+      {'D', 4, false, true, true},    // a 0.15 m bump and a 0.1 m step in the preview
+  };
+  std::vector<Outcome> outcomes;
+  for (const Scenario& scenario : scenarios) {
+    outcomes.push_back(RunScenario(scenario));
+    const Outcome& out = outcomes.back();
+    Print(scenario, out);
+    std::printf("  valid fraction below 95 %% from %.0f m ahead\n", ValidDropsAtM(out));
+    std::fflush(stdout);
+    ASSERT_TRUE(std::isfinite(out.rms_m)) << Describe(scenario);
+    EXPECT_LE(out.rms_m, 0.02) << Describe(scenario);
+    // Near the vehicle every ring of the last 20 m has swept the ground: the first 6 m are all known.
+    for (std::size_t b = 0; b < 3; ++b) EXPECT_EQ(out.bin_valid[b], 1.0) << Describe(scenario) << ", " << b * kBin << " m ahead";
+    if (kAssertMapTargets) EXPECT_GE(out.valid_fraction, 0.95) << Describe(scenario);
+  }
+  // The window ahead casts the very rays of the whole rotation there: the grid cells of the corridor
+  // are the same, and with cell boundaries that do not depend on the cloud's extent, so are the tracks.
+  const Outcome& whole = outcomes[0];
+  const Outcome& window = outcomes[1];
+  ASSERT_EQ(whole.tracks.profiles.size(), window.tracks.profiles.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < whole.tracks.profiles.size(); ++i) {
+    const double a[2] = {whole.tracks.profiles.z_left_m[i], whole.tracks.profiles.z_right_m[i]};
+    const double b[2] = {window.tracks.profiles.z_left_m[i], window.tracks.profiles.z_right_m[i]};
+    for (int k = 0; k < 2; ++k) differ += std::isfinite(a[k]) != std::isfinite(b[k]) || (std::isfinite(a[k]) && std::abs(a[k] - b[k]) > 1e-6);
+  }
+  std::printf("whole rotation vs window ahead: %zu of %zu track samples differ\n", differ, 2 * whole.tracks.profiles.size());
+  if (kAssertMapTargets) EXPECT_EQ(differ, 0u);
 }
 
 // The paper's class of S(Omega0) from 30 m previews of lidar maps: classes B to E, five roads each.
 TEST(LidarMap, RoughnessClassOfThePreview) {
-  int right = 0, right_exact = 0, total = 0;
+  int right = 0, right_exact = 0, estimated = 0, total = 0;
   for (char road_class : {'B', 'C', 'D', 'E'}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       Scenario scenario;
@@ -169,27 +215,28 @@ TEST(LidarMap, RoughnessClassOfThePreview) {
       scenario.forward_window = true;
       const Outcome out = RunScenario(scenario);
       tsa::TrackProfiles preview = out.tracks.profiles;
+      // The map's cell, for the estimator's model of its averaging (the extraction may not state it).
       if (preview.map_cell_m == 0.0) preview.map_cell_m = kResolution;
       const tsa::RoadPsdEstimate estimate = tsa::EstimateRoadPsd(preview);
-      tsa::TrackProfiles exact = preview;
-      exact.z_left_m = out.truth_left_m;
-      exact.z_right_m = out.truth_right_m;
-      exact.map_cell_m = 0.0;
-      exact.noise_var_left_m2.clear();
-      exact.noise_var_right_m2.clear();
-      const tsa::RoadPsdEstimate ideal = tsa::EstimateRoadPsd(exact);
+      const tsa::RoadPsdEstimate ideal = tsa::EstimateRoadPsd(tsa::TrackProfiles{preview.s_start_m, preview.ds_m, out.truth_left_m, out.truth_right_m});
       ++total;
+      estimated += estimate.status.ok;
       right += estimate.status.ok && estimate.level.road_class == road_class;
       right_exact += ideal.status.ok && ideal.level.road_class == road_class;
-      std::printf("class %c seed %2lu: lidar map S0 %8.1f (%c, noise %.1f mm, %s), exact tracks S0 %8.1f (%c), valid %.1f %%, RMS %.1f mm\n",
+      std::printf("class %c seed %2lu: lidar map S0 %7.1f (%c, noise %.1f mm), exact tracks S0 %7.1f (%c), valid %.1f %%, RMS %.1f mm%s%s\n",
                   road_class, static_cast<unsigned long>(scenario.seed), estimate.s0_micro_m3,
-                  estimate.level.road_class ? estimate.level.road_class : '-', 1e3 * estimate.noise_sigma_m,
-                  estimate.status.ok ? "ok" : estimate.status.reason.c_str(), ideal.s0_micro_m3,
-                  ideal.level.road_class ? ideal.level.road_class : '-', 100.0 * out.valid_fraction, 1e3 * out.rms_m);
+                  estimate.level.road_class ? estimate.level.road_class : '-', 1e3 * estimate.noise_sigma_m, ideal.s0_micro_m3,
+                  ideal.level.road_class ? ideal.level.road_class : '-', 100.0 * out.valid_fraction, 1e3 * out.rms_m,
+                  estimate.status.ok ? "" : ": ", estimate.status.ok ? "" : estimate.status.reason.c_str());
       std::fflush(stdout);
     }
   }
-  std::printf("class right on %d / %d previews of lidar maps (%d / %d on the exact tracks)\n", right, total, right_exact, total);
+  std::printf("class right on %d / %d previews of lidar maps, %d of them estimated (%d / %d on the exact tracks)\n", right,
+              total, estimated, right_exact, total);
+  // Where the preview holds enough known data, the noise-aware estimate reads the class.
+  EXPECT_GE(right, 0.9 * estimated);
+  EXPECT_GE(estimated, total / 2);
+  if (kAssertMapTargets) EXPECT_GE(right, 0.9 * total);
 }
 
 }  // namespace

@@ -302,11 +302,11 @@ TEST_F(LidarMapDecisions, GridMapWithVarianceLayer) {
 
 TEST_F(LidarMapDecisions, LidarCloud) {
   ASSERT_EQ(setup_failure, "");
-#if TSA_CHECK_LIDAR_DECISIONS
+#if TSA_LIDAR_MAP_TARGETS
   Check(0, true);
 #else
   Check(0, false);
-  GTEST_SKIP() << "built without terrain_speed_arbiter_CHECK_LIDAR_DECISIONS: the lidar-fed arbiter's limits are "
+  GTEST_SKIP() << "built without terrain_speed_arbiter_LIDAR_MAP_TARGETS: the lidar-fed arbiter's limits are "
                   "printed above, not checked (doc/virtual_lidar.md)";
 #endif
 }

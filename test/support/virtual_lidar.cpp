@@ -284,6 +284,9 @@ double KnownTerrain::MarchPiece(const Eigen::Vector3d& origin_m, const Eigen::Ve
   // single stretch that needs the search.
   std::size_t level = top;
   double t = t_begin;
+  // The field is continuous across the stretches' ends: where the search of one stretch ended, the next begins.
+  double cached_t = kNaN, cached_f = kNaN;
+  Eigen::Vector2d cached_sd = Eigen::Vector2d::Zero();
   while (t < t_end && entry >= 0 && entry <= static_cast<long>(n)) {
     const std::size_t span = spans_[level];
     const std::size_t block = static_cast<std::size_t>(entry) / span;
@@ -307,13 +310,17 @@ double KnownTerrain::MarchPiece(const Eigen::Vector3d& origin_m, const Eigen::Ve
       continue;
     }
     const long stretch = entry - 1;
-    const Eigen::Vector2d sd_a = coordinates(t);
-    const double f_a = ray_z(t) - HeightInStretch(stretch, sd_a.x(), sd_a.y());
+    const bool cached = t == cached_t;
+    const Eigen::Vector2d sd_a = cached ? cached_sd : coordinates(t);
+    const double f_a = cached ? cached_f : ray_z(t) - HeightInStretch(stretch, sd_a.x(), sd_a.y());
     if (f_a <= 0.0) return t;
     const Eigen::Vector2d sd_b = coordinates(t_exit);
     const double f_b = ray_z(t_exit) - HeightInStretch(stretch, sd_b.x(), sd_b.y());
     double t_hit = kNaN;
     if (SearchStretch(stretch, origin_m, direction, t, f_a, sd_a, t_exit, f_b, sd_b, &t_hit)) return t_hit;
+    cached_t = t_exit;
+    cached_sd = sd_b;
+    cached_f = f_b;
     if (direction_s == 0) return kNaN;
     t = t_exit;
     entry += direction_s;
