@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/virtual_lidar.h"
+#include "terrain_speed_arbiter/adapters/grid_map_height_grid.h"
 #include "terrain_speed_arbiter/adapters/pcl_height_grid.h"
 #include "terrain_speed_arbiter/core/roughness/road_psd.h"
 #include "terrain_speed_arbiter/core/terrain/track_extraction.h"
@@ -32,12 +33,14 @@ struct Scenario {
   bool curved = false;      // an arc of radius 150 m turning left instead of a straight path
   bool obstacles = false;   // a cosine bump on the left track and a step on both, in the preview
   bool forward_window = false;  // cast only azimuths within +-30 deg of ahead (the preview's points are the same)
+  double range_noise_sigma_m = 0.02;
 };
 
 struct Outcome {
   tsa::TrackExtractionResult tracks;
   std::vector<double> truth_left_m, truth_right_m;  // exact heights at the extracted track points
   double rms_m = 0.0;                // both tracks, known samples
+  double exact_map_rms_m = 0.0;      // the same from an exact grid map of cell means at kResolution
   double valid_fraction = 0.0;
   std::vector<double> bin_valid;     // per kBin of distance ahead
   std::vector<double> bin_rms_m;
@@ -74,6 +77,7 @@ Outcome RunScenario(const Scenario& scenario) {
   const KnownTerrain terrain(path, Road(scenario), kTrackWidth);
   LidarOptions lidar;  // 32 beams, 0.2 deg, 10 Hz, 1.5 m, 100 m, 2 cm
   lidar.seed = 100 + scenario.seed;
+  lidar.range_noise_sigma_m = scenario.range_noise_sigma_m;
   if (scenario.forward_window) {
     lidar.azimuth_min_deg = -30.0;
     lidar.azimuth_max_deg = 30.0;
@@ -112,6 +116,24 @@ Outcome RunScenario(const Scenario& scenario) {
   measured.insert(measured.end(), p.z_right_m.begin(), p.z_right_m.end());
   truth.insert(truth.end(), out.truth_right_m.begin(), out.truth_right_m.end());
   out.rms_m = RmsDifference(measured, truth);
+  {
+    // The floor the 0.1 m map itself sets: cell means of the exact terrain, sampled the same way.
+    GridMapGeometry geometry;
+    geometry.rows = static_cast<int>(std::lround((kPreview + 20.0) / kResolution));
+    geometry.cols = static_cast<int>(std::lround(60.0 / kResolution));
+    geometry.resolution_m = kResolution;
+    const Eigen::Vector2d centre = path.Point(kVehicleS + 0.5 * kPreview, 0.5 * (geometry.cols * kResolution - 60.0));
+    geometry.center_x_m = std::round(centre.x() / kResolution) * kResolution;
+    geometry.center_y_m = std::round(centre.y() / kResolution) * kResolution;
+    const tsa::HeightGridResult exact_grid = tsa::GridMapToHeightGrid(TerrainGridMap(terrain, geometry), tsa::GridMapOptions());
+    const tsa::TrackExtractionResult exact_tracks = tsa::ExtractTrackProfiles(exact_grid.grid, path_xy, track_options, &vehicle);
+    std::vector<double> exact = exact_tracks.profiles.z_left_m, exact_truth;
+    exact.insert(exact.end(), exact_tracks.profiles.z_right_m.begin(), exact_tracks.profiles.z_right_m.end());
+    for (const auto* xy : {&exact_tracks.left_xy_m, &exact_tracks.right_xy_m}) {
+      for (const Eigen::Vector2d& p : *xy) exact_truth.push_back(terrain.Height(p.x(), p.y()));
+    }
+    out.exact_map_rms_m = RmsDifference(exact, exact_truth);
+  }
   out.valid_fraction = out.tracks.valid_fraction;
   const std::size_t bins = static_cast<std::size_t>(std::ceil(kPreview / kBin));
   out.bin_valid.assign(bins, 0.0);
@@ -132,13 +154,16 @@ Outcome RunScenario(const Scenario& scenario) {
 }
 
 std::string Describe(const Scenario& s) {
+  char noise[32];
+  std::snprintf(noise, sizeof(noise), ", range noise %.0f mm", 1e3 * s.range_noise_sigma_m);
   return std::string("class ") + s.road_class + ", seed " + std::to_string(s.seed) + (s.curved ? ", arc R 150 m" : ", straight") +
-         (s.obstacles ? ", bump + step" : "");
+         (s.obstacles ? ", bump + step" : "") + (s.forward_window ? ", window ahead" : ", whole rotation") + noise;
 }
 
 void Print(const Scenario& scenario, const Outcome& out) {
-  std::printf("%s: RMS %.1f mm, valid %.1f %%, filled %zu, %zu map points, %.0f known cells, lidar %.1f s, grid + tracks %.2f s\n",
-              Describe(scenario).c_str(), 1e3 * out.rms_m, 100.0 * out.valid_fraction, out.tracks.filled_samples,
+  std::printf("%s: RMS %.1f mm (exact 0.1 m map %.1f mm), valid %.1f %%, filled %zu, %zu map points, %.0f known cells, lidar %.1f s, "
+              "grid + tracks %.2f s\n",
+              Describe(scenario).c_str(), 1e3 * out.rms_m, 1e3 * out.exact_map_rms_m, 100.0 * out.valid_fraction, out.tracks.filled_samples,
               out.map_points, out.known_cells, out.lidar_s, out.rest_s);
   std::printf("  ahead [m]   valid [%%]  RMS [mm]\n");
   for (std::size_t b = 0; b < out.bin_valid.size(); ++b) {
@@ -175,6 +200,7 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
       {'D', 1, false, false, true},   // the same through the window ahead
       {'E', 3, true, false, true},    // an arc of radius 150 m
       {'D', 4, false, true, true},    // a 0.15 m bump and a 0.1 m step in the preview
+      {'D', 1, false, false, true, 0.0},  // no range noise: what the noise adds
   };
   std::vector<Outcome> outcomes;
   for (const Scenario& scenario : scenarios) {
