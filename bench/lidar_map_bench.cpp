@@ -1,6 +1,6 @@
 // The virtual lidar (test/support/virtual_lidar.h, doc/virtual_lidar.md) and the intake of its maps:
 //  - one rotation of the 32-beam lidar (0.2 deg, 57,600 rays) over a class E road with a bump and a step,
-//    the whole rotation and the +-30 deg window ahead the tests use;
+//    the whole rotation and the +-25 deg window ahead the tests use;
 //  - the map of the last 20 m of scans at 3 m/s (67 rotations, about 2.7 M points) binned at 0.1 m;
 //  - the 30 m track pair from that grid.
 #include <benchmark/benchmark.h>
@@ -39,8 +39,8 @@ const tsa_test::KnownTerrain& Terrain() {
 void BM_LidarRotation(benchmark::State& state) {
   tsa_test::LidarOptions options;
   if (state.range(0) == 1) {
-    options.azimuth_min_deg = -30.0;
-    options.azimuth_max_deg = 30.0;
+    options.azimuth_min_deg = -25.0;
+    options.azimuth_max_deg = 25.0;
   }
   const tsa_test::VirtualLidar lidar(&Terrain(), options);
   const auto vehicle = [](double t) {

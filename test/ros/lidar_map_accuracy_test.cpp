@@ -32,11 +32,12 @@ struct Scenario {
   std::uint64_t seed = 1;
   bool curved = false;      // an arc of radius 150 m turning left instead of a straight path
   bool obstacles = false;   // a cosine bump on the left track and a step on both, in the preview
-  bool forward_window = false;  // cast only azimuths within +-30 deg of ahead (the preview's points are the same)
+  bool forward_window = false;  // cast only azimuths within +-25 deg of ahead (the preview's points are the same)
   double range_noise_sigma_m = 0.02;
 };
 
 struct Outcome {
+  tsa::HeightGrid grid;              // the lidar map binned
   tsa::TrackExtractionResult tracks;
   std::vector<double> truth_left_m, truth_right_m;  // exact heights at the extracted track points
   double rms_m = 0.0;                // both tracks, known samples
@@ -79,8 +80,8 @@ Outcome RunScenario(const Scenario& scenario) {
   lidar.seed = 100 + scenario.seed;
   lidar.range_noise_sigma_m = scenario.range_noise_sigma_m;
   if (scenario.forward_window) {
-    lidar.azimuth_min_deg = -30.0;
-    lidar.azimuth_max_deg = 30.0;
+    lidar.azimuth_min_deg = -25.0;
+    lidar.azimuth_max_deg = 25.0;
   }
   DriveOptions drive;  // 3 m/s, 20 m of scans
   Outcome out;
@@ -103,6 +104,7 @@ Outcome RunScenario(const Scenario& scenario) {
   const std::vector<Eigen::Vector2d> path_xy = path.Points(-5.0, kVehicleS + kPreview + 10.0, 0.5);
   const Eigen::Vector2d vehicle = path.Point(car.vehicle_s_m());
   out.tracks = tsa::ExtractTrackProfiles(grid.grid, path_xy, track_options, &vehicle);
+  out.grid = grid.grid;
   EXPECT_TRUE(out.tracks.status.ok) << out.tracks.status.reason;
   out.rest_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   out.lidar_s = std::chrono::duration<double>(t1 - t0).count();
@@ -215,16 +217,37 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
     for (std::size_t b = 0; b < 3; ++b) EXPECT_EQ(out.bin_valid[b], 1.0) << Describe(scenario) << ", " << b * kBin << " m ahead";
     if (kAssertMapTargets) EXPECT_GE(out.valid_fraction, 0.95) << Describe(scenario);
   }
-  // The window ahead casts the very rays of the whole rotation there: the grid cells of the corridor
-  // are the same, and with cell boundaries that do not depend on the cloud's extent, so are the tracks.
+  // The window ahead casts the very rays of the whole rotation there: every cell the track samples read
+  // (the four around each track point) holds the same points, and with a sampler that does not depend
+  // on the grid's extent the tracks are the same.
   const Outcome& whole = outcomes[0];
   const Outcome& window = outcomes[1];
+  std::size_t cells = 0, cells_differ = 0;
+  for (const auto* points : {&whole.tracks.left_xy_m, &whole.tracks.right_xy_m}) {
+    for (const Eigen::Vector2d& p : *points) {
+      for (const double dx : {-0.05, 0.05}) {
+        for (const double dy : {-0.05, 0.05}) {
+          // The cell is found at its centre in the second grid (a point on a cell boundary may round
+          // into either neighbour).
+          int ix_a = 0, iy_a = 0, ix_b = 0, iy_b = 0;
+          ASSERT_TRUE(whole.grid.CellAt(p.x() + dx, p.y() + dy, &ix_a, &iy_a));
+          ASSERT_TRUE(window.grid.CellAt(whole.grid.CellCenterX(ix_a), whole.grid.CellCenterY(iy_a), &ix_b, &iy_b));
+          const float a = whole.grid.height(ix_a, iy_a), b = window.grid.height(ix_b, iy_b);
+          ++cells;
+          // Known in both or in neither; equal but for the float rounding of the cell sums (their reference
+          // height follows the cloud).
+          cells_differ += std::isnan(a) ? !std::isnan(b) : !(std::abs(a - b) <= 1e-6f);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cells_differ, 0u) << "of " << cells << " cells under the tracks";
   ASSERT_EQ(whole.tracks.profiles.size(), window.tracks.profiles.size());
   std::size_t differ = 0;
   for (std::size_t i = 0; i < whole.tracks.profiles.size(); ++i) {
     const double a[2] = {whole.tracks.profiles.z_left_m[i], whole.tracks.profiles.z_right_m[i]};
     const double b[2] = {window.tracks.profiles.z_left_m[i], window.tracks.profiles.z_right_m[i]};
-    for (int k = 0; k < 2; ++k) differ += std::isfinite(a[k]) != std::isfinite(b[k]) || (std::isfinite(a[k]) && std::abs(a[k] - b[k]) > 1e-6);
+    for (int k = 0; k < 2; ++k) differ += std::isfinite(a[k]) != std::isfinite(b[k]) || (std::isfinite(a[k]) && std::abs(a[k] - b[k]) > 1e-5);
   }
   std::printf("whole rotation vs window ahead: %zu of %zu track samples differ\n", differ, 2 * whole.tracks.profiles.size());
   if (kAssertMapTargets) EXPECT_EQ(differ, 0u);

@@ -188,8 +188,8 @@ std::string LidarMapDecisions::Publish() {
     tsa_test::LidarOptions lidar;
     lidar.seed = 200 + stage;
     // Only the ground ahead is read: the forward window gives the same points there, at a sixth of the cost.
-    lidar.azimuth_min_deg = -30.0;
-    lidar.azimuth_max_deg = 30.0;
+    lidar.azimuth_min_deg = -25.0;
+    lidar.azimuth_max_deg = 25.0;
     tsa_test::LidarDrive car(&terrain, lidar, tsa_test::DriveOptions());
     car.DriveTo(kStartS);
 
