@@ -187,7 +187,7 @@ std::string LidarMapDecisions::Publish() {
     exact_grids.push_back(exact.grid);
     tsa_test::LidarOptions lidar;
     lidar.seed = 200 + stage;
-    // Only the ground ahead is read: the forward window gives the same points there, at a sixth of the cost.
+    // Only the ground ahead is read: the forward window gives the same points there, at a fifth of the cost.
     lidar.azimuth_min_deg = -25.0;
     lidar.azimuth_max_deg = 25.0;
     tsa_test::LidarDrive car(&terrain, lidar, tsa_test::DriveOptions());
