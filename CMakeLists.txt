@@ -175,16 +175,16 @@ if(CATKIN_ENABLE_TESTING)
       add_rostest(${test_file} DEPENDENCIES ${TSA_NODES})
     endif()
   endforeach()
-  # The lidar map targets that wait for the maps' hole filling and deterministic cell boundaries
-  # (doc/virtual_lidar.md): off, lidar_map_accuracy_test prints them and lidar_map_decisions reports its
-  # lidar-fed check skipped; on, both assert them.
-  option(${PROJECT_NAME}_LIDAR_MAP_TARGETS "assert the lidar map targets (valid fraction, roughness class, lidar-fed limits)" OFF)
+  # The lidar targets that rough roads (classes D, E) do not meet (doc/virtual_lidar.md, Why the valid
+  # fraction falls short): on, lidar_map_accuracy_test asserts a valid fraction >= 95 % and
+  # lidar_map_decisions the lidar-fed limits on them too; off, both print them there.
+  option(${PROJECT_NAME}_LIDAR_ROUGH_ROAD_TARGETS "assert the lidar map targets on rough roads (valid fraction, lidar-fed limits)" OFF)
   foreach(target ros_lidar_map_accuracy_test rostest_lidar_map_decisions)
     if(TARGET ${target})
-      if(${PROJECT_NAME}_LIDAR_MAP_TARGETS)
-        target_compile_definitions(${target} PRIVATE TSA_LIDAR_MAP_TARGETS=1)
+      if(${PROJECT_NAME}_LIDAR_ROUGH_ROAD_TARGETS)
+        target_compile_definitions(${target} PRIVATE TSA_LIDAR_ROUGH_ROAD_TARGETS=1)
       else()
-        target_compile_definitions(${target} PRIVATE TSA_LIDAR_MAP_TARGETS=0)
+        target_compile_definitions(${target} PRIVATE TSA_LIDAR_ROUGH_ROAD_TARGETS=0)
       endif()
     endif()
   endforeach()

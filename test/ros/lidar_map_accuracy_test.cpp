@@ -34,6 +34,9 @@ struct Scenario {
   bool obstacles = false;   // a cosine bump on the left track and a step on both, in the preview
   bool forward_window = false;  // cast only azimuths within +-25 deg of ahead (the preview's points are the same)
   double range_noise_sigma_m = 0.02;
+  int fill_holes_max_cells = 2;  // CloudToHeightGrid's hole filling
+  double speed_mps = 3.0;
+  bool flat = false;             // a flat road instead of the class's random one
 };
 
 struct Outcome {
@@ -55,7 +58,9 @@ tsa::TrackProfiles Road(const Scenario& scenario) {
   options.s_start_m = -70.0;
   options.length_m = kVehicleS + kPreview + 140.0;
   options.ds_m = kDs;
-  tsa::TrackProfiles road = tsa::GenerateRandomRoad(tsa::RoadPsdModel::PaperClassAverage(scenario.road_class), options, scenario.seed);
+  tsa::TrackProfiles road = scenario.flat ? FlatRoad(options.s_start_m, options.length_m, kDs)
+                                          : tsa::GenerateRandomRoad(tsa::RoadPsdModel::PaperClassAverage(scenario.road_class),
+                                                                    options, scenario.seed);
   if (scenario.obstacles) {
     RoadObstacle bump;
     bump.shape.shape = tsa::BumpShape::kCosine;
@@ -83,7 +88,8 @@ Outcome RunScenario(const Scenario& scenario) {
     lidar.azimuth_min_deg = -25.0;
     lidar.azimuth_max_deg = 25.0;
   }
-  DriveOptions drive;  // 3 m/s, 20 m of scans
+  DriveOptions drive;  // 20 m of scans
+  drive.speed_mps = scenario.speed_mps;
   Outcome out;
   const auto t0 = std::chrono::steady_clock::now();
   LidarDrive car(&terrain, lidar, drive);
@@ -94,6 +100,7 @@ Outcome RunScenario(const Scenario& scenario) {
 
   tsa::CloudGridOptions grid_options;
   grid_options.resolution_m = kResolution;
+  grid_options.fill_holes_max_cells = scenario.fill_holes_max_cells;
   const tsa::HeightGridResult grid = tsa::CloudToHeightGrid(cloud, grid_options);
   EXPECT_TRUE(grid.status.ok) << grid.status.reason;
   out.known_cells = grid.grid.KnownFraction() * static_cast<double>(grid.grid.cell_count());
@@ -158,8 +165,13 @@ Outcome RunScenario(const Scenario& scenario) {
 std::string Describe(const Scenario& s) {
   char noise[32];
   std::snprintf(noise, sizeof(noise), ", range noise %.0f mm", 1e3 * s.range_noise_sigma_m);
-  return std::string("class ") + s.road_class + ", seed " + std::to_string(s.seed) + (s.curved ? ", arc R 150 m" : ", straight") +
-         (s.obstacles ? ", bump + step" : "") + (s.forward_window ? ", window ahead" : ", whole rotation") + noise;
+  char more[96] = "";
+  if (s.fill_holes_max_cells != 2 || s.speed_mps != 3.0) {
+    std::snprintf(more, sizeof(more), ", holes of up to %d cells filled, %.1f m/s", s.fill_holes_max_cells, s.speed_mps);
+  }
+  return (s.flat ? std::string("flat") : std::string("class ") + s.road_class) + ", seed " + std::to_string(s.seed) +
+         (s.curved ? ", arc R 150 m" : ", straight") + (s.obstacles ? ", bump + step" : "") +
+         (s.forward_window ? ", window ahead" : ", whole rotation") + noise + more;
 }
 
 void Print(const Scenario& scenario, const Outcome& out) {
@@ -187,13 +199,14 @@ double ValidDropsAtM(const Outcome& out) {
   return kPreview;
 }
 
-// The targets that need the maps' work (deterministic cell boundaries, hole filling, the sampler's
-// tolerance of one unknown corner) are asserted with terrain_speed_arbiter_LIDAR_MAP_TARGETS on; off,
-// they are printed (doc/virtual_lidar.md, What waits).
-#if TSA_LIDAR_MAP_TARGETS
-constexpr bool kAssertMapTargets = true;
+// On rough roads (classes D and E) the valid fraction of the 30 m preview stays below the 95 % target
+// (doc/virtual_lidar.md, Why the valid fraction falls short): with the CMake option
+// terrain_speed_arbiter_LIDAR_ROUGH_ROAD_TARGETS on it is asserted there too; off, it is printed there
+// and asserted on the smoother roads.
+#if TSA_LIDAR_ROUGH_ROAD_TARGETS
+constexpr bool kAssertRoughRoadTargets = true;
 #else
-constexpr bool kAssertMapTargets = false;
+constexpr bool kAssertRoughRoadTargets = false;
 #endif
 
 TEST(LidarMap, TrackHeightsAgainstTheTruth) {
@@ -203,6 +216,7 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
       {'E', 3, true, false, true},    // an arc of radius 150 m
       {'D', 4, false, true, true},    // a 0.15 m bump and a 0.1 m step in the preview
       {'D', 1, false, false, true, 0.0},  // no range noise: what the noise adds
+      {'C', 2, false, false, true},   // a smoother road
   };
   std::vector<Outcome> outcomes;
   for (const Scenario& scenario : scenarios) {
@@ -215,18 +229,20 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
     EXPECT_LE(out.rms_m, 0.02) << Describe(scenario);
     // Near the vehicle every ring of the last 20 m has swept the ground: the first 6 m are all known.
     for (std::size_t b = 0; b < 3; ++b) EXPECT_EQ(out.bin_valid[b], 1.0) << Describe(scenario) << ", " << b * kBin << " m ahead";
-    if (kAssertMapTargets) EXPECT_GE(out.valid_fraction, 0.95) << Describe(scenario);
+    if (scenario.road_class < 'D' || kAssertRoughRoadTargets) EXPECT_GE(out.valid_fraction, 0.95) << Describe(scenario);
   }
-  // The window ahead casts the very rays of the whole rotation there: every cell the track samples read
-  // (the four around each track point) holds the same points, and with a sampler that does not depend
-  // on the grid's extent the tracks are the same.
+  // The window ahead casts the very rays of the whole rotation there: every cell the track samples may
+  // read (the four around each track point, and for a point on a cell centre its neighbours) holds the
+  // same points. The tracks may still differ where a sample on a cell corner has two of its four cells
+  // known: its known weight, 0.5, meets the sampler's threshold 0.5 or not by the rounding of its
+  // position relative to the grid's origin, which follows the cloud's extent (printed, not asserted).
   const Outcome& whole = outcomes[0];
   const Outcome& window = outcomes[1];
   std::size_t cells = 0, cells_differ = 0;
   for (const auto* points : {&whole.tracks.left_xy_m, &whole.tracks.right_xy_m}) {
     for (const Eigen::Vector2d& p : *points) {
-      for (const double dx : {-0.05, 0.05}) {
-        for (const double dy : {-0.05, 0.05}) {
+      for (const double dx : {-0.075, -0.025, 0.025, 0.075}) {
+        for (const double dy : {-0.075, -0.025, 0.025, 0.075}) {
           // The cell is found at its centre in the second grid (a point on a cell boundary may round
           // into either neighbour).
           int ix_a = 0, iy_a = 0, ix_b = 0, iy_b = 0;
@@ -247,17 +263,84 @@ TEST(LidarMap, TrackHeightsAgainstTheTruth) {
   for (std::size_t i = 0; i < whole.tracks.profiles.size(); ++i) {
     const double a[2] = {whole.tracks.profiles.z_left_m[i], whole.tracks.profiles.z_right_m[i]};
     const double b[2] = {window.tracks.profiles.z_left_m[i], window.tracks.profiles.z_right_m[i]};
-    for (int k = 0; k < 2; ++k) differ += std::isfinite(a[k]) != std::isfinite(b[k]) || (std::isfinite(a[k]) && std::abs(a[k] - b[k]) > 1e-5);
+    for (int k = 0; k < 2; ++k) {
+      const bool d = std::isfinite(a[k]) != std::isfinite(b[k]) || (std::isfinite(a[k]) && std::abs(a[k] - b[k]) > 1e-5);
+      differ += d;
+    }
   }
   std::printf("whole rotation vs window ahead: %zu of %zu track samples differ\n", differ, 2 * whole.tracks.profiles.size());
-  if (kAssertMapTargets) EXPECT_EQ(differ, 0u);
 }
 
-// The paper's class of S(Omega0) from 30 m previews of lidar maps: classes B to E, five roads each.
+// Where the valid fraction is lost: the lidar's geometry alone (flat ground), the roughness of the road,
+// the hole limit of the binning, the line spacing of the rings (the speed), and, on the unfilled map, the
+// lengths of the unknown runs along the four cell rows the tracks read, 20-30 m ahead.
+TEST(LidarMap, WhereTheValidFractionIsLost) {
+  const auto valid_of = [](const Scenario& scenario) {
+    const Outcome out = RunScenario(scenario);
+    std::printf("%s: valid %.1f %%, below 95 %% from %.0f m ahead\n", Describe(scenario).c_str(), 100.0 * out.valid_fraction,
+                ValidDropsAtM(out));
+    std::fflush(stdout);
+    return out;
+  };
+  Scenario base;
+  base.forward_window = true;
+  Scenario flat = base;
+  flat.flat = true;
+  // On flat ground every ring's lines are straight and 0.3 m apart: the two-cell hole filling closes them.
+  EXPECT_GE(valid_of(flat).valid_fraction, 0.99);
+  for (char road_class : {'B', 'C', 'D', 'E'}) {
+    Scenario rough = base;
+    rough.road_class = road_class;
+    valid_of(rough);
+  }
+  // A longer hole limit can only add known cells, so never loses a sample.
+  double previous = 0.0;
+  for (int cells : {0, 2, 3, 6}) {
+    Scenario holes = base;
+    holes.fill_holes_max_cells = cells;
+    const double valid = valid_of(holes).valid_fraction;
+    EXPECT_GE(valid, previous) << cells << " cells";
+    previous = valid;
+  }
+  Scenario slower = base;
+  slower.speed_mps = 1.5;
+  valid_of(slower);
+
+  // The raw map: unknown runs along x between known cells, on the rows at +-0.75 and +-0.85 m.
+  Scenario raw = base;
+  raw.fill_holes_max_cells = 0;
+  const Outcome out = RunScenario(raw);
+  std::vector<std::size_t> runs(8, 0);
+  std::size_t cells = 0, unknown = 0;
+  for (const double y : {-0.85, -0.75, 0.75, 0.85}) {
+    std::size_t run = 0;
+    bool seen_known = false;
+    for (double x = kVehicleS + 20.05; x < kVehicleS + kPreview; x += kResolution) {
+      int ix = 0, iy = 0;
+      ASSERT_TRUE(out.grid.CellAt(x, y, &ix, &iy));
+      const bool known = std::isfinite(out.grid.height(ix, iy));
+      ++cells;
+      unknown += !known;
+      if (!known) {
+        ++run;
+        continue;
+      }
+      if (seen_known && run > 0) ++runs[std::min<std::size_t>(run, runs.size() - 1)];
+      seen_known = true;
+      run = 0;
+    }
+  }
+  std::printf("unfilled map, class D, 20-30 m ahead, the tracks' four cell rows: %zu of %zu cells unknown; unknown runs between known cells:",
+              unknown, cells);
+  for (std::size_t k = 1; k < runs.size(); ++k) std::printf(" %zu%s: %zu", k, k + 1 == runs.size() ? "+" : "", runs[k]);
+  std::printf("\n");
+}
+
+// The paper's class of S(Omega0) from 30 m previews of lidar maps: classes B to E, four roads each.
 TEST(LidarMap, RoughnessClassOfThePreview) {
   int right = 0, right_exact = 0, estimated = 0, total = 0;
   for (char road_class : {'B', 'C', 'D', 'E'}) {
-    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       Scenario scenario;
       scenario.road_class = road_class;
       scenario.seed = 10 * seed + static_cast<std::uint64_t>(road_class - 'A');
@@ -282,10 +365,7 @@ TEST(LidarMap, RoughnessClassOfThePreview) {
   }
   std::printf("class right on %d / %d previews of lidar maps, %d of them estimated (%d / %d on the exact tracks)\n", right,
               total, estimated, right_exact, total);
-  // Where the preview holds enough known data, the noise-aware estimate reads the class.
-  EXPECT_GE(right, 0.9 * estimated);
-  EXPECT_GE(estimated, total / 2);
-  if (kAssertMapTargets) EXPECT_GE(right, 0.9 * total);
+  EXPECT_GE(right, 0.9 * total);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -127,9 +128,9 @@ class LidarMapDecisions : public testing::Test {
   static void SetUpTestSuite() { setup_failure = Publish(); }
 
   static std::string Publish();
-  // Compares every decision `node` published with the exact map's and prints the counts; with `expect`
-  // each one must be within the tolerance.
-  static void Check(int node, bool expect);
+  // Compares every decision `node` published with the exact map's and prints the counts; on the roads
+  // whose class `expect` accepts, each one must be within the tolerance.
+  static void Check(int node, const std::function<bool(char)>& expect);
 
   static std::string setup_failure;
   static std::unique_ptr<tsa::ArbiterLoadResult> loaded;
@@ -249,7 +250,7 @@ std::string LidarMapDecisions::Publish() {
   return "";
 }
 
-void LidarMapDecisions::Check(int node, bool expect) {
+void LidarMapDecisions::Check(int node, const std::function<bool(char)>& expect) {
   const tsa::Arbiter& arbiter = *loaded->arbiter;
   tsa::DecisionWorkspace workspace(tsa::DecisionClock::Modelled());
   // The exact map's decision at the vehicle position of each tick, computed when first needed.
@@ -288,7 +289,7 @@ void LidarMapDecisions::Check(int node, bool expect) {
     std::printf("%s, class %c: %d of %d decisions within %.0f %% of the exact map's%s%s\n", kNodes[node],
                 kStages[stage].road_class, within, checked, 100.0 * kTolerance, first_miss.empty() ? "" : "; first miss ",
                 first_miss.c_str());
-    if (!expect) continue;
+    if (!expect(kStages[stage].road_class)) continue;
     EXPECT_GE(checked, 5) << kNodes[node] << ", class " << kStages[stage].road_class << ": too few decisions";
     EXPECT_EQ(within, checked) << kNodes[node] << ", class " << kStages[stage].road_class << ": " << first_miss;
   }
@@ -297,18 +298,15 @@ void LidarMapDecisions::Check(int node, bool expect) {
 
 TEST_F(LidarMapDecisions, GridMapWithVarianceLayer) {
   ASSERT_EQ(setup_failure, "");
-  Check(1, true);
+  Check(1, [](char) { return true; });
 }
 
+// On classes D and E the lidar map's preview is 66-87 % valid, below the arbiter's min_valid_fraction
+// (doc/virtual_lidar.md, Why the valid fraction falls short): checked there with
+// terrain_speed_arbiter_LIDAR_ROUGH_ROAD_TARGETS on, printed otherwise.
 TEST_F(LidarMapDecisions, LidarCloud) {
   ASSERT_EQ(setup_failure, "");
-#if TSA_LIDAR_MAP_TARGETS
-  Check(0, true);
-#else
-  Check(0, false);
-  GTEST_SKIP() << "built without terrain_speed_arbiter_LIDAR_MAP_TARGETS: the lidar-fed arbiter's limits are "
-                  "printed above, not checked (doc/virtual_lidar.md)";
-#endif
+  Check(0, [](char road_class) { return road_class < 'D' || TSA_LIDAR_ROUGH_ROAD_TARGETS; });
 }
 
 }  // namespace
