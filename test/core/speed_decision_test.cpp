@@ -174,6 +174,27 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   }
 }
 
+// The preview cut before an impassable stretch keeps what the map states: its cell size and noise.
+TEST_F(SpeedDeciderTest, ThePassablePartKeepsTheMapsStatedNoise) {
+  SpeedDecider decider = MakeDecider();
+  TrackProfiles road = RandomRoad(256.0, 30.0, 41);
+  for (std::size_t k = 0; k < road.size(); ++k) {
+    if (road.s_m(k) >= 20.0) {
+      road.z_left_m[k] += 0.8;  // a wall no wheel climbs
+      road.z_right_m[k] += 0.8;
+    }
+  }
+  road.map_cell_m = 0.1;
+  road.noise_var_left_m2.assign(road.size(), 0.005 * 0.005);
+  road.noise_var_right_m2.assign(road.size(), 0.005 * 0.005);
+  const RoadAssessment assessed = decider.Assess(road, &ws_);
+  ASSERT_FALSE(assessed.impassable.empty());
+  ASSERT_TRUE(assessed.psd.status.ok) << assessed.psd.status.reason;
+  EXPECT_LT(assessed.psd.length_m, 20.0);  // the passable part
+  EXPECT_EQ(assessed.psd.noise_source, NoiseSource::kStated);
+  EXPECT_NEAR(assessed.psd.stated_noise_sigma_m, 0.005, 1e-9);
+}
+
 // The cost estimate that keeps the time budget cannot lock verification out for good: each decision it
 // blocks lowers it by a fifth towards the start-up calibration (CPU time), so a later one simulates again.
 TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {

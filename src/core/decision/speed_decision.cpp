@@ -30,11 +30,18 @@ void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfiles* ou
   out->s_start_m = preview.s_start_m;
   out->ds_m = preview.ds_m;
   out->single_track = preview.single_track;
+  out->map_cell_m = preview.map_cell_m;
   out->z_left_m.clear();
   out->z_right_m.clear();
+  out->noise_var_left_m2.clear();
+  out->noise_var_right_m2.clear();
   for (std::size_t i = 0; i < preview.size() && preview.s_m(i) <= stop_s_m; ++i) {
     out->z_left_m.push_back(preview.z_left_m[i]);
     out->z_right_m.push_back(preview.z_right_m[i]);
+    if (preview.has_stated_noise()) {
+      out->noise_var_left_m2.push_back(preview.noise_var_left_m2[i]);
+      out->noise_var_right_m2.push_back(preview.noise_var_right_m2[i]);
+    }
   }
 }
 
