@@ -7,190 +7,15 @@
 
 #include <Eigen/Dense>
 
-#include "fft.h"
+#include "welch_model.h"
 #include "terrain_speed_arbiter/core/common/check.h"
 
 namespace tsa {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr char kClassLetters[] = "ABCDEFGH";
-constexpr int kClassCount = 8;
-// Midpoint-rule points per Welch bin when integrating a model shape against a bin's response.
-constexpr std::size_t kResponsePointsPerBin = 16;
-
-int ClassIndex(char road_class, const char* what) {
-  for (int i = 0; i < kClassCount; ++i) {
-    if (kClassLetters[i] == road_class) return i;
-  }
-  throw std::invalid_argument(std::string(what) + ": expected a class letter A..H, got '" +
-                              std::string(1, road_class) + "'");
-}
-
-// Class i spans [first_lower 4^i, first_lower 4^(i+1)): exact in floating point (powers of two).
-RoughnessClassRange ClassRange(int index, double first_lower) {
-  RoughnessClassRange range;
-  range.road_class = kClassLetters[index];
-  range.lower_micro_m3 = first_lower * std::ldexp(1.0, 2 * index);
-  range.upper_micro_m3 = 4.0 * range.lower_micro_m3;
-  range.average_micro_m3 = 2.0 * range.lower_micro_m3;
-  return range;
-}
-
-int ClassifyIndex(double value, double first_lower, const char* what) {
-  Require(std::isfinite(value) && value >= 0.0, what, "a finite value >= 0 [1e-6 m^3]", value);
-  int index = 0;
-  while (index + 1 < kClassCount && value >= ClassRange(index + 1, first_lower).lower_micro_m3) ++index;
-  return index;
-}
-
-constexpr double kPaperFirstLower_micro_m3 = 2.0;  // nominal lower bound of paper class A
-constexpr double kIsoFirstLower_micro_m3 = 8.0;    // nominal lower bound of ISO class A
-
-// Regularised lower incomplete gamma function P(a, x): series below a + 1, continued fraction above
-// (the classical split: each converges fast on its side).
-double RegularizedGammaP(double a, double x) {
-  if (x <= 0.0) return 0.0;
-  const double log_prefix = a * std::log(x) - x - std::lgamma(a);
-  if (x < a + 1.0) {
-    double term = 1.0 / a;
-    double sum = term;
-    for (int n = 1; n < 1000; ++n) {
-      term *= x / (a + n);
-      sum += term;
-      if (std::fabs(term) < std::fabs(sum) * 1e-16) break;
-    }
-    return std::min(1.0, sum * std::exp(log_prefix));
-  }
-  constexpr double kTiny = 1e-300;
-  double b = x + 1.0 - a;
-  double c = 1.0 / kTiny;
-  double d = 1.0 / b;
-  double h = d;
-  for (int i = 1; i < 1000; ++i) {
-    const double an = -i * (i - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = b + an / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::fabs(delta - 1.0) < 1e-16) break;
-  }
-  return std::max(0.0, 1.0 - std::exp(log_prefix) * h);
-}
-
-// Starting point only: Abramowitz & Stegun 26.2.23 (absolute error < 4.5e-4).
-double ApproximateNormalQuantile(double p) {
-  const double q = std::min(p, 1.0 - p);
-  const double t = std::sqrt(-2.0 * std::log(q));
-  const double z = t - (2.515517 + 0.802853 * t + 0.010328 * t * t) /
-                           (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t);
-  return p < 0.5 ? -z : z;
-}
-
-// Least-squares linear detrend of v[0..n) (residual written to out), using t = i - (n - 1) / 2.
-void Detrend(const double* v, std::size_t n, double* out) {
-  const double centre = 0.5 * static_cast<double>(n - 1);
-  double mean = 0.0;
-  for (std::size_t i = 0; i < n; ++i) mean += v[i];
-  mean /= static_cast<double>(n);
-  double stv = 0.0;
-  for (std::size_t i = 0; i < n; ++i) stv += (static_cast<double>(i) - centre) * (v[i] - mean);
-  const double nn = static_cast<double>(n);
-  const double stt = nn * (nn * nn - 1.0) / 12.0;
-  const double slope = stv / stt;
-  for (std::size_t i = 0; i < n; ++i) out[i] = v[i] - mean - slope * (static_cast<double>(i) - centre);
-}
 
 }  // namespace
-
-double PaperPsdShape(double n_cpm) {
-  RequirePositive(n_cpm, "PaperPsdShape n_cpm");
-  const double ratio = n_cpm / kPaperOmega0_cpm;
-  return n_cpm <= kPaperOmega0_cpm ? std::pow(ratio, -kPaperN1) : std::pow(ratio, -kPaperN2);
-}
-
-double Iso8608PsdShape(double n_cpm, double waviness) {
-  RequirePositive(n_cpm, "Iso8608PsdShape n_cpm");
-  return std::pow(n_cpm / kIso8608N0_cpm, -waviness);
-}
-
-RoughnessClassRange PaperClass(char road_class) {
-  return ClassRange(ClassIndex(road_class, "PaperClass"), kPaperFirstLower_micro_m3);
-}
-
-RoughnessClassRange Iso8608Class(char road_class) {
-  return ClassRange(ClassIndex(road_class, "Iso8608Class"), kIsoFirstLower_micro_m3);
-}
-
-std::array<double, kSubLevelsPerClass + 1> PaperSubLevelBounds(char road_class) {
-  const RoughnessClassRange range = PaperClass(road_class);
-  std::array<double, kSubLevelsPerClass + 1> bounds{};
-  for (int i = 0; i <= kSubLevelsPerClass; ++i) {
-    bounds[i] = range.lower_micro_m3 * std::pow(4.0, static_cast<double>(i) / kSubLevelsPerClass);
-  }
-  bounds[0] = range.lower_micro_m3;
-  bounds[kSubLevelsPerClass] = range.upper_micro_m3;
-  return bounds;
-}
-
-double PaperSubLevelS0(char road_class, int sub_level) {
-  Require(sub_level >= 1 && sub_level <= kSubLevelsPerClass, "PaperSubLevelS0 sub_level",
-          "an integer in [1, " + std::to_string(kSubLevelsPerClass) + "]", sub_level);
-  const RoughnessClassRange range = PaperClass(road_class);
-  return range.lower_micro_m3 * std::pow(4.0, (sub_level - 0.5) / kSubLevelsPerClass);
-}
-
-std::array<double, kSubLevelsPerClass> PaperSubLevelValues(char road_class) {
-  std::array<double, kSubLevelsPerClass> values{};
-  for (int i = 0; i < kSubLevelsPerClass; ++i) values[i] = PaperSubLevelS0(road_class, i + 1);
-  return values;
-}
-
-RoughnessLevel ClassifyPaperS0(double s0_micro_m3) {
-  const int index = ClassifyIndex(s0_micro_m3, kPaperFirstLower_micro_m3, "ClassifyPaperS0 s0_micro_m3");
-  RoughnessLevel level;
-  level.road_class = kClassLetters[index];
-  const auto bounds = PaperSubLevelBounds(level.road_class);
-  level.sub_level = 1;
-  while (level.sub_level < kSubLevelsPerClass && s0_micro_m3 >= bounds[level.sub_level]) ++level.sub_level;
-  return level;
-}
-
-char ClassifyIso8608(double gd_n0_micro_m3) {
-  return kClassLetters[ClassifyIndex(gd_n0_micro_m3, kIsoFirstLower_micro_m3, "ClassifyIso8608 gd_n0_micro_m3")];
-}
-
-double ChiSquareQuantile(double probability, double dof) {
-  Require(std::isfinite(probability) && probability > 0.0 && probability < 1.0, "ChiSquareQuantile probability",
-          "a value in (0, 1)", probability);
-  RequirePositive(dof, "ChiSquareQuantile dof");
-  const double a = 0.5 * dof;
-  // Wilson-Hilferty start, then Newton steps on P(a, x/2) = probability kept inside a bracket.
-  const double z = ApproximateNormalQuantile(probability);
-  const double h = 2.0 / (9.0 * dof);
-  double x = dof * std::pow(std::max(1e-3, 1.0 - h + z * std::sqrt(h)), 3.0);
-  double low = 0.0;
-  double high = std::numeric_limits<double>::infinity();
-  for (int iteration = 0; iteration < 200; ++iteration) {
-    const double f = RegularizedGammaP(a, 0.5 * x) - probability;
-    if (f < 0.0) {
-      low = x;
-    } else {
-      high = x;
-    }
-    const double log_pdf = (a - 1.0) * std::log(0.5 * x) - 0.5 * x - std::lgamma(a) - std::log(2.0);
-    const double pdf = std::exp(log_pdf);
-    double next = pdf > 0.0 ? x - f / pdf : kNaN;
-    if (!(next > low && next < high)) next = std::isfinite(high) ? 0.5 * (low + high) : 2.0 * x + 1.0;
-    if (std::fabs(next - x) <= 1e-13 * x) return next;
-    x = next;
-  }
-  return x;
-}
 
 bool RoadPsdOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(segment_length_m) && segment_length_m > 0.0)) {
@@ -235,179 +60,7 @@ const char* NoiseSourceName(NoiseSource source) {
   return "none";
 }
 
-namespace internal {
-
-// Everything that depends on the segment length and the map's cell size: the window, the bands, the
-// expected Welch response of the road shapes and of unit noise at every fitted bin, and the
-// correlation of periodogram terms.
-struct WelchModel {
-  static constexpr std::size_t kMaxDk = 4;  // bins further apart than this are treated as uncorrelated
-
-  std::size_t n = 0;          // segment samples
-  double map_cell_m = 0.0;    // cell side of the map's interpolation, 0 = direct samples
-  std::size_t k_first = 0;    // first bin of the road band
-  std::size_t k_last = 0;     // last bin of the road band (inclusive)
-  std::size_t k_noise_last = 0;  // last bin of the noise band (inclusive); == k_last when there is none
-  std::vector<double> window;
-  double window_power = 0.0;  // sum of w^2
-  std::vector<double> m_paper;  // dim n/2 + 1: expected Welch value for S(Omega0) = 1 m^3 (0 outside the bands)
-  std::vector<double> m_iso;    // the same for Gd(n0) = 1 m^3
-  // Noise shapes, each the expected Welch value of a noise of unit variance per sample [m^3 per m^2],
-  // dim n/2 + 1: for direct samples one (white); for a map two, the sampling phases at the ends of the
-  // range (samples on cell centres, and a quarter cell off them), whose non-negative combinations cover
-  // every offset of a track to the cells.
-  std::vector<std::vector<double>> q_basis;
-  std::vector<std::vector<double>> q_single;  // one shape: white, or the mean of the map's two
-  std::vector<double> rho2;     // (shift, dk): squared correlation of periodogram terms, dim n * (kMaxDk + 1)
-  std::shared_ptr<const Fft> fft;
-
-  double Rho2(std::size_t shift, std::size_t dk) const { return rho2[shift * (kMaxDk + 1) + dk]; }
-};
-
-}  // namespace internal
-
 namespace {
-
-double Sinc(double x) { return std::fabs(x) < 1e-8 ? 1.0 : std::sin(x) / x; }
-
-// Autocorrelation, lags 0.. (normalised to lag 0), of independent unit cell errors linearly
-// interpolated between cell centres h apart and sampled every ds, the first sample `phase` cells from
-// a centre: averaged over the samples of a long run.
-std::vector<double> InterpolatedNoiseCorrelation(double ds_m, double map_cell_m, double phase) {
-  const double step = ds_m / map_cell_m;  // cells per sample
-  const std::size_t lags = static_cast<std::size_t>(std::ceil(2.0 / step)) + 1;
-  const std::size_t samples = 512;
-  std::vector<double> r(lags, 0.0);
-  const auto weight = [](double u, long cell) {  // weight of cell `cell` at position u [cells]
-    const double d = std::fabs(u - static_cast<double>(cell));
-    return d < 1.0 ? 1.0 - d : 0.0;
-  };
-  for (std::size_t i = 0; i < samples; ++i) {
-    const double u = phase + static_cast<double>(i) * step;
-    for (std::size_t lag = 0; lag < lags; ++lag) {
-      const double v = u + static_cast<double>(lag) * step;
-      const long first = static_cast<long>(std::floor(u));
-      double sum = 0.0;
-      for (long cell = first; cell <= first + 1; ++cell) sum += weight(u, cell) * weight(v, cell);
-      r[lag] += sum;
-    }
-  }
-  const double r0 = r[0];
-  for (double& value : r) value /= r0;
-  return r;
-}
-
-// Power of the road's height after linear interpolation between cell centres h apart (sinc^4).
-double InterpolationTransfer(double f_cpm, double map_cell_m) {
-  if (map_cell_m <= 0.0) return 1.0;
-  const double s = Sinc(kPi * f_cpm * map_cell_m);
-  return s * s * s * s;
-}
-
-std::unique_ptr<internal::WelchModel> BuildModel(std::size_t n, double ds_m, double map_cell_m,
-                                                 const RoadPsdOptions& options) {
-  auto model = std::make_unique<internal::WelchModel>();
-  internal::WelchModel& w = *model;
-  w.n = n;
-  w.map_cell_m = map_cell_m;
-  const double df_cpm = 1.0 / (static_cast<double>(n) * ds_m);
-  const double nyquist_cpm = 0.5 / ds_m;
-  const double top_cpm = std::min(options.max_frequency_cpm, 0.5 * nyquist_cpm);
-  w.k_first = 2;
-  w.k_last = static_cast<std::size_t>(std::floor(top_cpm / df_cpm + 1e-9));
-  Require(w.k_last >= w.k_first, "RoadPsdOptions band",
-          "max_frequency_cpm and half the Nyquist frequency at or above bin 2 (" + DescribeValue(2.0 * df_cpm) +
-              " cycle/m for a " + DescribeValue(static_cast<double>(n) * ds_m) + " m segment)",
-          top_cpm);
-  const std::size_t noise_top =
-      static_cast<std::size_t>(std::floor(options.noise_band_top_fraction * nyquist_cpm / df_cpm + 1e-9));
-  w.k_noise_last = std::min(std::max(noise_top, w.k_last), n / 2 - 1);
-
-  w.window.resize(n);
-  w.window_power = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w.window[i] = 0.5 * (1.0 - std::cos(2.0 * kPi * static_cast<double>(i) / static_cast<double>(n)));
-    w.window_power += w.window[i] * w.window[i];
-  }
-  w.fft = std::make_shared<const internal::Fft>(n);
-
-  // Expected Welch value of each fitted bin: the shape integrated against the bin's response to a
-  // random-phase sinusoid of frequency f after detrend and window.
-  const std::size_t bins = n / 2 + 1;
-  w.m_paper.assign(bins, 0.0);
-  w.m_iso.assign(bins, 0.0);
-  // The noise shapes as autocorrelations: one-sided PSD 2 ds (r_0 + 2 sum_j r_j cos(2 pi j f ds)).
-  std::vector<std::vector<double>> correlations;
-  if (map_cell_m < 0.25 * ds_m) {
-    correlations.push_back({1.0});
-  } else {
-    correlations.push_back(InterpolatedNoiseCorrelation(ds_m, map_cell_m, 0.0));
-    correlations.push_back(InterpolatedNoiseCorrelation(ds_m, map_cell_m, 0.25));
-  }
-  w.q_basis.assign(correlations.size(), std::vector<double>(bins, 0.0));
-  const std::size_t points = (n / 2) * kResponsePointsPerBin;
-  const double step_cpm = nyquist_cpm / static_cast<double>(points);
-  std::vector<double> cos_part(n), sin_part(n), cos_detrended(n), sin_detrended(n);
-  std::vector<std::complex<double>> buffer(n);
-  for (std::size_t j = 0; j < points; ++j) {
-    const double f_cpm = (static_cast<double>(j) + 0.5) * step_cpm;
-    const double angle = 2.0 * kPi * f_cpm * ds_m;
-    const std::complex<double> rotation(std::cos(angle), std::sin(angle));
-    std::complex<double> phasor(1.0, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i % 32 == 0) phasor = {std::cos(angle * static_cast<double>(i)), std::sin(angle * static_cast<double>(i))};
-      cos_part[i] = phasor.real();
-      sin_part[i] = phasor.imag();
-      phasor = {phasor.real() * rotation.real() - phasor.imag() * rotation.imag(),
-                phasor.real() * rotation.imag() + phasor.imag() * rotation.real()};
-    }
-    Detrend(cos_part.data(), n, cos_detrended.data());
-    Detrend(sin_part.data(), n, sin_detrended.data());
-    for (std::size_t i = 0; i < n; ++i) buffer[i] = {w.window[i] * cos_detrended[i], w.window[i] * sin_detrended[i]};
-    w.fft->Transform(buffer.data(), false);
-    const double transfer = InterpolationTransfer(f_cpm, map_cell_m) * step_cpm;
-    const double paper = PaperPsdShape(f_cpm) * transfer;
-    const double iso = Iso8608PsdShape(f_cpm) * transfer;
-
-    for (std::size_t k = w.k_first; k <= w.k_noise_last; ++k) {
-      const std::complex<double> zk = buffer[k];
-      const std::complex<double> zm = std::conj(buffer[n - k]);
-      const double response = 2.0 * ds_m * 0.25 * (std::norm(zk + zm) + std::norm(zk - zm)) / w.window_power;
-      w.m_paper[k] += paper * response;
-      w.m_iso[k] += iso * response;
-      for (std::size_t b = 0; b < correlations.size(); ++b) {
-        double shape = 0.0;
-        for (std::size_t j = 0; j < correlations[b].size(); ++j) {
-          shape += (j == 0 ? 1.0 : 2.0) * correlations[b][j] * std::cos(2.0 * kPi * static_cast<double>(j) * f_cpm * ds_m);
-        }
-        w.q_basis[b][k] += 2.0 * ds_m * shape * step_cpm * response;
-      }
-    }
-  }
-
-  w.q_single.assign(1, std::vector<double>(bins, 0.0));
-  for (std::size_t k = 0; k < bins; ++k) {
-    for (const auto& shape : w.q_basis) w.q_single[0][k] += shape[k] / static_cast<double>(w.q_basis.size());
-  }
-
-  // Correlation of periodogram terms of two segments `shift` samples apart, `dk` bins apart
-  // (Gaussian, locally flat spectrum): |sum_i w_i w_(i+shift) e^(-2 pi i dk i / n)|^2 / (sum w^2)^2.
-  w.rho2.assign(n * (internal::WelchModel::kMaxDk + 1), 0.0);
-  for (std::size_t shift = 0; shift < n; ++shift) {
-    for (std::size_t dk = 0; dk <= internal::WelchModel::kMaxDk; ++dk) {
-      double re = 0.0;
-      double im = 0.0;
-      for (std::size_t i = 0; i + shift < n; ++i) {
-        const double product = w.window[i] * w.window[i + shift];
-        const double phase = -2.0 * kPi * static_cast<double>(dk * i) / static_cast<double>(n);
-        re += product * std::cos(phase);
-        im += product * std::sin(phase);
-      }
-      w.rho2[shift * (internal::WelchModel::kMaxDk + 1) + dk] = (re * re + im * im) / (w.window_power * w.window_power);
-    }
-  }
-  return model;
-}
 
 std::size_t SegmentSamples(double length_m, double ds_m) {
   const double exponent = std::round(std::log2(length_m / ds_m));
@@ -435,7 +88,7 @@ const internal::WelchModel& RoadPsdEstimator::Model(std::size_t n, double map_ce
   }
   // A handful of (segment, cell) pairs occur in practice; bound the cache anyway.
   if (models_.size() >= 16) models_.erase(models_.begin() + 1);
-  models_.push_back(BuildModel(n, ds_m_, map_cell_m, options_));
+  models_.push_back(internal::BuildWelchModel(n, ds_m_, map_cell_m, options_));
   return *models_.back();
 }
 
@@ -501,17 +154,16 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   }
   const double map_cell_m = profiles.map_cell_m;
   const internal::WelchModel& model = Model(n_seg, map_cell_m);
-  const std::size_t nn_seg = model.n;
 
   // Segments spread evenly over each stretch with at least the requested overlap.
   segment_start_.clear();
   segment_piece_.clear();
   std::size_t piece = 0;
-  const double step = static_cast<double>(nn_seg) * (1.0 - options_.overlap_fraction);
+  const double step = static_cast<double>(n_seg) * (1.0 - options_.overlap_fraction);
   ForEachKnownStretch(zl, zr, n, [&](std::size_t i, std::size_t end) {
     const std::size_t length = end - i;
-    if (length < nn_seg) return;
-    const std::size_t extra = length - nn_seg;
+    if (length < n_seg) return;
+    const std::size_t extra = length - n_seg;
     const std::size_t count = extra == 0 ? 1 : static_cast<std::size_t>(std::ceil(extra / step - 1e-9)) + 1;
     for (std::size_t j = 0; j < count; ++j) {
       const std::size_t offset =
@@ -525,14 +177,14 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const std::size_t segments = segment_start_.size();
 
   // Welch averages: left in the real part, right in the imaginary part of one complex FFT.
-  const std::size_t bins = nn_seg / 2 + 1;
-  buffer_.resize(nn_seg);
+  const std::size_t bins = n_seg / 2 + 1;
+  buffer_.resize(n_seg);
   power_left_.assign(bins, 0.0);
   power_right_.assign(bins, 0.0);
   cross_re_.assign(bins, 0.0);
   cross_im_.assign(bins, 0.0);
-  const double centre = 0.5 * static_cast<double>(nn_seg - 1);
-  const double nn = static_cast<double>(nn_seg);
+  const double centre = 0.5 * static_cast<double>(n_seg - 1);
+  const double nn = static_cast<double>(n_seg);
   const double stt = nn * (nn * nn - 1.0) / 12.0;
   const std::vector<double>& window = model.window;
   double stated_sum_m2 = 0.0;
@@ -542,7 +194,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     const double* left = zl + segment_start_[s];
     const double* right = zr + segment_start_[s];
     if (profiles.has_stated_noise()) {
-      for (std::size_t i = 0; i < nn_seg; ++i) {
+      for (std::size_t i = 0; i < n_seg; ++i) {
         const std::size_t at = segment_start_[s] + i;
         const double vl = profiles.noise_var_left_m2[at];
         const double vr = two_tracks ? profiles.noise_var_right_m2[at] : vl;
@@ -552,10 +204,10 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
         }
       }
     }
-    segment_samples_total += nn_seg;
+    segment_samples_total += n_seg;
     double mean_left = 0.0;
     double mean_right = 0.0;
-    for (std::size_t i = 0; i < nn_seg; ++i) {
+    for (std::size_t i = 0; i < n_seg; ++i) {
       mean_left += left[i];
       mean_right += right[i];
     }
@@ -563,14 +215,14 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     mean_right /= nn;
     double slope_left = 0.0;
     double slope_right = 0.0;
-    for (std::size_t i = 0; i < nn_seg; ++i) {
+    for (std::size_t i = 0; i < n_seg; ++i) {
       const double t = static_cast<double>(i) - centre;
       slope_left += t * (left[i] - mean_left);
       slope_right += t * (right[i] - mean_right);
     }
     slope_left /= stt;
     slope_right /= stt;
-    for (std::size_t i = 0; i < nn_seg; ++i) {
+    for (std::size_t i = 0; i < n_seg; ++i) {
       const double t = static_cast<double>(i) - centre;
       const double im = two_tracks ? window[i] * (right[i] - mean_right - slope_right * t) : 0.0;
       buffer_[i] = {window[i] * (left[i] - mean_left - slope_left * t), im};
@@ -578,7 +230,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     model.fft->Transform(buffer_.data(), false);
     for (std::size_t k = 0; k < bins; ++k) {
       const std::complex<double> zk = buffer_[k];
-      const std::complex<double> zm = std::conj(buffer_[(nn_seg - k) % nn_seg]);
+      const std::complex<double> zm = std::conj(buffer_[(n_seg - k) % n_seg]);
       // X_left = (Z_k + conj Z_(n-k)) / 2, X_right = (Z_k - conj Z_(n-k)) / (2 i).
       const double lr = 0.5 * (zk.real() + zm.real());
       const double li = 0.5 * (zk.imag() + zm.imag());
@@ -595,7 +247,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   r.noise_psd_m3.assign(bins, 0.0);
   r.coherence.resize(bins);
   for (std::size_t k = 0; k < bins; ++k) {
-    const double one_sided = (k == 0 || k == nn_seg / 2) ? 1.0 : 2.0;
+    const double one_sided = (k == 0 || k == n_seg / 2) ? 1.0 : 2.0;
     const double scale = one_sided * ds_m_ / (model.window_power * static_cast<double>(segments));
     const double pl = power_left_[k] * scale;
     const double pr = power_right_[k] * scale;
@@ -619,7 +271,7 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
       if (segment_piece_[a] != segment_piece_[b]) continue;
       const std::size_t shift =
           segment_start_[a] > segment_start_[b] ? segment_start_[a] - segment_start_[b] : segment_start_[b] - segment_start_[a];
-      if (shift >= nn_seg) continue;
+      if (shift >= n_seg) continue;
       for (std::size_t dk = 0; dk <= kMaxDk; ++dk) pair_rho2[dk] += model.Rho2(shift, dk);
     }
   }
@@ -731,7 +383,6 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   // data and the statement.
   double noise_part_var = 0.0;
   const auto noise_part_variance = [&](bool with_prior) {
-    if (!noise_band) return 0.0;
     Vector u = Vector::Zero(size);
     for (std::size_t k = k0; k <= k1; ++k) {
       for (std::size_t j = 0; j < J; ++j) u(static_cast<Eigen::Index>(j)) += weights_[k] * (*basis)[j][k];
@@ -771,9 +422,6 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
     variance_s2 = bilinear_variance(weights_, m, m, k0, k1);
     variance_s1 = 2.0 * bilinear_variance(weights_, m, noise_psd_, k0, k1);
     variance_s0 = bilinear_variance(weights_, noise_psd_, noise_psd_, k0, k1) + noise_part_var;
-  };
-  const auto road_variance_at = [&](double amplitude_m3) {
-    return std::max(0.0, (variance_s2 * amplitude_m3 + variance_s1) * amplitude_m3 + variance_s0);
   };
   double profile_var = 0.0;
   const auto use_basis = [&](const std::vector<std::vector<double>>* shapes) {
@@ -826,7 +474,9 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   const auto bound = [&](const std::vector<double>& m, double estimate_m3) {
     Bounded b;
     road_variance_coefficients(m);
-    const auto sd_at = [&](double amplitude) { return std::sqrt(road_variance_at(amplitude)); };
+    const auto sd_at = [&](double amplitude) {
+      return std::sqrt(std::max(0.0, (variance_s2 * amplitude + variance_s1) * amplitude + variance_s0));
+    };
     const double positive = std::max(estimate_m3, 0.0);
     // Upper: S - z sd(S) = estimate, S in [positive, ...): grow the bracket, then bisect.
     double lo = positive;
