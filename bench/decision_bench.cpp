@@ -68,15 +68,16 @@ void BM_VerifiedDecisionOneMode(benchmark::State& state) {
   tsa::SpeedDecider decider(f.simulator, f.database, f.modes, options);
   const tsa::OperationMode& mode = f.modes[1];
   tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
-  int evaluations = 0;
+  int runs = 0;
   for (auto _ : state) {
-    workspace.simulations.clear();  // every iteration simulates
+    workspace.runs.Clear();  // every iteration simulates
+    tsa::SimulationCounts counts;
     const tsa::RoadAssessment road = decider.Assess(f.preview, &workspace);
-    const tsa::ModeDecision decision = decider.DecideMode(mode, f.preview, road, &workspace);
-    evaluations = decision.search.evaluations;
+    const tsa::ModeDecision decision = decider.DecideMode(mode, f.preview, road, &workspace, &counts);
+    runs = counts.runs;
     benchmark::DoNotOptimize(decision.max_speed_mps);
   }
-  state.counters["simulations"] = evaluations;
+  state.counters["simulations"] = runs;
 }
 BENCHMARK(BM_VerifiedDecisionOneMode)->Unit(benchmark::kMillisecond);
 

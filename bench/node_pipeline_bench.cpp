@@ -115,17 +115,15 @@ void BM_DecideAllModes(benchmark::State& state) {
   tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());  // the node's
   int verified = 0, simulations = 0;
   for (auto _ : state) {
-    workspace.simulations.clear();  // a new map every decision
+    workspace.runs.Clear();  // a new map every decision
     const tsa::SpeedDecisions decisions = arbiter->DecideProfiles(preview, &workspace);
-    verified = simulations = 0;
-    for (const tsa::ModeDecision& mode : decisions.modes) {
-      verified += mode.verified ? 1 : 0;
-      simulations += mode.search.evaluations;
-    }
+    verified = 0;
+    simulations = decisions.simulations.runs;
+    for (const tsa::ModeDecision& mode : decisions.modes) verified += mode.verified ? 1 : 0;
     benchmark::DoNotOptimize(decisions.modes.front().max_speed_mps);
   }
   state.counters["verified_modes"] = verified;
-  state.counters["evaluations"] = simulations;
+  state.counters["simulations"] = simulations;
 }
 BENCHMARK(BM_DecideAllModes)->ArgName("verify")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
@@ -135,7 +133,7 @@ void BM_PipelineTotal(benchmark::State& state) {
   if (!Ready(state, f)) return;
   tsa::DecisionWorkspace workspace(tsa::DecisionClock::Steady());
   for (auto _ : state) {
-    workspace.simulations.clear();
+    workspace.runs.Clear();
     const tsa::HeightGridResult grid = tsa::GridMapToHeightGrid(f.map, f.Corridor());
     const tsa::ArbiterDecision decision = f.arbiter->Decide(grid.grid, f.path, f.vehicle, &workspace);
     benchmark::DoNotOptimize(decision.decisions.modes.front().max_speed_mps);

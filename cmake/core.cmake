@@ -37,7 +37,8 @@ endif()
 # -fno-semantic-interposition: calls within the shared library inline as in a static one.
 function(tsa_configure_core target)
   target_include_directories(${target} PUBLIC ${TSA_ROOT}/include)
-  target_link_libraries(${target} PUBLIC Eigen3::Eigen yaml-cpp)
+  find_package(Threads REQUIRED)
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen yaml-cpp Threads::Threads)
   target_compile_definitions(${target} PUBLIC TSA_VERSION="${TSA_VERSION}" EIGEN_MAX_ALIGN_BYTES=16
                              TSA_CORE_MARCH="${${PROJECT_NAME}_CORE_MARCH}")
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)

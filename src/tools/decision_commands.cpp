@@ -17,7 +17,7 @@ std::string DefaultModesFile() { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + 
 }  // namespace
 
 int RunDecide(const CommandLine& args) {
-  args.RejectUnknown({"vehicle", "db", "profile", "mode", "modes", "verify", "json", "budget", "fuzzy", "allow-other-vehicle"});
+  args.RejectUnknown({"vehicle", "db", "profile", "mode", "modes", "verify", "json", "budget", "threads", "fuzzy", "allow-other-vehicle"});
   ArbiterFiles files;
   files.vehicle_file = args.String("vehicle");
   files.database_file = args.String("db");
@@ -26,6 +26,8 @@ int RunDecide(const CommandLine& args) {
   ArbiterOptions options;
   options.decision.verify = args.Has("verify");
   options.decision.decision_budget_s = args.Number("budget", options.decision.decision_budget_s);
+  // The modelled clock counts the runs on threads + 1 lanes: fixed, so the answer is the machine's own nowhere.
+  options.decision.simulation_threads = static_cast<int>(args.Number("threads", 1));
   if (args.Has("fuzzy")) options.decision.first_guess = FirstGuess::kFuzzy;
   const ArbiterLoadResult loaded = Arbiter::Load(files, options);
   if (!loaded.status.ok || !loaded.database.ok) {
@@ -44,7 +46,8 @@ int RunDecide(const CommandLine& args) {
   // The budget on the modelled clock: the same answer on a busy machine as on an idle one.
   DecisionWorkspace workspace(DecisionClock::Modelled());
   const RoadAssessment road = arbiter.decider().Assess(profile.profiles, &workspace);
-  const ModeDecision decision = arbiter.decider().DecideMode(*mode, profile.profiles, road, &workspace);
+  SimulationCounts counts;
+  const ModeDecision decision = arbiter.decider().DecideMode(*mode, profile.profiles, road, &workspace, &counts);
   const SpeedSearchResult& s = decision.search;
   if (args.Has("json")) {
     JsonWriter json(std::cout);
@@ -65,6 +68,9 @@ int RunDecide(const CommandLine& args) {
         .Field("iterations", s.evaluations)
         .Field("solve_time_ms", 1e3 * decision.solve_time_s)
         .Field("reason", decision.reason)
+        .Field("simulations_run", counts.runs)
+        .Field("simulations_reused", counts.reused)
+        .Field("simulations_skipped", counts.skipped)
         .Key("road")
         .BeginObject()
         .Field("status", road.status.ok ? "ok" : road.status.reason)
@@ -72,6 +78,7 @@ int RunDecide(const CommandLine& args) {
         .Field("class", std::string(road.road_class == '\0' ? "" : std::string(1, road.road_class)))
         .Field("sub_level", road.sub_level)
         .Field("max_step_m", road.max_step_height_m)
+        .Field("discrete_stretches", static_cast<int>(road.discrete_stretches.size()))
         .EndObject()
         .Key("profile_s_m")
         .NumberArray(decision.profile.s_m)
@@ -84,6 +91,7 @@ int RunDecide(const CommandLine& args) {
                 decision.accel_limit_mps2, decision.predicted_accel_mps2);
     std::printf("search: V1 %.3f a1 %.3f V2 %.3f a2 %.3f Vdet %.3f amax %.3f, %d evaluations, %.2f ms\n", s.v1_mps,
                 s.a1_mps2, s.v2_mps, s.a2_mps2, s.v_det_mps, s.a_max_mps2, s.evaluations, 1e3 * decision.solve_time_s);
+    std::printf("simulations: %d run, %d reused, %d left out by the budget\n", counts.runs, counts.reused, counts.skipped);
     if (!decision.reason.empty()) std::printf("note: %s\n", decision.reason.c_str());
   }
   return 0;

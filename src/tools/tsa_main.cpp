@@ -56,10 +56,12 @@ const Command kCommands[] = {
      "  --shard     build slice i of N (levels l with l % N == i); join slices with tsa db-merge",
      RunBuildDb, ""},
     {"decide", "maximum safe speed of one operation mode over a profile (database, or simulation with --verify)",
-     "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S]\n"
+     "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S] [--threads N]\n"
      "       [--fuzzy] [--allow-other-vehicle] [--json]\n"
-     "  --budget    time for the simulation search [s] (default 0.03), counted on a modelled clock at 2 ms per\n"
-     "              simulated second: the same answer on a busy machine as on an idle one",
+     "  --budget    time for the simulations of the decision [s] (default 0.06), counted on a modelled clock at 2 ms per\n"
+     "              simulated second: the same answer on a busy machine as on an idle one\n"
+     "  --threads   simulation threads besides the main one (default 1); the modelled clock counts the runs on\n"
+     "              threads + 1 lanes, so the answer depends on it and not on the machine",
      RunDecide, "verify json fuzzy allow-other-vehicle"},
     {"paper-tables", "the paper's Tables 2 and 4 on the reference vehicle, beside the paper's values",
      "tsa paper-tables [--vehicle FILE] [--modes FILE] [--length 60] [--seed 2009]", RunPaperTables, ""},

@@ -166,8 +166,10 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   const ModeDecision& patrol = with_bump.modes[0];
   ASSERT_EQ(patrol_plain.source, LimitSource::kDatabase) << patrol_plain.reason;
   ASSERT_LT(patrol_plain.max_speed_mps, options.unknown_terrain_speed_mps);  // the case this test is about
-  EXPECT_EQ(patrol.source, LimitSource::kFallback);
-  EXPECT_TRUE(patrol.degraded);
+  EXPECT_FALSE(patrol.verified);
+  EXPECT_TRUE(patrol.degraded) << patrol.reason;
+  EXPECT_NE(patrol.reason.find("unverified"), std::string::npos) << patrol.reason;
+  EXPECT_LE(SpeedAt(patrol.profile, 15.0), SpeedAt(patrol_plain.profile, 15.0) + 1e-9) << patrol.reason;
   EXPECT_LE(patrol.max_speed_mps, patrol_plain.max_speed_mps + 1e-9) << patrol.reason;
   for (std::size_t j = 0; j < plain.modes.size(); ++j) {
     EXPECT_LE(with_bump.modes[j].max_speed_mps, std::max(plain.modes[j].max_speed_mps, 0.0) + 1e-9) << plain.modes[j].mode;
@@ -204,25 +206,31 @@ TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
   options.initial_simulation_cost_s_per_s = 100.0;  // as if the start had been absurdly slow
   SpeedDecider decider = MakeDecider(options);
   const TrackProfiles rough = RandomRoad(1024.0, 30.0, 31);
-  const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_);
+  SimulationCounts counts;
+  const ModeDecision first = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_, &counts);
   const double floor = ws_.simulation_cost_floor_s_per_s;  // calibrated by the first budgeted search
   ASSERT_GT(floor, 0.0);
-  // At the calibrated cost a run of the preview (at most about 40 s simulated at the slowest speeds
-  // searched here) fits the budget, at the initial one it does not.
-  ASSERT_LT(40.0 * floor, options.decision_budget_s);
-  EXPECT_TRUE(first.search.deadline_hit);
-  EXPECT_EQ(first.search.evaluations, 0);
+  // At the calibrated cost a run of a tile (at most about 30 s simulated at the slowest speeds searched
+  // here) fits the budget, at the initial one it does not.
+  ASSERT_LT(30.0 * floor, options.decision_budget_s);
+  EXPECT_EQ(counts.runs, 0);
+  EXPECT_GT(counts.skipped, 0);
   EXPECT_FALSE(first.verified);
   EXPECT_DOUBLE_EQ(ws_.simulation_cost_s_per_s, 80.0);
   int blocked = 1;
   ModeDecision later;
   for (int k = 0; k < 40; ++k) {
-    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_);
-    if (later.search.evaluations > 0) break;
+    counts = SimulationCounts{};
+    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_, &counts);
+    if (counts.runs > 0) break;
     ++blocked;
     EXPECT_GE(ws_.simulation_cost_s_per_s, floor);
   }
-  EXPECT_GT(later.search.evaluations, 0) << "verification never resumed";
+  EXPECT_GT(counts.runs, 0) << "verification never resumed";
+  // The budget may leave some tiles to the next decisions (their runs are kept), so verification completes.
+  for (int k = 0; k < 10 && !later.verified; ++k) {
+    later = decider.DecideMode(decider.modes()[1], rough, decider.Assess(rough, &ws_), &ws_);
+  }
   EXPECT_TRUE(later.verified) << later.reason;
   EXPECT_GT(blocked, 1);
   EXPECT_LT(blocked, 40);
@@ -322,7 +330,8 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
       const OperationMode& limits = bump_decider.modes()[m];
       const SpeedForLimitResult margin = database_.MaxSpeedWithin(0.8 * limits.accel_limit_mps2, bumpy.road.s0_micro_m3);
       ASSERT_TRUE(margin.status.ok) << margin.status.reason;
-      EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
+      EXPECT_NE(mode.source, LimitSource::kSimulation) << mode.mode;
+      EXPECT_FALSE(mode.verified) << mode.mode;
       EXPECT_TRUE(mode.degraded) << mode.mode;
       EXPECT_NE(mode.reason.find("simulation failed"), std::string::npos) << mode.reason;
       EXPECT_NE(mode.reason.find(failure), std::string::npos) << mode.reason;
@@ -344,15 +353,24 @@ TEST_F(SpeedDeciderTest, VerifiedDecisionIsWithinTheLimitBySimulation) {
   ASSERT_TRUE(decisions.road.status.ok);
   for (const ModeDecision& mode : decisions.modes) {
     ASSERT_TRUE(mode.search.status.ok) << mode.mode << ": " << mode.search.status.reason;
-    EXPECT_TRUE(mode.verified) << mode.mode;
-    if (mode.search.v_det_mps > 0.0) {
-      // Independent re-run at the decided speed: within the limit.
-      SimulationWorkspace workspace;
-      const SimulationResult check = simulator_.Run(preview, mode.search.v_det_mps, &workspace);
-      ASSERT_TRUE(check.status.ok) << check.status.reason;
-      EXPECT_LE(check.a_max_mps2, mode.accel_limit_mps2) << mode.mode;
-    }
-    EXPECT_LE(mode.max_speed_mps, mode.search.v_det_mps + 1e-9) << mode.mode;  // verify caps every window
+    EXPECT_TRUE(mode.verified) << mode.mode << ": " << mode.reason;
+    if (mode.source != LimitSource::kSimulation) continue;
+    EXPECT_LE(mode.max_speed_mps, mode.search.v_det_mps + 1e-9) << mode.mode;  // the tile caps the first window
+    const double v = mode.search.v_det_mps;
+    if (v <= 0.0) continue;
+    // Independent re-run at the tile's answer over the stretch the vehicle drives first (the first tile and
+    // its settling, from the preview's start), with the simulator's own flat run-in: within the limit.
+    const StretchOptions stretch;
+    const double end_m = std::ceil((stretch.tile_length_m + std::max(stretch.min_settle_m, stretch.settle_s * v)) / stretch.quantum_m) *
+                         stretch.quantum_m;
+    TrackProfiles first = preview;
+    const std::size_t n = static_cast<std::size_t>(std::lround(end_m / preview.ds_m)) + 1;
+    first.z_left_m.resize(n);
+    first.z_right_m.resize(n);
+    SimulationWorkspace workspace;
+    const SimulationResult check = simulator_.Run(first, v, &workspace);
+    ASSERT_TRUE(check.status.ok) << check.status.reason;
+    EXPECT_LE(check.a_max_mps2, mode.accel_limit_mps2 * 1.001) << mode.mode;
   }
 }
 

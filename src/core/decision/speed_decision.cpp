@@ -4,8 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <chrono>
-#include <cstring>
 
+#include "speed_decision_internal.h"
 #include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/decision/fuzzy_first_guess.h"
 
@@ -14,15 +14,6 @@ namespace {
 
 double SteadyNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// Bitwise: NaN marks unknown samples, and NaN != NaN.
-bool SamePreview(const TrackProfiles& a, const TrackProfiles& b) {
-  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
-    return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
-  };
-  return a.ds_m == b.ds_m && a.s_start_m == b.s_start_m && a.single_track == b.single_track &&
-         same(a.z_left_m, b.z_left_m) && same(a.z_right_m, b.z_right_m);
 }
 
 // The preview up to stop_s_m (inclusive) into `out`.
@@ -41,6 +32,19 @@ void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfiles* ou
     if (preview.has_stated_noise()) {
       out->noise_var_left_m2.push_back(preview.noise_var_left_m2[i]);
       out->noise_var_right_m2.push_back(preview.noise_var_right_m2[i]);
+    }
+  }
+}
+
+// `preview` into `out` with the samples inside `stretches` unknown (NaN).
+void MaskStretches(const TrackProfiles& preview, const std::vector<Stretch>& stretches, TrackProfiles* out) {
+  *out = preview;
+  for (std::size_t i = 0; i < preview.size(); ++i) {
+    const double s = preview.s_m(i);
+    for (const Stretch& stretch : stretches) {
+      if (s >= stretch.begin_m && s <= stretch.end_m) {
+        out->z_left_m[i] = out->z_right_m[i] = std::numeric_limits<double>::quiet_NaN();
+      }
     }
   }
 }
@@ -75,6 +79,9 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
   if (!windows.IsValid(&inner)) return Invalid(why, "windows: " + inner);
   if (!psd.IsValid(&inner)) return Invalid(why, "psd: " + inner);
   if (!features.IsValid(&inner)) return Invalid(why, "features: " + inner);
+  if (!stretches.IsValid(&inner)) return Invalid(why, "stretches: " + inner);
+  if (simulation_threads < -1) return Invalid(why, "simulation_threads must be >= 0, or -1 for the hardware concurrency minus one");
+  if (refine_rounds < 0) return Invalid(why, "refine_rounds must be >= 0");
   if (!(std::isfinite(decision_budget_s) && decision_budget_s > 0.0)) return Invalid(why, "decision_budget_s must be finite and > 0");
   if (!(std::isfinite(initial_simulation_cost_s_per_s) && initial_simulation_cost_s_per_s >= 0.0)) {
     return Invalid(why, "initial_simulation_cost_s_per_s must be finite and >= 0");
@@ -93,25 +100,6 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
   return true;
 }
 
-// One mode's limit, caps and first guess on an assessed road.
-struct SpeedDecider::ModeSetting {
-  double a_lim_mps2 = 0.0;
-  double cap_mps = 0.0;             // min(mode cap, vehicle limit)
-  double db_cap_mps = 0.0;          // and the database's top speed
-  double unknown_speed_mps = 0.0;   // UnknownTerrainSpeedMps(mode)
-  double s0_micro_m3 = 0.0;                  // the road's S(Omega0) [1e-6 m^3]
-  double v1_mps = std::numeric_limits<double>::quiet_NaN();  // first guess
-  double discrete_height_m = 0.0;   // DiscreteFeatureHeightM(road)
-};
-
-// The whole preview's speed; `done` when the decision already ended (a fallback filled it in).
-struct SpeedDecider::PreviewSpeed {
-  bool done = false;
-  double speed_mps = 0.0;
-  double accel_mps2 = std::numeric_limits<double>::quiet_NaN();
-  LimitSource source = LimitSource::kDatabase;
-};
-
 SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
                            const SpeedDecisionOptions& options)
     : simulator_(simulator), database_(database), modes_(std::move(modes)), options_(options) {
@@ -128,7 +116,23 @@ SpeedDecider::SpeedDecider(const Simulator& simulator, const AccelDatabase& data
     RequirePositive(mode.speed_cap_mps, "SpeedDecider mode " + mode.name + " speed_cap_mps");
     unknown_terrain_speed_mps_.push_back(UnknownTerrainSpeedMps(mode));
   }
+  SimulatorOptions stretch_options = simulator_.options();
+  stretch_options.run_in_length_m = std::max(options_.stretches.flat_run_in_m, 1.5 * simulator_.model().params().wheel_radius_m);
+  stretch_options.record_trace = false;
+  stretch_simulator_ = std::make_unique<Simulator>(simulator_.model(), stretch_options);
+  const VehicleParams& p = simulator_.model().params();
+  double front = -1e9, rear = 1e9;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double x = p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
+    front = std::max(front, x);
+    rear = std::min(rear, x);
+  }
+  wheelbase_m_ = front - rear;
+  pool_ = std::make_unique<SimulationPool>(options_.simulation_threads >= 0 ? options_.simulation_threads
+                                                                            : DefaultSimulationThreads());
 }
+
+SpeedDecider::~SpeedDecider() = default;
 
 void SpeedDecider::Bind(DecisionWorkspace* ws) const {
   if (ws->decider_id == id_) return;
@@ -138,6 +142,13 @@ void SpeedDecider::Bind(DecisionWorkspace* ws) const {
 
 void SpeedDecider::Calibrate(DecisionWorkspace* ws) const {
   if (ws->simulation_cost_floor_s_per_s > 0.0) return;
+  if (ws->clock.modelled() && ws->clock.modelled_cost_s_per_s() > 0.0) {
+    // A modelled clock's cost is known exactly: no calibration run, and the budget plans on it.
+    ws->simulation_cost_floor_s_per_s = ws->clock.modelled_cost_s_per_s();
+    ws->simulation_cost_s_per_s = options_.initial_simulation_cost_s_per_s > 0.0 ? options_.initial_simulation_cost_s_per_s
+                                                                                : ws->simulation_cost_floor_s_per_s;
+    return;
+  }
   // The cost of simulation, once per workspace (a short flat run), so the time budget is kept from the
   // first search on. On CPU time, not wall time: a start under load (the node starting beside a map
   // server) would otherwise set a cost that blocks every simulation, and blocked simulations never
@@ -208,6 +219,50 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
     road.status = road.psd.status;
     return road;
   }
+  // The roughness of the road around the discrete features, which are decided by simulation: take them
+  // out and estimate again, until the features that stand out of that roughness are those taken out
+  // (each round can only give back features: the estimate rises as fewer are taken out).
+  const auto discrete_height_m = [this](double s0_micro_m3) {
+    RoadAssessment at;
+    at.s0_micro_m3 = s0_micro_m3;
+    return DiscreteFeatureHeightM(at);
+  };
+  if (road.features.status.ok) {
+    const double assessed_end_m = assessed->s_m(assessed->size() - 1);
+    double height_m = options_.feature_height_m;
+    std::vector<Stretch> taken_out;
+    const RoadPsdEstimate with_features = road.psd;
+    RoadPsdEstimate without;
+    for (int round = 0; round < 4; ++round) {
+      RoadFeatures candidates;
+      for (const RoadFeature& f : road.features.features) {
+        if (f.s_m <= assessed_end_m) candidates.features.push_back(f);
+      }
+      const std::vector<Stretch> stretches = FeatureStretches(*assessed, candidates, height_m);
+      if (stretches.empty()) {
+        if (!taken_out.empty()) road.psd = with_features;  // none stands out of the road without them
+        break;
+      }
+      bool same = stretches.size() == taken_out.size();
+      for (std::size_t k = 0; same && k < stretches.size(); ++k) {
+        same = stretches[k].begin_m == taken_out[k].begin_m && stretches[k].end_m == taken_out[k].end_m;
+      }
+      if (same) break;
+      MaskStretches(*assessed, stretches, &ws->masked_preview);
+      ws->preview_estimator->Estimate(ws->masked_preview, &without);
+      if (!without.status.ok) break;  // too little road around them: the estimate with them stands
+      road.psd = without;
+      taken_out = stretches;
+      height_m = discrete_height_m(without.s0_micro_m3);
+    }
+    // The features that stand out of the roughness as estimated (with them, where too little road is
+    // left without them) are decided by simulation.
+    RoadFeatures on_assessed;
+    for (const RoadFeature& f : road.features.features) {
+      if (f.s_m <= assessed_end_m) on_assessed.features.push_back(f);
+    }
+    road.discrete_stretches = FeatureStretches(*assessed, on_assessed, discrete_height_m(road.psd.s0_micro_m3));
+  }
   road.s0_micro_m3 = road.psd.s0_micro_m3;
   road.road_class = road.psd.level.road_class;
   road.sub_level = road.psd.level.sub_level;
@@ -227,35 +282,27 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   return std::max(options_.feature_height_m, options_.feature_sigma_factor * sigma_m);
 }
 
-double SpeedDecider::PredictedSimulationS(const TrackProfiles& preview, double speed_mps,
-                                          const DecisionWorkspace& ws) const {
-  for (const auto& cached : ws.simulations) {
-    if (cached.first == speed_mps) return 0.0;
+std::vector<Stretch> SpeedDecider::FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features,
+                                                   double height_m) const {
+  std::vector<Stretch> stretches;
+  if (preview.size() < 2) return stretches;
+  const StretchOptions& o = options_.stretches;
+  const double s_last = preview.s_m(preview.size() - 1);
+  for (const RoadFeature& feature : features.features) {  // by increasing s
+    if (feature.height_m < height_m || feature.s_m > s_last) continue;
+    Stretch stretch;
+    stretch.kind = StretchKind::kFeature;
+    stretch.begin_m = std::max(std::floor((feature.s_m - o.feature_half_length_m) / o.quantum_m) * o.quantum_m, preview.s_start_m);
+    stretch.end_m = std::min(std::ceil((feature.s_m + o.feature_half_length_m) / o.quantum_m) * o.quantum_m, s_last);
+    stretch.height_m = feature.height_m;
+    if (!stretches.empty() && stretch.begin_m - stretches.back().end_m <= o.merge_gap_m) {
+      stretches.back().end_m = std::max(stretches.back().end_m, stretch.end_m);
+      stretches.back().height_m = std::max(stretches.back().height_m, stretch.height_m);
+    } else {
+      stretches.push_back(stretch);
+    }
   }
-  const VehicleParams& p = simulator_.model().params();
-  const double wheelbase_m = std::abs(p.pivot_m[0].x() - p.pivot_m[2].x()) + 2.0 * p.wheel_radius_m;
-  const double simulated_s = (simulator_.options().run_in_length_m + preview.length_m() + wheelbase_m) / speed_mps;
-  return simulated_s * ws.simulation_cost_s_per_s;
-}
-
-AccelSample SpeedDecider::SimulatedAccel(const TrackProfiles& preview, double speed_mps, DecisionWorkspace* ws) const {
-  for (const auto& cached : ws->simulations) {
-    if (cached.first == speed_mps) return cached.second;
-  }
-  AccelSample sample;
-  const double start_s = ws->clock.NowS();
-  const SimulationResult run = simulator_.Run(preview, speed_mps, &ws->simulation);
-  ws->clock.Simulated(run.sim_time_s);
-  const double spent_s = ws->clock.NowS() - start_s;
-  if (run.sim_time_s > 0.0 && spent_s > 0.0) {
-    // Rough roads cost more Newton iterations: follow a slower cost at once, a faster one gradually.
-    const double measured = spent_s / run.sim_time_s;
-    ws->simulation_cost_s_per_s = std::max(measured, 0.8 * ws->simulation_cost_s_per_s + 0.2 * measured);
-  }
-  sample.status = run.status;
-  if (run.status.ok) sample.a_max_mps2 = run.a_max_mps2;
-  ws->simulations.emplace_back(speed_mps, sample);
-  return sample;
+  return stretches;
 }
 
 SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,
@@ -335,8 +382,6 @@ SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const
   return setting;
 }
 
-// The unknown-terrain speed over the whole preview, or less where the database already asks for less (a
-// bump on a road the database says is too rough: the bump can only add to the road's own accelerations).
 namespace {
 void FallBack(const std::string& why, double speed_mps, double preview_length_m, ModeDecision* decision) {
   decision->source = LimitSource::kFallback;
@@ -345,221 +390,265 @@ void FallBack(const std::string& why, double speed_mps, double preview_length_m,
   decision->degraded = true;
   decision->profile = SpeedProfile{{0.0, std::max(preview_length_m, 0.0)}, {speed_mps, speed_mps}};
 }
-}  // namespace
 
-SpeedDecider::PreviewSpeed SpeedDecider::SimulatedPreviewSpeed(const ModeSetting& setting, const TrackProfiles& preview,
-                                                               const RoadAssessment& road, bool has_feature,
-                                                               const SpeedSearchResult& by_database, DecisionWorkspace* ws,
-                                                               ModeDecision* decision) const {
-  PreviewSpeed out;
-  Calibrate(ws);
-  if (!SamePreview(ws->simulated_preview, preview)) {
-    ws->simulated_preview = preview;
-    ws->simulations.clear();
-  }
-  SpeedSearchOptions search = options_.search;
-  search.time_budget_s = options_.decision_budget_s;
-  search.predicted_evaluation_s = [this, &preview, ws](double speed_mps) { return PredictedSimulationS(preview, speed_mps, *ws); };
-  const double v1_sim = by_database.status.ok && by_database.v_det_mps > 0.0 ? by_database.v_det_mps : setting.v1_mps;
-  const AccelAtSpeed simulated = [this, &preview, ws](double speed_mps) { return SimulatedAccel(preview, speed_mps, ws); };
-  const DecisionClock& clock = ws->clock;
-  decision->search = SearchSpeed(v1_sim, setting.a_lim_mps2, setting.cap_mps, simulated, search, [&clock] { return clock.NowS(); });
-  const SpeedSearchResult& found = decision->search;
-  if (found.deadline_hit && found.evaluations == 0) {
-    // Blocked by the cost estimate: let it fall towards the calibrated CPU cost, so that a simulation is
-    // tried again and measures the machine as it is now (a slow one raises the estimate again at once).
-    ws->simulation_cost_s_per_s = std::max(ws->simulation_cost_floor_s_per_s, 0.8 * ws->simulation_cost_s_per_s);
-  }
-  const double margin_a_lim = setting.a_lim_mps2 * (1.0 - options_.unverified_margin);
-  if (found.status.ok) {
-    out.speed_mps = found.v_det_mps;
-    out.accel_mps2 = found.a_max_mps2;
-    out.source = LimitSource::kSimulation;
-    decision->verified = true;
-    if (found.deadline_hit) decision->reason = "simulation search stopped at the time budget";
-    if (!found.checked_below) {
-      // The answer was simulated, but not every check speed below it: a resonance there is not ruled out.
-      decision->degraded = true;
-      decision->reason = "simulation search stopped at the time budget before every speed below " +
-                         DescribeValue(found.v_det_mps) + " m/s was simulated";
-    }
-  } else if (!has_feature) {
-    // Verification could not finish: the database answer for a reduced limit, marked unverified.
-    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, nullptr);
-    if (!margin.status.ok) {
-      FallBack("verification failed (" + found.status.reason + ") and database: " + margin.status.reason,
-               setting.unknown_speed_mps, road.preview_length_m, decision);
-      out.done = true;
-      return out;
-    }
-    out.speed_mps = margin.v_det_mps;
-    out.accel_mps2 = margin.a_max_mps2;
-    decision->degraded = true;
-    decision->reason = "unverified (" + found.status.reason + "): database answer with margin " +
-                       DescribeValue(options_.unverified_margin);
-  } else {
-    // A feature within the passability limits whose simulation failed: the database's answer with margin
-    // for the road around it (0 where the database has none), never more than the database gives. When
-    // the simulation did not even run (the time budget), nothing is known of the feature's response:
-    // no more than the unknown-terrain speed either.
-    const SpeedSearchResult margin = DatabaseSearch(margin_a_lim, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, nullptr);
-    double speed = margin.status.ok ? margin.v_det_mps : 0.0;
-    if (by_database.status.ok) speed = std::min(speed, by_database.v_det_mps);
-    if (found.deadline_hit) speed = std::min(speed, setting.unknown_speed_mps);
-    decision->source = LimitSource::kFallback;
-    decision->max_speed_mps = speed;
-    decision->degraded = true;
-    decision->reason = "bump or step in the preview and its simulation failed (" + found.status.reason +
-                       "): the database's answer with margin " + DescribeValue(options_.unverified_margin) +
-                       (found.deadline_hit ? ", at most the unknown-terrain speed" : "");
-    decision->profile = SpeedProfile{{preview.s_start_m, preview.s_m(preview.size() - 1)}, {speed, speed}};
-    out.done = true;
-  }
-  return out;
+bool Overlaps(const Stretch& stretch, const SpeedWindow& window) {
+  return stretch.begin_m <= window.s_end_m && stretch.end_m >= window.s_start_m;
 }
 
-// Windows: each by the database at its own roughness, capped by the simulated answer where the preview
-// was simulated (always where a window holds a feature); unknown stretches get the unknown-terrain speed.
-// Then the braking envelope, the commanded speed and its predicted a_max.
-void SpeedDecider::DecideWindows(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
-                                 const PreviewSpeed& preview_speed, DecisionWorkspace* ws, ModeDecision* decision) const {
+void AddNote(const std::string& note, std::string* reason) {
+  if (note.empty() || reason->find(note) != std::string::npos) return;
+  *reason = reason->empty() ? note : *reason + "; " + note;
+}
+}  // namespace
+
+// Windows: each by the database at its own roughness (the discrete features taken out), capped by the
+// simulated answer of every stretch that overlaps it; unknown stretches get the unknown-terrain speed.
+// A stretch whose simulation could not answer caps its windows with the database's answer for the
+// reduced limit (1 - unverified_margin) a_lim, a feature also with the unknown-terrain speed when nothing
+// of its response is known. Then the braking envelope, the commanded speed and its predicted a_max.
+void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, const TrackProfiles& preview,
+                                 const RoadAssessment& road, const Simulations& sims, const SpeedSearchResult& by_database,
+                                 DecisionWorkspace* ws, ModeDecision* decision) const {
   const std::vector<SpeedWindow> windows = SplitIntoWindows(preview, options_.windows);
   if (windows.empty()) {
     FallBack("preview too short for a window", setting.unknown_speed_mps, road.preview_length_m, decision);
     return;
   }
-  LimitSource first_window_source = preview_speed.source;
-  double first_window_s0_micro_m3 = setting.s0_micro_m3;
+  const TrackProfiles& roughness_preview = road.discrete_stretches.empty() ? preview : ws->masked_preview;
+  const double margin_a_lim = setting.a_lim_mps2 * (1.0 - options_.unverified_margin);
+  LimitSource first_source = LimitSource::kDatabase;
+  double first_s0_micro_m3 = setting.s0_micro_m3;
+  const StretchAnswer* first_binding = nullptr;
+  bool first_verified = !sims.stretches.empty();
+  bool first_has_tile = false;
   for (std::size_t j = 0; j < windows.size(); ++j) {
     const SpeedWindow& window = windows[j];
-    double speed = preview_speed.speed_mps;
-    LimitSource source = preview_speed.source;
+    double speed = setting.unknown_speed_mps;
+    LimitSource source = LimitSource::kFallback;
     double window_s0_micro_m3 = setting.s0_micro_m3;
-    bool window_has_feature = false;
-    for (const RoadFeature& feature : road.features.features) {
-      if (feature.height_m >= setting.discrete_height_m && feature.s_m >= window.s_start_m && feature.s_m <= window.s_end_m) {
-        window_has_feature = true;
-      }
-    }
+    const StretchAnswer* binding = nullptr;
     if (KnownFraction(preview, window.first_sample, window.sample_count) < options_.min_valid_fraction) {
-      speed = std::min(setting.unknown_speed_mps, preview_speed.speed_mps);
-      source = LimitSource::kFallback;
-    } else if (!window_has_feature && !decision->degraded) {
-      window_s0_micro_m3 = WindowRoughness(preview, window, setting.s0_micro_m3, ws);
-      const SpeedSearchResult window_db = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0_micro_m3, preview_speed.speed_mps, nullptr);
+      AddNote("unknown stretches in the window at s = " + DescribeValue(window.s_start_m) + " m", &decision->reason);
+      if (j == 0) first_verified = false;
+    } else {
+      window_s0_micro_m3 = WindowRoughness(roughness_preview, window, setting.s0_micro_m3, ws);
+      const SpeedSearchResult window_db =
+          DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0_micro_m3, setting.v1_mps, nullptr);
       if (window_db.status.ok) {
-        speed = preview_speed.source == LimitSource::kSimulation ? std::min(window_db.v_det_mps, preview_speed.speed_mps)
-                                                                 : window_db.v_det_mps;
-        source = speed < preview_speed.speed_mps || preview_speed.source == LimitSource::kDatabase ? LimitSource::kDatabase
-                                                                                                   : preview_speed.source;
+        speed = window_db.v_det_mps;
+        source = LimitSource::kDatabase;
+      } else if (by_database.status.ok) {
+        speed = by_database.v_det_mps;
+        source = LimitSource::kDatabase;
+      }
+      for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
+        const Stretch& stretch = sims.stretches[k];
+        if (!Overlaps(stretch, window)) continue;
+        if (j == 0 && stretch.kind == StretchKind::kTile) first_has_tile = true;
+        const StretchAnswer& answer = sims.answers[k][m];
+        const std::string where = (stretch.kind == StretchKind::kTile ? "tile " : "feature ") + DescribeValue(stretch.begin_m) +
+                                  ".." + DescribeValue(stretch.end_m) + " m";
+        if (answer.answered) {
+          if (answer.search.v_det_mps <= speed) {
+            speed = answer.search.v_det_mps;
+            source = LimitSource::kSimulation;
+            binding = &answer;
+          }
+          if (!answer.reason.empty()) AddNote(where + ": " + answer.reason, &decision->reason);
+          continue;
+        }
+        if (j == 0) first_verified = false;
+        if (!answer.possible) {
+          // A feature too near the preview's end to be simulated yet: no more than the unknown-terrain speed
+          // over it; the braking envelope carries it back.
+          if (setting.unknown_speed_mps < speed) {
+            speed = setting.unknown_speed_mps;
+            source = LimitSource::kFallback;
+          }
+          AddNote(where + ": " + answer.reason + ", the unknown-terrain speed over it", &decision->reason);
+          continue;
+        }
+        // The simulation could not answer (it failed, or the budget left it out): the database's answer
+        // for the reduced limit, never more than the database gives; with nothing known of a feature's
+        // response, no more than the unknown-terrain speed either.
+        const SpeedSearchResult margin =
+            DatabaseSearch(margin_a_lim, setting.db_cap_mps, window_s0_micro_m3, setting.v1_mps, nullptr);
+        double capped = margin.status.ok ? margin.v_det_mps : 0.0;
+        if (stretch.kind == StretchKind::kFeature) {
+          if (by_database.status.ok) capped = std::min(capped, by_database.v_det_mps);
+          capped = std::min(capped, setting.unknown_speed_mps);
+        }
+        if (capped < speed || stretch.kind == StretchKind::kFeature) {
+          speed = std::min(speed, capped);
+          source = stretch.kind == StretchKind::kFeature ? LimitSource::kFallback : LimitSource::kDatabase;
+        }
+        decision->degraded = true;
+        AddNote(where + " unverified (" + answer.reason + "): the database's answer with margin " +
+                    DescribeValue(options_.unverified_margin) +
+                    (stretch.kind == StretchKind::kFeature ? ", at most the unknown-terrain speed" : ""),
+                &decision->reason);
       }
     }
     decision->windows.s_start_m.push_back(window.s_start_m);
     decision->windows.s_end_m.push_back(window.s_end_m);
-    decision->windows.speed_mps.push_back(speed);
+    decision->windows.speed_mps.push_back(std::max(speed, 0.0));
     if (j == 0) {
-      first_window_source = source;
-      first_window_s0_micro_m3 = window_s0_micro_m3;
+      first_source = source;
+      first_s0_micro_m3 = window_s0_micro_m3;
+      first_binding = binding;
     }
   }
   decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
-  decision->max_speed_mps = std::min(SpeedAt(decision->profile, 0.0), setting.cap_mps);
-  decision->source = first_window_source;
-  decision->predicted_accel_mps2 = preview_speed.accel_mps2;
-  if (first_window_source == LimitSource::kDatabase) {
+  decision->max_speed_mps = std::min(SpeedAt(decision->profile, preview.s_start_m), setting.cap_mps);
+  decision->source = first_source;
+  // Verified: every stretch of the preview has its simulated answer (and with verification a tile covers
+  // the first window).
+  bool all_answered = !sims.stretches.empty();
+  for (std::size_t k = 0; k < sims.stretches.size(); ++k) all_answered = all_answered && sims.answers[k][m].answered;
+  decision->verified = all_answered && first_verified && (!options_.verify || first_has_tile);
+  decision->search = first_binding != nullptr ? first_binding->search : by_database;
+  if (first_binding != nullptr) {
+    decision->predicted_accel_mps2 = first_binding->search.a_max_mps2;
+  } else if (first_source == LimitSource::kDatabase) {
     const AccelLookupResult at_speed = database_.Lookup(std::max(decision->max_speed_mps, database_.speeds_mps().front()),
-                                                        first_window_s0_micro_m3, options_.lookup);
+                                                        first_s0_micro_m3, options_.lookup);
     if (at_speed.status.ok) decision->predicted_accel_mps2 = at_speed.a_mps2;
   }
 }
 
-ModeDecision SpeedDecider::DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
-                                          DecisionWorkspace* ws) const {
-  const ModeSetting setting = Setting(mode, road);
-  ModeDecision decision;
-  decision.status = Status::Ok();
-  decision.mode = mode.name;
-  decision.accel_limit_mps2 = setting.a_lim_mps2;
-  decision.speed_cap_mps = setting.cap_mps;
-  const auto fall_back = [&](const std::string& why) {
-    FallBack(why, setting.unknown_speed_mps, road.preview_length_m, &decision);
-    return decision;
-  };
-  if (!road.status.ok) return fall_back("road not assessed: " + road.status.reason);
-  if (road.valid_fraction < options_.min_valid_fraction) {
-    return fall_back("preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")");
+std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const OperationMode*>& modes,
+                                                       const TrackProfiles& preview, const RoadAssessment& road,
+                                                       DecisionWorkspace* ws, SimulationCounts* counts) const {
+  std::vector<ModeDecision> decisions(modes.size());
+  std::vector<ModeSetting> settings;
+  std::vector<std::size_t> active;  // modes that go on to the search
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const ModeSetting setting = Setting(*modes[m], road);
+    ModeDecision& decision = decisions[m];
+    decision.status = Status::Ok();
+    decision.mode = modes[m]->name;
+    decision.accel_limit_mps2 = setting.a_lim_mps2;
+    decision.speed_cap_mps = setting.cap_mps;
+    std::string why;
+    if (!road.status.ok) {
+      why = "road not assessed: " + road.status.reason;
+    } else if (road.valid_fraction < options_.min_valid_fraction) {
+      why = "preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")";
+    } else if (setting.cap_mps < options_.search.min_speed_mps) {
+      why = "speed cap below the minimum speed of the search";
+    }
+    if (!why.empty()) {
+      FallBack(why, setting.unknown_speed_mps, road.preview_length_m, &decision);
+      continue;
+    }
+    settings.push_back(setting);
+    active.push_back(m);
   }
-  if (setting.cap_mps < options_.search.min_speed_mps) return fall_back("speed cap below the minimum speed of the search");
+  if (active.empty()) return decisions;
 
-  // The whole preview by the database, then by simulation where it is needed.
-  SpeedSearchResult by_database;
-  std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
-  if (setting.db_cap_mps >= options_.search.min_speed_mps) {
-    by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, &beyond_database);
-  } else {
-    by_database.status = Status::Failure("database top speed below the minimum speed");
+  // The stretches to simulate: the discrete features on this preview (it ends before an impassable
+  // stretch, which has its own speed) and, with verification, tiles covering it.
+  const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
+  std::vector<Stretch> stretches;
+  for (const Stretch& stretch : road.discrete_stretches) {
+    if (stretch.begin_m <= s_last) stretches.push_back(stretch);
   }
-  // Features on this preview only (it ends before an impassable stretch, which has its own speed).
-  const double preview_end_m = preview.s_m(preview.size() - 1);
-  bool has_feature = false;
-  for (const RoadFeature& feature : road.features.features) {
-    if (feature.s_m <= preview_end_m && feature.height_m >= setting.discrete_height_m) has_feature = true;
+  if (options_.verify) {
+    const double tile_m = options_.stretches.tile_length_m;
+    for (double t = std::floor(s_first / tile_m) * tile_m; t < s_last; t += tile_m) {
+      Stretch tile;
+      tile.kind = StretchKind::kTile;
+      tile.begin_m = t;
+      tile.end_m = t + tile_m;
+      stretches.push_back(tile);
+    }
+    std::stable_sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.begin_m < b.begin_m; });
   }
-  PreviewSpeed preview_speed;
-  if (options_.verify || has_feature) {
-    preview_speed = SimulatedPreviewSpeed(setting, preview, road, has_feature, by_database, ws, &decision);
-    if (preview_speed.done) return decision;
-  } else {
-    decision.search = by_database;
-    if (!by_database.status.ok) return fall_back("database: " + by_database.status.reason);
-    preview_speed.speed_mps = by_database.v_det_mps;
-    preview_speed.accel_mps2 = by_database.a_max_mps2;
-    if (preview_speed.speed_mps == 0.0 && !beyond_database.empty()) decision.reason = "cannot traverse: " + beyond_database;
+  const Simulations sims = Simulate(settings, preview, stretches, ws);
+  counts->stretches += sims.counts.stretches;
+  counts->runs += sims.counts.runs;
+  counts->reused += sims.counts.reused;
+  counts->skipped += sims.counts.skipped;
+  counts->simulated_s += sims.counts.simulated_s;
+  if (!road.discrete_stretches.empty()) MaskStretches(preview, road.discrete_stretches, &ws->masked_preview);
+
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    const ModeSetting& setting = settings[i];
+    ModeDecision& decision = decisions[active[i]];
+    SpeedSearchResult by_database;
+    std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
+    if (setting.db_cap_mps >= options_.search.min_speed_mps) {
+      by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, &beyond_database);
+    } else {
+      by_database.status = Status::Failure("database top speed below the minimum speed");
+    }
+    if (stretches.empty() && !by_database.status.ok) {
+      decision.search = by_database;
+      FallBack("database: " + by_database.status.reason, setting.unknown_speed_mps, road.preview_length_m, &decision);
+      continue;
+    }
+    DecideWindows(setting, i, preview, road, sims, by_database, ws, &decision);
+    if (decision.max_speed_mps == 0.0 && !beyond_database.empty() && decision.source == LimitSource::kDatabase) {
+      AddNote("cannot traverse: " + beyond_database, &decision.reason);
+    }
   }
-  DecideWindows(setting, preview, road, preview_speed, ws, &decision);
-  return decision;
+  return decisions;
 }
 
-ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
-                                      DecisionWorkspace* ws) const {
+std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const OperationMode*>& modes,
+                                                    const TrackProfiles& preview, const RoadAssessment& road,
+                                                    DecisionWorkspace* ws, SimulationCounts* counts) const {
   Bind(ws);
   const double start_s = SteadyNowS();
   if (road.impassable.empty()) {
-    ModeDecision decision = DecidePassable(mode, preview, road, ws);
-    decision.solve_time_s = SteadyNowS() - start_s;
-    return decision;
+    std::vector<ModeDecision> decisions = DecidePassable(modes, preview, road, ws, counts);
+    for (ModeDecision& decision : decisions) decision.solve_time_s = SteadyNowS() - start_s;
+    return decisions;
   }
   // The ground before the stop by itself; then speed 0 from the stop to the end of the preview, and the
   // braking envelope brings the vehicle to rest before it.
   const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
   const double s_stop = std::max(s_first, road.stop_s_m);
   CutPreview(preview, road.stop_s_m, &ws->passable_preview);
-  ModeDecision decision;
+  std::vector<ModeDecision> decisions;
   if (s_stop > s_first && ws->passable_preview.size() >= 2) {
-    decision = DecidePassable(mode, ws->passable_preview, road, ws);  // which leaves passable_preview alone
+    const TrackProfiles passable = ws->passable_preview;
+    decisions = DecidePassable(modes, passable, road, ws, counts);
   } else {
-    decision.mode = mode.name;
-    decision.accel_limit_mps2 = mode.accel_limit_mps2;
-    decision.speed_cap_mps = std::min(mode.speed_cap_mps, simulator_.model().params().speed_limit_mps);
-    decision.source = LimitSource::kFallback;
+    for (const OperationMode* mode : modes) {
+      ModeDecision decision;
+      decision.mode = mode->name;
+      decision.accel_limit_mps2 = mode->accel_limit_mps2;
+      decision.speed_cap_mps = std::min(mode->speed_cap_mps, simulator_.model().params().speed_limit_mps);
+      decision.source = LimitSource::kFallback;
+      decisions.push_back(decision);
+    }
   }
-  if (decision.windows.speed_mps.empty() && s_stop > s_first) {  // the passable part fell back to one speed
-    decision.windows.s_start_m.push_back(s_first);
-    decision.windows.s_end_m.push_back(s_stop);
-    decision.windows.speed_mps.push_back(decision.max_speed_mps);
-  }
-  decision.windows.s_start_m.push_back(s_stop);
-  decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
-  decision.windows.speed_mps.push_back(0.0);
-  decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
-  decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
   std::string reason = "impassable: " + road.impassable.front().Describe();
   if (road.impassable.size() > 1) reason += " (and " + std::to_string(road.impassable.size() - 1) + " more stretches)";
   reason += "; stop before s = " + DescribeValue(s_stop) + " m";
-  decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
-  decision.solve_time_s = SteadyNowS() - start_s;
-  decision.status = Status::Ok();
-  return decision;
+  for (ModeDecision& decision : decisions) {
+    if (decision.windows.speed_mps.empty() && s_stop > s_first) {  // the passable part fell back to one speed
+      decision.windows.s_start_m.push_back(s_first);
+      decision.windows.s_end_m.push_back(s_stop);
+      decision.windows.speed_mps.push_back(decision.max_speed_mps);
+    }
+    decision.windows.s_start_m.push_back(s_stop);
+    decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
+    decision.windows.speed_mps.push_back(0.0);
+    decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
+    decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
+    decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
+    decision.solve_time_s = SteadyNowS() - start_s;
+    decision.status = Status::Ok();
+  }
+  return decisions;
+}
+
+ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                                      DecisionWorkspace* ws, SimulationCounts* counts) const {
+  SimulationCounts own;
+  return DecideModes({&mode}, preview, road, ws, counts != nullptr ? counts : &own).front();
 }
 
 double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::string* note) const {
@@ -588,7 +677,9 @@ double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::stri
 SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview, DecisionWorkspace* ws) const {
   SpeedDecisions decisions;
   decisions.road = Assess(preview, ws);
-  for (const OperationMode& mode : modes_) decisions.modes.push_back(DecideMode(mode, preview, decisions.road, ws));
+  std::vector<const OperationMode*> modes;
+  for (const OperationMode& mode : modes_) modes.push_back(&mode);
+  decisions.modes = DecideModes(modes, preview, decisions.road, ws, &decisions.simulations);
   return decisions;
 }
 

@@ -233,7 +233,8 @@ Simulator::Simulator(const VehicleModel& model, const SimulatorOptions& options)
           "more than the wheel radius " + DescribeValue(model.params().wheel_radius_m) + " m", options.run_in_length_m);
 }
 
-SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws) const {
+SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws,
+                               double measure_from_s_m) const {
   const VehicleParams& p = model_.params();
   Require(std::isfinite(speed_mps) && speed_mps > 0.0 && speed_mps <= p.speed_limit_mps, "speed",
           "a value in (0, " + DescribeValue(p.speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_mps);
@@ -274,7 +275,12 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
   const double s0 = profiles.s_start_m;
   const double s1 = profiles.s_m(profiles.size() - 1);
   const double x_start = s0 - options_.run_in_length_m - front;
-  const double x_measure = s0 - r - front;
+  if (std::isnan(measure_from_s_m) || measure_from_s_m > s1) {
+    result.status = Status::Failure("measurement start " + DescribeValue(measure_from_s_m) + " m is not on the profile (ends at " +
+                                    DescribeValue(s1) + " m)");
+    return result;
+  }
+  const double x_measure = std::max(s0, measure_from_s_m) - r - front;
   const double x_end = s1 + r - rear;
   const double ds = profiles.ds_m;
   const double margin = 2.0 * r + 1.0;

@@ -28,6 +28,8 @@ class DecisionClock {
   void Simulated(double sim_time_s);
 
   bool modelled() const { return modelled_; }
+  /// A modelled clock's cost per simulated second [s/s] (0 for the steady clock).
+  double modelled_cost_s_per_s() const { return modelled_ ? cost_s_per_s_ : 0.0; }
 
  private:
   DecisionClock(bool modelled, double cost_s_per_simulated_s) : modelled_(modelled), cost_s_per_s_(cost_s_per_simulated_s) {}

@@ -1,12 +1,15 @@
 // The speed decision per operation mode (Cho et al. 2009, section 3, Fig. 5): from the previewed
-// wheel-track profiles, assess the road (roughness, steps, slope), then for each mode find the highest
-// speed whose predicted max vertical chassis acceleration stays within the mode's limit, from the
-// database on random roughness and from simulation of the actual preview when verification is on or
-// the preview holds a discrete bump or step. The preview is also cut into windows, each decided on its
-// own, and a braking envelope turns them into the speed profile along the path.
+// wheel-track profiles, assess the road (roughness with the discrete features taken out, steps, slope),
+// then for each mode find the highest speed whose predicted max vertical chassis acceleration stays within
+// the mode's limit: from the database on random roughness, and from simulation of the actual profile over
+// each discrete bump, step or pothole (and, with verification on, over tiles covering the preview). The
+// simulations are of stretches (stretch_simulation.h), shared by every mode: one a_max(V) per stretch on
+// a grid of speeds, refined per mode towards its limit. The preview is also cut into windows, each decided
+// on its own, and a braking envelope turns them into the speed profile along the path.
 //
-// SpeedDecider is immutable; the scratch space, the simulations a preview's modes share, the cost
-// estimate of the time budget and its clock live in a DecisionWorkspace, one per deciding thread.
+// SpeedDecider is immutable (its simulation pool is thread-safe); the scratch space, the cache of
+// simulated runs, the cost estimate of the time budget and its clock live in a DecisionWorkspace, one per
+// deciding thread.
 #pragma once
 
 #include <cstddef>
@@ -24,6 +27,7 @@
 #include "terrain_speed_arbiter/core/decision/passability.h"
 #include "terrain_speed_arbiter/core/decision/speed_profile.h"
 #include "terrain_speed_arbiter/core/decision/speed_search.h"
+#include "terrain_speed_arbiter/core/decision/stretch_simulation.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/roughness/features.h"
 #include "terrain_speed_arbiter/core/roughness/road_psd.h"
@@ -50,8 +54,16 @@ struct SpeedDecisionOptions {
   RoadPsdOptions psd;                  ///< roughness estimate of the whole preview
   RoadFeatureOptions features;         ///< steps, bumps, slope detectors
   FirstGuess first_guess = FirstGuess::kDatabaseInverse;
-  bool verify = false;                 ///< simulate the preview to verify every decision
-  double decision_budget_s = 0.03;     ///< time on the workspace's clock for one mode's simulation search [s], > 0
+  StretchOptions stretches;            ///< how features and tiles are simulated
+  bool verify = false;                 ///< simulate the preview (tiles of it) to verify every decision
+  /// Time on the workspace's clock for the simulations of one decision, every mode together [s], > 0.
+  double decision_budget_s = 0.06;
+  /// Threads of the decider's simulation pool besides the deciding one, >= 0; -1: the hardware
+  /// concurrency minus one, at least one. A modelled clock counts a batch of simulations as run on this
+  /// many plus one lanes, so offline decisions depend on it, not on the machine.
+  int simulation_threads = -1;
+  /// Rounds of refinement of each mode's speed between the grid speeds (one batch of simulations each), >= 0.
+  int refine_rounds = 3;
   /// Starting estimate of the time per simulated second [s/s], >= 0; 0: the calibration (a flat run).
   double initial_simulation_cost_s_per_s = 0.0;
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
@@ -91,8 +103,11 @@ struct RoadAssessment {
   double max_step_height_m = 0.0;   ///< largest step, bump or pothole [m]
   double max_grade_rad = 0.0;       ///< [rad]
   double max_cross_slope_rad = 0.0;  ///< [rad]
-  RoadPsdEstimate psd;              ///< the full estimate (of the passable part when a stretch is impassable)
+  RoadPsdEstimate psd;              ///< the full estimate (of the passable part when a stretch is impassable), discrete features taken out
   RoadFeatures features;            ///< the full feature list
+  /// The discrete features (SpeedDecider::DiscreteFeatureHeightM) as stretches by increasing s, merged
+  /// where close: taken out of the roughness estimate, decided by simulation.
+  std::vector<Stretch> discrete_stretches;
   /// Stretches the vehicle cannot cross (passability.h), by increasing s. With any, the roughness is
   /// assessed, and the modes decided, on the preview before stop_s_m only, and the vehicle stops there.
   std::vector<ImpassableStretch> impassable;
@@ -117,10 +132,20 @@ struct ModeDecision {
   SpeedProfile profile;              ///< braking envelope along the preview (s from the preview start)
 };
 
+/// The simulations of one decision.
+struct SimulationCounts {
+  int stretches = 0;   ///< stretches simulated (features, and tiles with verification)
+  int runs = 0;        ///< simulations run for this decision
+  int reused = 0;      ///< simulations served by the cache of earlier decisions
+  int skipped = 0;     ///< simulations the time budget left out
+  double simulated_s = 0.0;  ///< simulated time of the runs [s]
+};
+
 /// All modes on one preview.
 struct SpeedDecisions {
   RoadAssessment road;
   std::vector<ModeDecision> modes;  ///< in the order of the modes given
+  SimulationCounts simulations;     ///< shared by the modes
 };
 
 /// The mutable working data of decisions: simulation and estimator scratch, the simulations of the
@@ -143,10 +168,9 @@ struct DecisionWorkspace {
   std::unique_ptr<RoadPsdEstimator> preview_estimator;
   std::unique_ptr<RoadPsdEstimator> window_estimator;
   std::unique_ptr<RoadFeatureExtractor> feature_extractor;
-  /// The preview the cached simulations belong to, and a_max at each simulated speed.
-  TrackProfiles simulated_preview;
-  std::vector<std::pair<double, AccelSample>> simulations;
+  RunCache runs;                   ///< simulated runs, reused while what they ran on is unchanged
   TrackProfiles passable_preview;  ///< the preview before RoadAssessment::stop_s_m
+  TrackProfiles masked_preview;    ///< the preview with its discrete stretches unknown (NaN)
   TrackProfiles window_scratch;
   RoadPsdEstimate window_estimate;
 };
@@ -160,6 +184,9 @@ class SpeedDecider {
   /// mode is min(mode cap, vehicle limit, database top speed).
   SpeedDecider(const Simulator& simulator, const AccelDatabase& database, std::vector<OperationMode> modes,
                const SpeedDecisionOptions& options);
+  ~SpeedDecider();
+  SpeedDecider(const SpeedDecider&) = delete;
+  SpeedDecider& operator=(const SpeedDecider&) = delete;
 
   const std::vector<OperationMode>& modes() const { return modes_; }
   const SpeedDecisionOptions& options() const { return options_; }
@@ -173,7 +200,7 @@ class SpeedDecider {
   /// are kept in the workspace, so the modes of one preview share them. An impassable stretch gets
   /// speed 0 and the braking envelope stops the vehicle before it; the reason names it.
   ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
-                          DecisionWorkspace* workspace) const;
+                          DecisionWorkspace* workspace, SimulationCounts* counts = nullptr) const;
 
   /// Assess, then every mode.
   SpeedDecisions Decide(const TrackProfiles& preview, DecisionWorkspace* workspace) const;
@@ -192,19 +219,23 @@ class SpeedDecider {
   double DiscreteFeatureHeightM(const RoadAssessment& road) const;
 
  private:
-  struct ModeSetting;    // one mode's limit, caps, unknown-terrain speed and first guess on this road
-  struct PreviewSpeed;   // the whole preview's speed, or the fallback that ends the decision
+  struct ModeSetting;      // one mode's limit, caps, unknown-terrain speed and first guess on this road
+  struct StretchAnswer;    // one stretch's simulated speed for one mode
+  struct Simulations;      // every stretch's a_max(V) and every mode's answer on it
 
   ModeSetting Setting(const OperationMode& mode, const RoadAssessment& road) const;
-  ModeDecision DecidePassable(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
-                              DecisionWorkspace* workspace) const;
-  PreviewSpeed SimulatedPreviewSpeed(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
-                                     bool has_feature, const SpeedSearchResult& by_database, DecisionWorkspace* workspace,
-                                     ModeDecision* decision) const;
-  void DecideWindows(const ModeSetting& setting, const TrackProfiles& preview, const RoadAssessment& road,
-                     const PreviewSpeed& preview_speed, DecisionWorkspace* workspace, ModeDecision* decision) const;
-  AccelSample SimulatedAccel(const TrackProfiles& preview, double speed_mps, DecisionWorkspace* workspace) const;
-  double PredictedSimulationS(const TrackProfiles& preview, double speed_mps, const DecisionWorkspace& workspace) const;
+  std::vector<ModeDecision> DecideModes(const std::vector<const OperationMode*>& modes, const TrackProfiles& preview,
+                                        const RoadAssessment& road, DecisionWorkspace* workspace,
+                                        SimulationCounts* counts) const;
+  std::vector<ModeDecision> DecidePassable(const std::vector<const OperationMode*>& modes, const TrackProfiles& preview,
+                                           const RoadAssessment& road, DecisionWorkspace* workspace,
+                                           SimulationCounts* counts) const;
+  void DecideWindows(const ModeSetting& setting, std::size_t mode_index, const TrackProfiles& preview,
+                     const RoadAssessment& road, const Simulations& simulations, const SpeedSearchResult& by_database,
+                     DecisionWorkspace* workspace, ModeDecision* decision) const;
+  // Simulation of the stretches (speed_decision_simulation.cpp).
+  Simulations Simulate(const std::vector<ModeSetting>& settings, const TrackProfiles& preview,
+                       const std::vector<Stretch>& stretches, DecisionWorkspace* workspace) const;
   void Calibrate(DecisionWorkspace* workspace) const;
   void Bind(DecisionWorkspace* workspace) const;  // starts the workspace afresh if another decider used it
   double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0_micro_m3,
@@ -212,6 +243,8 @@ class SpeedDecider {
   // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
   SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,
                                    std::string* beyond) const;
+  // The discrete features of `features` at least `height_m` high, as merged stretches on `preview`.
+  std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features, double height_m) const;
 
   const Simulator& simulator_;
   const AccelDatabase& database_;
@@ -220,6 +253,9 @@ class SpeedDecider {
   PassabilityLimits passability_;
   std::vector<double> unknown_terrain_speed_mps_;  // UnknownTerrainSpeedMps of each of modes_
   std::uint64_t id_ = 0;                           // unique per decider, for DecisionWorkspace::decider_id
+  std::unique_ptr<Simulator> stretch_simulator_;   // the vehicle's simulator with a short flat run-in
+  double wheelbase_m_ = 0.0;                       // front to rear wheel centres [m]
+  std::unique_ptr<SimulationPool> pool_;
 };
 
 }  // namespace tsa

@@ -10,6 +10,7 @@
 // the profile at their own x. The run ends when the rear wheels have left the profile.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -107,8 +108,11 @@ class Simulator {
 
   /// Drives the profiles at `speed_mps`. Throws std::invalid_argument when the speed is not in
   /// (0, speed_limit]; a profile that is inconsistent, shorter than the run-in or has unknown (NaN) heights
-  /// gives a failed status.
-  SimulationResult Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* workspace) const;
+  /// gives a failed status. The figures are measured from when the front wheels reach
+  /// max(profile start, `measure_from_s_m`) (a later start leaves the profile before it as run-in, so a
+  /// stretch of road can be simulated from the vehicle's response to the road before it).
+  SimulationResult Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* workspace,
+                       double measure_from_s_m = -std::numeric_limits<double>::infinity()) const;
 
  private:
   const VehicleModel& model_;

@@ -1,0 +1,332 @@
+// SpeedDecider: simulation of the stretches of a preview, shared by every mode. Each stretch is simulated
+// on a grid of speeds (the check speeds of the search, every mode's cap, and the lowest speed where a
+// mode needs it), then each mode's speed is refined between its highest safe and lowest unsafe grid speed
+// by secant steps, the refinements of every mode and stretch in one batch per round. Every batch runs on
+// the decider's pool within the time budget: the runs that fit the budget on the estimated cost are
+// planned onto the pool's lanes, nearest stretch and lowest speed first. Runs are reused from the
+// workspace's cache when the profile they ran on is unchanged.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "speed_decision_internal.h"
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+namespace {
+
+double SteadyNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+struct Point {
+  double speed_mps = 0.0;
+  double a_mps2 = 0.0;   // +inf for a run that failed
+  std::string failure;   // its reason
+};
+
+struct Task {
+  std::size_t stretch = 0;
+  double speed_mps = 0.0;
+  StretchRun run;
+  double predicted_s = 0.0;  // on the workspace's clock
+  int lane = 0;
+  bool ran = false;
+  SimulationResult result;
+  double wall_s = 0.0;
+};
+
+// The samples [first, last] of `preview` into `out`.
+void CopySamples(const TrackProfiles& preview, std::size_t first, std::size_t last, TrackProfiles* out) {
+  out->ds_m = preview.ds_m;
+  out->s_start_m = preview.s_m(first);
+  out->single_track = preview.single_track;
+  out->map_cell_m = preview.map_cell_m;
+  out->z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
+  out->z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
+  out->noise_var_left_m2.clear();
+  out->noise_var_right_m2.clear();
+}
+
+}  // namespace
+
+SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>& settings, const TrackProfiles& preview,
+                                                 const std::vector<Stretch>& stretches, DecisionWorkspace* ws) const {
+  Simulations out;
+  out.stretches = stretches;
+  out.answers.assign(stretches.size(), std::vector<StretchAnswer>(settings.size()));
+  out.counts.stretches = static_cast<int>(stretches.size());
+  if (stretches.empty() || settings.empty()) return out;
+  Calibrate(ws);
+
+  const SpeedSearchOptions& search = options_.search;
+  const double v_min = search.min_speed_mps;
+  const double step = search.check_step_mps > 0.0 ? search.check_step_mps : 1.0;
+  double max_cap = 0.0;
+  for (const ModeSetting& s : settings) max_cap = std::max(max_cap, s.cap_mps);
+  std::vector<double> grid;
+  for (int k = 1; k * step <= max_cap * (1.0 + 1e-12); ++k) {
+    if (k * step >= v_min) grid.push_back(k * step);
+  }
+  for (const ModeSetting& s : settings) {
+    if (s.cap_mps >= v_min) grid.push_back(s.cap_mps);
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+
+  std::vector<std::map<double, Point>> curves(stretches.size());
+  std::vector<std::map<double, bool>> impossible(stretches.size());  // speeds the preview cannot hold
+  const DecisionClock& clock = ws->clock;
+  const double budget_end_s = clock.NowS() + options_.decision_budget_s;
+  const int lanes = pool_->workers();
+  TrackProfiles caller_profile;
+  bool deadline_hit = false;
+
+  // One batch: (stretch, speed) pairs in priority order.
+  // `chained`: a stretch's speeds are wanted in order, each useful only with those before it.
+  const auto run_batch = [&](const std::vector<std::pair<std::size_t, double>>& wanted, bool chained) {
+    std::vector<Task> tasks;
+    for (const auto& [k, speed] : wanted) {
+      if (curves[k].count(speed) != 0 || impossible[k].count(speed) != 0) continue;
+      Task task;
+      task.stretch = k;
+      task.speed_mps = speed;
+      task.run = PlanStretchRun(preview, stretches[k], speed, options_.stretches);
+      if (!task.run.possible) {
+        impossible[k][speed] = true;
+        continue;
+      }
+      if (const CachedRun* cached = ws->runs.Find(preview, task.run, speed)) {
+        curves[k][speed] = Point{speed, cached->sample.a_max_mps2, {}};
+        ++out.counts.reused;
+        continue;
+      }
+      const double length_m = preview.s_m(task.run.last) - preview.s_m(task.run.first);
+      const double simulated_s = (options_.stretches.flat_run_in_m + length_m + wheelbase_m_) / speed;
+      task.predicted_s = simulated_s * ws->simulation_cost_s_per_s;
+      tasks.push_back(std::move(task));
+    }
+    // Plan onto the lanes: no run starts that the estimate says would end past the budget.
+    std::vector<double> lane_end(static_cast<std::size_t>(lanes), clock.NowS());
+    std::vector<Task> planned;
+    std::vector<bool> blocked(stretches.size(), false);
+    int left_out = 0;
+    for (Task& task : tasks) {
+      const auto lane = std::min_element(lane_end.begin(), lane_end.end());
+      if (blocked[task.stretch] || *lane + task.predicted_s > budget_end_s) {
+        ++left_out;
+        ++out.counts.skipped;
+        deadline_hit = true;
+        blocked[task.stretch] = chained;
+        continue;
+      }
+      *lane += task.predicted_s;
+      task.lane = static_cast<int>(lane - lane_end.begin());
+      planned.push_back(std::move(task));
+    }
+    const auto job = [&](std::size_t i, SimulationWorkspace* sim_ws) {
+      Task& task = planned[i];
+      // On the running node's clock a run that would now end past the budget is left out too.
+      if (!clock.modelled() && clock.NowS() + task.predicted_s > budget_end_s) return;
+      thread_local TrackProfiles profile;
+      TrackProfiles& on = sim_ws == &ws->simulation ? caller_profile : profile;
+      CopySamples(preview, task.run.first, task.run.last, &on);
+      const double start_s = SteadyNowS();
+      task.result = stretch_simulator_->Run(on, task.speed_mps, sim_ws, task.run.measure_from_s_m);
+      task.wall_s = SteadyNowS() - start_s;
+      task.ran = true;
+    };
+    pool_->RunAll(planned.size(), job, &ws->simulation);
+    std::vector<double> lane_sim_s(static_cast<std::size_t>(lanes), 0.0);
+    double wall_s = 0.0, sim_s = 0.0;
+    for (Task& task : planned) {
+      if (!task.ran) {
+        ++out.counts.skipped;
+        deadline_hit = true;
+        continue;
+      }
+      ++out.counts.runs;
+      out.counts.simulated_s += task.result.sim_time_s;
+      lane_sim_s[static_cast<std::size_t>(task.lane)] += task.result.sim_time_s;
+      wall_s += task.wall_s;
+      sim_s += task.result.sim_time_s;
+      Point point{task.speed_mps, std::numeric_limits<double>::infinity(), {}};
+      if (task.result.status.ok && std::isfinite(task.result.a_max_mps2)) {
+        point.a_mps2 = task.result.a_max_mps2;
+        ws->runs.Insert(preview, task.run, task.speed_mps, AccelSample{Status::Ok(), point.a_mps2}, task.result.sim_time_s);
+      } else {
+        point.failure = task.result.status.ok ? std::string("a_max not a number") : task.result.status.reason;
+      }
+      curves[task.stretch][task.speed_mps] = point;
+    }
+    if (clock.modelled()) {
+      // The batch took as long as its busiest lane.
+      ws->clock.Simulated(*std::max_element(lane_sim_s.begin(), lane_sim_s.end()));
+    }
+    if (sim_s > 0.0) {
+      // Rough roads cost more Newton iterations: follow a slower cost at once, a faster one gradually.
+      const double measured = clock.modelled() ? ws->clock.modelled_cost_s_per_s() : wall_s / sim_s;
+      ws->simulation_cost_s_per_s = std::max(measured, 0.8 * ws->simulation_cost_s_per_s + 0.2 * measured);
+    } else if (left_out > 0) {
+      // Blocked by the estimate: let it fall towards the calibrated cost, so that a run is tried again and
+      // measures the machine as it is now (a slow one raises the estimate again at once).
+      ws->simulation_cost_s_per_s = std::max(ws->simulation_cost_floor_s_per_s, 0.8 * ws->simulation_cost_s_per_s);
+    }
+  };
+
+  // Where mode m stands on stretch k: the highest safe speed with every grid speed below it simulated,
+  // and the lowest unsafe speed above it (NaN when none).
+  struct Standing {
+    double safe_v = std::numeric_limits<double>::quiet_NaN(), safe_a = safe_v;
+    double unsafe_v = safe_v, unsafe_a = safe_v;
+    std::string failure;
+    bool complete = true;     // every grid speed up to the answer (or the cap) was simulated
+    bool impossible = false;  // a grid speed the preview cannot hold
+    bool needs_v_min = false;
+  };
+  const auto stand = [&](std::size_t k, const ModeSetting& s) {
+    Standing st;
+    const std::map<double, Point>& curve = curves[k];
+    std::vector<double> speeds;  // grid speeds within the cap and every point, ascending
+    for (double g : grid) {
+      if (g <= s.cap_mps) speeds.push_back(g);
+    }
+    for (const auto& entry : curve) {
+      if (entry.first <= s.cap_mps) speeds.push_back(entry.first);
+    }
+    std::sort(speeds.begin(), speeds.end());
+    speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
+    for (double v : speeds) {
+      const auto found = curve.find(v);
+      if (found == curve.end()) {
+        if (v == v_min && std::find(grid.begin(), grid.end(), v) == grid.end()) continue;
+        st.complete = false;
+        st.impossible = impossible[k].count(v) != 0;
+        break;
+      }
+      if (found->second.a_mps2 > s.a_lim_mps2) {
+        st.unsafe_v = v;
+        st.unsafe_a = found->second.a_mps2;
+        st.failure = found->second.failure;
+        break;
+      }
+      st.safe_v = v;
+      st.safe_a = found->second.a_mps2;
+    }
+    if (std::isnan(st.safe_v) && !std::isnan(st.unsafe_v) && st.unsafe_v > v_min && curve.count(v_min) == 0) {
+      st.needs_v_min = true;
+    }
+    return st;
+  };
+
+  // A group of stretches: its grid (nearest first, each from its lowest speed), the lowest speed where a
+  // mode is above its limit at every grid speed, then the refinement between each mode's highest safe and
+  // lowest unsafe speed.
+  const double snap = 0.5 * search.speed_resolution_mps;
+  const auto decide_group = [&](const std::vector<std::size_t>& group) {
+    std::vector<std::pair<std::size_t, double>> wanted;
+    for (std::size_t k : group) {
+      for (double g : grid) wanted.emplace_back(k, g);
+    }
+    run_batch(wanted, true);
+    wanted.clear();
+    for (std::size_t k : group) {
+      for (const ModeSetting& s : settings) {
+        if (stand(k, s).needs_v_min && std::find(wanted.begin(), wanted.end(), std::make_pair(k, v_min)) == wanted.end()) {
+          wanted.emplace_back(k, v_min);
+        }
+      }
+    }
+    run_batch(wanted, false);
+    for (int round = 0; round < options_.refine_rounds; ++round) {
+      wanted.clear();
+      for (std::size_t k : group) {
+        for (const ModeSetting& s : settings) {
+          const Standing st = stand(k, s);
+          if (std::isnan(st.safe_v) || std::isnan(st.unsafe_v)) continue;
+          if (st.unsafe_v - st.safe_v < search.speed_resolution_mps) continue;
+          if (st.safe_a >= s.a_lim_mps2 - search.tolerance_mps2) continue;
+          const double low = st.safe_v, high = st.unsafe_v;
+          double next = 0.5 * (low + high);
+          if (std::isfinite(st.unsafe_a) && st.unsafe_a > st.safe_a) {
+            next = low + (s.a_lim_mps2 - st.safe_a) * (high - low) / (st.unsafe_a - st.safe_a);
+          }
+          // Strictly inside the bracket, on the snap lattice so that modes asking alike share the run.
+          next = std::clamp(next, low + 0.1 * (high - low), high - 0.1 * (high - low));
+          next = std::round(next / snap) * snap;
+          if (next <= low || next >= high) continue;
+          if (std::find(wanted.begin(), wanted.end(), std::make_pair(k, next)) == wanted.end()) wanted.emplace_back(k, next);
+        }
+      }
+      if (wanted.empty()) break;
+      run_batch(wanted, false);
+    }
+  };
+  // The features first: they are decided by simulation alone; then the tiles of the verification.
+  for (StretchKind kind : {StretchKind::kFeature, StretchKind::kTile}) {
+    std::vector<std::size_t> group;
+    for (std::size_t k = 0; k < stretches.size(); ++k) {
+      if (stretches[k].kind == kind) group.push_back(k);
+    }
+    if (!group.empty()) decide_group(group);
+  }
+
+  // Every mode's answer on every stretch.
+  for (std::size_t k = 0; k < stretches.size(); ++k) {
+    for (std::size_t m = 0; m < settings.size(); ++m) {
+      const ModeSetting& s = settings[m];
+      const Standing st = stand(k, s);
+      StretchAnswer& answer = out.answers[k][m];
+      SpeedSearchResult& result = answer.search;
+      result.a_lim_mps2 = s.a_lim_mps2;
+      for (const auto& entry : curves[k]) {
+        if (entry.first > s.cap_mps) continue;
+        result.speeds_mps.push_back(entry.first);
+        result.accels_mps2.push_back(entry.second.a_mps2);
+      }
+      result.evaluations = static_cast<int>(result.speeds_mps.size());
+      if (!result.speeds_mps.empty()) {
+        result.v1_mps = result.speeds_mps[0];
+        result.a1_mps2 = result.accels_mps2[0];
+      }
+      if (result.speeds_mps.size() > 1) {
+        result.v2_mps = result.speeds_mps[1];
+        result.a2_mps2 = result.accels_mps2[1];
+      }
+      result.deadline_hit = answer.deadline_hit = deadline_hit && !st.complete;
+      answer.possible = !st.impossible;
+      const bool cannot = std::isnan(st.safe_v) && st.unsafe_v == v_min && st.failure.empty();
+      if (cannot) {
+        answer.answered = true;
+        result.status = Status::Ok("limit exceeded at the lowest speed: cannot traverse");
+        result.v_det_mps = 0.0;
+        result.checked_below = result.converged = true;
+        continue;
+      }
+      if (std::isnan(st.safe_v)) {
+        answer.answered = false;
+        answer.reason = !st.failure.empty() ? "simulation failed at " + DescribeValue(st.unsafe_v) + " m/s: " + st.failure
+                        : st.impossible     ? "the preview ends before the stretch can be simulated"
+                        : answer.deadline_hit ? "time budget spent before any speed within the limit was simulated"
+                                              : "no speed within the limit was simulated";
+        result.status = Status::Failure(answer.reason);
+        continue;
+      }
+      answer.answered = true;
+      result.v_det_mps = st.safe_v;
+      result.a_max_mps2 = st.safe_a;
+      result.checked_below = st.complete || !std::isnan(st.unsafe_v);
+      result.converged = result.checked_below &&
+                         (std::isnan(st.unsafe_v) || st.unsafe_v - st.safe_v < search.speed_resolution_mps ||
+                          st.safe_a >= s.a_lim_mps2 - search.tolerance_mps2 || st.safe_v == s.cap_mps);
+      result.status = Status::Ok(result.checked_below ? "" : "stands on the speeds simulated below one left out");
+      if (!result.checked_below) answer.reason = st.impossible ? "the preview ends before a higher speed can be simulated"
+                                                               : "the time budget left a higher speed unsimulated";
+    }
+  }
+  out.counts.skipped = std::max(out.counts.skipped, 0);
+  return out;
+}
+
+}  // namespace tsa
