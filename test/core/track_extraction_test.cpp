@@ -99,9 +99,38 @@ TEST(ExtractTrackProfiles, StartsAtThePathPointNearestTheVehicle) {
   const auto result = ExtractTrackProfiles(grid, StraightPath(30.0, 1.0), options, &vehicle);
   ASSERT_TRUE(result.status.ok) << result.status.reason;
   EXPECT_NEAR(result.s_vehicle_m, 5.23, 1e-12);
-  EXPECT_NEAR(result.profiles.s_start_m, 5.23, 1e-12);
-  EXPECT_NEAR(result.profiles.z_left_m[0], 0.0523, 1e-6);
+  // The first sample on the path's lattice of ds (0.05 m) at or after the vehicle.
+  EXPECT_NEAR(result.profiles.s_start_m, 5.25, 1e-12);
+  EXPECT_NEAR(result.profiles.z_left_m[0], 0.0525, 1e-6);
   EXPECT_EQ(result.profiles.size(), 201u);
+  options.align_to_path = false;  // the first sample at the vehicle
+  const auto at_vehicle = ExtractTrackProfiles(grid, StraightPath(30.0, 1.0), options, &vehicle);
+  ASSERT_TRUE(at_vehicle.status.ok) << at_vehicle.status.reason;
+  EXPECT_NEAR(at_vehicle.profiles.s_start_m, 5.23, 1e-12);
+  EXPECT_NEAR(at_vehicle.profiles.z_left_m[0], 0.0523, 1e-6);
+}
+
+// A vehicle moving along the same path over the same map reads the same heights at the same places, so
+// the simulations of a stretch are reused from tick to tick.
+TEST(ExtractTrackProfiles, AMovingVehicleReadsTheSameSamplesOfTheSamePlaces) {
+  HeightGrid grid = PlaneGrid(0.0, 0.01, 0.0);
+  for (int iy = 0; iy < grid.size_y(); ++iy) {
+    for (int ix = 0; ix < grid.size_x(); ++ix) {
+      grid.set_height(ix, iy, static_cast<float>(0.03 * std::sin(0.7 * ix) * std::cos(0.3 * iy)));
+    }
+  }
+  TrackExtractionOptions options;
+  options.preview_length_m = 10.0;
+  const Eigen::Vector2d at(5.23, 0.1), later(5.61, -0.05);
+  const auto first = ExtractTrackProfiles(grid, StraightPath(30.0, 1.0), options, &at);
+  const auto second = ExtractTrackProfiles(grid, StraightPath(30.0, 1.0), options, &later);
+  ASSERT_TRUE(first.status.ok && second.status.ok);
+  const long shift = std::lround((second.profiles.s_start_m - first.profiles.s_start_m) / first.profiles.ds_m);
+  ASSERT_GT(shift, 0);
+  for (std::size_t k = static_cast<std::size_t>(shift); k < first.profiles.size(); ++k) {
+    ASSERT_EQ(first.profiles.z_left_m[k], second.profiles.z_left_m[k - shift]) << k;
+    ASSERT_EQ(first.profiles.z_right_m[k], second.profiles.z_right_m[k - shift]) << k;
+  }
 }
 
 TEST(ExtractTrackProfiles, FollowsACurvedPathOnASlope) {

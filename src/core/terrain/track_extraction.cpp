@@ -198,7 +198,9 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   result.s_vehicle_m = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
 
   const double ds = options.ds_m > 0.0 ? options.ds_m : std::max(0.5 * grid.resolution_m(), options.min_auto_ds_m);
-  const double ahead_m = line.length_m() - result.s_vehicle_m;
+  // On the path's lattice of ds: the first sample at or after the vehicle.
+  const double s_first = options.align_to_path ? std::ceil(result.s_vehicle_m / ds - 1e-9) * ds : result.s_vehicle_m;
+  const double ahead_m = line.length_m() - s_first;
   const double covered_m = std::min(options.preview_length_m, ahead_m);
   const double steps = std::floor(covered_m / ds + 1e-9);
   if (steps < 1.0) {
@@ -208,7 +210,7 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
   }
   const std::size_t n = static_cast<std::size_t>(steps) + 1;
   TrackProfiles& profiles = result.profiles;
-  profiles.s_start_m = result.s_vehicle_m;
+  profiles.s_start_m = s_first;
   profiles.ds_m = ds;
   profiles.z_left_m.assign(n, kNaN);
   profiles.z_right_m.assign(n, kNaN);
@@ -247,8 +249,10 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
 
   const double half_track = 0.5 * options.track_width_m;
   const double h = options.heading_half_window_m;
+  // Aligned, s is its lattice index times ds: the same place gives the same s whatever the start.
+  const double first_index = options.align_to_path ? std::round(s_first / ds) : 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double s = profiles.s_m(k);
+    const double s = options.align_to_path ? (first_index + static_cast<double>(k)) * ds : profiles.s_m(k);
     const Eigen::Vector2d p = line.PointAt(s);
     // The chord stays centred on s (shrinking near the path ends) so that it stays parallel to the
     // tangent; at the very ends, or where a hairpin brings both chord ends together, the local
@@ -329,7 +333,9 @@ TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path
   // The samples lie at s in [s_vehicle, s_vehicle + covered] on the polyline, the tracks half a track
   // width to either side (the normal is a unit vector), the footprints around those.
   const double s0 = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
-  const double s1 = std::min(s0 + options.preview_length_m, line.length_m());
+  // The first sample lies up to ds after the vehicle (align_to_path); with the automatic spacing (half a
+  // cell) that half cell lies within the two-cell border a map producer adds.
+  const double s1 = std::min(s0 + options.preview_length_m + (options.align_to_path ? options.ds_m : 0.0), line.length_m());
   double margin_m = 0.5 * options.track_width_m;
   if (options.sampling == TrackSampling::kFootprintMax) {
     margin_m += std::hypot(options.footprint_half_length_m, options.footprint_half_width_m);

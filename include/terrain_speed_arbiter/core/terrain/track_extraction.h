@@ -2,7 +2,7 @@
 // TrackProfiles). The path and the grid are in one frame; tf2 brings them there in the ROS layer.
 //
 // The path is resampled by arc length at ds over a preview length starting from the point of the path
-// nearest the vehicle. The left and right tracks lie at +-track_width/2 along the path's lateral normal
+// nearest the vehicle (on the path's lattice of ds: TrackExtractionOptions::align_to_path). The left and right tracks lie at +-track_width/2 along the path's lateral normal
 // (left = +90 deg from the heading, z up, REP-103). The heading comes from the path geometry only
 // (pose orientations are ignored: planners send them missing or non-unit): it is the direction of the
 // chord between the path points at s - h and s + h, which is exactly the tangent on a circular arc and
@@ -36,6 +36,10 @@ struct TrackExtractionOptions {
   double max_gap_m = 0.5;            ///< unknown stretches up to this length are filled linearly [m], >= 0
   double heading_half_window_m = 0.5;  ///< h of the heading chord s-h .. s+h [m], > 0
   double duplicate_tolerance_m = 1e-6;  ///< consecutive path points closer than this are merged [m], >= 0
+  /// Samples on multiples of ds along the path's arc length, the first at or after the vehicle (at most
+  /// ds ahead of it): while the path stays the same, a stretch of the map gives the same samples tick after
+  /// tick as the vehicle moves, so its simulations are reused. false: the first sample at the vehicle.
+  bool align_to_path = true;
   TrackSampling sampling = TrackSampling::kBilinear;  ///< how heights are read from the grid
   double footprint_half_length_m = 0.15;  ///< kFootprintMax: half the contact patch along the heading [m]
   double footprint_half_width_m = 0.15;   ///< kFootprintMax: half the contact patch across [m]
