@@ -137,8 +137,9 @@ install(TARGETS ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${PROJECT_NAME}_ro
 install(TARGETS ${TSA_NODES} tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# The demo's printer (launch/demo.launch).
-catkin_install_python(PROGRAMS scripts/print_limits.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# The demo's printer and its summary module, and its bag player (launch/demo.launch).
+catkin_install_python(PROGRAMS scripts/print_limits.py scripts/demo_summary.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/play_demo_bag.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # ROS-layer tests that need no roscore (message md5sums, conversions).
@@ -158,6 +159,15 @@ if(CATKIN_ENABLE_TESTING)
       target_compile_definitions(ros_${test_name} PRIVATE TSA_TOOL="$<TARGET_FILE:tsa>")
       add_dependencies(ros_${test_name} tsa)
     endif()
+  endforeach()
+
+  # Python unit tests of the scripts, test/scripts/<name>_test.py (rosunit's JUnit output, no roscore).
+  file(GLOB TSA_SCRIPT_TEST_FILES CONFIGURE_DEPENDS test/scripts/*_test.py)
+  foreach(test_file ${TSA_SCRIPT_TEST_FILES})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    set(test_results ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/rosunit-${test_name}.xml)
+    catkin_run_tests_target("pyunit" ${test_name} "rosunit-${test_name}.xml"
+      COMMAND "${PYTHON_EXECUTABLE} ${test_file} --gtest_output=xml:${test_results}")
   endforeach()
 
   # rostests: test/ros/<name>.test; a gtest node test/ros/<name>_rostest.cpp goes with its .test file.

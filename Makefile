@@ -19,7 +19,8 @@ build: deps
 demo: build
 	@bash scripts/run_demo.sh
 
-# Build, lint (catkin_lint), then every gtest and rostest; ends with "N passed, N failed, N skipped".
+# Build, lint (catkin_lint), then every gtest, rostest and Python unit test; ends with
+# "N passed, N failed, N skipped".
 test: build
 	@bash scripts/lint.sh
 	@bash scripts/run_tests.sh

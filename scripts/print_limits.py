@@ -1,14 +1,18 @@
 #!/usr/bin/python3
 """The demo's printer (launch/demo.launch): prints each mode's decided limit as the vehicle moves along
-the path, and at shutdown (when the bag ends) writes a PNG of the speeds over the terrain.
+the path, and at shutdown (when the bag ends) writes a PNG of the speeds over the terrain and the summary
+of every decision tick (scripts/demo_summary.py: per mode the shares verified by simulation, from the
+database and fallback; per tick the share of each status) as JSON, and prints it.
 
 Parameters (private): ~terrain_csv (s,z_left,z_right beside the bag, from scripts/make_demo_bag.py),
-~png (plot to write), ~every_m (print a line each time the vehicle has moved this far, default 2 m),
+~png (plot to write), ~summary (summary JSON to write), ~print_summary (print the summary table at
+shutdown, default true), ~every_m (print a line each time the vehicle has moved this far, default 2 m),
 ~map_frame (map), ~base_frame (base_link): the vehicle's position is the map -> base_frame
 transform on /tf (a direct parent-child pair, as in the demo bag).
 """
 import csv
 import os
+import sys
 
 import matplotlib
 matplotlib.use("Agg")
@@ -16,6 +20,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import rospy  # noqa: E402
 from tf2_msgs.msg import TFMessage  # noqa: E402
 from terrain_speed_arbiter.msg import SpeedLimits  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # demo_summary.py sits beside this file
+import demo_summary  # noqa: E402
 
 STATUS = {0: "OK", 1: "DEGRADED", 2: "FAILSAFE"}
 SOURCE = {0: "db", 1: "sim", 2: "fallback"}
@@ -28,6 +35,9 @@ class Printer:
         self.base_frame = rospy.get_param("~base_frame", "base_link")
         self.png = rospy.get_param("~png", "")
         self.terrain_csv = rospy.get_param("~terrain_csv", "")
+        self.summary_json = rospy.get_param("~summary", "")
+        self.print_summary = rospy.get_param("~print_summary", True)
+        self.ticks = []  # demo_summary.tick_record of every SpeedLimits message received
         self.x = None  # latest map -> base_frame x [m] (Debian has no Python tf2_ros: read /tf directly)
         rospy.Subscriber("/tf", TFMessage, self.on_tf, queue_size=50)
         self.samples = []  # (x, commanded, {mode: max_speed}, status)
@@ -44,6 +54,7 @@ class Printer:
         return self.x
 
     def on_limits(self, msg):
+        self.ticks.append(demo_summary.tick_record(msg))
         x = self.vehicle_x()
         if x is None:
             return
@@ -64,6 +75,15 @@ class Printer:
         if msg.status != 0 and msg.reason:
             line += " (" + msg.reason + ")"
         print(line, flush=True)
+
+    def write_summary(self):
+        summary = demo_summary.summarize(self.ticks)
+        if self.summary_json:
+            os.makedirs(os.path.dirname(os.path.abspath(self.summary_json)), exist_ok=True)
+            demo_summary.write_json(summary, self.summary_json)
+            print("demo: wrote %s (%d ticks)" % (self.summary_json, summary["ticks"]), flush=True)
+        if self.print_summary:
+            print(demo_summary.format_table(summary), flush=True)
 
     def write_plot(self):
         if not self.png:
@@ -103,10 +123,11 @@ class Printer:
 def main():
     rospy.init_node("print_limits")
     printer = Printer()
-    # With use_sim_time the clock stops with the bag; roslaunch then shuts everything down (the bag
-    # player is required) and rospy.spin returns.
+    # When the bag ends, its player (scripts/play_demo_bag.sh) has roslaunch shut everything down, and
+    # rospy.spin returns.
     rospy.spin()
     printer.write_plot()
+    printer.write_summary()
 
 
 if __name__ == "__main__":

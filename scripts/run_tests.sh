@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds and runs every gtest and rostest of the package in the catkin workspace, then prints the
-# closing line "N passed, N failed, N skipped" counted from the JUnit results. Exits non-zero on any
-# failure. Each run gets its own ROS_HOME and master URI, so two runs never share them.
+# Builds and runs every gtest, rostest and Python unit test of the package in the catkin workspace,
+# then prints the closing line "N passed, N failed, N skipped" counted from the JUnit results. Exits
+# non-zero on any failure. Each run gets its own ROS_HOME and master URI, so two runs never share them.
 set -uo pipefail
 # shellcheck source=scripts/ros_env.sh
 source "$(dirname "$0")/ros_env.sh"
