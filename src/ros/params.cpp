@@ -129,6 +129,7 @@ Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
       ReadDouble(nh, "map_max_height_above_base", &options->map_max_height_above_base_m, &why) &&
       ReadBool(nh, "verification", &a.decision.verify, &why) &&
       ReadDouble(nh, "time_budget", &a.decision.decision_budget_s, &why) &&
+      ReadInt(nh, "simulation_threads", &a.decision.simulation_threads, &why) &&
       ReadDouble(nh, "map_timeout", &a.fail_safe.map_timeout_s, &why) &&
       ReadDouble(nh, "path_timeout", &a.fail_safe.path_timeout_s, &why) &&
       ReadDouble(nh, "tf_timeout", &options->tf_timeout_s, &why) &&

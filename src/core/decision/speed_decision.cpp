@@ -457,6 +457,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
           if (!answer.reason.empty()) AddNote(where + ": " + answer.reason, &decision->reason);
           continue;
         }
+        if (!answer.possible && stretch.kind == StretchKind::kTile) continue;  // the preview's tail: the database's
         if (j == 0) first_verified = false;
         if (!answer.possible) {
           // A feature too near the preview's end to be simulated yet: no more than the unknown-terrain speed
@@ -504,7 +505,11 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
   // Verified: every stretch of the preview has its simulated answer (and with verification a tile covers
   // the first window).
   bool all_answered = !sims.stretches.empty();
-  for (std::size_t k = 0; k < sims.stretches.size(); ++k) all_answered = all_answered && sims.answers[k][m].answered;
+  for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
+    const StretchAnswer& answer = sims.answers[k][m];
+    const bool tail_tile = sims.stretches[k].kind == StretchKind::kTile && !answer.possible;
+    all_answered = all_answered && (answer.answered || tail_tile);
+  }
   decision->verified = all_answered && first_verified && (!options_.verify || first_has_tile);
   decision->search = first_binding != nullptr ? first_binding->search : by_database;
   if (first_binding != nullptr) {
