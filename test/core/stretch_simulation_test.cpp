@@ -1,0 +1,658 @@
+// Simulated stretches (doc/method.md, "Simulated stretches"): a_max of a stretch simulated from its run-in to
+// its settling is the whole preview's; the cache of runs, the pool of threads and the plan of a run.
+#include "terrain_speed_arbiter/core/decision/stretch_simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
+#include "terrain_speed_arbiter/core/roughness/features.h"
+#include "terrain_speed_arbiter/core/roughness/road_generator.h"
+
+namespace tsa {
+namespace {
+
+constexpr double kPreviewLengthM = 30.0;
+constexpr double kFeatureS = 15.0;  // where the feature lies: mid-way in the preview
+
+VehicleParams Reference() { return LoadVehicleParams(std::string(TSA_SOURCE_DIR) + "/config/vehicle_666.yaml").params; }
+
+// Front- and rearmost wheel centres from the chassis centre of mass at the design position (as simulator.cpp).
+void WheelExtent(const VehicleParams& p, double* front, double* rear) {
+  *front = -1e9;
+  *rear = 1e9;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double x = p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
+    *front = std::max(*front, x);
+    *rear = std::min(*rear, x);
+  }
+}
+
+// The samples [first, last] of `preview` (as the decider copies them).
+TrackProfiles Samples(const TrackProfiles& preview, std::size_t first, std::size_t last) {
+  TrackProfiles out;
+  out.ds_m = preview.ds_m;
+  out.s_start_m = preview.s_m(first);
+  out.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
+  out.z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
+  return out;
+}
+
+// The detected features of `preview` at least `min_height_m` high as merged stretches, as the decider makes
+// them (SpeedDecider::FeatureStretches): detector position +- feature_half_length_m, outward on the quantum.
+std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, double min_height_m, const StretchOptions& o) {
+  RoadFeatureOptions feature_options;
+  feature_options.min_feature_height_m = 0.02;
+  RoadFeatureExtractor extractor(feature_options);
+  RoadFeatures features;
+  extractor.Extract(preview, &features);
+  std::vector<Stretch> stretches;
+  const double s_last = preview.s_m(preview.size() - 1);
+  for (const RoadFeature& feature : features.features) {
+    if (feature.height_m < min_height_m) continue;
+    Stretch stretch;
+    stretch.begin_m = std::max(std::floor((feature.s_m - o.feature_half_length_m) / o.quantum_m) * o.quantum_m, preview.s_start_m);
+    stretch.end_m = std::min(std::ceil((feature.s_m + o.feature_half_length_m) / o.quantum_m) * o.quantum_m, s_last);
+    stretch.height_m = feature.height_m;
+    if (!stretches.empty() && stretch.begin_m - stretches.back().end_m <= o.merge_gap_m) {
+      stretches.back().end_m = std::max(stretches.back().end_m, stretch.end_m);
+      stretches.back().height_m = std::max(stretches.back().height_m, stretch.height_m);
+    } else {
+      stretches.push_back(stretch);
+    }
+  }
+  return stretches;
+}
+
+class StretchSimulationTest : public ::testing::Test {
+ protected:
+  StretchSimulationTest() : params_(Reference()), model_(params_), whole_(model_, SimulatorOptions{}), windowed_(model_, WindowedOptions(params_)) {
+    WheelExtent(params_, &front_, &rear_);
+  }
+
+  // The decider's stretch simulator: the vehicle's with a short flat run-in.
+  static SimulatorOptions WindowedOptions(const VehicleParams& p) {
+    SimulatorOptions options;
+    options.run_in_length_m = std::max(StretchOptions{}.flat_run_in_m, 1.5 * p.wheel_radius_m);
+    return options;
+  }
+
+  struct Windowed {
+    StretchRun run;
+    SimulationResult result;
+  };
+  Windowed RunWindowed(const TrackProfiles& preview, const Stretch& stretch, double speed_mps,
+                       const StretchOptions& options = {}) {
+    Windowed out;
+    out.run = PlanStretchRun(preview, stretch, speed_mps, options);
+    if (!out.run.possible) return out;
+    out.result = windowed_.Run(Samples(preview, out.run.first, out.run.last), speed_mps, &ws_, out.run.measure_from_s_m);
+    return out;
+  }
+
+  // Chassis x where the windowed run's measurement starts and where the run ends (simulator.cpp).
+  double MeasureStartX(const TrackProfiles& preview, const StretchRun& run) const {
+    return std::max(preview.s_m(run.first), run.measure_from_s_m) - params_.wheel_radius_m - front_;
+  }
+  double EndX(const TrackProfiles& preview, const StretchRun& run) const {
+    return preview.s_m(run.last) + params_.wheel_radius_m - rear_;
+  }
+
+  VehicleParams params_;
+  VehicleModel model_;
+  Simulator whole_;     // SimulatorOptions{}: 5 m of flat run-in before the whole preview
+  Simulator windowed_;  // as the decider's stretch simulator
+  SimulationWorkspace ws_;
+  double front_ = 0.0, rear_ = 0.0;
+};
+
+struct FeatureCase {
+  std::string name;
+  TrackProfiles preview;
+};
+
+std::vector<FeatureCase> FlatGroundFeatures() {
+  std::vector<FeatureCase> cases;
+  for (const double length : {0.5, 1.0}) {
+    for (const double height : {0.05, 0.10, 0.20, 0.30}) {
+      BumpRoadOptions bump;
+      bump.shape = BumpShape::kCosine;
+      bump.height_m = height;
+      bump.length_m = length;
+      bump.run_in_m = kFeatureS - 0.5 * length;
+      bump.run_out_m = kPreviewLengthM - bump.run_in_m - length;
+      char name[64];
+      std::snprintf(name, sizeof(name), "bump %.2f x %.1f m", height, length);
+      cases.push_back({name, GenerateBumpRoad(bump)});
+    }
+  }
+  // Steps within the passability limit (0.36 m), up and down.
+  for (const double height : {0.05, 0.10, 0.20, 0.30}) {
+    BumpRoadOptions step;
+    step.shape = BumpShape::kStep;
+    step.height_m = height;
+    step.length_m = 1.0;
+    step.run_in_m = kFeatureS;
+    step.run_out_m = kPreviewLengthM - kFeatureS - 1.0;
+    TrackProfiles up = GenerateBumpRoad(step);
+    TrackProfiles down = up;
+    for (double& z : down.z_left_m) z = -z;
+    for (double& z : down.z_right_m) z = -z;
+    char name[64];
+    std::snprintf(name, sizeof(name), "step up %.2f m", height);
+    cases.push_back({name, up});
+    std::snprintf(name, sizeof(name), "step down %.2f m", height);
+    cases.push_back({name, down});
+  }
+  return cases;
+}
+
+// Over a bump or step on flat ground the vehicle meets the feature in static equilibrium in both runs and
+// its response has decayed within the settling: the windowed a_max is the whole preview's.
+TEST_F(StretchSimulationTest, WindowedAMaxMatchesTheWholePreview) {
+  const StretchOptions options;
+  double worst = 0.0;
+  std::string worst_case;
+  std::printf("%-20s", "windowed / whole");
+  for (int v = 1; v <= 9; ++v) std::printf("  %3d m/s", v);
+  std::printf("\n");
+  for (const FeatureCase& feature : FlatGroundFeatures()) {
+    const std::vector<Stretch> stretches = FeatureStretches(feature.preview, 0.04, options);
+    ASSERT_EQ(stretches.size(), 1u) << feature.name;
+    const Stretch& stretch = stretches.front();
+    EXPECT_LE(stretch.begin_m, kFeatureS - 0.5) << feature.name;
+    EXPECT_GE(stretch.end_m, kFeatureS + 0.5) << feature.name;
+    std::printf("%-20s", feature.name.c_str());
+    for (int v = 1; v <= 9; ++v) {
+      const double speed = v;
+      const Windowed w = RunWindowed(feature.preview, stretch, speed);
+      ASSERT_TRUE(w.run.possible) << feature.name;
+      ASSERT_TRUE(w.result.status.ok) << feature.name << " at " << speed << ": " << w.result.status.reason;
+      const SimulationResult whole = whole_.Run(feature.preview, speed, &ws_);
+      ASSERT_TRUE(whole.status.ok) << feature.name << " at " << speed << ": " << whole.status.reason;
+      const double ratio = w.result.a_max_mps2 / whole.a_max_mps2;
+      std::printf("  %7.4f", ratio);
+      EXPECT_NEAR(ratio, 1.0, 0.05) << feature.name << " at " << speed << " m/s: windowed " << w.result.a_max_mps2
+                                    << ", whole " << whole.a_max_mps2;
+      if (std::abs(ratio - 1.0) > worst) {
+        worst = std::abs(ratio - 1.0);
+        worst_case = feature.name + " at " + std::to_string(v) + " m/s";
+      }
+    }
+    std::printf("\n");
+  }
+  std::printf("worst |windowed / whole - 1| = %.4f (%s)\n", worst, worst_case.c_str());
+  // The requirement is 5 %; on flat ground what is left is the time steps' phase (the two runs sample the same
+  // motion at instants a fraction of a step apart where their starts are not a whole number of steps apart):
+  // 0.46 % at 7 m/s, and a whole run whose start is shifted by a fraction of a step moves as much (0.9 %).
+  EXPECT_LE(worst, 0.01) << worst_case;
+}
+
+// On a rough road (classes B and C, three seeds each) with a 0.2 m bump: the windowed run meets the bump after
+// a run-in over the real road started from static equilibrium on flat ground, the whole run after the whole
+// road before it. Compared with the whole preview's a_max over the same measured interval (from the front
+// wheels reaching the measurement start to the end of the windowed run).
+TEST_F(StretchSimulationTest, WindowedAMaxOnARoughRoadMatchesTheWholePreviewOverTheSameInterval) {
+  const StretchOptions options;
+  double worst = 0.0;
+  std::string worst_case;
+  for (const double s0 : {16.0, 64.0}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      RoadGeneratorOptions road;
+      road.length_m = kPreviewLengthM;
+      road.ds_m = 0.05;
+      TrackProfiles preview = GenerateRandomRoad(RoadPsdModel::Paper(s0), road, seed);
+      BumpRoadOptions bump;
+      bump.height_m = 0.2;
+      bump.length_m = 0.5;
+      bump.run_in_m = kFeatureS - 0.25;
+      bump.run_out_m = kPreviewLengthM - bump.run_in_m - bump.length_m;
+      const TrackProfiles bump_road = GenerateBumpRoad(bump);
+      ASSERT_EQ(bump_road.size(), preview.size());
+      for (std::size_t i = 0; i < preview.size(); ++i) {
+        preview.z_left_m[i] += bump_road.z_left_m[i];
+        preview.z_right_m[i] += bump_road.z_right_m[i];
+      }
+      const std::vector<Stretch> stretches = FeatureStretches(preview, 0.1, options);
+      ASSERT_EQ(stretches.size(), 1u) << "S0 " << s0 << " seed " << seed;
+      const Stretch& stretch = stretches.front();
+      ASSERT_LE(stretch.begin_m, kFeatureS - 0.25);
+      ASSERT_GE(stretch.end_m, kFeatureS + 0.25);
+      std::printf("S0 %2.0f seed %d, windowed / whole over the interval:", s0, static_cast<int>(seed));
+      for (int v = 1; v <= 9; ++v) {
+        const double speed = v;
+        const Windowed w = RunWindowed(preview, stretch, speed);
+        ASSERT_TRUE(w.run.possible);
+        ASSERT_TRUE(w.result.status.ok) << w.result.status.reason;
+        SimulatorOptions traced;
+        traced.record_trace = true;
+        const SimulationResult whole = Simulator(model_, traced).Run(preview, speed, &ws_);
+        ASSERT_TRUE(whole.status.ok) << whole.status.reason;
+        const double x_from = MeasureStartX(preview, w.run), x_to = EndX(preview, w.run);
+        double a_max = 0.0;
+        for (const TraceSample& sample : whole.trace) {
+          if (sample.x_m >= x_from) a_max = std::max(a_max, std::abs(sample.vertical_accel_mps2));
+          if (sample.x_m >= x_to) break;
+        }
+        const double ratio = w.result.a_max_mps2 / a_max;
+        std::printf(" %.4f", ratio);
+        EXPECT_NEAR(ratio, 1.0, 0.05) << "S0 " << s0 << " seed " << seed << " at " << speed << " m/s: windowed "
+                                      << w.result.a_max_mps2 << ", whole over the interval " << a_max;
+        if (std::abs(ratio - 1.0) > worst) {
+          worst = std::abs(ratio - 1.0);
+          worst_case = "S0 " + std::to_string(static_cast<int>(s0)) + " seed " + std::to_string(seed) + " at " +
+                       std::to_string(v) + " m/s";
+        }
+      }
+      std::printf("\n");
+    }
+  }
+  std::printf("worst |windowed / whole - 1| = %.4f (%s)\n", worst, worst_case.c_str());
+}
+
+// ---- RunCache ----
+
+TrackProfiles RoughPreview(double s_start_m = 0.0, double ds_m = 0.05) {
+  RoadGeneratorOptions road;
+  road.length_m = kPreviewLengthM;
+  road.ds_m = ds_m;
+  road.s_start_m = s_start_m;
+  TrackProfiles preview = GenerateRandomRoad(RoadPsdModel::Paper(64.0), road, 99);
+  preview.s_start_m = s_start_m;
+  return preview;
+}
+
+AccelSample Ok(double a_mps2) { return AccelSample{Status::Ok(), a_mps2}; }
+
+Stretch FeatureAt(double begin_m, double end_m) {
+  Stretch stretch;
+  stretch.begin_m = begin_m;
+  stretch.end_m = end_m;
+  return stretch;
+}
+
+TEST(RunCacheTest, ARunIsFoundAgainForTheSameHeights) {
+  const TrackProfiles preview = RoughPreview();
+  const StretchRun run = PlanStretchRun(preview, FeatureAt(14.5, 15.5), 4.0, StretchOptions{});
+  ASSERT_TRUE(run.possible);
+  RunCache cache;
+  EXPECT_EQ(cache.Find(preview, run, 4.0), nullptr);
+  cache.Insert(preview, run, 4.0, Ok(3.25), 1.5);
+  EXPECT_EQ(cache.size(), 1u);
+  const TrackProfiles same = preview;  // another preview with the same heights
+  const CachedRun* found = cache.Find(same, run, 4.0);
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(found->sample.a_max_mps2, 3.25);
+  EXPECT_TRUE(found->sample.status.ok);
+  EXPECT_EQ(found->sim_time_s, 1.5);
+}
+
+TEST(RunCacheTest, ARequestForASuffixOfARunIsServed) {
+  // The preview has moved on 1.2 m over the run-in: the request starts later (clipped by the preview's
+  // start), ends on the same sample and is measured from the same place.
+  const StretchOptions options;
+  const TrackProfiles preview = RoughPreview(100.0);
+  const Stretch stretch = FeatureAt(104.0, 105.0);
+  const StretchRun run = PlanStretchRun(preview, stretch, 6.0, options);  // run-in 3 m, from 101.0
+  ASSERT_TRUE(run.possible);
+  ASSERT_FALSE(run.clipped_start);
+  RunCache cache;
+  cache.Insert(preview, run, 6.0, Ok(5.0), 2.0);
+
+  const std::size_t moved = 44;  // 2.2 m: the preview now starts at 102.2, inside the run-in
+  const TrackProfiles later = Samples(preview, moved, preview.size() - 1);
+  const StretchRun suffix = PlanStretchRun(later, stretch, 6.0, options);
+  ASSERT_TRUE(suffix.possible);
+  EXPECT_TRUE(suffix.clipped_start);
+  EXPECT_EQ(suffix.first, 0u);
+  EXPECT_DOUBLE_EQ(later.s_m(suffix.last), preview.s_m(run.last));
+  EXPECT_EQ(suffix.measure_from_s_m, run.measure_from_s_m);
+  const CachedRun* found = cache.Find(later, suffix, 6.0);
+  ASSERT_NE(found, nullptr);
+  EXPECT_EQ(found->sample.a_max_mps2, 5.0);
+
+  // The preview has moved on past the stretch's begin: the request is measured from its first sample, inside
+  // what the cached run measured (whose a_max covers more of the road): served.
+  const TrackProfiles past = Samples(preview, 90, preview.size() - 1);  // starts at 104.5
+  const StretchRun inside = PlanStretchRun(past, stretch, 6.0, options);
+  ASSERT_TRUE(inside.possible);
+  EXPECT_TRUE(inside.clipped_start);
+  EXPECT_DOUBLE_EQ(inside.measure_from_s_m, 104.5);
+  ASSERT_NE(cache.Find(past, inside, 6.0), nullptr);
+  // A request measured from before what the cached run measured (a stretch grown backwards) is a miss.
+  const TrackProfiles early = Samples(preview, 40, preview.size() - 1);  // starts at 102.0
+  StretchRun grown = PlanStretchRun(early, FeatureAt(102.0, 105.0), 6.0, options);
+  ASSERT_TRUE(grown.possible);
+  EXPECT_TRUE(grown.clipped_start);
+  EXPECT_EQ(grown.last, early.size() - 1 - (preview.size() - 1 - run.last));  // same last sample
+  EXPECT_EQ(cache.Find(early, grown, 6.0), nullptr);
+
+  // The other way round (the cached run is the suffix: it lacks the request's run-in) is a miss.
+  RunCache shorter;
+  shorter.Insert(later, suffix, 6.0, Ok(5.0), 2.0);
+  EXPECT_EQ(shorter.Find(preview, run, 6.0), nullptr);
+  // A suffix request ending elsewhere is a miss.
+  StretchRun other_end = suffix;
+  other_end.last -= 1;
+  EXPECT_EQ(cache.Find(later, other_end, 6.0), nullptr);
+}
+
+// The map changing under the window: one cell's height changed by 1 mm anywhere in the run's samples, on
+// either track, is a different run.
+TEST(RunCacheTest, AnyHeightChangeUnderTheRunIsAMissAndBelowTheToleranceAHit) {
+  const TrackProfiles preview = RoughPreview();
+  const StretchRun run = PlanStretchRun(preview, FeatureAt(10.0, 11.0), 3.0, StretchOptions{});
+  ASSERT_TRUE(run.possible);
+  RunCache cache;
+  cache.Insert(preview, run, 3.0, Ok(2.0), 1.0);
+  TrackProfiles changed = preview;
+  int misses = 0, samples = 0;
+  for (int track = 0; track < 2; ++track) {
+    std::vector<double>& z = track == 0 ? changed.z_left_m : changed.z_right_m;
+    for (std::size_t i = run.first; i <= run.last; ++i) {
+      const double original = z[i];
+      for (const double delta : {1e-3, -1e-3}) {
+        z[i] = original + delta;
+        ++samples;
+        if (cache.Find(changed, run, 3.0) == nullptr) ++misses;
+        else ADD_FAILURE() << "a change of " << delta << " m at sample " << i << " of track " << track << " was a hit";
+      }
+      z[i] = original + 0.5 * RunCache::kHeightToleranceM;
+      EXPECT_NE(cache.Find(changed, run, 3.0), nullptr) << "sample " << i << " of track " << track;
+      z[i] = std::numeric_limits<double>::quiet_NaN();
+      EXPECT_EQ(cache.Find(changed, run, 3.0), nullptr) << "unknown sample " << i << " of track " << track;
+      z[i] = original;
+    }
+  }
+  EXPECT_EQ(misses, samples);
+  // Changes outside the run's samples do not matter.
+  changed.z_left_m[run.first - 1] += 0.1;
+  changed.z_right_m[run.last + 1] += 0.1;
+  EXPECT_NE(cache.Find(changed, run, 3.0), nullptr);
+}
+
+TEST(RunCacheTest, ADifferentSpeedSpacingPlaceOrMeasurementStartIsAMiss) {
+  const TrackProfiles preview = RoughPreview();
+  const StretchRun run = PlanStretchRun(preview, FeatureAt(10.0, 11.0), 3.0, StretchOptions{});
+  ASSERT_TRUE(run.possible);
+  RunCache cache;
+  cache.Insert(preview, run, 3.0, Ok(2.0), 1.0);
+  ASSERT_NE(cache.Find(preview, run, 3.0), nullptr);
+  EXPECT_EQ(cache.Find(preview, run, 3.0 + 1e-9), nullptr);
+  EXPECT_EQ(cache.Find(preview, run, 4.0), nullptr);
+  // The same heights with another spacing.
+  TrackProfiles spaced = preview;
+  spaced.ds_m = 0.1;
+  spaced.s_start_m = preview.s_m(run.first) - 0.1 * static_cast<double>(run.first);  // first sample at the same s
+  EXPECT_EQ(cache.Find(spaced, run, 3.0), nullptr);
+  // The same heights elsewhere along the path.
+  TrackProfiles shifted = preview;
+  shifted.s_start_m += 0.5;
+  StretchRun shifted_run = run;
+  shifted_run.measure_from_s_m += 0.5;
+  EXPECT_EQ(cache.Find(shifted, shifted_run, 3.0), nullptr);
+  // Measured from elsewhere.
+  StretchRun measured_later = run;
+  measured_later.measure_from_s_m += 0.5;
+  EXPECT_EQ(cache.Find(preview, measured_later, 3.0), nullptr);
+}
+
+TEST(RunCacheTest, AFailedRunIsNeverStored) {
+  const TrackProfiles preview = RoughPreview();
+  const StretchRun run = PlanStretchRun(preview, FeatureAt(10.0, 11.0), 3.0, StretchOptions{});
+  ASSERT_TRUE(run.possible);
+  RunCache cache;
+  cache.Insert(preview, run, 3.0, AccelSample{Status::Failure("vehicle overturned"), 2.0}, 1.0);
+  cache.Insert(preview, run, 3.0, AccelSample{Status::Ok(), std::numeric_limits<double>::quiet_NaN()}, 1.0);
+  cache.Insert(preview, run, 3.0, AccelSample{Status::Ok(), std::numeric_limits<double>::infinity()}, 1.0);
+  EXPECT_EQ(cache.size(), 0u);
+  EXPECT_EQ(cache.Find(preview, run, 3.0), nullptr);
+  RunCache none(0);
+  none.Insert(preview, run, 3.0, Ok(2.0), 1.0);
+  EXPECT_EQ(none.size(), 0u);
+}
+
+TEST(RunCacheTest, EvictionAtCapacityKeepsTheMostRecentlyUsed) {
+  const TrackProfiles preview = RoughPreview();
+  const StretchRun run = PlanStretchRun(preview, FeatureAt(10.0, 11.0), 3.0, StretchOptions{});
+  ASSERT_TRUE(run.possible);
+  RunCache cache(3);
+  cache.Insert(preview, run, 1.0, Ok(1.0), 1.0);
+  cache.Insert(preview, run, 2.0, Ok(2.0), 1.0);
+  cache.Insert(preview, run, 3.0, Ok(3.0), 1.0);
+  ASSERT_NE(cache.Find(preview, run, 1.0), nullptr);  // 1 used last, then 3, then 2
+  cache.Insert(preview, run, 4.0, Ok(4.0), 1.0);       // evicts 2
+  EXPECT_EQ(cache.size(), 3u);
+  EXPECT_EQ(cache.Find(preview, run, 2.0), nullptr);
+  ASSERT_NE(cache.Find(preview, run, 3.0), nullptr);  // order now 1, 4, 3
+  cache.Insert(preview, run, 5.0, Ok(5.0), 1.0);       // evicts 1
+  EXPECT_EQ(cache.size(), 3u);
+  EXPECT_EQ(cache.Find(preview, run, 1.0), nullptr);
+  for (const double speed : {3.0, 4.0, 5.0}) {
+    const CachedRun* found = cache.Find(preview, run, speed);
+    ASSERT_NE(found, nullptr) << speed;
+    EXPECT_EQ(found->sample.a_max_mps2, speed);
+  }
+}
+
+// ---- SimulationPool ----
+
+TEST(SimulationPoolTest, RunAllRunsEveryIndexExactlyOnceWithAWorkspace) {
+  for (const int threads : {0, 1, 2, 3}) {
+    SimulationPool pool(threads);
+    EXPECT_EQ(pool.workers(), threads + 1);
+    SimulationWorkspace caller;
+    for (const std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{7}, std::size_t{1000}}) {
+      for (int repeat = 0; repeat < 3; ++repeat) {  // batches one after another on the same pool
+        std::vector<std::atomic<int>> runs(count);
+        for (auto& r : runs) r = 0;
+        std::atomic<int> without_workspace{0};
+        pool.RunAll(
+            count,
+            [&](std::size_t i, SimulationWorkspace* ws) {
+              runs.at(i).fetch_add(1);
+              if (ws == nullptr) without_workspace.fetch_add(1);
+            },
+            &caller);
+        for (std::size_t i = 0; i < count; ++i) {
+          EXPECT_EQ(runs[i].load(), 1) << "index " << i << " of " << count << " with " << threads << " threads";
+        }
+        EXPECT_EQ(without_workspace.load(), 0);
+      }
+    }
+  }
+}
+
+TEST_F(StretchSimulationTest, PooledSimulationsEqualSerialOnes) {
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 0.5;
+  bump.run_in_m = 5.0;
+  bump.run_out_m = 5.0;
+  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const Stretch stretch = FeatureAt(4.5, 6.0);
+  const std::vector<double> speeds = {1.5, 3.0, 4.5, 6.0, 7.5, 9.0};
+  std::vector<double> serial;
+  for (const double speed : speeds) {
+    const Windowed w = RunWindowed(preview, stretch, speed);
+    ASSERT_TRUE(w.result.status.ok) << w.result.status.reason;
+    serial.push_back(w.result.a_max_mps2);
+  }
+  for (const int threads : {1, 2}) {
+    SimulationPool pool(threads);
+    SimulationWorkspace caller;
+    std::vector<double> pooled(speeds.size(), -1.0);
+    std::vector<std::thread::id> ran_on(speeds.size());
+    pool.RunAll(
+        speeds.size(),
+        [&](std::size_t i, SimulationWorkspace* ws) {
+          const StretchRun run = PlanStretchRun(preview, stretch, speeds[i], StretchOptions{});
+          const SimulationResult result =
+              windowed_.Run(Samples(preview, run.first, run.last), speeds[i], ws, run.measure_from_s_m);
+          pooled[i] = result.status.ok ? result.a_max_mps2 : -2.0;
+        },
+        &caller);
+    for (std::size_t i = 0; i < speeds.size(); ++i) {
+      EXPECT_EQ(pooled[i], serial[i]) << speeds[i] << " m/s with " << threads << " threads";  // bitwise
+    }
+  }
+}
+
+// A second thread's RunAll while the first one's batch runs is done on the second thread alone, and both
+// complete.
+TEST(SimulationPoolTest, TwoThreadsCallingRunAllAtOnceBothComplete) {
+  SimulationPool pool(1);
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool first_running = false, second_done = false;
+  const auto wait_for = [&](const bool& flag) {  // a guard against a hang, not a timing
+    std::unique_lock<std::mutex> lock(mutex);
+    return changed.wait_for(lock, std::chrono::seconds(30), [&] { return flag; });
+  };
+  std::atomic<int> first_runs{0}, second_runs{0};
+  std::atomic<bool> second_on_other_thread{false};
+  std::atomic<bool> first_saw_second_done{false};
+
+  std::thread first([&] {
+    SimulationWorkspace ws;
+    pool.RunAll(
+        4,
+        [&](std::size_t i, SimulationWorkspace*) {
+          if (i == 0) {
+            {
+              std::lock_guard<std::mutex> lock(mutex);
+              first_running = true;
+            }
+            changed.notify_all();
+            first_saw_second_done = wait_for(second_done);  // held until the second batch is done
+          }
+          first_runs.fetch_add(1);
+        },
+        &ws);
+  });
+  ASSERT_TRUE(wait_for(first_running));
+  std::thread second([&] {
+    SimulationWorkspace ws;
+    const std::thread::id self = std::this_thread::get_id();
+    bool own = true;
+    pool.RunAll(
+        5,
+        [&](std::size_t, SimulationWorkspace* workspace) {
+          own = own && std::this_thread::get_id() == self && workspace == &ws;
+          second_runs.fetch_add(1);
+        },
+        &ws);
+    second_on_other_thread = own;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      second_done = true;
+    }
+    changed.notify_all();
+  });
+  second.join();
+  first.join();
+  EXPECT_TRUE(first_saw_second_done.load());
+  EXPECT_EQ(first_runs.load(), 4);
+  EXPECT_EQ(second_runs.load(), 5);
+  EXPECT_TRUE(second_on_other_thread.load());
+  // The pool still works afterwards.
+  std::atomic<int> after{0};
+  SimulationWorkspace ws;
+  pool.RunAll(10, [&](std::size_t, SimulationWorkspace*) { after.fetch_add(1); }, &ws);
+  EXPECT_EQ(after.load(), 10);
+}
+
+// ---- PlanStretchRun ----
+
+TEST(PlanStretchRunTest, RunInAndSettlingGrowWithSpeedAndEndOnTheQuantum) {
+  const StretchOptions options;
+  const TrackProfiles preview = RoughPreview(200.0);  // s = 200 .. 230
+  const Stretch stretch = FeatureAt(212.5, 214.0);
+  const double q = options.quantum_m;
+  double previous_run_in = 0.0, previous_settle = 0.0;
+  for (int v = 1; v <= 9; ++v) {
+    const double speed = v;
+    const StretchRun run = PlanStretchRun(preview, stretch, speed, options);
+    ASSERT_TRUE(run.possible) << speed;
+    EXPECT_FALSE(run.clipped_start);
+    EXPECT_EQ(run.measure_from_s_m, stretch.begin_m);
+    const double begin = preview.s_m(run.first), end = preview.s_m(run.last);
+    const double run_in = std::max(options.min_run_in_m, options.run_in_s * speed);
+    const double settle = std::max(options.min_settle_m, options.settle_s * speed);
+    // On the quantum, outward: at least the run-in before and the settling after, less than a quantum more.
+    EXPECT_NEAR(std::remainder(begin, q), 0.0, 1e-9) << speed;
+    EXPECT_NEAR(std::remainder(end, q), 0.0, 1e-9) << speed;
+    EXPECT_LE(begin, stretch.begin_m - run_in + 1e-9) << speed;
+    EXPECT_GT(begin, stretch.begin_m - run_in - q) << speed;
+    EXPECT_GE(end, stretch.end_m + settle - 1e-9) << speed;
+    EXPECT_LT(end, stretch.end_m + settle + q) << speed;
+    EXPECT_GE(stretch.begin_m - begin, previous_run_in) << speed;
+    EXPECT_GE(end - stretch.end_m, previous_settle) << speed;
+    previous_run_in = stretch.begin_m - begin;
+    previous_settle = end - stretch.end_m;
+  }
+  EXPECT_GE(previous_run_in, options.run_in_s * 9.0);
+  EXPECT_GE(previous_settle, options.settle_s * 9.0);
+  // At low speed the minimum lengths hold.
+  const StretchRun slow = PlanStretchRun(preview, stretch, 0.5, options);
+  EXPECT_NEAR(stretch.begin_m - preview.s_m(slow.first), options.min_run_in_m, 1e-9);
+  EXPECT_NEAR(preview.s_m(slow.last) - stretch.end_m, options.min_settle_m, 1e-9);
+}
+
+TEST(PlanStretchRunTest, RunsAreClippedAtThePreviewEnds) {
+  const StretchOptions options;
+  const TrackProfiles preview = RoughPreview(200.0);  // s = 200 .. 230
+  // The run-in cut by the preview's start.
+  const StretchRun start = PlanStretchRun(preview, FeatureAt(201.5, 202.5), 8.0, options);  // run-in 4 m
+  ASSERT_TRUE(start.possible);
+  EXPECT_TRUE(start.clipped_start);
+  EXPECT_EQ(start.first, 0u);
+  EXPECT_EQ(start.measure_from_s_m, 201.5);
+  // A stretch that began before the preview: measured from the preview's start.
+  const StretchRun passed = PlanStretchRun(preview, FeatureAt(199.5, 201.0), 2.0, options);
+  ASSERT_TRUE(passed.possible);
+  EXPECT_TRUE(passed.clipped_start);
+  EXPECT_EQ(passed.first, 0u);
+  EXPECT_EQ(passed.measure_from_s_m, 200.0);
+  // The settling cut by the preview's end (on the quantum).
+  const StretchRun end = PlanStretchRun(preview, FeatureAt(227.0, 228.0), 8.0, options);  // settling 4 m
+  ASSERT_TRUE(end.possible);
+  EXPECT_FALSE(end.clipped_start);
+  EXPECT_EQ(end.last, preview.size() - 1);
+  EXPECT_DOUBLE_EQ(preview.s_m(end.last), 230.0);
+  // A preview whose end is off the quantum: the settling ends on the last quantum within it.
+  TrackProfiles shorter = preview;
+  shorter.z_left_m.resize(shorter.size() - 3);  // ends at 229.85
+  shorter.z_right_m.resize(shorter.size());
+  const StretchRun off = PlanStretchRun(shorter, FeatureAt(227.0, 228.0), 8.0, options);
+  ASSERT_TRUE(off.possible);
+  EXPECT_NEAR(shorter.s_m(off.last), 229.5, 1e-9);
+}
+
+TEST(PlanStretchRunTest, AStretchBeyondThePreviewIsNotPossible) {
+  const StretchOptions options;
+  const TrackProfiles preview = RoughPreview(200.0);  // s = 200 .. 230
+  EXPECT_FALSE(PlanStretchRun(preview, FeatureAt(231.0, 232.0), 2.0, options).possible);
+  EXPECT_FALSE(PlanStretchRun(preview, FeatureAt(229.5, 230.5), 2.0, options).possible);  // ends beyond it
+  EXPECT_FALSE(PlanStretchRun(preview, FeatureAt(150.0, 160.0), 2.0, options).possible);  // behind it
+  TrackProfiles one;
+  one.ds_m = 0.05;
+  one.z_left_m = {0.0};
+  one.z_right_m = {0.0};
+  EXPECT_FALSE(PlanStretchRun(one, FeatureAt(0.0, 0.0), 2.0, options).possible);
+}
+
+}  // namespace
+}  // namespace tsa
