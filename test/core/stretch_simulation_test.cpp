@@ -641,6 +641,27 @@ TEST(PlanStretchRunTest, RunsAreClippedAtThePreviewEnds) {
   EXPECT_NEAR(shorter.s_m(off.last), 229.5, 1e-9);
 }
 
+// A preview whose end lies on the quantum only to rounding (0.7 + 460 x 0.03 = 14.499999999999998) keeps its
+// last quantum: the settling runs to its last sample, and a stretch ending there (the decider clamps a cause
+// range to the preview's end) is simulated.
+TEST(PlanStretchRunTest, APreviewEndingOnTheQuantumToRoundingKeepsItsLastQuantum) {
+  const StretchOptions options;
+  TrackProfiles preview;
+  preview.s_start_m = 0.7;
+  preview.ds_m = 0.03;
+  preview.z_left_m.assign(461, 0.0);
+  preview.z_right_m.assign(461, 0.0);
+  const double s_last = preview.s_m(preview.size() - 1);
+  ASSERT_LT(s_last, 14.5);  // the rounding this is about
+  ASSERT_NEAR(s_last, 14.5, 1e-12);
+  const StretchRun settled = PlanStretchRun(preview, FeatureAt(13.0, 14.0), 2.0, options);  // settling to 15 cut
+  ASSERT_TRUE(settled.possible);
+  EXPECT_EQ(settled.last, preview.size() - 1);
+  const StretchRun at_end = PlanStretchRun(preview, FeatureAt(13.5, s_last), 2.0, options);
+  ASSERT_TRUE(at_end.possible);
+  EXPECT_EQ(at_end.last, preview.size() - 1);
+}
+
 TEST(PlanStretchRunTest, AStretchBeyondThePreviewIsNotPossible) {
   const StretchOptions options;
   const TrackProfiles preview = RoughPreview(200.0);  // s = 200 .. 230

@@ -37,7 +37,9 @@ StretchRun PlanStretchRun(const TrackProfiles& preview, const Stretch& stretch, 
   // profile for the last wheelbase). The stretch itself must lie within the preview.
   double end_s = std::ceil((stretch.end_m + settle_m) / q) * q;
   const double needed_end_s = stretch.end_m;
-  if (end_s > s_last) end_s = std::floor(s_last / q) * q;   // the settling cut by the preview's end
+  // The settling cut by the preview's end, on the last quantum within it (within rounding: a preview ending on
+  // the quantum as 0.7 + 460 x 0.03 = 14.499999999999998 keeps its last quantum).
+  if (end_s > s_last) end_s = std::min(std::floor(s_last / q + 1e-9) * q, s_last);
   if (end_s < needed_end_s) return run;
   if (begin_s < s_first) {
     begin_s = s_first;
