@@ -105,6 +105,49 @@ TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   EXPECT_GE(attack.max_speed_mps, attack.search.v_det_mps - 1e-9);
 }
 
+// One bump on flat ground: the road around it reads flat (class A or B) and the bump is one stretch,
+// simulated once for every mode; the next decision on the same profile reuses every run and decides the
+// same, and a change of one sample's height under the stretch is simulated anew.
+TEST_F(SpeedDeciderTest, OneBumpIsOneStretchSharedByTheModesAndReusedWhileUnchanged) {
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 1000.0;  // the logic, not the speed
+  SpeedDecider decider = MakeDecider(options);
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 1.0;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  TrackProfiles preview = GenerateBumpRoad(bump);
+  const SpeedDecisions first = decider.Decide(preview, &ws_);
+  ASSERT_TRUE(first.road.status.ok) << first.road.status.reason;
+  EXPECT_TRUE(first.road.road_class == 'A' || first.road.road_class == 'B') << first.road.road_class;
+  ASSERT_EQ(first.road.discrete_stretches.size(), 1u);
+  const Stretch& stretch = first.road.discrete_stretches.front();
+  EXPECT_LE(stretch.begin_m, 12.0);
+  EXPECT_GE(stretch.end_m, 13.0);
+  EXPECT_EQ(first.simulations.stretches, 1);
+  EXPECT_GT(first.simulations.runs, 0);
+  EXPECT_EQ(first.simulations.reused, 0);
+  // Shared: at most the grid (1..9 m/s and 0.5 m/s) and three refinement rounds of each mode.
+  EXPECT_LE(first.simulations.runs, 10 + 3 * static_cast<int>(first.modes.size()));
+  for (const ModeDecision& mode : first.modes) {
+    EXPECT_TRUE(mode.verified) << mode.mode << ": " << mode.reason;
+    EXPECT_FALSE(mode.degraded) << mode.mode << ": " << mode.reason;
+  }
+  const SpeedDecisions again = decider.Decide(preview, &ws_);
+  EXPECT_EQ(again.simulations.runs, 0);
+  EXPECT_EQ(again.simulations.reused, first.simulations.runs);
+  for (std::size_t m = 0; m < first.modes.size(); ++m) {
+    EXPECT_EQ(again.modes[m].max_speed_mps, first.modes[m].max_speed_mps) << first.modes[m].mode;
+    EXPECT_EQ(again.modes[m].profile.speed_mps, first.modes[m].profile.speed_mps) << first.modes[m].mode;
+  }
+  // One sample under the stretch 2 mm higher: a different profile, simulated anew.
+  const std::size_t k = static_cast<std::size_t>(std::lround((12.5 - preview.s_start_m) / preview.ds_m));
+  preview.z_left_m[k] += 0.002;
+  const SpeedDecisions changed = decider.Decide(preview, &ws_);
+  EXPECT_GT(changed.simulations.runs, 0);
+}
+
 // Random roads are the database's business: on seeded 30 m previews of every class from B to G at most
 // 2 % read a discrete feature (the threshold is calibrated at 1 %), while a real obstacle is still caught:
 // a 0.25 m bump on a class F road and a 0.12 m step on a class C road.
