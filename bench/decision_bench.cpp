@@ -136,6 +136,7 @@ void BM_AllModesOverABump(benchmark::State& state) {
   state.counters["simulations_run"] = counts.runs;
   state.counters["simulations_reused"] = counts.reused;
   state.counters["simulations_left_out"] = counts.skipped;
+  state.counters["simulated_s"] = counts.simulated_s;
   state.counters["verified_modes"] = verified;
 }
 BENCHMARK(BM_AllModesOverABump)->ArgName("warm")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -148,6 +148,51 @@ TEST_F(SpeedDeciderTest, OneBumpIsOneStretchSharedByTheModesAndReusedWhileUnchan
   EXPECT_GT(changed.simulations.runs, 0);
 }
 
+// A decision whose budget leaves a stretch's runs out keeps the stretch's last complete answer while the
+// heights under it are those it was simulated on (within 5 mm: a map refreshed by new scans of the same
+// ground), and says so; beyond that it is the database with margin, at most the unknown-terrain speed.
+TEST_F(SpeedDeciderTest, ABudgetThatLeavesAStretchOutKeepsItsLastAnswerOnTheSameGround) {
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 1000.0;
+  SpeedDecider decider = MakeDecider(options);
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 1.0;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const SpeedDecisions first = decider.Decide(preview, &ws_);
+  ASSERT_EQ(first.road.discrete_stretches.size(), 1u);
+  const auto raised = [&preview](double dz_m) {
+    TrackProfiles out = preview;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (out.s_m(k) >= 11.0 && out.s_m(k) <= 14.0) out.z_left_m[k] += dz_m;
+    }
+    return out;
+  };
+  const TrackProfiles refreshed = raised(0.001);
+  ws_.simulation_cost_s_per_s = 1e6;  // no run fits the budget now
+  const SpeedDecisions held = decider.Decide(refreshed, &ws_);
+  EXPECT_EQ(held.simulations.runs, 0);
+  EXPECT_GT(held.simulations.skipped, 0);
+  for (std::size_t m = 0; m < held.modes.size(); ++m) {
+    const ModeDecision& mode = held.modes[m];
+    EXPECT_TRUE(mode.verified) << mode.mode << ": " << mode.reason;
+    EXPECT_FALSE(mode.degraded) << mode.mode << ": " << mode.reason;
+    EXPECT_NE(mode.reason.find("held"), std::string::npos) << mode.reason;
+    EXPECT_EQ(SpeedAt(mode.profile, 12.5), SpeedAt(first.modes[m].profile, 12.5)) << mode.mode;
+  }
+  ws_.simulation_cost_s_per_s = 1e6;
+  const SpeedDecisions changed = decider.Decide(raised(0.02), &ws_);  // other ground: not held
+  EXPECT_EQ(changed.simulations.runs, 0);
+  for (const ModeDecision& mode : changed.modes) {
+    EXPECT_FALSE(mode.verified) << mode.mode;
+    EXPECT_TRUE(mode.degraded) << mode.mode;
+    EXPECT_EQ(mode.reason.find("held"), std::string::npos) << mode.reason;
+    EXPECT_LE(SpeedAt(mode.profile, 12.5), options.unknown_terrain_speed_mps + 1e-9) << mode.mode;
+  }
+}
+
 // Random roads are the database's business: on seeded 30 m previews of every class from B to G at most
 // 2 % read a discrete feature (the threshold is calibrated at 1 %), while a real obstacle is still caught:
 // a 0.25 m bump on a class F road and a 0.12 m step on a class C road.
@@ -454,6 +499,42 @@ TEST_F(SpeedDeciderTest, RejectsInvalidOptions) {
   options.unverified_margin = 1.0;
   EXPECT_THROW(MakeDecider(options), std::invalid_argument);
   EXPECT_THROW(SpeedDecider(simulator_, database_, {}, SpeedDecisionOptions{}), std::invalid_argument);
+}
+
+// As the vehicle moves along the same path over the same ground, a window keeps its place and its
+// roughness (the estimate it had while whole in the preview), so the limits follow the ground, not the
+// noise of re-estimating shifted windows: a limit falls no faster than braking at a_brake over the
+// distance moved, and rises by more than 2 % only where the vehicle has left a window behind.
+TEST_F(SpeedDeciderTest, OnTheSameGroundTheLimitsFollowTheGroundNotTheEstimates) {
+  SpeedDecider decider = MakeDecider();
+  const double step_m = 0.5, a_brake = decider.options().a_brake_mps2;
+  const double window_step_m = decider.options().windows.window_step_m;
+  for (const double s0 : {1024.0, 4096.0}) {
+    const TrackProfiles road = RandomRoad(s0, 70.0, 77);
+    DecisionWorkspace ws(DecisionClock::Modelled());
+    std::vector<double> last;
+    for (int t = 0; t < 60; ++t) {
+      const std::size_t first = static_cast<std::size_t>(std::lround(t * step_m / road.ds_m));
+      const std::size_t count = static_cast<std::size_t>(std::lround(30.0 / road.ds_m)) + 1;
+      TrackProfiles preview = road;
+      preview.s_start_m = road.s_m(first);
+      preview.z_left_m.assign(road.z_left_m.begin() + first, road.z_left_m.begin() + first + count);
+      preview.z_right_m.assign(road.z_right_m.begin() + first, road.z_right_m.begin() + first + count);
+      const SpeedDecisions decisions = decider.Decide(preview, &ws);
+      std::vector<double> now;
+      for (const ModeDecision& mode : decisions.modes) now.push_back(mode.max_speed_mps);
+      const double at_window_start = std::abs(preview.s_start_m / window_step_m - std::round(preview.s_start_m / window_step_m));
+      for (std::size_t m = 0; m < last.size(); ++m) {
+        EXPECT_GE(now[m] * now[m], last[m] * last[m] - 2.0 * a_brake * step_m - 1e-9)
+            << "S(Omega0) " << s0 << ", s " << preview.s_start_m << ", " << decisions.modes[m].mode;
+        if (at_window_start > 1e-6) {
+          EXPECT_LE(now[m], 1.02 * last[m] + 1e-9) << "S(Omega0) " << s0 << ", s " << preview.s_start_m << ", "
+                                                   << decisions.modes[m].mode;
+        }
+      }
+      last = now;
+    }
+  }
 }
 
 }  // namespace

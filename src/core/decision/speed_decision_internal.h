@@ -1,6 +1,9 @@
 // SpeedDecider's private types shared by speed_decision.cpp and speed_decision_simulation.cpp.
 #pragma once
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -8,6 +11,57 @@
 #include "terrain_speed_arbiter/core/decision/speed_decision.h"
 
 namespace tsa {
+namespace decision_internal {
+
+inline double SteadyNowS() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// The preview up to stop_s_m (inclusive) into `out`.
+inline void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfiles* out) {
+  out->s_start_m = preview.s_start_m;
+  out->ds_m = preview.ds_m;
+  out->single_track = preview.single_track;
+  out->map_cell_m = preview.map_cell_m;
+  out->z_left_m.clear();
+  out->z_right_m.clear();
+  out->noise_var_left_m2.clear();
+  out->noise_var_right_m2.clear();
+  for (std::size_t i = 0; i < preview.size() && preview.s_m(i) <= stop_s_m; ++i) {
+    out->z_left_m.push_back(preview.z_left_m[i]);
+    out->z_right_m.push_back(preview.z_right_m[i]);
+    if (preview.has_stated_noise()) {
+      out->noise_var_left_m2.push_back(preview.noise_var_left_m2[i]);
+      out->noise_var_right_m2.push_back(preview.noise_var_right_m2[i]);
+    }
+  }
+}
+
+// `preview` into `out` with the samples inside `stretches` unknown (NaN).
+inline void MaskStretches(const TrackProfiles& preview, const std::vector<Stretch>& stretches, TrackProfiles* out) {
+  *out = preview;
+  for (std::size_t i = 0; i < preview.size(); ++i) {
+    const double s = preview.s_m(i);
+    for (const Stretch& stretch : stretches) {
+      if (s >= stretch.begin_m && s <= stretch.end_m) {
+        out->z_left_m[i] = out->z_right_m[i] = std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
+}
+
+// Fraction of samples [first, first + count) known on both tracks.
+inline double KnownFraction(const TrackProfiles& profiles, std::size_t first, std::size_t count) {
+  if (count == 0) return 0.0;
+  std::size_t known = 0;
+  for (std::size_t i = first; i < first + count; ++i) {
+    if (std::isfinite(profiles.z_left_m[i]) && std::isfinite(profiles.z_right_m[i])) ++known;
+  }
+  return static_cast<double>(known) / static_cast<double>(count);
+}
+
+
+}  // namespace decision_internal
 
 // One mode's limit, caps and first guess on an assessed road.
 struct SpeedDecider::ModeSetting {
@@ -28,6 +82,7 @@ struct SpeedDecider::StretchAnswer {
   bool answered = false;
   bool possible = true;       // false: the preview ends before the rear wheels have left the stretch
   bool deadline_hit = false;  // the time budget left simulations out
+  bool failed = false;        // a run failed (diverged, overturned, ...) below any speed within the limit
   std::string reason;         // why not answered, or a note
   SpeedSearchResult search;   // the stretch's a_max points within the mode's cap, v_det and a_max
 };

@@ -6,7 +6,6 @@
 // planned onto the pool's lanes, nearest stretch and lowest speed first. Runs are reused from the
 // workspace's cache when the profile they ran on is unchanged.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -14,11 +13,11 @@
 #include "terrain_speed_arbiter/core/common/check.h"
 
 namespace tsa {
+
+using decision_internal::SteadyNowS;
+
 namespace {
 
-double SteadyNowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 struct Point {
   double speed_mps = 0.0;
@@ -133,7 +132,12 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       TrackProfiles& on = sim_ws == &ws->simulation ? caller_profile : profile;
       CopySamples(preview, task.run.first, task.run.last, &on);
       const double start_s = SteadyNowS();
-      task.result = stretch_simulator_->Run(on, task.speed_mps, sim_ws, task.run.measure_from_s_m);
+      try {
+        task.result = stretch_simulator_->Run(on, task.speed_mps, sim_ws, task.run.measure_from_s_m);
+      } catch (const std::exception& error) {  // never across the pool's threads
+        task.result = SimulationResult{};
+        task.result.status = Status::Failure(std::string("simulation threw: ") + error.what());
+      }
       task.wall_s = SteadyNowS() - start_s;
       task.ran = true;
     };
@@ -306,6 +310,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       }
       if (std::isnan(st.safe_v)) {
         answer.answered = false;
+        answer.failed = !st.failure.empty();
         answer.reason = !st.failure.empty() ? "simulation failed at " + DescribeValue(st.unsafe_v) + " m/s: " + st.failure
                         : st.impossible     ? "the preview ends before the stretch can be simulated"
                         : answer.deadline_hit ? "time budget spent before any speed within the limit was simulated"
@@ -325,8 +330,77 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
                                                                : "the time budget left a higher speed unsimulated";
     }
   }
-  out.counts.skipped = std::max(out.counts.skipped, 0);
+  Hold(settings, preview, &out, ws);
   return out;
+}
+
+// Where this decision's budget left a stretch's answer out or incomplete, the stretch's last complete
+// answer for the same limit stands while the heights under it are within hold_height_tolerance_m of
+// those it was simulated on; the workspace then keeps the complete answers of this preview's stretches.
+// A simulation that failed is never replaced by a held answer.
+void SpeedDecider::Hold(const std::vector<ModeSetting>& settings, const TrackProfiles& preview, Simulations* sims,
+                        DecisionWorkspace* ws) const {
+  const StretchOptions& o = options_.stretches;
+  const double ds = preview.ds_m;
+  const std::size_t n = preview.size();
+  std::vector<HeldAnswer> kept;
+  for (std::size_t k = 0; k < sims->stretches.size(); ++k) {
+    const Stretch& stretch = sims->stretches[k];
+    // The heights under the stretch: its cause range and min_run_in_m on either side, within the preview.
+    const double from_s = std::max(stretch.begin_m - o.min_run_in_m, preview.s_start_m);
+    const double to_s = std::min(stretch.end_m + o.min_run_in_m, preview.s_m(n - 1));
+    const auto first = static_cast<std::size_t>(std::clamp(std::ceil((from_s - preview.s_start_m) / ds - 1e-6), 0.0, double(n - 1)));
+    const auto last = static_cast<std::size_t>(std::clamp(std::floor((to_s - preview.s_start_m) / ds + 1e-6), 0.0, double(n - 1)));
+    const long first_k = std::lround(preview.s_m(first) / ds);
+    // A held answer of this stretch and limit whose heights cover these and lie within the tolerance.
+    const auto matching = [&](const HeldAnswer& held, const ModeSetting& s) {
+      if (held.kind != stretch.kind || held.begin_m != stretch.begin_m || held.end_m != stretch.end_m || held.ds_m != ds ||
+          held.a_lim_mps2 != s.a_lim_mps2 || held.cap_mps != s.cap_mps || held.first_k > first_k) {
+        return false;
+      }
+      const auto offset = static_cast<std::size_t>(first_k - held.first_k);
+      if (offset + (last - first + 1) > held.z_left_m.size()) return false;
+      for (std::size_t i = first; i <= last; ++i) {
+        const std::size_t j = offset + (i - first);
+        if (!(std::abs(held.z_left_m[j] - preview.z_left_m[i]) <= o.hold_height_tolerance_m) ||
+            !(std::abs(held.z_right_m[j] - preview.z_right_m[i]) <= o.hold_height_tolerance_m)) {
+          return false;
+        }
+      }
+      return true;
+    };
+    for (std::size_t m = 0; m < settings.size(); ++m) {
+      StretchAnswer& answer = sims->answers[k][m];
+      const bool complete = answer.answered && answer.search.checked_below;
+      if (complete) {
+        HeldAnswer held;
+        held.kind = stretch.kind;
+        held.begin_m = stretch.begin_m;
+        held.end_m = stretch.end_m;
+        held.a_lim_mps2 = settings[m].a_lim_mps2;
+        held.cap_mps = settings[m].cap_mps;
+        held.ds_m = ds;
+        held.first_k = first_k;
+        held.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
+        held.z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
+        held.search = answer.search;
+        kept.push_back(std::move(held));
+        continue;
+      }
+      if (!answer.deadline_hit || answer.failed) continue;
+      for (const HeldAnswer& held : ws->held) {
+        if (!matching(held, settings[m])) continue;
+        answer.answered = true;
+        answer.possible = true;
+        answer.search = held.search;
+        answer.reason = "held: its last complete answer (this decision's budget left its runs out; the heights "
+                        "under it within " + DescribeValue(o.hold_height_tolerance_m) + " m of those)";
+        kept.push_back(held);
+        break;
+      }
+    }
+  }
+  ws->held = std::move(kept);
 }
 
 }  // namespace tsa

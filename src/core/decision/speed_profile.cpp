@@ -42,6 +42,36 @@ std::vector<SpeedWindow> SplitIntoWindows(const TrackProfiles& profiles, const S
   return windows;
 }
 
+std::vector<SpeedWindow> SplitIntoPathWindows(const TrackProfiles& profiles, const SpeedWindowOptions& options) {
+  RequireValid(options, "SplitIntoPathWindows options");
+  const std::string problem = profiles.Inconsistency();
+  Require(problem.empty(), "SplitIntoPathWindows profiles", "consistent profiles", problem);
+  std::vector<SpeedWindow> windows;
+  const std::size_t n = profiles.size();
+  if (n < 2) return windows;
+  const double ds = profiles.ds_m, s_first = profiles.s_start_m, s_last = profiles.s_m(n - 1);
+  const double step = options.window_step_m, length = options.window_length_m;
+  const auto first_index = static_cast<long>(std::floor((s_first - length) / step + 1e-9));
+  for (long j = first_index; j * step <= s_last + 1e-9; ++j) {
+    const double begin_s = j * step, end_s = begin_s + length;
+    const double from = std::max(begin_s, s_first), to = std::min(end_s, s_last);
+    const auto first = static_cast<std::size_t>(std::clamp(std::ceil((from - s_first) / ds - 1e-6), 0.0, double(n - 1)));
+    const auto last = static_cast<std::size_t>(std::clamp(std::floor((to - s_first) / ds + 1e-6), 0.0, double(n - 1)));
+    if (last <= first || profiles.s_m(last) <= s_first + 1e-9 * ds) continue;
+    SpeedWindow window;
+    window.first_sample = first;
+    window.sample_count = last - first + 1;
+    window.s_start_m = profiles.s_m(first);
+    window.s_end_m = profiles.s_m(last);
+    window.on_path = true;
+    window.path_index = j;
+    window.clipped_start = begin_s < s_first - 1e-6 * ds;
+    window.clipped_end = end_s > s_last + 1e-6 * ds;
+    windows.push_back(window);
+  }
+  return windows;
+}
+
 SpeedProfile BrakingEnvelope(const WindowSpeeds& windows, double a_brake_mps2, double ds_m) {
   const std::size_t count = windows.speed_mps.size();
   Require(windows.s_start_m.size() == count && windows.s_end_m.size() == count, "BrakingEnvelope windows",

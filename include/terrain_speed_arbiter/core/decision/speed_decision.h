@@ -148,6 +148,27 @@ struct SpeedDecisions {
   SimulationCounts simulations;     ///< shared by the modes
 };
 
+/// The roughness estimated on one window along the path (SplitIntoPathWindows), kept while the heights in
+/// it are unchanged: a window the preview has started to leave behind keeps the estimate it had.
+struct WindowRoughnessMemo {
+  long path_index = 0;
+  double ds_m = 0.0;
+  long first_k = 0;                         ///< lattice index round(s / ds) of its first sample
+  std::vector<double> z_left_m, z_right_m;  ///< the heights it was estimated on (NaN where unknown)
+  double s0_micro_m3 = 0.0;
+};
+
+/// A stretch's last complete simulated answer for one limit, held for the decisions after it.
+struct HeldAnswer {
+  StretchKind kind = StretchKind::kFeature;
+  double begin_m = 0.0, end_m = 0.0;  ///< the stretch's cause range [m]
+  double a_lim_mps2 = 0.0, cap_mps = 0.0;  ///< the limit and cap it answers
+  double ds_m = 0.0;
+  long first_k = 0;                         ///< lattice index round(s / ds) of the first height kept
+  std::vector<double> z_left_m, z_right_m;  ///< the heights under the stretch it was simulated on
+  SpeedSearchResult search;
+};
+
 /// The mutable working data of decisions: simulation and estimator scratch, the simulations of the
 /// latest preview (shared by its modes), the cost estimate the time budget uses and the clock. One per
 /// thread that decides; a SpeedDecider itself is immutable and may be shared. A workspace serves one
@@ -169,6 +190,10 @@ struct DecisionWorkspace {
   std::unique_ptr<RoadPsdEstimator> window_estimator;
   std::unique_ptr<RoadFeatureExtractor> feature_extractor;
   RunCache runs;                   ///< simulated runs, reused while what they ran on is unchanged
+  /// The stretches' last complete answers (of the latest preview), used when a decision's budget leaves
+  /// a stretch's runs out and the heights under it are still those of the answer (StretchOptions).
+  std::vector<HeldAnswer> held;
+  std::vector<WindowRoughnessMemo> window_roughness;  ///< of the latest preview's windows
   TrackProfiles passable_preview;  ///< the preview before RoadAssessment::stop_s_m
   TrackProfiles masked_preview;    ///< the preview with its discrete stretches unknown (NaN)
   TrackProfiles window_scratch;
@@ -231,11 +256,17 @@ class SpeedDecider {
                                            const RoadAssessment& road, DecisionWorkspace* workspace,
                                            SimulationCounts* counts) const;
   void DecideWindows(const ModeSetting& setting, std::size_t mode_index, const TrackProfiles& preview,
-                     const RoadAssessment& road, const Simulations& simulations, const SpeedSearchResult& by_database,
-                     DecisionWorkspace* workspace, ModeDecision* decision) const;
+                     const RoadAssessment& road, const std::vector<SpeedWindow>& windows,
+                     const std::vector<double>& window_s0_micro_m3, const Simulations& simulations,
+                     const SpeedSearchResult& by_database, DecisionWorkspace* workspace, ModeDecision* decision) const;
+  // Every window's S(Omega0) on `preview` (features taken out), from the workspace's memos where unchanged.
+  std::vector<double> WindowRoughnesses(const TrackProfiles& preview, const std::vector<SpeedWindow>& windows,
+                                        double fallback_s0_micro_m3, DecisionWorkspace* workspace) const;
   // Simulation of the stretches (speed_decision_simulation.cpp).
   Simulations Simulate(const std::vector<ModeSetting>& settings, const TrackProfiles& preview,
                        const std::vector<Stretch>& stretches, DecisionWorkspace* workspace) const;
+  void Hold(const std::vector<ModeSetting>& settings, const TrackProfiles& preview, Simulations* simulations,
+            DecisionWorkspace* workspace) const;
   void Calibrate(DecisionWorkspace* workspace) const;
   void Bind(DecisionWorkspace* workspace) const;  // starts the workspace afresh if another decider used it
   double WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, double fallback_s0_micro_m3,

@@ -24,12 +24,23 @@ struct SpeedWindow {
   std::size_t sample_count = 0;
   double s_start_m = 0.0;  ///< arc length of its first sample [m]
   double s_end_m = 0.0;    ///< arc length of its last sample [m]
+  bool on_path = false;    ///< made by SplitIntoPathWindows (the fields below are set)
+  long path_index = 0;     ///< SplitIntoPathWindows: j of the window [j step, j step + length] along the path
+  bool clipped_start = false;  ///< SplitIntoPathWindows: the preview starts inside the window
+  bool clipped_end = false;    ///< SplitIntoPathWindows: the preview ends inside the window
 };
 
 /// Windows covering the profiles from their first sample; the last window ends at the last sample
 /// (it may be shorter than window_length_m but never shorter than half of it, merged otherwise).
 /// Empty when the profiles hold fewer than two samples. Throws std::invalid_argument on invalid options.
 std::vector<SpeedWindow> SplitIntoWindows(const TrackProfiles& profiles, const SpeedWindowOptions& options);
+
+/// Windows fixed along the path: window j covers [j step, j step + length] of arc length, cut by the
+/// profiles' ends, for every j whose window holds at least two samples of them; by increasing s. As the
+/// vehicle moves along the same path a window keeps its place, so its roughness stays that of the same
+/// ground. Empty when the profiles hold fewer than two samples. Throws std::invalid_argument on invalid
+/// options.
+std::vector<SpeedWindow> SplitIntoPathWindows(const TrackProfiles& profiles, const SpeedWindowOptions& options);
 
 /// A windowed speed limit: window j allows speed_mps[j] on [s_start_m[j], s_end_m[j]].
 struct WindowSpeeds {

@@ -44,6 +44,10 @@ struct StretchOptions {
   /// Flat ground before the simulated profile (the vehicle starts on it in static equilibrium) [m],
   /// > the wheel radius.
   double flat_run_in_m = 1.0;
+  /// When a decision's time budget leaves a stretch's runs out, its last complete answer stands while the
+  /// heights under it (its cause range and min_run_in_m on either side) differ from those the answer was
+  /// simulated on by at most this [m], >= 0 (a map refreshed by new scans of the same ground).
+  double hold_height_tolerance_m = 0.005;
 
   bool IsValid(std::string* why) const;
 };

@@ -1,0 +1,297 @@
+// SpeedDecider: every mode's decision on an assessed preview: the stretches simulated once for all of
+// them, then each mode's windows, braking envelope and commanded speed; an impassable stretch stops the
+// vehicle before it.
+#include <algorithm>
+#include <cmath>
+
+#include "speed_decision_internal.h"
+#include "terrain_speed_arbiter/core/common/check.h"
+
+namespace tsa {
+
+using decision_internal::CutPreview;
+using decision_internal::KnownFraction;
+using decision_internal::MaskStretches;
+using decision_internal::SteadyNowS;
+
+namespace {
+void FallBack(const std::string& why, double speed_mps, double preview_length_m, ModeDecision* decision) {
+  decision->source = LimitSource::kFallback;
+  decision->max_speed_mps = speed_mps;
+  decision->reason = why;
+  decision->degraded = true;
+  decision->profile = SpeedProfile{{0.0, std::max(preview_length_m, 0.0)}, {speed_mps, speed_mps}};
+}
+
+bool Overlaps(const Stretch& stretch, const SpeedWindow& window) {
+  return stretch.begin_m <= window.s_end_m && stretch.end_m >= window.s_start_m;
+}
+
+void AddNote(const std::string& note, std::string* reason) {
+  if (note.empty() || reason->find(note) != std::string::npos) return;
+  *reason = reason->empty() ? note : *reason + "; " + note;
+}
+}  // namespace
+
+// Windows: each by the database at its own roughness (the discrete features taken out), capped by the
+// simulated answer of every stretch that overlaps it; unknown stretches get the unknown-terrain speed.
+// A stretch whose simulation could not answer caps its windows with the database's answer for the
+// reduced limit (1 - unverified_margin) a_lim, a feature also with the unknown-terrain speed when nothing
+// of its response is known. Then the braking envelope, the commanded speed and its predicted a_max.
+void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, const TrackProfiles& preview,
+                                 const RoadAssessment& road, const std::vector<SpeedWindow>& windows,
+                                 const std::vector<double>& window_s0, const Simulations& sims,
+                                 const SpeedSearchResult& by_database, DecisionWorkspace* /*workspace*/,
+                                 ModeDecision* decision) const {
+  if (windows.empty()) {
+    FallBack("preview too short for a window", setting.unknown_speed_mps, road.preview_length_m, decision);
+    return;
+  }
+  const double margin_a_lim = setting.a_lim_mps2 * (1.0 - options_.unverified_margin);
+  LimitSource first_source = LimitSource::kDatabase;
+  double first_s0_micro_m3 = setting.s0_micro_m3;
+  const StretchAnswer* first_binding = nullptr;
+  bool first_verified = !sims.stretches.empty();
+  bool first_has_tile = false;
+  for (std::size_t j = 0; j < windows.size(); ++j) {
+    const SpeedWindow& window = windows[j];
+    double speed = setting.unknown_speed_mps;
+    LimitSource source = LimitSource::kFallback;
+    double window_s0_micro_m3 = setting.s0_micro_m3;
+    const StretchAnswer* binding = nullptr;
+    if (KnownFraction(preview, window.first_sample, window.sample_count) < options_.min_valid_fraction) {
+      AddNote("unknown stretches in the window at s = " + DescribeValue(window.s_start_m) + " m", &decision->reason);
+      if (j == 0) first_verified = false;
+    } else {
+      window_s0_micro_m3 = window_s0[j];
+      // First guess from the window's own roughness, so that its answer depends on its ground alone.
+      const SpeedForLimitResult inverse = database_.MaxSpeedWithin(setting.a_lim_mps2, window_s0_micro_m3, options_.lookup);
+      const double v1_mps = inverse.status.ok ? inverse.speed_mps : setting.v1_mps;
+      const SpeedSearchResult window_db = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, window_s0_micro_m3, v1_mps, nullptr);
+      if (window_db.status.ok) {
+        speed = window_db.v_det_mps;
+        source = LimitSource::kDatabase;
+      } else if (by_database.status.ok) {
+        speed = by_database.v_det_mps;
+        source = LimitSource::kDatabase;
+      }
+      for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
+        const Stretch& stretch = sims.stretches[k];
+        if (!Overlaps(stretch, window)) continue;
+        if (j == 0 && stretch.kind == StretchKind::kTile) first_has_tile = true;
+        const StretchAnswer& answer = sims.answers[k][m];
+        const std::string where = (stretch.kind == StretchKind::kTile ? "tile " : "feature ") + DescribeValue(stretch.begin_m) +
+                                  ".." + DescribeValue(stretch.end_m) + " m";
+        if (answer.answered) {
+          if (answer.search.v_det_mps <= speed) {
+            speed = answer.search.v_det_mps;
+            source = LimitSource::kSimulation;
+            binding = &answer;
+          }
+          if (!answer.reason.empty()) AddNote(where + ": " + answer.reason, &decision->reason);
+          continue;
+        }
+        if (!answer.possible && stretch.kind == StretchKind::kTile) continue;  // the preview's tail: the database's
+        if (j == 0) first_verified = false;
+        if (!answer.possible) {
+          // A feature too near the preview's end to be simulated yet: no more than the unknown-terrain speed
+          // over it; the braking envelope carries it back.
+          if (setting.unknown_speed_mps < speed) {
+            speed = setting.unknown_speed_mps;
+            source = LimitSource::kFallback;
+          }
+          AddNote(where + ": " + answer.reason + ", the unknown-terrain speed over it", &decision->reason);
+          continue;
+        }
+        // The simulation could not answer (it failed, or the budget left it out): the database's answer
+        // for the reduced limit, never more than the database gives; with nothing known of a feature's
+        // response, no more than the unknown-terrain speed either.
+        const SpeedSearchResult margin =
+            DatabaseSearch(margin_a_lim, setting.db_cap_mps, window_s0_micro_m3, setting.v1_mps, nullptr);
+        double capped = margin.status.ok ? margin.v_det_mps : 0.0;
+        if (stretch.kind == StretchKind::kFeature) {
+          if (by_database.status.ok) capped = std::min(capped, by_database.v_det_mps);
+          capped = std::min(capped, setting.unknown_speed_mps);
+        }
+        if (capped < speed || stretch.kind == StretchKind::kFeature) {
+          speed = std::min(speed, capped);
+          source = stretch.kind == StretchKind::kFeature ? LimitSource::kFallback : LimitSource::kDatabase;
+        }
+        decision->degraded = true;
+        AddNote(where + " unverified (" + answer.reason + "): the database's answer with margin " +
+                    DescribeValue(options_.unverified_margin) +
+                    (stretch.kind == StretchKind::kFeature ? ", at most the unknown-terrain speed" : ""),
+                &decision->reason);
+      }
+    }
+    decision->windows.s_start_m.push_back(window.s_start_m);
+    decision->windows.s_end_m.push_back(window.s_end_m);
+    decision->windows.speed_mps.push_back(std::max(speed, 0.0));
+    if (j == 0) {
+      first_source = source;
+      first_s0_micro_m3 = window_s0_micro_m3;
+      first_binding = binding;
+    }
+  }
+  decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
+  decision->max_speed_mps = std::min(SpeedAt(decision->profile, preview.s_start_m), setting.cap_mps);
+  decision->source = first_source;
+  // Verified: every stretch of the preview has its simulated answer (and with verification a tile covers
+  // the first window).
+  bool all_answered = !sims.stretches.empty();
+  for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
+    const StretchAnswer& answer = sims.answers[k][m];
+    const bool tail_tile = sims.stretches[k].kind == StretchKind::kTile && !answer.possible;
+    all_answered = all_answered && (answer.answered || tail_tile);
+  }
+  decision->verified = all_answered && first_verified && (!options_.verify || first_has_tile);
+  decision->search = first_binding != nullptr ? first_binding->search : by_database;
+  if (first_binding != nullptr) {
+    decision->predicted_accel_mps2 = first_binding->search.a_max_mps2;
+  } else if (first_source == LimitSource::kDatabase) {
+    const AccelLookupResult at_speed = database_.Lookup(std::max(decision->max_speed_mps, database_.speeds_mps().front()),
+                                                        first_s0_micro_m3, options_.lookup);
+    if (at_speed.status.ok) decision->predicted_accel_mps2 = at_speed.a_mps2;
+  }
+}
+
+std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const OperationMode*>& modes,
+                                                       const TrackProfiles& preview, const RoadAssessment& road,
+                                                       DecisionWorkspace* ws, SimulationCounts* counts) const {
+  std::vector<ModeDecision> decisions(modes.size());
+  std::vector<ModeSetting> settings;
+  std::vector<std::size_t> active;  // modes that go on to the search
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    const ModeSetting setting = Setting(*modes[m], road);
+    ModeDecision& decision = decisions[m];
+    decision.status = Status::Ok();
+    decision.mode = modes[m]->name;
+    decision.accel_limit_mps2 = setting.a_lim_mps2;
+    decision.speed_cap_mps = setting.cap_mps;
+    std::string why;
+    if (!road.status.ok) {
+      why = "road not assessed: " + road.status.reason;
+    } else if (road.valid_fraction < options_.min_valid_fraction) {
+      why = "preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")";
+    } else if (setting.cap_mps < options_.search.min_speed_mps) {
+      why = "speed cap below the minimum speed of the search";
+    }
+    if (!why.empty()) {
+      FallBack(why, setting.unknown_speed_mps, road.preview_length_m, &decision);
+      continue;
+    }
+    settings.push_back(setting);
+    active.push_back(m);
+  }
+  if (active.empty()) return decisions;
+
+  // The stretches to simulate: the discrete features on this preview (it ends before an impassable
+  // stretch, which has its own speed) and, with verification, tiles covering it.
+  const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
+  std::vector<Stretch> stretches;
+  for (const Stretch& stretch : road.discrete_stretches) {
+    if (stretch.begin_m <= s_last) stretches.push_back(stretch);
+  }
+  if (options_.verify) {
+    const double tile_m = options_.stretches.tile_length_m;
+    for (double t = std::floor(s_first / tile_m) * tile_m; t < s_last; t += tile_m) {
+      Stretch tile;
+      tile.kind = StretchKind::kTile;
+      tile.begin_m = t;
+      tile.end_m = t + tile_m;
+      stretches.push_back(tile);
+    }
+    std::stable_sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.begin_m < b.begin_m; });
+  }
+  const Simulations sims = Simulate(settings, preview, stretches, ws);
+  counts->stretches += sims.counts.stretches;
+  counts->runs += sims.counts.runs;
+  counts->reused += sims.counts.reused;
+  counts->skipped += sims.counts.skipped;
+  counts->simulated_s += sims.counts.simulated_s;
+  if (!road.discrete_stretches.empty()) MaskStretches(preview, road.discrete_stretches, &ws->masked_preview);
+  // The windows along the path and their roughness, shared by the modes.
+  const std::vector<SpeedWindow> windows = SplitIntoPathWindows(preview, options_.windows);
+  const std::vector<double> window_s0 =
+      WindowRoughnesses(road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, road.s0_micro_m3, ws);
+
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    const ModeSetting& setting = settings[i];
+    ModeDecision& decision = decisions[active[i]];
+    SpeedSearchResult by_database;
+    std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
+    if (setting.db_cap_mps >= options_.search.min_speed_mps) {
+      by_database = DatabaseSearch(setting.a_lim_mps2, setting.db_cap_mps, setting.s0_micro_m3, setting.v1_mps, &beyond_database);
+    } else {
+      by_database.status = Status::Failure("database top speed below the minimum speed");
+    }
+    if (stretches.empty() && !by_database.status.ok) {
+      decision.search = by_database;
+      FallBack("database: " + by_database.status.reason, setting.unknown_speed_mps, road.preview_length_m, &decision);
+      continue;
+    }
+    DecideWindows(setting, i, preview, road, windows, window_s0, sims, by_database, ws, &decision);
+    if (decision.max_speed_mps == 0.0 && !beyond_database.empty() && decision.source == LimitSource::kDatabase) {
+      AddNote("cannot traverse: " + beyond_database, &decision.reason);
+    }
+  }
+  return decisions;
+}
+
+std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const OperationMode*>& modes,
+                                                    const TrackProfiles& preview, const RoadAssessment& road,
+                                                    DecisionWorkspace* ws, SimulationCounts* counts) const {
+  Bind(ws);
+  const double start_s = SteadyNowS();
+  if (road.impassable.empty()) {
+    std::vector<ModeDecision> decisions = DecidePassable(modes, preview, road, ws, counts);
+    for (ModeDecision& decision : decisions) decision.solve_time_s = SteadyNowS() - start_s;
+    return decisions;
+  }
+  // The ground before the stop by itself; then speed 0 from the stop to the end of the preview, and the
+  // braking envelope brings the vehicle to rest before it.
+  const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
+  const double s_stop = std::max(s_first, road.stop_s_m);
+  CutPreview(preview, road.stop_s_m, &ws->passable_preview);
+  std::vector<ModeDecision> decisions;
+  if (s_stop > s_first && ws->passable_preview.size() >= 2) {
+    const TrackProfiles passable = ws->passable_preview;
+    decisions = DecidePassable(modes, passable, road, ws, counts);
+  } else {
+    for (const OperationMode* mode : modes) {
+      ModeDecision decision;
+      decision.mode = mode->name;
+      decision.accel_limit_mps2 = mode->accel_limit_mps2;
+      decision.speed_cap_mps = std::min(mode->speed_cap_mps, simulator_.model().params().speed_limit_mps);
+      decision.source = LimitSource::kFallback;
+      decisions.push_back(decision);
+    }
+  }
+  std::string reason = "impassable: " + road.impassable.front().Describe();
+  if (road.impassable.size() > 1) reason += " (and " + std::to_string(road.impassable.size() - 1) + " more stretches)";
+  reason += "; stop before s = " + DescribeValue(s_stop) + " m";
+  for (ModeDecision& decision : decisions) {
+    if (decision.windows.speed_mps.empty() && s_stop > s_first) {  // the passable part fell back to one speed
+      decision.windows.s_start_m.push_back(s_first);
+      decision.windows.s_end_m.push_back(s_stop);
+      decision.windows.speed_mps.push_back(decision.max_speed_mps);
+    }
+    decision.windows.s_start_m.push_back(s_stop);
+    decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
+    decision.windows.speed_mps.push_back(0.0);
+    decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
+    decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
+    decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
+    decision.solve_time_s = SteadyNowS() - start_s;
+    decision.status = Status::Ok();
+  }
+  return decisions;
+}
+
+ModeDecision SpeedDecider::DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
+                                      DecisionWorkspace* ws, SimulationCounts* counts) const {
+  SimulationCounts own;
+  return DecideModes({&mode}, preview, road, ws, counts != nullptr ? counts : &own).front();
+}
+
+}  // namespace tsa
