@@ -139,7 +139,8 @@ void BM_AllModesOverABump(benchmark::State& state) {
   state.counters["simulated_s"] = counts.simulated_s;
   state.counters["verified_modes"] = verified;
 }
-BENCHMARK(BM_AllModesOverABump)->ArgName("warm")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Fixed iterations: the warm case pauses the clock over a cold decision, which the automatic count ignores.
+BENCHMARK(BM_AllModesOverABump)->ArgName("warm")->Arg(0)->Arg(1)->Iterations(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
