@@ -39,7 +39,9 @@ inline std::vector<Eigen::Vector2d> MakePathXy() {
 
 /// The grid_map message (layer "elevation", frame "map", no circular-buffer offset), as grid_map_ros
 /// writes one: column-major, unwrapped cell (r, c) centred at (half - (r + 0.5) res, half - (c + 0.5) res).
-inline grid_map_msgs::GridMap MakeLargeGridMap() {
+/// With `bump_height_m` > 0, cosine bumps of that height and 1 m long across the map every 10 m of x
+/// (centred at x = 5 mod 10 m): every 30 m preview holds discrete features.
+inline grid_map_msgs::GridMap MakeLargeGridMap(double bump_height_m = 0.0) {
   tsa::RoadGeneratorOptions options;
   options.length_m = 2.0 * kHalfSize_m;
   options.ds_m = kResolution_m;
@@ -55,7 +57,9 @@ inline grid_map_msgs::GridMap MakeLargeGridMap() {
     const double x = -kHalfSize_m + (i + 0.5) * kResolution_m;  // also y for g
     const double ramp = std::clamp(std::min(x - kRoughBegin_m, kRoughEnd_m - x) / 2.0 + 0.5, 0.0, 1.0);
     const double swell = (x > -30.0 && x < 30.0) ? 0.3 * (1.0 - std::cos(2.0 * 3.14159265358979 * (x + 30.0) / 60.0)) : 0.0;
-    f[i] = static_cast<float>(at(smooth_x.z_left_m, i) + ramp * at(rough_x.z_left_m, i) + swell);
+    const double from_bump = x - (10.0 * std::floor(x / 10.0) + 5.0);  // x from the nearest bump centre
+    const double bump = std::abs(from_bump) < 0.5 ? 0.5 * bump_height_m * (1.0 + std::cos(2.0 * 3.14159265358979 * from_bump)) : 0.0;
+    f[i] = static_cast<float>(at(smooth_x.z_left_m, i) + ramp * at(rough_x.z_left_m, i) + swell + bump);
     g[i] = static_cast<float>(at(smooth_y.z_left_m, i));
   }
   tsa_test::GridMapGeometry geometry;

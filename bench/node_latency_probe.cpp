@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "node_latency_probe", ros::init_options::AnonymousName);
   const int maps = Argument(argc, argv, "--maps", 100);
   const int warmup = Argument(argc, argv, "--warmup", 10);
+  const int bump_height_mm = Argument(argc, argv, "--bump-height-mm", 0);  // bumps every 10 m (large_terrain.h)
   const double rate_hz = 10.0;
   ros::NodeHandle nh;
   ros::Publisher map_publisher = nh.advertise<grid_map_msgs::GridMap>("/elevation_map", 1);
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
   std::map<double, double> published;  // map stamp [s] -> nothing yet (NaN) or latency [s]
   std::vector<double> latencies_s, decision_s;
   int verified_messages = 0, failsafe_messages = 0;
+  std::vector<std::string> unverified_reasons;  // the first few messages not every mode verified
   // After its last map the probe stops publishing (tf included) and waits for the last decisions; the node
   // then falls to FAILSAFE once its tf is older than tf_timeout, as it should: counted apart.
   int failsafe_after_inputs = 0;
@@ -99,13 +101,14 @@ int main(int argc, char** argv) {
                              std::to_string(1e3 * limit.solve_time) + " ms";
             }
             if (all_verified) ++verified_messages;
+            if (!all_verified && unverified_reasons.size() < 3) unverified_reasons.push_back(last_reason);
           }));
   ros::AsyncSpinner spinner(1);
   spinner.start();
 
   std::printf("node_latency_probe: making the %d x %d cell map...\n", tsa_bench::kCells, tsa_bench::kCells);
   std::fflush(stdout);
-  grid_map_msgs::GridMap map = tsa_bench::MakeLargeGridMap();
+  grid_map_msgs::GridMap map = tsa_bench::MakeLargeGridMap(1e-3 * bump_height_mm);
   nav_msgs::Path path;
   path.header.frame_id = "map";
   for (const Eigen::Vector2d& p : tsa_bench::MakePathXy()) {
@@ -177,6 +180,7 @@ int main(int argc, char** argv) {
               1e3 * Percentile(decision_s, 0.5), 1e3 * Percentile(decision_s, 0.95));
   std::printf("messages with every mode verified: %d of %zu; FAILSAFE messages while the inputs flowed: %d\n",
               verified_messages, latencies_s.size(), failsafe_messages);
+  for (const std::string& reason : unverified_reasons) std::printf("not every mode verified: %s\n", reason.c_str());
   std::printf("probe: longest loop period %.1f ms (nominal %.1f), longest map publish() call %.1f ms\n",
               1e3 * max_period_s, 1e3 / rate_hz, 1e3 * max_publish_s);
   if (failsafe_messages > 0) std::printf("first FAILSAFE reason: %s\n", failsafe_reason.c_str());

@@ -4,9 +4,11 @@
 # (or off: --verification false), then bench/node_latency_probe.cpp publishes a 200 m x 200 m grid_map
 # at 0.1 m (2000 x 2000 cells), the path and tf at 10 Hz and reports map publish -> speed_limits of
 # that map (median, p95, max). Everything it starts is stopped on exit.
-# --time-budget S overrides the node's time_budget (wall time per mode's simulation search, 0.03 s):
-# when the simulator is predicted to need more, the mode is decided unverified (database with margin).
-# Usage: scripts/measure_end_to_end.sh [--verification true|false] [--time-budget S] [--maps N] [--warmup N]
+# --time-budget S overrides the node's time_budget (wall time for the simulations of one decision, 0.06 s):
+# runs predicted not to fit are left out (held answers, or the database with margin).
+# --bump-height-mm H adds cosine bumps H mm high every 10 m across the map (bench/large_terrain.h), so that
+# every preview holds discrete features.
+# Usage: scripts/measure_end_to_end.sh [--verification true|false] [--time-budget S] [--maps N] [--warmup N] [--bump-height-mm H]
 set -uo pipefail
 # shellcheck source=scripts/ros_env.sh
 source "$(dirname "$0")/ros_env.sh"
@@ -17,8 +19,8 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --verification) verification=$2; shift 2 ;;
     --time-budget) time_budget=$2; shift 2 ;;
-    --maps|--warmup) probe_args+=("$1" "$2"); shift 2 ;;
-    *) echo "usage: $0 [--verification true|false] [--time-budget S] [--maps N] [--warmup N]" >&2; exit 2 ;;
+    --maps|--warmup|--bump-height-mm) probe_args+=("$1" "$2"); shift 2 ;;
+    *) echo "usage: $0 [--verification true|false] [--time-budget S] [--maps N] [--warmup N] [--bump-height-mm H]" >&2; exit 2 ;;
   esac
 done
 case "$verification" in true|false) ;; *) echo "--verification must be true or false, got '$verification'" >&2; exit 2 ;; esac

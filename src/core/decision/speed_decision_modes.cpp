@@ -136,13 +136,13 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
   decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
   decision->max_speed_mps = std::min(SpeedAt(decision->profile, preview.s_start_m), setting.cap_mps);
   decision->source = first_source;
-  // Verified: every stretch of the preview has its simulated answer (and with verification a tile covers
-  // the first window).
+  // Verified: every stretch that can be simulated on this preview has its simulated answer (one the
+  // preview's end cuts is simulated once more of it is seen; until then its windows are capped as above),
+  // and with verification a tile covers the first window.
   bool all_answered = !sims.stretches.empty();
   for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
     const StretchAnswer& answer = sims.answers[k][m];
-    const bool tail_tile = sims.stretches[k].kind == StretchKind::kTile && !answer.possible;
-    all_answered = all_answered && (answer.answered || tail_tile);
+    all_answered = all_answered && (answer.answered || !answer.possible);
   }
   decision->verified = all_answered && first_verified && (!options_.verify || first_has_tile);
   decision->search = first_binding != nullptr ? first_binding->search : by_database;
