@@ -26,6 +26,16 @@ TrackProfiles RoughPreview(double s_start_m = 0.0, double ds_m = 0.05) {
   return preview;
 }
 
+// The samples [first, last] of `preview` (as the decider copies them).
+TrackProfiles Samples(const TrackProfiles& preview, std::size_t first, std::size_t last) {
+  TrackProfiles out;
+  out.ds_m = preview.ds_m;
+  out.s_start_m = preview.s_m(first);
+  out.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
+  out.z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
+  return out;
+}
+
 AccelSample Ok(double a_mps2) { return AccelSample{Status::Ok(), a_mps2}; }
 
 Stretch FeatureAt(double begin_m, double end_m) {

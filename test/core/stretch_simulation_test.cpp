@@ -291,6 +291,13 @@ TEST(SimulationPoolTest, RunAllRunsEveryIndexExactlyOnceWithAWorkspace) {
   }
 }
 
+Stretch FeatureAt(double begin_m, double end_m) {
+  Stretch stretch;
+  stretch.begin_m = begin_m;
+  stretch.end_m = end_m;
+  return stretch;
+}
+
 TEST_F(StretchSimulationTest, PooledSimulationsEqualSerialOnes) {
   BumpRoadOptions bump;
   bump.height_m = 0.2;
