@@ -44,6 +44,16 @@ TrackProfiles RandomRoad(double s0, double length_m, std::uint64_t seed) {
   return GenerateRandomRoad(RoadPsdModel::Paper(s0), options, seed);
 }
 
+// A 0.2 m x 1.0 m cosine bump at 12 m on flat ground, 30 m in all.
+TrackProfiles BumpOnFlat() {
+  BumpRoadOptions bump;
+  bump.height_m = 0.2;
+  bump.length_m = 1.0;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  return GenerateBumpRoad(bump);
+}
+
 class SpeedDeciderTest : public ::testing::Test {
  protected:
   SpeedDeciderTest()
@@ -87,12 +97,7 @@ TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   SpeedDecisionOptions options;
   options.decision_budget_s = 1000.0;  // the logic, not the speed (bench/decision_bench.cpp)
   SpeedDecider decider = MakeDecider(options);
-  BumpRoadOptions bump;
-  bump.height_m = 0.2;
-  bump.length_m = 1.0;
-  bump.run_in_m = 12.0;
-  bump.run_out_m = 17.0;
-  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const TrackProfiles preview = BumpOnFlat();
   const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
   EXPECT_NEAR(decisions.road.max_step_height_m, 0.2, 0.03);
@@ -112,12 +117,7 @@ TEST_F(SpeedDeciderTest, OneBumpIsOneStretchSharedByTheModesAndReusedWhileUnchan
   SpeedDecisionOptions options;
   options.decision_budget_s = 1000.0;  // the logic, not the speed
   SpeedDecider decider = MakeDecider(options);
-  BumpRoadOptions bump;
-  bump.height_m = 0.2;
-  bump.length_m = 1.0;
-  bump.run_in_m = 12.0;
-  bump.run_out_m = 17.0;
-  TrackProfiles preview = GenerateBumpRoad(bump);
+  TrackProfiles preview = BumpOnFlat();
   const SpeedDecisions first = decider.Decide(preview, &ws_);
   ASSERT_TRUE(first.road.status.ok) << first.road.status.reason;
   EXPECT_TRUE(first.road.road_class == 'A' || first.road.road_class == 'B') << first.road.road_class;
@@ -155,12 +155,7 @@ TEST_F(SpeedDeciderTest, ABudgetThatLeavesAStretchOutKeepsItsLastAnswerOnTheSame
   SpeedDecisionOptions options;
   options.decision_budget_s = 1000.0;
   SpeedDecider decider = MakeDecider(options);
-  BumpRoadOptions bump;
-  bump.height_m = 0.2;
-  bump.length_m = 1.0;
-  bump.run_in_m = 12.0;
-  bump.run_out_m = 17.0;
-  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const TrackProfiles preview = BumpOnFlat();
   const SpeedDecisions first = decider.Decide(preview, &ws_);
   ASSERT_EQ(first.road.discrete_stretches.size(), 1u);
   const auto raised = [&preview](double dz_m) {
@@ -386,12 +381,7 @@ TEST_F(SpeedDeciderTest, FailingSimulationGivesTheMarginOrTheUnknownTerrainSpeed
   SimulatorOptions not_converging;
   not_converging.newmark.max_iterations = 1;
   not_converging.newmark.tolerance = 1e-300;
-  BumpRoadOptions bump;
-  bump.height_m = 0.2;
-  bump.length_m = 1.0;
-  bump.run_in_m = 12.0;
-  bump.run_out_m = 17.0;
-  const TrackProfiles bump_road = GenerateBumpRoad(bump);
+  const TrackProfiles bump_road = BumpOnFlat();
   const TrackProfiles random_road = RandomRoad(1024.0, 30.0, 5);
   SpeedDecider plain = MakeDecider();
   const SpeedDecisions database_only = plain.Decide(random_road, &ws_);

@@ -51,30 +51,14 @@ TrackProfiles Samples(const TrackProfiles& preview, std::size_t first, std::size
   return out;
 }
 
-// The detected features of `preview` at least `min_height_m` high as merged stretches, as the decider makes
-// them (SpeedDecider::FeatureStretches): detector position +- feature_half_length_m, outward on the quantum.
-std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, double min_height_m, const StretchOptions& o) {
+// The detected features of `preview` at least `min_height_m` high as the decider's stretches.
+std::vector<Stretch> DetectedStretches(const TrackProfiles& preview, double min_height_m, const StretchOptions& o) {
   RoadFeatureOptions feature_options;
   feature_options.min_feature_height_m = 0.02;
   RoadFeatureExtractor extractor(feature_options);
   RoadFeatures features;
   extractor.Extract(preview, &features);
-  std::vector<Stretch> stretches;
-  const double s_last = preview.s_m(preview.size() - 1);
-  for (const RoadFeature& feature : features.features) {
-    if (feature.height_m < min_height_m) continue;
-    Stretch stretch;
-    stretch.begin_m = std::max(std::floor((feature.s_m - o.feature_half_length_m) / o.quantum_m) * o.quantum_m, preview.s_start_m);
-    stretch.end_m = std::min(std::ceil((feature.s_m + o.feature_half_length_m) / o.quantum_m) * o.quantum_m, s_last);
-    stretch.height_m = feature.height_m;
-    if (!stretches.empty() && stretch.begin_m - stretches.back().end_m <= o.merge_gap_m) {
-      stretches.back().end_m = std::max(stretches.back().end_m, stretch.end_m);
-      stretches.back().height_m = std::max(stretches.back().height_m, stretch.height_m);
-    } else {
-      stretches.push_back(stretch);
-    }
-  }
-  return stretches;
+  return FeatureStretches(preview, features, min_height_m, o);
 }
 
 class StretchSimulationTest : public ::testing::Test {
@@ -170,7 +154,7 @@ TEST_F(StretchSimulationTest, WindowedAMaxMatchesTheWholePreview) {
   for (int v = 1; v <= 9; ++v) std::printf("  %3d m/s", v);
   std::printf("\n");
   for (const FeatureCase& feature : FlatGroundFeatures()) {
-    const std::vector<Stretch> stretches = FeatureStretches(feature.preview, 0.04, options);
+    const std::vector<Stretch> stretches = DetectedStretches(feature.preview, 0.04, options);
     ASSERT_EQ(stretches.size(), 1u) << feature.name;
     const Stretch& stretch = stretches.front();
     EXPECT_LE(stretch.begin_m, kFeatureS - 0.5) << feature.name;
@@ -226,7 +210,7 @@ TEST_F(StretchSimulationTest, WindowedAMaxOnARoughRoadMatchesTheWholePreviewOver
         preview.z_left_m[i] += bump_road.z_left_m[i];
         preview.z_right_m[i] += bump_road.z_right_m[i];
       }
-      const std::vector<Stretch> stretches = FeatureStretches(preview, 0.1, options);
+      const std::vector<Stretch> stretches = DetectedStretches(preview, 0.1, options);
       ASSERT_EQ(stretches.size(), 1u) << "S0 " << s0 << " seed " << seed;
       const Stretch& stretch = stretches.front();
       ASSERT_LE(stretch.begin_m, kFeatureS - 0.25);

@@ -194,7 +194,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
       for (const RoadFeature& f : road.features.features) {
         if (f.s_m <= assessed_end_m) candidates.features.push_back(f);
       }
-      const std::vector<Stretch> stretches = FeatureStretches(*assessed, candidates, height_m);
+      const std::vector<Stretch> stretches = FeatureStretches(*assessed, candidates, height_m, options_.stretches);
       if (stretches.empty()) {
         if (!taken_out.empty()) road.psd = with_features;  // none stands out of the road without them
         break;
@@ -217,7 +217,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
     for (const RoadFeature& f : road.features.features) {
       if (f.s_m <= assessed_end_m) on_assessed.features.push_back(f);
     }
-    road.discrete_stretches = FeatureStretches(*assessed, on_assessed, discrete_height_m(road.psd.s0_micro_m3));
+    road.discrete_stretches = FeatureStretches(*assessed, on_assessed, discrete_height_m(road.psd.s0_micro_m3), options_.stretches);
   }
   road.s0_micro_m3 = road.psd.s0_micro_m3;
   road.road_class = road.psd.level.road_class;
@@ -236,29 +236,6 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   const double n_c = 1.0 / options_.features.wheel_diameter_m;
   const double sigma_m = std::sqrt(2.0 * s0_m3 * std::pow(n0, 1.5) / std::sqrt(n_c));
   return std::max(options_.feature_height_m, options_.feature_sigma_factor * sigma_m);
-}
-
-std::vector<Stretch> SpeedDecider::FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features,
-                                                   double height_m) const {
-  std::vector<Stretch> stretches;
-  if (preview.size() < 2) return stretches;
-  const StretchOptions& o = options_.stretches;
-  const double s_last = preview.s_m(preview.size() - 1);
-  for (const RoadFeature& feature : features.features) {  // by increasing s
-    if (feature.height_m < height_m || feature.s_m > s_last) continue;
-    Stretch stretch;
-    stretch.kind = StretchKind::kFeature;
-    stretch.begin_m = std::max(std::floor((feature.s_m - o.feature_half_length_m) / o.quantum_m) * o.quantum_m, preview.s_start_m);
-    stretch.end_m = std::min(std::ceil((feature.s_m + o.feature_half_length_m) / o.quantum_m) * o.quantum_m, s_last);
-    stretch.height_m = feature.height_m;
-    if (!stretches.empty() && stretch.begin_m - stretches.back().end_m <= o.merge_gap_m) {
-      stretches.back().end_m = std::max(stretches.back().end_m, stretch.end_m);
-      stretches.back().height_m = std::max(stretches.back().height_m, stretch.height_m);
-    } else {
-      stretches.push_back(stretch);
-    }
-  }
-  return stretches;
 }
 
 SpeedSearchResult SpeedDecider::DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,

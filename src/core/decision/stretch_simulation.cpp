@@ -23,6 +23,28 @@ bool StretchOptions::IsValid(std::string* why) const {
   return true;
 }
 
+std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features, double height_m,
+                                      const StretchOptions& o) {
+  std::vector<Stretch> stretches;
+  if (preview.size() < 2) return stretches;
+  const double s_last = preview.s_m(preview.size() - 1);
+  for (const RoadFeature& feature : features.features) {  // by increasing s
+    if (feature.height_m < height_m || feature.s_m > s_last) continue;
+    Stretch stretch;
+    stretch.kind = StretchKind::kFeature;
+    stretch.begin_m = std::max(std::floor((feature.s_m - o.feature_half_length_m) / o.quantum_m) * o.quantum_m, preview.s_start_m);
+    stretch.end_m = std::min(std::ceil((feature.s_m + o.feature_half_length_m) / o.quantum_m) * o.quantum_m, s_last);
+    stretch.height_m = feature.height_m;
+    if (!stretches.empty() && stretch.begin_m - stretches.back().end_m <= o.merge_gap_m) {
+      stretches.back().end_m = std::max(stretches.back().end_m, stretch.end_m);
+      stretches.back().height_m = std::max(stretches.back().height_m, stretch.height_m);
+    } else {
+      stretches.push_back(stretch);
+    }
+  }
+  return stretches;
+}
+
 StretchRun PlanStretchRun(const TrackProfiles& preview, const Stretch& stretch, double speed_mps,
                           const StretchOptions& options) {
   StretchRun run;

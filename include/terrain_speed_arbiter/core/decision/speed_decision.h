@@ -274,8 +274,6 @@ class SpeedDecider {
   // `beyond` (optional) receives the reason where the database says the vehicle cannot traverse.
   SpeedSearchResult DatabaseSearch(double a_lim_mps2, double cap_mps, double s0_micro_m3, double v1_guess_mps,
                                    std::string* beyond) const;
-  // The discrete features of `features` at least `height_m` high, as merged stretches on `preview`.
-  std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features, double height_m) const;
 
   const Simulator& simulator_;
   const AccelDatabase& database_;

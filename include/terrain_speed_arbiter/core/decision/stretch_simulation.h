@@ -18,6 +18,7 @@
 
 #include "terrain_speed_arbiter/core/decision/speed_search.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
+#include "terrain_speed_arbiter/core/roughness/features.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
 
 namespace tsa {
@@ -62,6 +63,12 @@ struct Stretch {
   double end_m = 0.0;
   double height_m = 0.0;  ///< the largest feature in it (0 for a tile) [m]
 };
+
+/// The features of `features` at least `height_m` high on `preview` as stretches, by increasing s: each its
+/// detector position +- feature_half_length_m, outward on the quantum and within the preview, merged where
+/// less than merge_gap_m apart.
+std::vector<Stretch> FeatureStretches(const TrackProfiles& preview, const RoadFeatures& features, double height_m,
+                                      const StretchOptions& options);
 
 /// The samples a stretch's simulation at one speed runs on.
 struct StretchRun {
