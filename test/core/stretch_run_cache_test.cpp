@@ -9,10 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "stretch_fixtures.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
 namespace tsa {
 namespace {
+
+using stretch_fixtures::FeatureAt;
+using stretch_fixtures::Samples;
 
 constexpr double kPreviewLengthM = 30.0;
 
@@ -26,24 +30,7 @@ TrackProfiles RoughPreview(double s_start_m = 0.0, double ds_m = 0.05) {
   return preview;
 }
 
-// The samples [first, last] of `preview` (as the decider copies them).
-TrackProfiles Samples(const TrackProfiles& preview, std::size_t first, std::size_t last) {
-  TrackProfiles out;
-  out.ds_m = preview.ds_m;
-  out.s_start_m = preview.s_m(first);
-  out.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
-  out.z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
-  return out;
-}
-
 AccelSample Ok(double a_mps2) { return AccelSample{Status::Ok(), a_mps2}; }
-
-Stretch FeatureAt(double begin_m, double end_m) {
-  Stretch stretch;
-  stretch.begin_m = begin_m;
-  stretch.end_m = end_m;
-  return stretch;
-}
 
 TEST(RunCacheTest, ARunIsFoundAgainForTheSameHeights) {
   const TrackProfiles preview = RoughPreview();

@@ -20,10 +20,14 @@
 
 #include "terrain_speed_arbiter/core/dynamics/vehicle_params.h"
 #include "terrain_speed_arbiter/core/roughness/features.h"
+#include "stretch_fixtures.h"
 #include "terrain_speed_arbiter/core/roughness/road_generator.h"
 
 namespace tsa {
 namespace {
+
+using stretch_fixtures::FeatureAt;
+using stretch_fixtures::Samples;
 
 constexpr double kPreviewLengthM = 30.0;
 constexpr double kFeatureS = 15.0;  // where the feature lies: mid-way in the preview
@@ -39,16 +43,6 @@ void WheelExtent(const VehicleParams& p, double* front, double* rear) {
     *front = std::max(*front, x);
     *rear = std::min(*rear, x);
   }
-}
-
-// The samples [first, last] of `preview` (as the decider copies them).
-TrackProfiles Samples(const TrackProfiles& preview, std::size_t first, std::size_t last) {
-  TrackProfiles out;
-  out.ds_m = preview.ds_m;
-  out.s_start_m = preview.s_m(first);
-  out.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
-  out.z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
-  return out;
 }
 
 // The detected features of `preview` at least `min_height_m` high as the decider's stretches.
@@ -273,13 +267,6 @@ TEST(SimulationPoolTest, RunAllRunsEveryIndexExactlyOnceWithAWorkspace) {
       }
     }
   }
-}
-
-Stretch FeatureAt(double begin_m, double end_m) {
-  Stretch stretch;
-  stretch.begin_m = begin_m;
-  stretch.end_m = end_m;
-  return stretch;
 }
 
 TEST_F(StretchSimulationTest, PooledSimulationsEqualSerialOnes) {
