@@ -5,7 +5,7 @@
 // before publish: serialization, transport, deserialization, conversion, decision and publication
 // all count) to the first /speed_limits whose header.stamp is that map's stamp (the map the decision
 // used). Prints the median, 95th percentile and maximum over --maps maps after --warmup, the maps that
-// never got a decision of their own, and the node's decision time (sum of the modes' solve_time).
+// never got a decision of their own, and the node's decision time (the modes' solve_time: they are decided together).
 // Wall time: no sim time.
 #include <algorithm>
 #include <cmath>
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
             double solve_s = 0.0;
             bool all_verified = !msg->limits.empty();
             for (const auto& limit : msg->limits) {
-              solve_s += limit.solve_time;
+              solve_s = std::max(solve_s, limit.solve_time);
               all_verified = all_verified && limit.verified;
             }
             decision_s.push_back(solve_s);
@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
   std::printf("map publish -> speed_limits with its stamp [ms]: median %.1f, p95 %.1f, max %.1f\n",
               1e3 * Percentile(latencies_s, 0.5), 1e3 * Percentile(latencies_s, 0.95),
               latencies_s.empty() ? 0.0 : 1e3 * *std::max_element(latencies_s.begin(), latencies_s.end()));
-  std::printf("node decision time (sum of solve_time over the modes) [ms]: median %.1f, p95 %.1f\n",
+  std::printf("node decision time (solve_time, every mode together) [ms]: median %.1f, p95 %.1f\n",
               1e3 * Percentile(decision_s, 0.5), 1e3 * Percentile(decision_s, 0.95));
   std::printf("messages with every mode verified: %d of %zu; FAILSAFE messages while the inputs flowed: %d\n",
               verified_messages, latencies_s.size(), failsafe_messages);

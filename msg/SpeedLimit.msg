@@ -10,4 +10,4 @@ float64 accel_limit         # [m/s^2] the mode's limit on the chassis vertical a
 float64 predicted_accel     # [m/s^2] predicted max vertical chassis acceleration at max_speed
 uint8 source                # where predicted_accel came from: one of SOURCE_*
 bool verified               # true when max_speed was confirmed by simulation of the actual preview
-float64 solve_time          # [s] wall time spent deciding this mode
+float64 solve_time          # [s] wall time of the decision this limit came from (the modes decided together, sharing their simulations)

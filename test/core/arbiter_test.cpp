@@ -147,6 +147,32 @@ TEST(Arbiter, DecidesEveryModeFromAGridAPathAndTheVehiclePosition) {
   }
 }
 
+// As the vehicle moves along the path over the same map, the bump's runs are reused; a change of one map
+// cell under the bump's stretch (on the left track) is simulated anew, never answered from the cache.
+TEST(Arbiter, MovingOverTheSameMapReusesTheRunsAndOneChangedCellIsSimulatedAnew) {
+  ArbiterOptions options;
+  options.decision.decision_budget_s = 1000.0;  // every run in the first decision
+  const ArbiterLoadResult loaded = Arbiter::Load(ReferenceFiles(), options);
+  ASSERT_TRUE(loaded.arbiter) << loaded.status.reason << loaded.database.reason;
+  const Arbiter& arbiter = *loaded.arbiter;
+  HeightGrid grid = RoadGrid();
+  DecisionWorkspace workspace(DecisionClock::Modelled());
+  const ArbiterDecision first = arbiter.Decide(grid, StraightPath(), Eigen::Vector2d(5.0, 0.0), &workspace);
+  ASSERT_TRUE(first.status.ok) << first.status.reason;
+  ASSERT_FALSE(first.decisions.road.discrete_stretches.empty());
+  EXPECT_GT(first.decisions.simulations.runs, 0);
+  const ArbiterDecision moved = arbiter.Decide(grid, StraightPath(), Eigen::Vector2d(5.37, 0.02), &workspace);
+  ASSERT_TRUE(moved.status.ok) << moved.status.reason;
+  EXPECT_GT(moved.decisions.simulations.reused, 0);
+  EXPECT_EQ(moved.decisions.simulations.runs, 0);
+  int ix = 0, iy = 0;
+  ASSERT_TRUE(grid.CellAt(25.0, 0.8, &ix, &iy));
+  grid.set_height(ix, iy, grid.heights_m()[static_cast<std::size_t>(iy * grid.size_x() + ix)] + 0.01f);
+  const ArbiterDecision changed = arbiter.Decide(grid, StraightPath(), Eigen::Vector2d(5.37, 0.02), &workspace);
+  ASSERT_TRUE(changed.status.ok) << changed.status.reason;
+  EXPECT_GT(changed.decisions.simulations.runs, 0);
+}
+
 // The road carries the tracks' count of samples that used hole-filled cells (RoadAssessment.msg).
 TEST(Arbiter, TheRoadCountsTheSamplesThatUsedFilledCells) {
   const ArbiterLoadResult loaded = Arbiter::Load(ReferenceFiles(), ArbiterOptions{});

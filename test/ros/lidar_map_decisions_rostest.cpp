@@ -252,12 +252,14 @@ std::string LidarMapDecisions::Publish() {
 
 void LidarMapDecisions::Check(int node, const std::function<bool(char)>& expect) {
   const tsa::Arbiter& arbiter = *loaded->arbiter;
-  tsa::DecisionWorkspace workspace(tsa::DecisionClock::Modelled());
-  // The exact map's decision at the vehicle position of each tick, computed when first needed.
+  // The exact map's decision at the vehicle position of each tick, computed when first needed, each in a
+  // fresh workspace: the live map changes under the node every scan, so it keeps no window's roughness
+  // nor run from one tick to the next either.
   static std::map<std::pair<int, int>, tsa::SpeedDecisions> reference;
   const auto exact_at = [&](int stage, int index) -> const tsa::SpeedDecisions& {
     auto found = reference.find({stage, index});
     if (found != reference.end()) return found->second;
+    tsa::DecisionWorkspace workspace(tsa::DecisionClock::Modelled());
     const double s_m = tick_s_m[static_cast<std::size_t>(stage)][static_cast<std::size_t>(index)];
     const tsa::ArbiterDecision decision =
         arbiter.Decide(exact_grids[static_cast<std::size_t>(stage)], path_xy, Eigen::Vector2d(s_m, 0.0), &workspace);

@@ -126,7 +126,7 @@ struct ModeDecision {
   bool verified = false;             ///< the preview's speed was confirmed by simulation
   bool degraded = false;             ///< stands with a caveat (see reason)
   std::string reason;                ///< why fallback or degraded; notes otherwise
-  double solve_time_s = 0.0;         ///< wall time of this mode's decision [s]
+  double solve_time_s = 0.0;         ///< wall time of the decision it came from, every mode decided with it together [s]
   SpeedSearchResult search;          ///< the whole-preview search (the paper's Table 2 columns)
   WindowSpeeds windows;              ///< per-window speeds before the envelope
   SpeedProfile profile;              ///< braking envelope along the preview (s from the preview start)
