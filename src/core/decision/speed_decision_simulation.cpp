@@ -204,7 +204,6 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
     for (double v : speeds) {
       const auto found = curve.find(v);
       if (found == curve.end()) {
-        if (v == v_min && std::find(grid.begin(), grid.end(), v) == grid.end()) continue;
         st.complete = false;
         st.impossible = impossible[k].count(v) != 0;
         break;
