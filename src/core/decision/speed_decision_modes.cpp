@@ -41,8 +41,7 @@ void AddNote(const std::string& note, std::string* reason) {
 void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, const TrackProfiles& preview,
                                  const RoadAssessment& road, const std::vector<SpeedWindow>& windows,
                                  const std::vector<double>& window_s0, const Simulations& sims,
-                                 const SpeedSearchResult& by_database, DecisionWorkspace* /*workspace*/,
-                                 ModeDecision* decision) const {
+                                 const SpeedSearchResult& by_database, ModeDecision* decision) const {
   if (windows.empty()) {
     FallBack("preview too short for a window", setting.unknown_speed_mps, road.preview_length_m, decision);
     return;
@@ -230,7 +229,7 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
       FallBack("database: " + by_database.status.reason, setting.unknown_speed_mps, road.preview_length_m, &decision);
       continue;
     }
-    DecideWindows(setting, i, preview, road, windows, window_s0, sims, by_database, ws, &decision);
+    DecideWindows(setting, i, preview, road, windows, window_s0, sims, by_database, &decision);
     if (decision.max_speed_mps == 0.0 && !beyond_database.empty() && decision.source == LimitSource::kDatabase) {
       AddNote("cannot traverse: " + beyond_database, &decision.reason);
     }

@@ -258,7 +258,7 @@ class SpeedDecider {
   void DecideWindows(const ModeSetting& setting, std::size_t mode_index, const TrackProfiles& preview,
                      const RoadAssessment& road, const std::vector<SpeedWindow>& windows,
                      const std::vector<double>& window_s0_micro_m3, const Simulations& simulations,
-                     const SpeedSearchResult& by_database, DecisionWorkspace* workspace, ModeDecision* decision) const;
+                     const SpeedSearchResult& by_database, ModeDecision* decision) const;
   // Every window's S(Omega0) on `preview` (features taken out), from the workspace's memos where unchanged.
   std::vector<double> WindowRoughnesses(const TrackProfiles& preview, const std::vector<SpeedWindow>& windows,
                                         double fallback_s0_micro_m3, DecisionWorkspace* workspace) const;
