@@ -50,10 +50,22 @@ std::vector<double> LevelsOfClasses(const std::string& classes) {
   return levels;
 }
 
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
+// The build's date: now, or SOURCE_DATE_EPOCH (seconds since 1970, UTC) when set, so that two builds of one
+// recipe give identical files (the reproducible-builds convention).
+std::string BuildDateUtc() {
+  std::time_t when = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) {
+    char* end = nullptr;
+    const long long seconds = std::strtoll(epoch, &end, 10);
+    if (*epoch == '\0' || *end != '\0' || seconds < 0) {
+      throw std::invalid_argument(std::string("SOURCE_DATE_EPOCH: expected whole seconds since 1970, got '") + epoch + "'");
+    }
+    when = static_cast<std::time_t>(seconds);
+  }
   char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::tm utc{};
+  gmtime_r(&when, &utc);
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
 }
 
@@ -61,9 +73,10 @@ std::string UtcNow() {
 
 int RunBuildDb(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "out", "jobs", "shard", "classes", "levels", "speeds", "roads", "length", "ds", "seed",
-                      "dt", "coherence", "fade"});
+                      "dt", "coherence", "fade", "plan"});
   const std::string vehicle_path = args.String("vehicle");
-  const std::string out = args.String("out");
+  const bool plan = args.Has("plan");
+  const std::string out = plan ? std::string() : args.String("out");
   DatabaseGridOptions grid;
   grid.levels_s0_micro_m3 = args.Has("levels") ? ParseNumberList("levels", args.String("levels"))
                                       : LevelsOfClasses(args.String("classes", "ABCDEFGH"));
@@ -71,16 +84,8 @@ int RunBuildDb(const CommandLine& args) {
   grid.roads_per_level = static_cast<int>(args.Integer("roads", 10));
   grid.base_seed = static_cast<std::uint64_t>(args.Integer("seed", 20090101));
   grid.jobs = static_cast<int>(args.Integer("jobs", std::max(1u, std::thread::hardware_concurrency())));
-  if (args.Has("shard")) {
-    const std::string shard = args.String("shard");
-    const auto slash = shard.find('/');
-    if (slash == std::string::npos) throw std::invalid_argument("--shard: expected i/N, got '" + shard + "'");
-    try {
-      grid.shard_index = std::stoi(shard.substr(0, slash));
-      grid.shard_count = std::stoi(shard.substr(slash + 1));
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--shard: expected i/N, got '" + shard + "'");
-    }
+  if (args.Has("shard") && !ParseShardName(args.String("shard"), &grid.shard_index, &grid.shard_count)) {
+    throw std::invalid_argument("--shard: expected i/N with 0 <= i < N, got '" + args.String("shard") + "'");
   }
   RequireValid(grid, "build-db");
 
@@ -105,25 +110,55 @@ int RunBuildDb(const CommandLine& args) {
   RequireValid(settings, "build-db");
   const VehicleModel model(params);
   const Simulator simulator(model, settings.simulator);
+  const std::size_t level_count = grid.levels_s0_micro_m3.size();
+  if (grid.shard_count > static_cast<int>(level_count)) {
+    throw std::invalid_argument("--shard: " + std::to_string(grid.shard_count) + " slices but the recipe has " +
+                                std::to_string(level_count) + " levels (a slice builds whole levels: at most " +
+                                std::to_string(level_count) + " slices)");
+  }
+  if (plan) {
+    // What the build would do, so that a scheduler's job array can be sized before anything runs.
+    double per_level_simulated_s = 0.0;
+    for (const double v : grid.speeds_mps) per_level_simulated_s += grid.roads_per_level * simulator.CourseLengthM(settings.road.length_m) / v;
+    const std::size_t levels_in_shard = ShardLevels(level_count, grid.shard_index, grid.shard_count).size();
+    JsonWriter json(std::cout);
+    json.BeginObject()
+        .Field("levels", static_cast<long long>(level_count))
+        .Field("speeds", static_cast<long long>(grid.speeds_mps.size()))
+        .Field("roads_per_level", static_cast<long long>(grid.roads_per_level))
+        .Field("cells", static_cast<long long>(level_count * grid.speeds_mps.size()))
+        .Field("runs", static_cast<long long>(level_count * grid.speeds_mps.size() * grid.roads_per_level))
+        .Field("max_shards", static_cast<long long>(level_count))
+        .Field("simulated_s", per_level_simulated_s * level_count)
+        .Field("shard", std::to_string(grid.shard_index) + "/" + std::to_string(grid.shard_count))
+        .Field("shard_levels", static_cast<long long>(levels_in_shard))
+        .Field("shard_simulated_s", per_level_simulated_s * levels_in_shard)
+        .EndObject();
+    std::cout << "\n";
+    return 0;
+  }
 
   AccelDatabaseProvenance provenance;
   provenance.vehicle_name = params.name;
   provenance.vehicle_sha256 = CanonicalYamlSha256(YAML::LoadFile(vehicle_path));
   provenance.tool_version = TSA_VERSION;
-  provenance.build_date_utc = UtcNow();
+  provenance.build_date_utc = BuildDateUtc();
   provenance.generator = settings.GeneratorYaml();
   provenance.simulator = settings.SimulatorYaml();
   const RoadForSeed generator = StandardRoadForSeed(settings);
   const RoadRunnerFactory runners = SimulatorRunnerFactory(simulator);
   const auto start = std::chrono::steady_clock::now();
-  const AccelDatabase database = BuildAccelDatabase(grid, provenance, generator, runners);
+  const std::clock_t cpu_start = std::clock();
+  DatabaseBuildStats stats;
+  const AccelDatabase database = BuildAccelDatabase(grid, provenance, generator, runners, &stats);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   SaveAccelDatabase(out, database);
-  int failed = 0;
-  for (const AccelCell& cell : database.cells()) failed += cell.failed_runs;
   std::cout << "built " << database.levels_s0_micro_m3().size() << " levels x " << database.speeds_mps().size() << " speeds x "
-            << grid.roads_per_level << " roads (" << failed << " failed runs) in " << seconds << " s with " << grid.jobs
+            << grid.roads_per_level << " roads (" << stats.failed_runs << " failed runs) in " << seconds << " s with " << grid.jobs
             << " jobs -> " << out << "\n";
+  std::cout << "simulated " << stats.simulated_s << " s of vehicle time in " << cpu_seconds << " s of CPU: "
+            << (stats.simulated_s > 0.0 ? 1000.0 * cpu_seconds / stats.simulated_s : 0.0) << " ms of CPU per simulated second\n";
   for (const std::string& violation : database.MonotonicityViolations()) std::cout << "not monotone: " << violation << "\n";
   return 0;
 }
@@ -195,7 +230,7 @@ int RunDbMerge(const CommandLine& args) {
   }
   AccelDatabase merged;
   try {
-    merged = MergeAccelDatabases(shards);
+    merged = MergeAccelDatabases(shards, args.positional());
   } catch (const std::invalid_argument& error) {
     std::cerr << "tsa db-merge: cannot merge: " << error.what() << "\n";
     return 1;

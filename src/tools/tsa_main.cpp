@@ -42,7 +42,7 @@ const Command kCommands[] = {
      "the path or the extraction fails, with the reason on stderr.",
      RunProfile, ""},
     {"build-db", "build the acceleration database by simulating random roads over roughness and speed",
-     "tsa build-db --vehicle FILE --out FILE [--jobs N] [--shard i/N] [--classes ABCDEFGH | --levels S0,S0,...]\n"
+     "tsa build-db --vehicle FILE (--out FILE | --plan) [--jobs N] [--shard i/N] [--classes ABCDEFGH | --levels S0,S0,...]\n"
      "       [--speeds 1,2,...,9] [--roads 10] [--length 100] [--ds 0.05] [--seed 20090101] [--dt 0.001]\n"
      "       [--coherence ammon|isotropic] [--fade 5]\n\n"
      "  --classes   paper classes whose six detail levels form the grid (default all, A..H)\n"
@@ -53,8 +53,13 @@ const Command kCommands[] = {
      "  --seed      base seed; every road's seed derives from it, the level and the road index\n"
      "  --fade      both tracks start level: their first heights fade out over this length [m]\n"
      "  --jobs      worker threads (default: all cores); the result does not depend on it\n"
-     "  --shard     build slice i of N (levels l with l % N == i); join slices with tsa db-merge",
-     RunBuildDb, ""},
+     "  --shard     build slice i of N (levels l with l % N == i, so N <= the number of levels); join the slices\n"
+     "              with tsa db-merge. The file is written whole or not at all (a killed build leaves none)\n"
+     "  --plan      print what the build would do as JSON (levels, cells, runs, max_shards, simulated_s, and for\n"
+     "              --shard the slice's shard_levels and shard_simulated_s) and build nothing\n\n"
+     "Prints the failed runs, the vehicle time simulated and the CPU it took (ms per simulated second). The\n"
+     "file's build date is now, or SOURCE_DATE_EPOCH when set (then two builds of one recipe are identical).",
+     RunBuildDb, "plan"},
     {"decide", "maximum safe speed of one operation mode over a profile (database, or simulation with --verify)",
      "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S] [--threads N]\n"
      "       [--confidence P] [--fuzzy] [--allow-other-vehicle] [--json]\n"
@@ -79,7 +84,11 @@ const Command kCommands[] = {
      "              --limit is in its unit",
      RunDbQuery, ""},
     {"db-merge", "join the shards of a sharded database build into one file",
-     "tsa db-merge --out FILE SHARD.yaml...", RunDbMerge, ""},
+     "tsa db-merge --out FILE SHARD.yaml...\n\n"
+     "The result equals the build done in one piece. Refused, with the reason and exit 1: a file that is not a\n"
+     "slice, slices of another recipe (vehicle, levels, speeds, roads, seed, generator, simulator, tool), a slice\n"
+     "given twice, and missing slices (named with their levels: build them with --shard i/N and merge again).",
+     RunDbMerge, ""},
     {"eom", "mass matrix M(q) and bias h(q, u) of the 18-DOF vehicle as JSON",
      "tsa eom --vehicle FILE.yaml --state STATE.json   (STATE.json: {\"q\": [18], \"u\": [18]}; h = velocity "
      "terms and gravity, M du/dt + h = Q_applied)",

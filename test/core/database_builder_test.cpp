@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <random>
 #include <set>
@@ -129,25 +133,123 @@ TEST(MergeAccelDatabases, MergedShardsEqualTheSingleBuild) {
   ExpectSameCells(MergeAccelDatabases(reloaded), single);
 }
 
-TEST(MergeAccelDatabases, RefusesIncompleteDuplicatedOrForeignShards) {
-  std::vector<AccelDatabase> shards;
-  for (int i = 0; i < 2; ++i) {
-    DatabaseGridOptions options = SmallGrid();
-    options.shard_index = i;
-    options.shard_count = 2;
-    shards.push_back(BuildAccelDatabase(options, TestProvenance(), FakeRoad, FakeFactory()));
+// The message of the std::invalid_argument MergeAccelDatabases throws ("" when it does not).
+std::string MergeRefusal(const std::vector<AccelDatabase>& shards, const std::vector<std::string>& names = {}) {
+  try {
+    MergeAccelDatabases(shards, names);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
   }
-  EXPECT_THROW(MergeAccelDatabases({shards[0]}), std::invalid_argument);
-  EXPECT_THROW(MergeAccelDatabases({shards[0], shards[0]}), std::invalid_argument);
-  EXPECT_THROW(MergeAccelDatabases({}), std::invalid_argument);
-  DatabaseGridOptions other_seed = SmallGrid();
-  other_seed.base_seed = 100;
-  other_seed.shard_index = 1;
-  other_seed.shard_count = 2;
-  EXPECT_THROW(MergeAccelDatabases({shards[0], BuildAccelDatabase(other_seed, TestProvenance(), FakeRoad, FakeFactory())}),
-               std::invalid_argument);
+  return "";
+}
+
+std::vector<AccelDatabase> Slices(DatabaseGridOptions options, int count, AccelDatabaseProvenance provenance = TestProvenance()) {
+  std::vector<AccelDatabase> slices;
+  options.shard_count = count;
+  for (int i = 0; i < count; ++i) {
+    options.shard_index = i;
+    slices.push_back(BuildAccelDatabase(options, provenance, FakeRoad, FakeFactory()));
+  }
+  return slices;
+}
+
+TEST(MergeAccelDatabases, NamesTheMissingSliceWithItsLevels) {
+  const std::vector<AccelDatabase> slices = Slices(SmallGrid(), 3);
+  const std::string refusal = MergeRefusal({slices[0], slices[2]});
+  EXPECT_NE(refusal.find("missing slice(s) 1/3 (S(Omega0) 64, 4096)"), std::string::npos) << refusal;
+  EXPECT_NE(MergeRefusal({slices[1]}).find("0/3 (S(Omega0) 16, 1024); 2/3 (S(Omega0) 256)"), std::string::npos);
+  EXPECT_FALSE(MergeRefusal({}).empty());
+}
+
+TEST(MergeAccelDatabases, RefusesADuplicatedSliceOrAFullBuild) {
+  const std::vector<AccelDatabase> slices = Slices(SmallGrid(), 2);
+  EXPECT_NE(MergeRefusal({slices[0], slices[0]}, {"a.yaml", "b.yaml"}).find("slice 0/2 is given twice: 'a.yaml' and 'b.yaml'"),
+            std::string::npos);
   const AccelDatabase single = BuildAccelDatabase(SmallGrid(), TestProvenance(), FakeRoad, FakeFactory());
-  EXPECT_THROW(MergeAccelDatabases({single, single}), std::invalid_argument);
+  EXPECT_NE(MergeRefusal({single, single}).find("not a slice of a sharded build (shard: all)"), std::string::npos);
+}
+
+TEST(MergeAccelDatabases, RefusesASliceOfAnotherRecipeOrVehicleWithTheReason) {
+  const std::vector<AccelDatabase> slices = Slices(SmallGrid(), 2);
+  const auto refusal_with_second = [&](DatabaseGridOptions options, AccelDatabaseProvenance provenance) {
+    return MergeRefusal({slices[0], Slices(options, 2, provenance)[1]}, {"shard_0.yaml", "shard_1.yaml"});
+  };
+  AccelDatabaseProvenance other_vehicle = TestProvenance();
+  other_vehicle.vehicle_name = "heavier";
+  other_vehicle.vehicle_sha256 = std::string(64, 'e');
+  EXPECT_NE(refusal_with_second(SmallGrid(), other_vehicle).find("'shard_1.yaml' is not a slice of the build 'shard_0.yaml' is from: "
+                                                                 "another vehicle ('heavier'"),
+            std::string::npos);
+  DatabaseGridOptions options = SmallGrid();
+  options.base_seed = 100;
+  EXPECT_NE(refusal_with_second(options, TestProvenance()).find("another recipe (base seed 100 against 99)"), std::string::npos);
+  options = SmallGrid();
+  options.roads_per_level = 5;
+  EXPECT_NE(refusal_with_second(options, TestProvenance()).find("5 roads per level against 6"), std::string::npos);
+  options = SmallGrid();
+  options.speeds_mps = {1, 3, 5, 7, 8};
+  EXPECT_NE(refusal_with_second(options, TestProvenance()).find("another recipe (speeds"), std::string::npos);
+  // Another level grid whose slice 1/2 would fill the gap of this one: told apart by the recipe's levels.
+  options = SmallGrid();
+  options.levels_s0_micro_m3 = {16, 80, 256, 2000, 4096};
+  EXPECT_NE(refusal_with_second(options, TestProvenance()).find("another recipe (its build's levels S(Omega0) 16, 80, 256, 2000, 4096"),
+            std::string::npos);
+  AccelDatabaseProvenance other_generator = TestProvenance();
+  other_generator.generator = YAML::Load("{model: other}");
+  EXPECT_NE(refusal_with_second(SmallGrid(), other_generator).find("different road generator settings"), std::string::npos);
+  EXPECT_NE(MergeRefusal({slices[0], Slices(SmallGrid(), 3)[1]}).find("another number of slices"), std::string::npos);
+}
+
+TEST(MergeAccelDatabases, TakesTheLatestBuildDateOfItsSlices) {
+  AccelDatabaseProvenance early = TestProvenance(), late = TestProvenance();
+  early.build_date_utc = "2026-01-01T00:00:00Z";
+  late.build_date_utc = "2026-03-01T00:00:00Z";
+  const AccelDatabase merged = MergeAccelDatabases({Slices(SmallGrid(), 2, early)[0], Slices(SmallGrid(), 2, late)[1]});
+  EXPECT_EQ(merged.provenance().build_date_utc, "2026-03-01T00:00:00Z");
+  EXPECT_TRUE(merged.provenance().recipe_levels_s0_micro_m3.empty());
+}
+
+TEST(ParseAccelDatabase, ASliceFileMustHoldItsShareOfItsRecipe) {
+  const AccelDatabase slice = Slices(SmallGrid(), 2)[1];
+  const std::string text = AccelDatabaseToYaml(slice);
+  const AccelDatabaseLoadResult back = ParseAccelDatabase(text);
+  ASSERT_TRUE(back.status.ok) << back.status.reason;
+  EXPECT_EQ(back.database.provenance().recipe_levels_s0_micro_m3, SmallGrid().levels_s0_micro_m3);
+  const auto refusal = [&text](const std::string& from, const std::string& to) {
+    std::string edited = text;
+    const auto at = edited.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    edited.replace(at, from.size(), to);
+    return ParseAccelDatabase(edited).status.reason;
+  };
+  EXPECT_NE(refusal("shard: 1/2", "shard: 2/2").find("database.shard: expected 'all' or i/N"), std::string::npos);
+  EXPECT_NE(refusal("shard: 1/2", "shard: 0/2").find("slice 0/2 must hold levels 0, 0 + 2"), std::string::npos);
+  EXPECT_NE(refusal("recipe_levels_s0: [16, 64, 256, 1024, 4096]", "recipe_levels_s0: [16, 64, 256, 2048, 4096]")
+                .find("slice 1/2 must hold levels"),
+            std::string::npos);
+  EXPECT_NE(refusal("recipe_levels_s0:", "recipe_levels:").find("recipe_levels_s0"), std::string::npos);
+}
+
+TEST(SaveAccelDatabase, WritesTheWholeFileOrNone) {
+  const std::string dir = ::testing::TempDir() + "tsa_save_" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir + "/taken.yaml").c_str()), 0);
+  const AccelDatabase database = BuildAccelDatabase(SmallGrid(), TestProvenance(), FakeRoad, FakeFactory());
+  // A target that cannot be replaced (here a directory): refused, and nothing is left beside it.
+  EXPECT_THROW(SaveAccelDatabase(dir + "/taken.yaml", database), std::runtime_error);
+  EXPECT_THROW(SaveAccelDatabase(dir + "/no_such_dir/db.yaml", database), std::runtime_error);
+  SaveAccelDatabase(dir + "/db.yaml", database);
+  SaveAccelDatabase(dir + "/db.yaml", database);  // replaces
+  const AccelDatabaseLoadResult back = LoadAccelDatabase(dir + "/db.yaml");
+  ASSERT_TRUE(back.status.ok) << back.status.reason;
+  ExpectSameCells(back.database, database);
+  std::FILE* listing = ::popen(("ls -A " + dir).c_str(), "r");
+  ASSERT_NE(listing, nullptr);
+  std::string names;
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, listing) != nullptr) names += buffer;
+  ::pclose(listing);
+  EXPECT_EQ(names, "db.yaml\ntaken.yaml\n");
+  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(BuildAccelDatabase, FailedAndThrowingRunsAreRecordedNotDropped) {

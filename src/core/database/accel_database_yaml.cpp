@@ -1,6 +1,10 @@
 // The database's file form: YAML, every number with 17 significant digits.
+#include <unistd.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -31,6 +35,21 @@ void EmitDoubles(YAML::Emitter& out, const std::vector<double>& values) {
 
 }  // namespace
 
+bool ParseShardName(const std::string& text, int* index, int* count) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos || slash == 0 || slash + 1 == text.size()) return false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (i != slash && !std::isdigit(static_cast<unsigned char>(text[i]))) return false;
+  }
+  try {
+    *index = std::stoi(text.substr(0, slash));
+    *count = std::stoi(text.substr(slash + 1));
+  } catch (const std::exception&) {
+    return false;  // out of int range
+  }
+  return *count >= 1 && *index >= 0 && *index < *count;
+}
+
 std::string AccelDatabaseToYaml(const AccelDatabase& database) {
   const AccelDatabaseProvenance& p = database.provenance();
   YAML::Emitter out;
@@ -50,6 +69,10 @@ std::string AccelDatabaseToYaml(const AccelDatabase& database) {
   out << YAML::Key << "base_seed" << YAML::Value << p.base_seed;
   out << YAML::Key << "roads_per_level" << YAML::Value << p.roads_per_level;
   out << YAML::Key << "shard" << YAML::Value << p.shard;
+  if (p.shard != "all") {
+    out << YAML::Key << "recipe_levels_s0" << YAML::Value;
+    EmitDoubles(out, p.recipe_levels_s0_micro_m3);
+  }
   out << YAML::Key << "generator" << YAML::Value << (p.generator ? p.generator : YAML::Node(YAML::NodeType::Map));
   out << YAML::Key << "simulator" << YAML::Value << (p.simulator ? p.simulator : YAML::Node(YAML::NodeType::Map));
   out << YAML::Key << "levels_s0" << YAML::Value;
@@ -105,10 +128,23 @@ std::string AccelDatabaseToYaml(const AccelDatabase& database) {
 
 void SaveAccelDatabase(const std::string& path, const AccelDatabase& database) {
   const std::string text = AccelDatabaseToYaml(database);
-  std::ofstream file(path);
-  if (!file) throw std::runtime_error("cannot write database file '" + path + "'");
-  file << text;
-  if (!file) throw std::runtime_error("error while writing database file '" + path + "'");
+  // Written beside the target, then renamed over it: a writer killed part-way leaves no file that looks
+  // like a database (a job array's merge then names the missing slice).
+  const std::string partial = path + ".partial-" + std::to_string(::getpid());
+  {
+    std::ofstream file(partial, std::ios::binary | std::ios::trunc);
+    if (!file) throw std::runtime_error("cannot write database file '" + path + "' (cannot create '" + partial + "')");
+    file << text;
+    file.close();
+    if (!file) {
+      std::remove(partial.c_str());
+      throw std::runtime_error("error while writing database file '" + path + "'");
+    }
+  }
+  if (std::rename(partial.c_str(), path.c_str()) != 0) {
+    std::remove(partial.c_str());
+    throw std::runtime_error("cannot write database file '" + path + "' (cannot replace it)");
+  }
 }
 
 AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const AccelDatabaseLoadOptions& options) {
@@ -141,6 +177,17 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
     p.roads_per_level = static_cast<int>(YamlInteger(YamlField(root, "roads_per_level", "database"), "database.roads_per_level"));
     if (p.roads_per_level <= 0) throw YamlFieldError("database.roads_per_level: expected > 0");
     p.shard = YamlString(YamlField(root, "shard", "database"), "database.shard");
+    int shard_index = 0, shard_count = 1;
+    if (p.shard != "all") {
+      if (!ParseShardName(p.shard, &shard_index, &shard_count)) {
+        throw YamlFieldError("database.shard: expected 'all' or i/N with 0 <= i < N, got '" + p.shard + "'");
+      }
+      p.recipe_levels_s0_micro_m3 = YamlNumbers(YamlField(root, "recipe_levels_s0", "database (a slice " + p.shard + ")"),
+                                                "database.recipe_levels_s0");
+      if (!StrictlyIncreasingPositive(p.recipe_levels_s0_micro_m3)) {
+        throw YamlFieldError("database.recipe_levels_s0: expected strictly increasing values > 0");
+      }
+    }
     p.generator = YAML::Clone(YamlField(root, "generator", "database"));
     p.simulator = YAML::Clone(YamlField(root, "simulator", "database"));
 
@@ -148,6 +195,18 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
     const std::vector<double> speeds = YamlNumbers(YamlField(root, "speeds_mps", "database"), "database.speeds_mps");
     if (!StrictlyIncreasingPositive(levels)) throw YamlFieldError("database.levels_s0: expected strictly increasing values > 0");
     if (!StrictlyIncreasingPositive(speeds)) throw YamlFieldError("database.speeds_mps: expected strictly increasing values > 0");
+    if (p.shard != "all") {
+      // Slice i of N holds the recipe's levels i, i + N, i + 2N, ...
+      std::vector<double> expected;
+      for (std::size_t l = static_cast<std::size_t>(shard_index); l < p.recipe_levels_s0_micro_m3.size(); l += static_cast<std::size_t>(shard_count)) {
+        expected.push_back(p.recipe_levels_s0_micro_m3[l]);
+      }
+      if (levels != expected) {
+        throw YamlFieldError("database.levels_s0: slice " + p.shard + " must hold levels " + std::to_string(shard_index) + ", " +
+                             std::to_string(shard_index) + " + " + std::to_string(shard_count) +
+                             ", ... of recipe_levels_s0 and no others");
+      }
+    }
     // Format 1 holds the peak only; format 2 lists its criteria, each cell their per-road values.
     std::vector<RideCriterion> others;
     if (p.format_version >= 2) {

@@ -30,22 +30,6 @@ bool StrictlyIncreasingPositive(const std::vector<double>& values) {
   return !values.empty();
 }
 
-// Parses "i/N"; false when the text is not such a pair.
-bool ParseShard(const std::string& text, int* index, int* count) {
-  const auto slash = text.find('/');
-  if (slash == std::string::npos) return false;
-  try {
-    std::size_t used = 0;
-    *index = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) return false;
-    *count = std::stoi(text.substr(slash + 1), &used);
-    if (used != text.size() - slash - 1) return false;
-  } catch (const std::exception&) {
-    return false;
-  }
-  return *count >= 1 && *index >= 0 && *index < *count;
-}
-
 }  // namespace
 
 bool DatabaseGridOptions::IsValid(std::string* why) const {
@@ -90,7 +74,8 @@ std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, i
 }
 
 AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,
-                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory) {
+                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory,
+                                 DatabaseBuildStats* stats) {
   RequireValid(options, "BuildAccelDatabase options");
   Require(static_cast<bool>(generator) && static_cast<bool>(runner_factory), "BuildAccelDatabase",
           "a road generator and a runner factory", "an empty function");
@@ -139,6 +124,14 @@ AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDataba
   worker();
   for (auto& thread : threads) thread.join();
 
+  if (stats != nullptr) {
+    *stats = DatabaseBuildStats{};
+    for (const RoadRun& run : runs) {
+      ++stats->runs;
+      if (!run.status.ok) ++stats->failed_runs;
+      stats->simulated_s += run.sim_time_s;
+    }
+  }
   // A criterion besides the peak is held where every successful run reports it.
   std::array<bool, kNumRideCriteria> held{};
   held.fill(true);
@@ -169,51 +162,118 @@ AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDataba
   }
   provenance.base_seed = options.base_seed;
   provenance.roads_per_level = options.roads_per_level;
-  provenance.shard = options.shard_count == 1 ? "all"
-                                              : std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+  provenance.shard = "all";
+  provenance.recipe_levels_s0_micro_m3.clear();
+  if (options.shard_count > 1) {
+    provenance.shard = std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+    provenance.recipe_levels_s0_micro_m3 = options.levels_s0_micro_m3;
+  }
   return AccelDatabase(std::move(provenance), level_values, options.speeds_mps, std::move(cells));
 }
 
-AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards) {
-  Require(!shards.empty(), "MergeAccelDatabases", "at least one shard", 0);
+namespace {
+
+std::string ShortSha(const std::string& sha) { return sha.substr(0, 12) + "..."; }
+
+std::string JoinNumbers(const std::vector<double>& values) {
+  std::string text;
+  for (const double v : values) text += (text.empty() ? "" : ", ") + DescribeValue(v);
+  return text;
+}
+
+// What keeps slice `b` (named b_name) from joining slice `a` (a_name); empty when they are slices of one build.
+std::string SliceMismatch(const AccelDatabase& a, const std::string& a_name, const AccelDatabase& b, const std::string& b_name) {
+  const AccelDatabaseProvenance& pa = a.provenance();
+  const AccelDatabaseProvenance& pb = b.provenance();
+  const std::string head = b_name + " is not a slice of the build " + a_name + " is from: ";
+  if (pb.vehicle_sha256 != pa.vehicle_sha256) {
+    return head + "another vehicle ('" + pb.vehicle_name + "', SHA-256 " + ShortSha(pb.vehicle_sha256) + " against '" + pa.vehicle_name +
+           "', " + ShortSha(pa.vehicle_sha256) + ")";
+  }
+  int ia = 0, na = 0, ib = 0, nb = 0;
+  ParseShardName(pa.shard, &ia, &na);
+  ParseShardName(pb.shard, &ib, &nb);
+  if (na != nb) return head + "it is slice " + pb.shard + ", the other " + pa.shard + " (another number of slices)";
+  if (pb.recipe_levels_s0_micro_m3 != pa.recipe_levels_s0_micro_m3) {
+    return head + "another recipe (its build's levels S(Omega0) " + JoinNumbers(pb.recipe_levels_s0_micro_m3) + " against " +
+           JoinNumbers(pa.recipe_levels_s0_micro_m3) + ")";
+  }
+  if (b.speeds_mps() != a.speeds_mps()) {
+    return head + "another recipe (speeds " + JoinNumbers(b.speeds_mps()) + " m/s against " + JoinNumbers(a.speeds_mps()) + ")";
+  }
+  if (pb.roads_per_level != pa.roads_per_level) {
+    return head + "another recipe (" + std::to_string(pb.roads_per_level) + " roads per level against " + std::to_string(pa.roads_per_level) + ")";
+  }
+  if (pb.base_seed != pa.base_seed) {
+    return head + "another recipe (base seed " + std::to_string(pb.base_seed) + " against " + std::to_string(pa.base_seed) + ")";
+  }
+  if (CanonicalYaml(pb.generator) != CanonicalYaml(pa.generator)) return head + "another recipe (different road generator settings)";
+  if (CanonicalYaml(pb.simulator) != CanonicalYaml(pa.simulator)) return head + "another recipe (different simulator settings)";
+  if (pb.tool_version != pa.tool_version) return head + "another tool version (" + pb.tool_version + " against " + pa.tool_version + ")";
+  if (pb.format_version != pa.format_version || b.CriterionNames() != a.CriterionNames()) {
+    return head + "other criteria (" + b.CriterionNames() + " against " + a.CriterionNames() + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
+AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards, const std::vector<std::string>& names) {
+  Require(!shards.empty(), "MergeAccelDatabases", "at least one slice", 0);
+  Require(names.empty() || names.size() == shards.size(), "MergeAccelDatabases names", "one name per slice or none", names.size());
+  const auto name = [&names](std::size_t i) { return names.empty() ? "file " + std::to_string(i + 1) : "'" + names[i] + "'"; };
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    int index = 0, count = 0;
+    if (!ParseShardName(shards[i].provenance().shard, &index, &count)) {
+      throw std::invalid_argument(name(i) + " is not a slice of a sharded build (shard: " + shards[i].provenance().shard + ")");
+    }
+    const std::string mismatch = SliceMismatch(shards.front(), name(0), shards[i], name(i));
+    if (!mismatch.empty()) throw std::invalid_argument(mismatch);
+  }
   const AccelDatabaseProvenance& first = shards.front().provenance();
   int index = 0, count = 0;
-  Require(ParseShard(first.shard, &index, &count), "MergeAccelDatabases shard of file 1", "i/N", first.shard);
-  Require(static_cast<int>(shards.size()) == count, "MergeAccelDatabases", std::to_string(count) + " shards (from " + first.shard + ")", shards.size());
-  std::vector<bool> seen(static_cast<std::size_t>(count), false);
-  std::map<double, std::vector<AccelCell>> levels;
-  const auto describe = [](const AccelDatabaseProvenance& p) {
-    return p.vehicle_sha256 + "|" + p.tool_version + "|" + std::to_string(p.base_seed) + "|" + std::to_string(p.roads_per_level) +
-           "|" + CanonicalYaml(p.generator) + "|" + CanonicalYaml(p.simulator) + "|" + std::to_string(p.format_version);
-  };
+  ParseShardName(first.shard, &index, &count);
+  std::vector<int> holder(static_cast<std::size_t>(count), -1);  // file index of each slice
   for (std::size_t i = 0; i < shards.size(); ++i) {
-    const AccelDatabase& shard = shards[i];
-    const std::string which = "MergeAccelDatabases shard of file " + std::to_string(i + 1);
-    Require(ParseShard(shard.provenance().shard, &index, &count) && count == static_cast<int>(shards.size()), which,
-            "i/" + std::to_string(shards.size()), shard.provenance().shard);
-    Require(!seen[static_cast<std::size_t>(index)], which, "each slice once", shard.provenance().shard + " again");
-    seen[static_cast<std::size_t>(index)] = true;
-    Require(describe(shard.provenance()) == describe(first), which,
-            "the same vehicle, tool, seed, roads, generator and simulator as file 1", "a different build");
-    Require(shard.speeds_mps() == shards.front().speeds_mps(), which, "the speeds of file 1", "different speeds");
-    Require(shard.CriterionNames() == shards.front().CriterionNames(), which, "the criteria of file 1 (" + shards.front().CriterionNames() + ")",
-            shard.CriterionNames());
-    for (std::size_t l = 0; l < shard.levels_s0_micro_m3().size(); ++l) {
-      const double s0 = shard.levels_s0_micro_m3()[l];
-      Require(levels.count(s0) == 0, which, "levels no other shard holds", s0);
-      std::vector<AccelCell>& cells = levels[s0];
-      for (std::size_t s = 0; s < shard.speeds_mps().size(); ++s) cells.push_back(shard.cell(l, s));
+    ParseShardName(shards[i].provenance().shard, &index, &count);
+    const std::size_t slot = static_cast<std::size_t>(index);
+    if (holder[slot] >= 0) {
+      throw std::invalid_argument("slice " + shards[i].provenance().shard + " is given twice: " + name(static_cast<std::size_t>(holder[slot])) +
+                                  " and " + name(i));
+    }
+    holder[slot] = static_cast<int>(i);
+  }
+  const std::vector<double>& recipe = first.recipe_levels_s0_micro_m3;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    ParseShardName(shards[i].provenance().shard, &index, &count);
+    std::vector<double> expected;
+    for (const std::size_t l : ShardLevels(recipe.size(), index, count)) expected.push_back(recipe[l]);
+    if (expected.empty() || shards[i].levels_s0_micro_m3() != expected) {
+      throw std::invalid_argument(name(i) + " (slice " + shards[i].provenance().shard + ") holds the levels " +
+                                  JoinNumbers(shards[i].levels_s0_micro_m3()) + ", its recipe gives it " + JoinNumbers(expected));
     }
   }
-  std::vector<double> level_values;
+  std::string missing;
+  for (std::size_t slot = 0; slot < holder.size(); ++slot) {
+    if (holder[slot] >= 0) continue;
+    std::vector<double> levels;
+    for (const std::size_t l : ShardLevels(recipe.size(), static_cast<int>(slot), count)) levels.push_back(recipe[l]);
+    missing += (missing.empty() ? "" : "; ") + std::to_string(slot) + "/" + std::to_string(count) + " (S(Omega0) " + JoinNumbers(levels) + ")";
+  }
+  if (!missing.empty()) throw std::invalid_argument("missing slice(s) " + missing + ": build them with --shard and merge again");
+
+  // Every slice present once, each holding exactly its levels (checked on load): assemble in recipe order.
+  const std::size_t speeds = shards.front().speeds_mps().size();
   std::vector<AccelCell> cells;
-  for (auto& entry : levels) {
-    level_values.push_back(entry.first);
-    for (auto& cell : entry.second) cells.push_back(std::move(cell));
+  for (std::size_t l = 0; l < recipe.size(); ++l) {
+    const AccelDatabase& shard = shards[static_cast<std::size_t>(holder[l % holder.size()])];
+    for (std::size_t s = 0; s < speeds; ++s) cells.push_back(shard.cell(l / holder.size(), s));
   }
   AccelDatabaseProvenance provenance = first;
   provenance.shard = "all";
-  return AccelDatabase(std::move(provenance), level_values, shards.front().speeds_mps(), std::move(cells));
+  provenance.recipe_levels_s0_micro_m3.clear();
+  for (const AccelDatabase& shard : shards) provenance.build_date_utc = std::max(provenance.build_date_utc, shard.provenance().build_date_utc);
+  return AccelDatabase(std::move(provenance), recipe, shards.front().speeds_mps(), std::move(cells));
 }
 
 }  // namespace tsa

@@ -120,7 +120,7 @@ RoadRunnerFactory SimulatorRunnerFactory(const Simulator& simulator) {
     auto workspace = std::make_shared<SimulationWorkspace>();
     return RoadRunner([&simulator, workspace](const TrackProfiles& road, double speed_mps) {
       const SimulationResult run = simulator.Run(road, speed_mps, workspace.get());
-      return RoadRun{run.status, run.a_max_mps2, run.criteria};
+      return RoadRun{run.status, run.a_max_mps2, run.criteria, run.sim_time_s};
     });
   };
 }

@@ -90,6 +90,17 @@ struct EquilibriumProblem {
   }
 };
 
+// Forward positions of the front-most and rear-most design wheel centres in the chassis frame [m].
+void WheelExtentM(const VehicleParams& p, double* front, double* rear) {
+  *front = -1e9;
+  *rear = 1e9;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double x = p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
+    *front = std::max(*front, x);
+    *rear = std::min(*rear, x);
+  }
+}
+
 }  // namespace
 
 Status SolveStaticEquilibrium(const VehicleModel& model, const TrackGround& ground, double x_m, double speed_mps,
@@ -233,6 +244,12 @@ Simulator::Simulator(const VehicleModel& model, const SimulatorOptions& options)
           "more than the wheel radius " + DescribeValue(model.params().wheel_radius_m) + " m", options.run_in_length_m);
 }
 
+double Simulator::CourseLengthM(double profile_length_m) const {
+  double front = 0.0, rear = 0.0;
+  WheelExtentM(model_.params(), &front, &rear);
+  return options_.run_in_length_m + profile_length_m + model_.params().wheel_radius_m + (front - rear);
+}
+
 SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws,
                                double measure_from_s_m) const {
   const VehicleParams& p = model_.params();
@@ -265,12 +282,8 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
   }
 
   // Course geometry from the design positions of the wheel centres.
-  double front = -1e9, rear = 1e9;
-  for (int i = 0; i < kNumWheels; ++i) {
-    const double x = p.pivot_m[i].x() - p.arm_length_m * std::cos(p.arm_nominal_angle_rad);
-    front = std::max(front, x);
-    rear = std::min(rear, x);
-  }
+  double front = 0.0, rear = 0.0;
+  WheelExtentM(p, &front, &rear);
   const double r = p.wheel_radius_m;
   const double s0 = profiles.s_start_m;
   const double s1 = profiles.s_m(profiles.size() - 1);

@@ -93,7 +93,13 @@ struct AccelDatabaseProvenance {
   YAML::Node generator;              ///< road generator settings (map), written verbatim
   YAML::Node simulator;              ///< simulator settings (map), written verbatim
   std::string shard = "all";         ///< "all" for a full build, "i/N" for one slice of a sharded build
+  /// A slice's file only (empty for a full build): every level of the build it is a slice of, so that a
+  /// merge can tell slices of different recipes apart and name the levels of a missing slice.
+  std::vector<double> recipe_levels_s0_micro_m3;
 };
+
+/// Reads a slice name "i/N" (0 <= i < N, plain decimal integers); false for anything else, "all" included.
+bool ParseShardName(const std::string& text, int* index, int* count);
 
 /// Options of a lookup.
 struct AccelLookupOptions {
@@ -189,7 +195,8 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
 AccelDatabaseLoadResult LoadAccelDatabase(const std::string& path, const AccelDatabaseLoadOptions& options = {});
 /// Renders the database as YAML text (numbers with 17 significant digits: a round trip is exact).
 std::string AccelDatabaseToYaml(const AccelDatabase& database);
-/// Writes AccelDatabaseToYaml to a file; throws std::runtime_error when it cannot be written.
+/// Writes AccelDatabaseToYaml to a file: to `path`.partial-PID first, renamed to `path` when complete, so
+/// the file either is whole or is not there. Throws std::runtime_error when it cannot be written.
 void SaveAccelDatabase(const std::string& path, const AccelDatabase& database);
 
 }  // namespace tsa

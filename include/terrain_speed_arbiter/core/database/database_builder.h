@@ -35,6 +35,14 @@ struct RoadRun {
   /// Every ride criterion of the run; a criterion other than the peak is kept in the database where every
   /// successful run of the build reports it (finite, >= 0).
   RideCriteriaValues criteria;
+  double sim_time_s = 0.0;  ///< vehicle time simulated, run-in included [s] (the cost of the run)
+};
+
+/// What a build did, for its report.
+struct DatabaseBuildStats {
+  long runs = 0;             ///< road-speed runs done
+  long failed_runs = 0;      ///< of them, failed
+  double simulated_s = 0.0;  ///< vehicle time simulated over all runs [s]
 };
 
 /// Makes the road pair of a level for a seed. Called from several threads at once: must be pure.
@@ -59,14 +67,18 @@ std::uint64_t RoadSeed(std::uint64_t base_seed, double level_s0, int road_index)
 std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count);
 
 /// Builds the shard's levels. `provenance` supplies vehicle, tool, generator and simulator fields; the
-/// builder sets base_seed, roads_per_level and shard. Throws std::invalid_argument on invalid options.
+/// builder sets base_seed, roads_per_level, shard and (for a slice) recipe_levels_s0_micro_m3. Throws std::invalid_argument on invalid options.
 /// A simulation that fails or throws is recorded as a failed run with its reason, never dropped.
+/// `stats`, when given, receives what the build did.
 AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,
-                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory);
+                                 const RoadForSeed& generator, const RoadRunnerFactory& runner_factory,
+                                 DatabaseBuildStats* stats = nullptr);
 
-/// Joins the slices of a sharded build into one database. Throws std::invalid_argument unless the shards
-/// agree on everything but their levels (vehicle, seed, roads, speeds, generator, simulator, tool) and
-/// together hold every slice i/N exactly once.
-AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards);
+/// Joins the slices of a sharded build into one database, equal to the build done in one piece (its build
+/// date the latest of the slices'). Throws std::invalid_argument, with the reason, unless every file is a
+/// slice of one recipe (vehicle, levels, speeds, roads, seed, generator, simulator, tool and criteria) and
+/// together they hold every slice i/N exactly once; missing slices are named with their levels.
+/// `names` (the files' paths, or empty) name the slices in the messages.
+AccelDatabase MergeAccelDatabases(const std::vector<AccelDatabase>& shards, const std::vector<std::string>& names = {});
 
 }  // namespace tsa

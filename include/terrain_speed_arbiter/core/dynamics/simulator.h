@@ -119,6 +119,9 @@ class Simulator {
   /// stretch of road can be simulated from the vehicle's response to the road before it).
   SimulationResult Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* workspace,
                        double measure_from_s_m = -std::numeric_limits<double>::infinity()) const;
+  /// Distance the chassis travels in a Run over a profile `profile_length_m` long: the run-in, the profile,
+  /// the wheelbase and a wheel radius [m]. At speed v a run simulates about this / v seconds.
+  double CourseLengthM(double profile_length_m) const;
 
  private:
   const VehicleModel& model_;
