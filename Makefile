@@ -5,7 +5,7 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 BUILD_DIR ?= $(CURDIR)/.build
 export TSA_BUILD_DIR := $(BUILD_DIR)
 
-.PHONY: all deps build demo test test-asan fuzz lint bench clean
+.PHONY: all deps build demo test test-asan test-cluster fuzz lint bench clean
 
 all: build
 
@@ -28,6 +28,13 @@ test: build
 # Core unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (plain CMake, no ROS).
 test-asan: deps
 	@bash scripts/run_asan_tests.sh
+
+# The sharded database build end to end: a private single-node Slurm (started and stopped under the build
+# directory) runs it as a job array, GNU parallel runs the README's lines; each merge must equal the
+# single-process build byte for byte; then the faults. Installs Slurm, MUNGE and GNU parallel when missing.
+test-cluster: build
+	@bash scripts/install_deps.sh cluster
+	@bash scripts/test_cluster.sh
 
 # libFuzzer targets (clang, ASan + UBSan) of every parser and map converter, FUZZ_SECONDS each
 # (default 30); fails on any finding. Not part of `make test`: .ci/run calls it (see README).

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages terrain_speed_arbiter needs to build, test, benchmark and run.
 # Idempotent: when every package is present it only checks and exits. Works as root or through sudo.
+#   scripts/install_deps.sh            the packages of `make build`, `make test` and the rest
+#   scripts/install_deps.sh cluster    those of `make test-cluster` only: Slurm, MUNGE, GNU parallel
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 
@@ -23,6 +25,14 @@ packages=(
   # scripts (plots, data generation, symbolic code generation)
   python3-numpy python3-matplotlib python3-yaml python3-sympy
 )
+
+if [ "${1-}" = cluster ]; then
+  # a private single-node Slurm (scripts/private_slurm.sh) and GNU parallel for the sharded database build
+  packages=(slurm-wlm munge parallel)
+elif [ $# -gt 0 ]; then
+  echo "install_deps: unknown group '$1' (known: cluster)" >&2
+  exit 2
+fi
 
 missing=()
 for package in "${packages[@]}"; do
