@@ -6,7 +6,8 @@
 # the faults: a shard task killed mid-run makes the merge name the missing
 # shard, and a rerun of only that shard completes the build; db-merge refuses a shard of another recipe
 # and of another vehicle with the reason; slurm_build_db.sh refuses bad shard counts, an unwritable out
-# dir and a missing sbatch. Ends with "test-cluster: N passed, N failed"; exit 1 when any failed.
+# dir and a missing sbatch. Ends with "test-cluster: N passed, N failed, N skipped"; exit 1 when any
+# failed. CLUSTER_TIMEOUT_S (default 300) bounds the wait for each job.
 set -uo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 repo="$(cd "$(dirname "$0")/.." && pwd)"
@@ -14,7 +15,7 @@ build_dir="${TSA_BUILD_DIR:-$repo/.build}"
 tsa_dir="$build_dir/ws/devel/lib/terrain_speed_arbiter"
 work="$build_dir/test_cluster"
 timeout_s="${CLUSTER_TIMEOUT_S:-300}"
-passed=0 failed=0
+passed=0 failed=0 skipped=0
 
 check() {  # check NAME COMMAND...: runs the command, counts and prints the outcome
   local name="$1"
@@ -50,12 +51,14 @@ same_file() {
 
 [ -x "$tsa_dir/tsa" ] || { echo "test-cluster: $tsa_dir/tsa missing: run make build first" >&2; exit 1; }
 parallel --version 2>/dev/null | grep -q "GNU parallel" || { echo "test-cluster: GNU parallel missing" >&2; exit 1; }
+bash "$repo/scripts/private_slurm.sh" stop "$work/slurm"  # a cluster an interrupted run left
 rm -rf "$work"
 mkdir -p "$work"
 export PATH="$tsa_dir:$PATH"  # tsa, as the README's lines call it
 export SOURCE_DATE_EPOCH=1766448000  # one build date for every build, so files compare byte for byte
 vehicle="$repo/config/vehicle_666.yaml"
 # 12 levels x 3 speeds x 10 roads: about 3 s of CPU per shard of 4, long enough to be killed mid-run
+# shellcheck disable=SC2054  # 2,5,8 is one argument
 recipe=(--vehicle "$vehicle" --classes CD --speeds 2,5,8 --roads 10)
 shards=4
 
@@ -75,29 +78,36 @@ check "slurm_build_db refuses an out dir it cannot create" refused "cannot creat
   bash "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/a_file/out" -- "${recipe[@]}"
 # Conditions root cannot make with permissions, made in a private mount namespace: a read-only out dir,
 # and a PATH without sbatch (/usr/bin seen through a copy of its links without it).
+# shellcheck disable=SC2016  # the namespace's own shell expands them
 read_only_dir() {
   mkdir -p "$work/read_only/logs"
   unshare -m bash -c 'mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" && shift && exec bash "$@"' _ "$work/read_only" "$@"
 }
+# shellcheck disable=SC2016
 no_sbatch() {
   unshare -m bash -c '
     mkdir -p "$1/usr_bin" && mount --bind /usr/bin "$1/usr_bin" && mount -t tmpfs tmpfs /usr/bin &&
     for f in "$1"/usr_bin/*; do [ "${f##*/}" = sbatch ] || "$1/usr_bin/ln" -s "$f" /usr/bin/; done &&
     shift && exec bash "$@"' _ "$work" "$@"
 }
-check "slurm_build_db refuses an out dir it cannot write" refused "cannot write there" \
-  read_only_dir "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/read_only" -- "${recipe[@]}"
 check "slurm_build_db refuses a recipe tsa refuses" refused "tsa build-db refuses the recipe" \
   bash "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/x" -- --vehicle "$work/no_such_vehicle.yaml"
-check "slurm_build_db refuses to run without sbatch" refused "sbatch not found on PATH" \
-  no_sbatch "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/x" -- "${recipe[@]}"
+if unshare -m true 2>/dev/null; then
+  check "slurm_build_db refuses an out dir it cannot write" refused "cannot write there" \
+    read_only_dir "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/read_only" -- "${recipe[@]}"
+  check "slurm_build_db refuses to run without sbatch" refused "sbatch not found on PATH" \
+    no_sbatch "$repo/scripts/slurm_build_db.sh" --shards 2 --out-dir "$work/x" -- "${recipe[@]}"
+else
+  skipped=$((skipped + 2))
+  echo "SKIP  the read-only out dir and the missing sbatch: no private mount namespace here (unshare -m needs root)"
+fi
 
 # --- A private Slurm ---
 cluster="$work/slurm"
 trap 'bash "$repo/scripts/private_slurm.sh" stop "$cluster"' EXIT
 if ! slurm_env="$(bash "$repo/scripts/private_slurm.sh" start "$cluster")"; then
   check "private Slurm starts" false
-  echo "test-cluster: $passed passed, $failed failed"
+  echo "test-cluster: $passed passed, $failed failed, $skipped skipped"
   exit 1
 fi
 eval "$slurm_env"
@@ -170,6 +180,7 @@ fi
 mkdir -p "$work/parallel"
 readme_lines="$(grep -E '^    (parallel -j|tsa db-merge --out db.yaml shard_)' "$repo/README.md" | sed 's/^    //')"
 check "README gives the GNU parallel lines" test "$(wc -l <<<"$readme_lines")" -eq 2
+# shellcheck disable=SC2034  # RECIPE is the README lines' input
 (cd "$work/parallel" && RECIPE="${recipe[*]}" && eval "$readme_lines") >"$work/parallel/run.log" 2>&1
 check "GNU parallel: the README's lines give the single-process build byte for byte" \
   same_file "$work/parallel/db.yaml" "$work/single.yaml"
@@ -180,11 +191,12 @@ tsa build-db "${recipe[@]}" --seed 7 --jobs 2 --shard 1/8 --out "$work/other_see
 check "db-merge refuses a shard of another recipe, saying why" refused "another recipe (base seed 7 against 20090101)" \
   tsa db-merge --out "$work/m.yaml" "$shard_dir"/shard_0_of_8.yaml "$work/other_seed.yaml" "$shard_dir"/shard_[2-7]_of_8.yaml
 sed 's/^  mass: 1200.0 /  mass: 1500.0 /' "$vehicle" >"$work/other_vehicle.yaml"  # the same vehicle with 300 kg payload
-check "the payload variant differs from the reference vehicle" bash -c '! cmp -s "$0" "$1"' "$vehicle" "$work/other_vehicle.yaml"
+differs() { ! cmp -s "$1" "$2"; }
+check "the payload variant differs from the reference vehicle" differs "$vehicle" "$work/other_vehicle.yaml"
 tsa build-db --vehicle "$work/other_vehicle.yaml" "${recipe[@]:2}" --jobs 2 --shard 1/8 --out "$work/other_vehicle_shard.yaml" >/dev/null
 check "db-merge refuses a shard of another vehicle, saying why" refused "another vehicle" \
   tsa db-merge --out "$work/m.yaml" "$shard_dir"/shard_0_of_8.yaml "$work/other_vehicle_shard.yaml" "$shard_dir"/shard_[2-7]_of_8.yaml
 check "db-merge refused without writing" test ! -e "$work/m.yaml"
 
-echo "test-cluster: $passed passed, $failed failed"
+echo "test-cluster: $passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ]
