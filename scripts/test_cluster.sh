@@ -104,7 +104,19 @@ fi
 
 # --- A private Slurm ---
 cluster="$work/slurm"
-trap 'bash "$repo/scripts/private_slurm.sh" stop "$cluster"' EXIT
+daemon_pids=()
+# On every exit (a failed check, an error, Ctrl-C): stop the cluster, then make sure its daemons are gone.
+stop_cluster() {
+  local pid left=""
+  bash "$repo/scripts/private_slurm.sh" stop "$cluster"
+  for pid in "${daemon_pids[@]}"; do kill -0 "$pid" 2>/dev/null && left+=" $pid"; done
+  if [ -n "$left" ]; then
+    echo "FAIL  the private Slurm's daemons are still running after stop:$left" >&2
+    exit 1
+  fi
+}
+trap stop_cluster EXIT
+trap 'exit 130' INT TERM
 if ! slurm_env="$(bash "$repo/scripts/private_slurm.sh" start "$cluster")"; then
   check "private Slurm starts" false
   echo "test-cluster: $passed passed, $failed failed, $skipped skipped"
@@ -112,6 +124,7 @@ if ! slurm_env="$(bash "$repo/scripts/private_slurm.sh" start "$cluster")"; then
 fi
 eval "$slurm_env"
 check "private Slurm starts" true
+for name in munged slurmctld slurmd; do daemon_pids+=("$(cat "$cluster/run/$name.pid")"); done
 
 job_state() { scontrol show job "$1" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | sort -u | tr '\n' ' '; }
 # wait_for JOB: until the job (every task of an array) has left the queue's running states, or the timeout.
