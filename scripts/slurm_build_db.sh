@@ -12,7 +12,8 @@
 #                       merge-jobJ.log)
 #   --cpus-per-task C   threads of each task (tsa build-db --jobs C), default 1
 #   --only I,J,...      submit only these shards (a rerun of failed ones), then the merge again
-#   --tsa PATH          the tsa executable every node runs (default: tsa on PATH, else this checkout's build)
+#   --tsa PATH          the tsa executable every node runs (default: tsa on PATH, else beside this script,
+#                       else this checkout's build)
 #   --sbatch-option OPT passed to both sbatch calls (repeat it: --partition=..., --time=..., --account=...)
 #   BUILD-DB-OPTIONS    the recipe: --vehicle FILE and any grid options of tsa build-db (not --jobs, --shard,
 #                       --out); paths must be valid on every node
@@ -57,11 +58,13 @@ shards=$((10#$shards))
 command -v sbatch >/dev/null 2>&1 ||
   fail "sbatch not found on PATH: run this on a Slurm submit host (or load Slurm's environment first)"
 
-if [ -z "$tsa" ]; then
-  repo="$(cd "$(dirname "$0")/.." && pwd)"
-  tsa="$(command -v tsa || echo "${TSA_BUILD_DIR:-$repo/.build}/ws/devel/lib/terrain_speed_arbiter/tsa")"
+if [ -z "$tsa" ]; then  # tsa on PATH, else beside this script (an install space), else this checkout's build
+  here="$(cd "$(dirname "$0")" && pwd)"
+  for candidate in "$(command -v tsa || true)" "$here/tsa" "${TSA_BUILD_DIR:-$here/../.build}/ws/devel/lib/terrain_speed_arbiter/tsa"; do
+    if [ -n "$candidate" ] && [ -x "$candidate" ]; then tsa="$candidate" && break; fi
+  done
 fi
-[ -x "$tsa" ] || fail "tsa executable '$tsa' not found (build it, or give --tsa PATH)"
+[ -n "$tsa" ] && [ -x "$tsa" ] || fail "tsa executable '$tsa' not found (build it, or give --tsa PATH)"
 tsa="$(cd "$(dirname "$tsa")" && pwd)/$(basename "$tsa")"
 
 # The recipe, checked by tsa itself before anything is submitted.
