@@ -145,34 +145,39 @@ TEST(CourseHeights, ContinuousBetweenStretchesExceptAtSteps) {
 }
 
 TEST(CourseHeights, RoadRoughnessEstimatesBackToItsS0) {
-  const CourseLoadResult loaded = LoadCourse(ShippedCourse("mixed.yaml"));
-  ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
-  const CourseLayout layout = Laid(loaded.course);
-  const TrackProfiles& p = layout.Profiles();
+  RoadPsdEstimator estimator(RoadPsdOptions{}, 0.05);
+  RoadPsdEstimate estimate;
   int checked = 0;
-  for (std::size_t k = 0; k < layout.spans().size(); ++k) {
-    const CourseStretch& st = loaded.course.stretches[k];
-    if (st.type != StretchType::kRoad) continue;
-    SCOPED_TRACE(StretchLabel(loaded.course, k));
-    // The stretch after its fade-in, on its own.
-    const std::size_t begin = SampleAt(layout, layout.spans()[k].s_begin_m + kCourseFadeIn_m);
-    const std::size_t end = SampleAt(layout, layout.spans()[k].s_end_m);
-    TrackProfiles road;
-    road.ds_m = p.ds_m;
-    road.s_start_m = p.s_m(begin);
-    road.z_left_m.assign(p.z_left_m.begin() + static_cast<long>(begin), p.z_left_m.begin() + static_cast<long>(end));
-    road.z_right_m.assign(p.z_right_m.begin() + static_cast<long>(begin), p.z_right_m.begin() + static_cast<long>(end));
-    const RoadPsdEstimate estimate = EstimateRoadPsd(road);
-    ASSERT_TRUE(estimate.status.ok) << estimate.status.reason;
-    const double truth = st.surface.s0_micro_m3;
-    const bool in_interval = truth >= estimate.s0_ci95_low_micro_m3 && truth <= estimate.s0_ci95_high_micro_m3;
-    EXPECT_TRUE(in_interval || (estimate.s0_micro_m3 < 1.5 * truth && estimate.s0_micro_m3 > truth / 1.5))
-        << "S0 " << truth << " estimated " << estimate.s0_micro_m3 << " [" << estimate.s0_ci95_low_micro_m3 << ", "
-        << estimate.s0_ci95_high_micro_m3 << "]";
-    EXPECT_EQ(estimate.level.road_class, st.surface.road_class);
-    ++checked;
+  for (const char* file : {"mixed.yaml", "rough.yaml", "trail.yaml"}) {
+    const CourseLoadResult loaded = LoadCourse(ShippedCourse(file));
+    ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
+    const CourseLayout layout = Laid(loaded.course);
+    const TrackProfiles& p = layout.Profiles();
+    for (std::size_t k = 0; k < layout.spans().size(); ++k) {
+      const CourseStretch& st = loaded.course.stretches[k];
+      if (!st.surface.random || st.length_m < 100.0) continue;
+      SCOPED_TRACE(std::string(file) + " " + StretchLabel(loaded.course, k));
+      // The stretch after its fade-in, on its own (a grade is removed by the estimator's detrend).
+      const std::size_t begin = SampleAt(layout, layout.spans()[k].s_begin_m + kCourseFadeIn_m);
+      const std::size_t end = SampleAt(layout, layout.spans()[k].s_end_m);
+      TrackProfiles road;
+      road.ds_m = p.ds_m;
+      road.s_start_m = p.s_m(begin);
+      road.z_left_m.assign(p.z_left_m.begin() + static_cast<long>(begin), p.z_left_m.begin() + static_cast<long>(end));
+      road.z_right_m.assign(p.z_right_m.begin() + static_cast<long>(begin),
+                            p.z_right_m.begin() + static_cast<long>(end));
+      estimator.Estimate(road, &estimate);
+      ASSERT_TRUE(estimate.status.ok) << estimate.status.reason;
+      const double truth = st.surface.s0_micro_m3;
+      const bool in_interval = truth >= estimate.s0_ci95_low_micro_m3 && truth <= estimate.s0_ci95_high_micro_m3;
+      EXPECT_TRUE(in_interval || (estimate.s0_micro_m3 < 1.5 * truth && estimate.s0_micro_m3 > truth / 1.5))
+          << "S0 " << truth << " estimated " << estimate.s0_micro_m3 << " [" << estimate.s0_ci95_low_micro_m3 << ", "
+          << estimate.s0_ci95_high_micro_m3 << "]";
+      if (st.surface.road_class != '\0') EXPECT_EQ(estimate.level.road_class, st.surface.road_class);
+      ++checked;
+    }
   }
-  EXPECT_EQ(checked, 6);
+  EXPECT_EQ(checked, 25);  // every road of 100 m or more in the three courses
 }
 
 TEST(CourseHeights, BumpsHaveTheirShapeHeightAndPlace) {
