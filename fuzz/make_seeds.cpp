@@ -446,6 +446,22 @@ int main(int argc, char** argv) {
   modes.Add("modes: [{name: a, accel_limit_g: 1, speed_cap_mps: 3}, {name: b, accel_limit_g: 2e-320, speed_cap_mps: 1e-300}]");
   modes.Add("modes: []");
   modes.Add("modes: [*x]");
+  Corpus courses(out, "course");
+  for (const char* name : {"mixed", "rough", "trail"}) courses.Add(ReadFile(std::string(TSA_ROOT_DIR) + "/config/courses/" + name + ".yaml"));
+  const std::string short_course =
+      "format: terrain_speed_arbiter/course\nformat_version: 1\nname: short\nds_m: 0.1\ntrack_width_m: 1.6\n"
+      "stretches:\n  - {type: road, length_m: 40, turn_deg: 30, class: D, seed: 1}\n"
+      "  - {type: bump, length_m: 10, height_m: 0.1, bump_length_m: 0.5, side: left}\n"
+      "  - {type: pothole, length_m: 10, depth_m: 0.1, pothole_length_m: 0.6, class: C, seed: 2}\n"
+      "  - {type: step, length_m: 10, height_m: -0.1, at_m: 3}\n  - {type: grade, length_m: 20, percent: 8}\n";
+  courses.Add(short_course);
+  const std::pair<const char*, const char*> course_edits[] = {
+      {"type: bump", "type: hump"},          {"length_m: 40", "length_m: -40"},  {"class: D", "class: J"},
+      {"turn_deg: 30", "turn_deg: 3000"},    {"seed: 1", "seed: -1"},            {"ds_m: 0.1", "ds_m: 1e-9"},
+      {"percent: 8", "percent: .nan"},       {"at_m: 3", "at_m: 10"},            {"height_m: -0.1", "height_m: 0"},
+      {"track_width_m: 1.6", "track_width_m: 1e300"},
+  };
+  for (const auto& edit : course_edits) courses.Add(Replaced(short_course, edit.first, edit.second));
   std::cout << "seeds written to " << out.string() << "\n";
   return 0;
 }
