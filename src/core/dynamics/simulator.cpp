@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -250,57 +251,64 @@ double Simulator::CourseLengthM(double profile_length_m) const {
   return options_.run_in_length_m + profile_length_m + model_.params().wheel_radius_m + (front - rear);
 }
 
-SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws,
-                               double measure_from_s_m) const {
-  const VehicleParams& p = model_.params();
-  Require(std::isfinite(speed_mps) && speed_mps > 0.0 && speed_mps <= p.speed_limit_mps, "speed",
-          "a value in (0, " + DescribeValue(p.speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_mps);
-  SimulationResult result;
-  const auto wall_start = std::chrono::steady_clock::now();
+SimulationSession::SimulationSession(const Simulator& simulator, const TrackProfiles& profiles, double initial_speed_mps,
+                                     SimulationWorkspace* workspace, double measure_from_s_m)
+    : simulator_(simulator), ws_(workspace), meter_(simulator.options().newmark.time_step_s),
+      wall_start_(std::chrono::steady_clock::now()) {
+  const VehicleModel& model = simulator.model();
+  const SimulatorOptions& options = simulator.options();
+  const VehicleParams& p = model.params();
+  Require(std::isfinite(initial_speed_mps) && initial_speed_mps > 0.0 && initial_speed_mps <= p.speed_limit_mps, "speed",
+          "a value in (0, " + DescribeValue(p.speed_limit_mps) + "] m/s (the vehicle's speed limit)", initial_speed_mps);
+  Require(workspace != nullptr, "SimulationSession workspace", "a workspace", "nullptr");
+  speed_target_mps_ = initial_speed_mps;
+  ride_point_m_ = p.ride_point_m;
 
   const std::string inconsistency = profiles.Inconsistency();
   if (!inconsistency.empty()) {
-    result.status = Status::Failure("profile: " + inconsistency);
-    return result;
+    result_.status = Status::Failure("profile: " + inconsistency);
+    return;
   }
   if (profiles.size() < 2) {
-    result.status = Status::Failure("profile: expected at least 2 samples, got " + DescribeValue(profiles.size()));
-    return result;
+    result_.status = Status::Failure("profile: expected at least 2 samples, got " + DescribeValue(profiles.size()));
+    return;
   }
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     if (!std::isfinite(profiles.z_left_m[k]) || !std::isfinite(profiles.z_right_m[k])) {
-      result.status = Status::Failure("profile: unknown (NaN) or non-finite height at s = " +
-                                      DescribeValue(profiles.s_m(k)) + " m");
-      return result;
+      result_.status = Status::Failure("profile: unknown (NaN) or non-finite height at s = " +
+                                       DescribeValue(profiles.s_m(k)) + " m");
+      return;
     }
   }
-  if (profiles.length_m() < options_.run_in_length_m) {
-    result.status = Status::Failure("profile: " + DescribeValue(profiles.length_m()) +
-                                    " m long, shorter than the run-in of " +
-                                    DescribeValue(options_.run_in_length_m) + " m");
-    return result;
+  if (profiles.length_m() < options.run_in_length_m) {
+    result_.status = Status::Failure("profile: " + DescribeValue(profiles.length_m()) +
+                                     " m long, shorter than the run-in of " +
+                                     DescribeValue(options.run_in_length_m) + " m");
+    return;
   }
 
   // Course geometry from the design positions of the wheel centres.
   double front = 0.0, rear = 0.0;
   WheelExtentM(p, &front, &rear);
+  front_wheel_x_m_ = front;
   const double r = p.wheel_radius_m;
   const double s0 = profiles.s_start_m;
   const double s1 = profiles.s_m(profiles.size() - 1);
-  const double x_start = s0 - options_.run_in_length_m - front;
+  const double x_start = s0 - options.run_in_length_m - front;
   if (std::isnan(measure_from_s_m) || measure_from_s_m > s1) {
-    result.status = Status::Failure("measurement start " + DescribeValue(measure_from_s_m) + " m is not on the profile (ends at " +
-                                    DescribeValue(s1) + " m)");
-    return result;
+    result_.status = Status::Failure("measurement start " + DescribeValue(measure_from_s_m) + " m is not on the profile (ends at " +
+                                     DescribeValue(s1) + " m)");
+    return;
   }
-  const double x_measure = std::max(s0, measure_from_s_m) - r - front;
-  const double x_end = s1 + r - rear;
+  x_measure_m_ = std::max(s0, measure_from_s_m) - r - front;
+  x_end_m_ = s1 + r - rear;
   const double ds = profiles.ds_m;
   const double margin = 2.0 * r + 1.0;
   const int before = static_cast<int>(std::ceil((s0 - (x_start + rear - margin)) / ds));
-  const int after = static_cast<int>(std::ceil(((x_end + front + margin) - s1) / ds));
+  const int after = static_cast<int>(std::ceil(((x_end_m_ + front + margin) - s1) / ds));
   const int n = static_cast<int>(profiles.size());
   const int total = before + n + after;
+  SimulationWorkspace* ws = ws_;
   ws->z_left_m.resize(total);
   ws->z_right_m.resize(total);
   for (int k = 0; k < total; ++k) {
@@ -318,98 +326,141 @@ SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps,
   ws->ground.inverse_length2_left = ws->inverse_length2_left.data();
   ws->ground.inverse_length2_right = ws->inverse_length2_right.data();
 
-  VehicleState& state = ws->state;
-  Status equilibrium = SolveStaticEquilibrium(model_, ws->ground, x_start, speed_mps, &state);
+  Status equilibrium = SolveStaticEquilibrium(model, ws->ground, x_start, initial_speed_mps, &ws->state);
   if (!equilibrium.ok) {
-    result.status = equilibrium;
-    return result;
+    result_.status = equilibrium;
+    return;
   }
-  NewmarkIntegrator integrator(model_, options_.newmark);
-  IntegratorEnvironment environment;
-  environment.ground = &ws->ground;
-  environment.speed_target_mps = speed_mps;
-  environment.speed_control = options_.speed_control;
-  integrator.SetEnvironment(environment);
-  Status init = integrator.Initialize(&state);
+  integrator_ = std::make_unique<NewmarkIntegrator>(model, options.newmark);
+  environment_.ground = &ws->ground;
+  environment_.speed_target_mps = initial_speed_mps;
+  environment_.speed_control = options.speed_control;
+  integrator_->SetEnvironment(environment_);
+  Status init = integrator_->Initialize(&ws->state);
   if (!init.ok) {
-    result.status = init;
+    result_.status = init;
+    return;
+  }
+  const double expected_steps = (x_end_m_ - x_start) / initial_speed_mps / options.newmark.time_step_s;
+  if (options.record_trace) result_.trace.reserve(static_cast<std::size_t>(expected_steps * 1.2 / options.trace_every) + 16);
+  running_ = true;
+}
+
+SimulationSession::~SimulationSession() = default;
+
+bool SimulationSession::Step(double speed_target_mps) {
+  if (!running_) return false;
+  const SimulatorOptions& options = simulator_.options();
+  const double speed_limit_mps = simulator_.model().params().speed_limit_mps;
+  Require(std::isfinite(speed_target_mps) && speed_target_mps >= 0.0 && speed_target_mps <= speed_limit_mps,
+          "SimulationSession::Step speed_target_mps",
+          "a value in [0, " + DescribeValue(speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_target_mps);
+  if (speed_target_mps != speed_target_mps_) {
+    speed_target_mps_ = speed_target_mps;
+    environment_.speed_target_mps = speed_target_mps;
+    integrator_->SetEnvironment(environment_);
+  }
+  VehicleState& state = ws_->state;
+  const Status step = integrator_->Step(&state);
+  ++result_.steps;
+  if (!step.ok) return Fail(step);
+  const double roll = state.q[3], pitch = state.q[4];
+  if (std::abs(roll) > options.max_tilt_rad || std::abs(pitch) > options.max_tilt_rad) {
+    return Fail(Status::Failure("vehicle overturned: roll " + DescribeValue(roll) + " rad, pitch " + DescribeValue(pitch) +
+                                " rad at t = " + DescribeValue(state.time_s) + " s"));
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    result_.max_wheel_rate_radps = std::max(result_.max_wheel_rate_radps, std::abs(state.u[WheelDof(i)]));
+  }
+  vertical_accel_mps2_ = state.VerticalAccelerationAtW(ride_point_m_);
+  const double speed = state.VelocityW().x();
+  measuring_ = state.q[0] >= x_measure_m_;
+  meter_.Add(vertical_accel_mps2_, measuring_);
+  if (measuring_) {
+    ++measured_;
+    sum_speed_mps_ += speed;
+    result_.max_pitch_rad = std::max(result_.max_pitch_rad, std::abs(pitch));
+    result_.max_roll_rad = std::max(result_.max_roll_rad, std::abs(roll));
+    for (const WheelContact& c : integrator_->contacts()) lost_ += c.in_contact ? 0 : 1;
+  }
+  if (options.record_trace && result_.steps % options.trace_every == 0) {
+    TraceSample sample;
+    sample.time_s = state.time_s;
+    sample.x_m = state.q[0];
+    sample.z_m = state.q[2];
+    sample.roll_rad = roll;
+    sample.pitch_rad = pitch;
+    sample.speed_mps = speed;
+    sample.vertical_accel_mps2 = vertical_accel_mps2_;
+    for (int i = 0; i < kNumWheels; ++i) sample.normal_force_n[i] = integrator_->contacts()[i].normal_force_n;
+    result_.trace.push_back(sample);
+  }
+  if (state.q[0] >= x_end_m_) {
+    running_ = false;
+    finished_ = true;
+  }
+  return running_;
+}
+
+bool SimulationSession::Fail(const Status& why) {
+  result_.status = why;
+  running_ = false;
+  failed_ = true;
+  return false;
+}
+
+void SimulationSession::Abort(const std::string& reason) {
+  if (running_ || finished_) Fail(Status::Failure(reason));
+}
+
+const VehicleState& SimulationSession::state() const { return ws_->state; }
+
+double SimulationSession::front_wheel_s_m() const { return ws_->state.q[0] + front_wheel_x_m_; }
+
+SimulationResult SimulationSession::Result() {
+  SimulationResult result = std::move(result_);
+  result_ = SimulationResult{};
+  running_ = false;
+  if (integrator_ == nullptr) return result;  // never started: the reason is in result.status
+  result.sim_time_s = ws_->state.time_s;
+  result.newton_iterations = integrator_->total_iterations();
+  result.newton_matrix_updates = integrator_->matrix_updates();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  result.real_time_factor = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
+  if (failed_) return result;
+  if (!finished_) {
+    result.status = Status::Failure("the run ended before the rear wheels left the profile");
     return result;
   }
-
-  const double dt = options_.newmark.time_step_s;
-  const double expected_steps = (x_end - x_start) / speed_mps / dt;
-  const long max_steps = static_cast<long>(3.0 * expected_steps) + 1000;
-  if (options_.record_trace) result.trace.reserve(static_cast<std::size_t>(expected_steps * 1.2 / options_.trace_every) + 16);
-  const Eigen::Vector3d ride_point_m = model_.params().ride_point_m;
-  RideCriteriaMeter meter(dt);
-  double sum_speed = 0.0;
-  long measured = 0, lost = 0;
-  bool failed = false;
-  while (state.q[0] < x_end) {
-    if (result.steps >= max_steps) {
-      result.status = Status::Failure("vehicle did not hold its speed: end of the profile not reached after " +
-                                      DescribeValue(result.steps * dt) + " s");
-      failed = true;
-      break;
-    }
-    const Status step = integrator.Step(&state);
-    ++result.steps;
-    if (!step.ok) {
-      result.status = step;
-      failed = true;
-      break;
-    }
-    const double roll = state.q[3], pitch = state.q[4];
-    if (std::abs(roll) > options_.max_tilt_rad || std::abs(pitch) > options_.max_tilt_rad) {
-      result.status = Status::Failure("vehicle overturned: roll " + DescribeValue(roll) + " rad, pitch " +
-                                      DescribeValue(pitch) + " rad at t = " + DescribeValue(state.time_s) + " s");
-      failed = true;
-      break;
-    }
-    for (int i = 0; i < kNumWheels; ++i) {
-      result.max_wheel_rate_radps = std::max(result.max_wheel_rate_radps, std::abs(state.u[WheelDof(i)]));
-    }
-    const double accel = state.VerticalAccelerationAtW(ride_point_m);
-    const double speed = state.VelocityW().x();
-    const bool measuring = state.q[0] >= x_measure;
-    meter.Add(accel, measuring);
-    if (measuring) {
-      ++measured;
-      sum_speed += speed;
-      result.max_pitch_rad = std::max(result.max_pitch_rad, std::abs(pitch));
-      result.max_roll_rad = std::max(result.max_roll_rad, std::abs(roll));
-      for (const WheelContact& c : integrator.contacts()) lost += c.in_contact ? 0 : 1;
-    }
-    if (options_.record_trace && result.steps % options_.trace_every == 0) {
-      TraceSample sample;
-      sample.time_s = state.time_s;
-      sample.x_m = state.q[0];
-      sample.z_m = state.q[2];
-      sample.roll_rad = roll;
-      sample.pitch_rad = pitch;
-      sample.speed_mps = speed;
-      sample.vertical_accel_mps2 = accel;
-      for (int i = 0; i < kNumWheels; ++i) sample.normal_force_n[i] = integrator.contacts()[i].normal_force_n;
-      result.trace.push_back(sample);
-    }
-  }
-  result.sim_time_s = state.time_s;
-  result.newton_iterations = integrator.total_iterations();
-  result.newton_matrix_updates = integrator.matrix_updates();
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.real_time_factor = result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0;
-  if (failed) return result;
-  if (measured == 0) {
+  if (measured_ == 0) {
     result.status = Status::Failure("no step was measured on the profile");
     return result;
   }
-  result.criteria = meter.Values();
+  result.criteria = meter_.Values();
   result.a_max_mps2 = result.criteria.Get(RideCriterion::kPeak);
   result.a_rms_mps2 = result.criteria.Get(RideCriterion::kRms);
-  result.mean_speed_mps = sum_speed / measured;
-  result.contact_loss_fraction = static_cast<double>(lost) / (kNumWheels * measured);
+  result.mean_speed_mps = sum_speed_mps_ / measured_;
+  result.contact_loss_fraction = static_cast<double>(lost_) / (kNumWheels * measured_);
   result.status = Status::Ok();
   return result;
+}
+
+SimulationResult Simulator::Run(const TrackProfiles& profiles, double speed_mps, SimulationWorkspace* ws,
+                               double measure_from_s_m) const {
+  SimulationSession session(*this, profiles, speed_mps, ws, measure_from_s_m);
+  if (session.running()) {
+    const double expected_steps = (session.x_end_m() - ws->state.q[0]) / speed_mps / options_.newmark.time_step_s;
+    const long max_steps = static_cast<long>(3.0 * expected_steps) + 1000;
+    while (session.running()) {
+      if (session.steps() >= max_steps) {
+        session.Abort("vehicle did not hold its speed: end of the profile not reached after " +
+                      DescribeValue(session.steps() * options_.newmark.time_step_s) + " s");
+        break;
+      }
+      session.Step(speed_mps);
+    }
+  }
+  return session.Result();
 }
 
 }  // namespace tsa

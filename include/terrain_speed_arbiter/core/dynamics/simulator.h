@@ -12,7 +12,9 @@
 // the profile at their own x. The run ends when the rear wheels have left the profile.
 #pragma once
 
+#include <chrono>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -126,6 +128,68 @@ class Simulator {
  private:
   const VehicleModel& model_;
   SimulatorOptions options_;
+};
+
+/// A run the caller drives step by step, the commanded speed free to change between steps (a vehicle that
+/// follows a speed limit as it drives). Simulator::Run is one at a constant command. The course, the start
+/// and the measurement are those of Run; the workspace holds the state, so keep it alive and unshared
+/// while the session runs.
+class SimulationSession {
+ public:
+  /// Lays the course out over `profiles` in `workspace` and starts the vehicle in its equilibrium rolling
+  /// at `initial_speed_mps` (in (0, speed limit], else std::invalid_argument) with its front wheels the
+  /// run-in before the profile. A profile Run refuses leaves the session not running, the reason in Result().
+  SimulationSession(const Simulator& simulator, const TrackProfiles& profiles, double initial_speed_mps,
+                    SimulationWorkspace* workspace, double measure_from_s_m = -std::numeric_limits<double>::infinity());
+  ~SimulationSession();
+  SimulationSession(const SimulationSession&) = delete;
+  SimulationSession& operator=(const SimulationSession&) = delete;
+
+  /// Advances one time step with the drive holding `speed_target_mps` ([0, speed limit], else
+  /// std::invalid_argument). Returns whether the session still runs: false once the rear wheels have left
+  /// the profile or the run failed (diverged, overturned: the reason in Result()).
+  bool Step(double speed_target_mps);
+  /// Ends a running session as failed with this reason (a caller's own limit: time, steps).
+  void Abort(const std::string& reason);
+  /// The outcome, as Run reports it (criteria over the measured part when it ended normally). Call once,
+  /// at the end: it hands the result over and stops the session.
+  SimulationResult Result();
+
+  bool running() const { return running_; }
+  long steps() const { return result_.steps; }
+  const VehicleState& state() const;
+  /// World x of the chassis centre of mass where the run ends (the rear wheels leave the profile) [m].
+  double x_end_m() const { return x_end_m_; }
+  /// Arc length under the front-most wheel's design position [m] (the profile's s at the front axle).
+  double front_wheel_s_m() const;
+  /// Vertical acceleration at the ride point after the last step, gravity excluded [m/s^2].
+  double vertical_accel_mps2() const { return vertical_accel_mps2_; }
+  /// Whether the last step was in the measured part.
+  bool measuring() const { return measuring_; }
+
+ private:
+  bool Fail(const Status& why);
+
+  const Simulator& simulator_;
+  SimulationWorkspace* ws_;
+  std::unique_ptr<NewmarkIntegrator> integrator_;
+  IntegratorEnvironment environment_;
+  RideCriteriaMeter meter_;
+  SimulationResult result_;
+  std::chrono::steady_clock::time_point wall_start_;
+  Eigen::Vector3d ride_point_m_ = Eigen::Vector3d::Zero();
+  double speed_target_mps_ = 0.0;
+  double front_wheel_x_m_ = 0.0;
+  double x_measure_m_ = 0.0;
+  double x_end_m_ = 0.0;
+  double vertical_accel_mps2_ = 0.0;
+  double sum_speed_mps_ = 0.0;
+  long measured_ = 0;
+  long lost_ = 0;
+  bool measuring_ = false;
+  bool running_ = false;
+  bool finished_ = false;
+  bool failed_ = false;
 };
 
 }  // namespace tsa
