@@ -352,10 +352,11 @@ bool SimulationSession::Step(double speed_target_mps) {
   if (!running_) return false;
   const SimulatorOptions& options = simulator_.options();
   const double speed_limit_mps = simulator_.model().params().speed_limit_mps;
-  Require(std::isfinite(speed_target_mps) && speed_target_mps >= 0.0 && speed_target_mps <= speed_limit_mps,
-          "SimulationSession::Step speed_target_mps",
-          "a value in [0, " + DescribeValue(speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_target_mps);
-  if (speed_target_mps != speed_target_mps_) {
+  if (speed_target_mps != speed_target_mps_) {  // checked, and handed to the drive, only when it changes
+    if (!(std::isfinite(speed_target_mps) && speed_target_mps >= 0.0 && speed_target_mps <= speed_limit_mps)) {
+      Require(false, "SimulationSession::Step speed_target_mps",
+              "a value in [0, " + DescribeValue(speed_limit_mps) + "] m/s (the vehicle's speed limit)", speed_target_mps);
+    }
     speed_target_mps_ = speed_target_mps;
     environment_.speed_target_mps = speed_target_mps;
     integrator_->SetEnvironment(environment_);
