@@ -1,0 +1,190 @@
+#include "terrain_speed_arbiter/core/course/course_drive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "terrain_speed_arbiter/core/common/check.h"
+#include "terrain_speed_arbiter/core/decision/fail_safe_supervisor.h"
+
+namespace tsa {
+namespace {
+
+Eigen::Vector2d Xy(const CoursePose& pose) { return Eigen::Vector2d(pose.x_m, pose.y_m); }
+
+}  // namespace
+
+bool CourseDriveOptions::IsValid(std::string* why) const {
+  const auto positive = [&](double value, const char* name) {
+    return (std::isfinite(value) && value > 0.0) || Invalid(why, std::string(name) + ": expected a finite value > 0, got " + DescribeValue(value));
+  };
+  const auto non_negative = [&](double value, const char* name) {
+    return (std::isfinite(value) && value >= 0.0) || Invalid(why, std::string(name) + ": expected a finite value >= 0, got " + DescribeValue(value));
+  };
+  return positive(decision_period_s, "decision_period_s") && positive(max_accel_mps2, "max_accel_mps2") &&
+         positive(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
+         positive(grid_resolution_m, "grid_resolution_m") && non_negative(grid_margin_m, "grid_margin_m") &&
+         positive(grid_piece_m, "grid_piece_m") && non_negative(exceedance_margin, "exceedance_margin") &&
+         non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") &&
+         positive(trace_period_s, "trace_period_s");
+}
+
+CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter, const std::string& mode_name,
+                              const CourseDriveOptions& options) {
+  RequireValid(options, "CourseDriveOptions");
+  const OperationMode* mode = FindMode(arbiter.modes(), mode_name);
+  Require(mode != nullptr, "DriveCourse mode", "one of " + ModeNames(arbiter.modes()), mode_name);
+  double accel_limit_mps2 = 0.0;
+  for (const CriterionLimit& limit : ModeLimits(*mode)) {
+    if (limit.criterion == RideCriterion::kPeak) accel_limit_mps2 = limit.limit;
+  }
+  Require(accel_limit_mps2 > 0.0, "DriveCourse mode " + mode_name, "a peak limit (the closed loop counts peak exceedances)",
+          DescribeLimits(ModeLimits(*mode)));
+  const double preview_m = arbiter.options().tracks.preview_length_m;
+  Require(options.grid_piece_m > preview_m + 10.0, "CourseDriveOptions.grid_piece_m",
+          "more than the preview length + 10 m (" + DescribeValue(preview_m + 10.0) + ")", options.grid_piece_m);
+  const VehicleModel model(arbiter.vehicle());
+  const Simulator simulator(model, SimulatorOptions{});
+  const double dt = simulator.options().newmark.time_step_s;
+  const long steps_per_decision = std::lround(options.decision_period_s / dt);
+  Require(steps_per_decision >= 1 && std::abs(steps_per_decision * dt - options.decision_period_s) < 1e-9 * options.decision_period_s + 1e-12,
+          "CourseDriveOptions.decision_period_s", "a multiple of the simulator's step " + DescribeValue(dt), options.decision_period_s);
+  const long steps_per_sample = std::max(1L, std::lround(options.trace_period_s / dt));
+
+  CourseDriveResult result;
+  result.mode = mode_name;
+  result.accel_limit_mps2 = accel_limit_mps2;
+  const double length_m = layout.length_m();
+  // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
+  // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.
+  Course extended_course = layout.course();
+  CourseStretch run_out;
+  run_out.type = StretchType::kGrade;
+  run_out.name = "run-out";
+  run_out.length_m = preview_m + 20.0;
+  extended_course.stretches.push_back(run_out);
+  const CourseLayoutResult extended = CourseLayout::Build(extended_course);
+  if (!extended.status.ok) {
+    result.status = Status::Failure("course '" + layout.course().name + "' with its run-out: " + extended.status.reason);
+    return result;
+  }
+  const CourseLayout& ground = extended.layout;
+  const double ground_length_m = ground.length_m();
+  const double start_speed_mps = std::min(options.start_speed_mps, arbiter.vehicle().speed_limit_mps);
+  SimulationWorkspace workspace;
+  SimulationSession session(simulator, ground.Profiles(), start_speed_mps, &workspace);
+  if (!session.running()) {
+    result.status = session.Result().status;
+    return result;
+  }
+  FailSafeSupervisor supervisor(arbiter.options().fail_safe);
+  DecisionWorkspace decision_workspace(DecisionClock::Modelled());
+  HeightGrid grid;
+  double piece_begin_m = 0.0, piece_end_m = -1.0;
+  const double max_time_s = options.max_time_per_m_s * length_m + 60.0;
+  const double exceed_above_mps2 = (1.0 + options.exceedance_margin) * accel_limit_mps2;
+  double command_mps = start_speed_mps, limit_mps = 0.0, time_s = 0.0, sample_peak_mps2 = 0.0;
+  double last_exceed_time_s = -1e300;
+  bool fallback = false, exceeding = false;
+  long step = 0;
+  const double exceed_merge_s = options.exceedance_merge_s;
+  // From the front wheels at the course's end until the rear wheels leave it (the wheels' design positions).
+  const double wheelbase_m = simulator.CourseLengthM(0.0) - simulator.options().run_in_length_m - arbiter.vehicle().wheel_radius_m;
+
+  while (session.running()) {
+    if (step % steps_per_decision == 0) {
+      // A decision on the preview from where the vehicle's centre of mass is (the course's start before it).
+      const double s_vehicle_m = std::min(std::max(session.state().q[0], 0.0), ground_length_m);
+      if (s_vehicle_m + preview_m + 2.0 > piece_end_m && piece_end_m < ground_length_m) {
+        piece_begin_m = std::max(0.0, s_vehicle_m - 5.0);
+        piece_end_m = std::min(ground_length_m, piece_begin_m + options.grid_piece_m);
+        grid = ground.LocalGrid(piece_begin_m, piece_end_m, options.grid_resolution_m, options.grid_margin_m);
+      }
+      std::vector<Eigen::Vector2d> path_xy_m;
+      for (double s = std::max(piece_begin_m, s_vehicle_m - 2.0); s < std::min(piece_end_m, s_vehicle_m + preview_m + 5.0); s += 0.5) {
+        path_xy_m.push_back(Xy(ground.PoseAt(s)));
+      }
+      path_xy_m.push_back(Xy(ground.PoseAt(std::min(piece_end_m, s_vehicle_m + preview_m + 5.0))));
+      const ArbiterDecision decided = arbiter.Decide(grid, path_xy_m, Xy(ground.PoseAt(s_vehicle_m)), &decision_workspace);
+      supervisor.MapReceived(time_s, time_s);
+      supervisor.PathReceived(time_s, time_s);
+      if (!decided.status.ok) {
+        supervisor.DecisionMade(decided.status, 0.0, false, "", time_s);
+      } else {
+        for (const ModeDecision& decision : decided.decisions.modes) {
+          if (decision.mode == mode_name) {
+            supervisor.DecisionMade(decision.status, decision.max_speed_mps, decision.degraded, decision.reason, time_s);
+          }
+        }
+      }
+      const SupervisorOutput out = supervisor.Step(time_s, Status::Ok(), Status::Ok());
+      limit_mps = std::min(out.commanded_speed_mps, arbiter.vehicle().speed_limit_mps);
+      fallback = out.status == ArbiterStatus::kFailsafe;
+      ++result.decisions;
+    }
+    // The longitudinal controller: the command moves toward the limit within the acceleration limits.
+    command_mps = limit_mps > command_mps ? std::min(limit_mps, command_mps + options.max_accel_mps2 * dt)
+                                          : std::max(limit_mps, command_mps - options.max_decel_mps2 * dt);
+    session.Step(command_mps);  // a failed step ends the loop; its reason comes with the result
+    ++step;
+    time_s += dt;
+    const double s_front_raw_m = session.front_wheel_s_m();
+    if (s_front_raw_m >= 0.0 && s_front_raw_m < length_m) {
+      result.time_s += dt;
+      if (fallback) result.fallback_time_s += dt;
+    }
+    if (s_front_raw_m >= 0.0 && s_front_raw_m < length_m + wheelbase_m) {
+      const double a_mps2 = std::abs(session.vertical_accel_mps2());
+      sample_peak_mps2 = std::max(sample_peak_mps2, a_mps2);
+      result.worst_ratio = std::max(result.worst_ratio, a_mps2 / accel_limit_mps2);
+      const double s_front_m = std::min(s_front_raw_m, length_m);
+      if (a_mps2 > exceed_above_mps2) {
+        if (!exceeding && time_s - last_exceed_time_s > exceed_merge_s) {
+          Exceedance e;
+          e.start_s_m = s_front_m;
+          e.stretch = layout.StretchIndexAt(s_front_m);
+          result.exceedances.push_back(e);
+        }
+        Exceedance& e = result.exceedances.back();
+        e.end_s_m = s_front_m;
+        e.duration_s += dt;
+        result.exceedance_time_s += dt;
+        e.worst_accel_mps2 = std::max(e.worst_accel_mps2, a_mps2);
+        e.worst_ratio = e.worst_accel_mps2 / accel_limit_mps2;
+        exceeding = true;
+        last_exceed_time_s = time_s;
+      } else {
+        exceeding = false;
+      }
+    }
+    if (step % steps_per_sample == 0) {
+      DriveSample sample;
+      sample.time_s = time_s;
+      sample.s_m = session.front_wheel_s_m();
+      sample.speed_mps = session.state().VelocityW().x();
+      sample.command_mps = command_mps;
+      sample.limit_mps = limit_mps;
+      sample.peak_accel_mps2 = sample_peak_mps2;
+      sample.fallback = fallback;
+      result.trace.push_back(sample);
+      sample_peak_mps2 = 0.0;
+    }
+    if (s_front_raw_m >= length_m + wheelbase_m + 1.0) break;  // the rear wheels have left the course
+    if (time_s > max_time_s && session.running()) {
+      session.Abort("the vehicle had not finished the course after " + DescribeValue(time_s) + " s (at s = " +
+                    DescribeValue(session.front_wheel_s_m()) + " m, limit " + DescribeValue(limit_mps) + " m/s)");
+    }
+  }
+  const bool left_the_course = session.running();
+  const SimulationResult run = session.Result();
+  result.status = left_the_course ? Status::Ok() : run.status;
+  if (!result.status.ok) {
+    result.status.reason = "closed loop on course '" + layout.course().name + "': " + run.status.reason;
+    return result;
+  }
+  result.distance_m = length_m;
+  result.mean_speed_mps = result.time_s > 0.0 ? length_m / result.time_s : 0.0;
+  return result;
+}
+
+}  // namespace tsa

@@ -1,0 +1,127 @@
+// The closed loop on a short course: the vehicle drives it at the speed the arbiter commands, and the run
+// reports what happened. These tests check the loop's bookkeeping and determinism on the paper's modes;
+// the zero-exceedance target on every mode is measured, not asserted, here (doc/course.md, Closed loop).
+#include "terrain_speed_arbiter/core/course/course_drive.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tsa {
+namespace {
+
+const std::string kRoot = TSA_SOURCE_DIR;
+
+std::unique_ptr<Arbiter> LoadArbiter() {
+  ArbiterFiles files;
+  files.vehicle_file = kRoot + "/config/vehicle_666.yaml";
+  files.database_file = kRoot + "/config/accel_db_vehicle_666.yaml";
+  files.modes_file = kRoot + "/config/modes.yaml";
+  ArbiterLoadResult loaded = Arbiter::Load(files, ArbiterOptions{});
+  EXPECT_TRUE(loaded.status.ok && loaded.database.ok) << loaded.status.reason << loaded.database.reason;
+  return std::move(loaded.arbiter);
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+// The sanitizers cost about 15 times a run: the first 100 m only, and one mode.
+const char* const kRest = "";
+const double kLength_m = 100.0;
+const std::vector<std::string> kModes = {"attack"};
+#else
+const char* const kRest =
+    "  - {type: road, name: rough, length_m: 100, turn_deg: 25, class: E, seed: 2}\n"
+    "  - {type: road, name: medium, length_m: 100, turn_deg: -25, class: C, seed: 3}\n";
+const double kLength_m = 300.0;
+const std::vector<std::string> kModes = {"patrol", "attack"};
+#endif
+
+CourseLayout ShortCourse() {
+  const CourseLoadResult loaded = ParseCourse(
+      std::string("format: terrain_speed_arbiter/course\nformat_version: 1\nname: short\nds_m: 0.05\ntrack_width_m: 1.6\n"
+                  "stretches:\n"
+                  "  - {type: road, name: smooth, length_m: 80, class: B, seed: 1}\n"
+                  "  - {type: bump, name: bump, length_m: 20, height_m: 0.12, bump_length_m: 0.6}\n") +
+      kRest);
+  EXPECT_TRUE(loaded.status.ok) << loaded.status.reason;
+  const CourseLayoutResult built = CourseLayout::Build(loaded.course);
+  EXPECT_TRUE(built.status.ok) << built.status.reason;
+  return built.layout;
+}
+
+TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLayout layout = ShortCourse();
+  for (const std::string& mode : kModes) {
+    const CourseDriveResult run = DriveCourse(layout, *arbiter, mode);
+    ASSERT_TRUE(run.status.ok) << mode << ": " << run.status.reason;
+    std::cout << mode << ": " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit " << run.worst_ratio
+              << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s\n";
+    EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
+    EXPECT_NEAR(run.mean_speed_mps, run.distance_m / run.time_s, 1e-12);
+    // The trace covers the run: the front wheels from before the start to past the end, 0.1 s apart, the
+    // speed never above the published limit by more than the drive's overshoot.
+    ASSERT_FALSE(run.trace.empty());
+    EXPECT_LT(run.trace.front().s_m, 0.5);
+    EXPECT_GT(run.trace.back().s_m, kLength_m);
+    EXPECT_GE(run.trace.back().time_s, run.time_s);
+    double time_on_course_s = 0.0;
+    for (std::size_t i = 1; i < run.trace.size(); ++i) {
+      EXPECT_NEAR(run.trace[i].time_s - run.trace[i - 1].time_s, 0.1, 1e-9);
+      if (run.trace[i].s_m > 0.0 && run.trace[i].s_m <= kLength_m) time_on_course_s += 0.1;
+      // The command never rises above the limit, rises at 1 m/s^2 and falls at 2 m/s^2 at most.
+      const double before = run.trace[i - 1].command_mps, now = run.trace[i].command_mps;
+      EXPECT_LE(now, std::max(before, run.trace[i].limit_mps) + 1e-9);
+      EXPECT_LE(now - before, 1.0 * 0.1 + 1e-9);
+      EXPECT_GE(now - before, -2.0 * 0.1 - 1e-9);
+    }
+    EXPECT_NEAR(time_on_course_s, run.time_s, 0.2);
+    // Each exceedance is what it says: above the margin, on the course, in the stretch it names.
+    for (const Exceedance& e : run.exceedances) {
+      EXPECT_GT(e.worst_ratio, 1.1);
+      EXPECT_LE(e.start_s_m, e.end_s_m);
+      EXPECT_GT(e.duration_s, 0.0);
+      EXPECT_LE(e.duration_s, run.exceedance_time_s + 1e-12);
+      EXPECT_EQ(e.stretch, layout.StretchIndexAt(e.start_s_m));
+      EXPECT_LE(e.worst_ratio, run.worst_ratio);
+    }
+    EXPECT_EQ(run.fallback_time_s, 0.0) << mode;  // the ideal sensor: every input fresh and valid
+  }
+}
+
+TEST(DriveCourse, IsDeterministic) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLayout layout = ShortCourse();
+  const CourseDriveResult first = DriveCourse(layout, *arbiter, "attack");
+  const CourseDriveResult second = DriveCourse(layout, *arbiter, "attack");
+  ASSERT_TRUE(first.status.ok && second.status.ok);
+  EXPECT_EQ(first.time_s, second.time_s);
+  EXPECT_EQ(first.worst_ratio, second.worst_ratio);
+  EXPECT_EQ(first.exceedances.size(), second.exceedances.size());
+  EXPECT_EQ(first.decisions, second.decisions);
+}
+
+TEST(DriveCourse, RefusesAnUnknownModeAndBadOptions) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLayout layout = ShortCourse();
+  EXPECT_THROW(DriveCourse(layout, *arbiter, "cruise"), std::invalid_argument);
+  CourseDriveOptions options;
+  options.decision_period_s = 0.1005;  // not a multiple of the 1 ms step
+  EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
+  options = CourseDriveOptions{};
+  options.max_decel_mps2 = 0.0;
+  EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
+  options = CourseDriveOptions{};
+  options.grid_piece_m = 20.0;  // shorter than the preview
+  EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tsa
