@@ -38,13 +38,10 @@ double IndexAt(const CourseLayout& layout, const Simulator& simulator, std::size
                const OperationMode& mode) {
   const StretchSpan& span = layout.spans()[k];
   const TrackProfiles& all = layout.Profiles();
-  TrackProfiles stretch;
-  stretch.ds_m = all.ds_m;
   const auto first = static_cast<std::size_t>(std::round(std::max(0.0, span.s_begin_m - 10.0) / all.ds_m));
   const auto last = static_cast<std::size_t>(std::round(span.s_end_m / all.ds_m));
-  stretch.s_start_m = all.s_m(first);
-  stretch.z_left_m.assign(all.z_left_m.begin() + static_cast<long>(first), all.z_left_m.begin() + static_cast<long>(last) + 1);
-  stretch.z_right_m.assign(all.z_right_m.begin() + static_cast<long>(first), all.z_right_m.begin() + static_cast<long>(last) + 1);
+  TrackProfiles stretch;
+  CopySamples(all, first, last, &stretch);
   SimulationWorkspace workspace;
   return RideIndexOfRun(simulator.Run(stretch, speed_mps, &workspace, span.s_begin_m), ModeLimits(mode));
 }

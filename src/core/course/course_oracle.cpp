@@ -7,19 +7,6 @@
 #include "terrain_speed_arbiter/core/common/check.h"
 
 namespace tsa {
-namespace {
-
-// Samples [first, last] of `profiles` as a profile of their own (same s).
-TrackProfiles Samples(const TrackProfiles& profiles, std::size_t first, std::size_t last) {
-  TrackProfiles out;
-  out.ds_m = profiles.ds_m;
-  out.s_start_m = profiles.s_m(first);
-  out.z_left_m.assign(profiles.z_left_m.begin() + static_cast<long>(first), profiles.z_left_m.begin() + static_cast<long>(last) + 1);
-  out.z_right_m.assign(profiles.z_right_m.begin() + static_cast<long>(first), profiles.z_right_m.begin() + static_cast<long>(last) + 1);
-  return out;
-}
-
-}  // namespace
 
 bool CourseOracleOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(lead_in_m) && lead_in_m >= 0.0)) return Invalid(why, "lead_in_m: expected a finite value >= 0, got " + DescribeValue(lead_in_m));
@@ -72,7 +59,8 @@ CourseOracle ComputeCourseOracle(const CourseLayout& layout, const Simulator& si
     std::size_t last = std::max(index_at(span.s_end_m), first + 1);
     // The simulator needs a profile at least its run-in long: a short first stretch takes road after it.
     while (profiles.s_m(last) - profiles.s_m(first) < simulator.options().run_in_length_m + 1.0 && last + 1 < profiles.size()) ++last;
-    const TrackProfiles stretch = Samples(profiles, first, last);
+    TrackProfiles stretch;
+    CopySamples(profiles, first, last, &stretch);
     const double length_m = span.s_end_m - span.s_begin_m;
     double index_at_speed = 0.0;
     std::string binding, last_failure;

@@ -18,7 +18,6 @@ using decision_internal::SteadyNowS;
 
 namespace {
 
-
 struct Point {
   double speed_mps = 0.0;
   RideCriteriaValues criteria;  // +inf for a run that failed
@@ -41,18 +40,6 @@ struct Task {
   SimulationResult result;
   double wall_s = 0.0;
 };
-
-// The samples [first, last] of `preview` into `out`.
-void CopySamples(const TrackProfiles& preview, std::size_t first, std::size_t last, TrackProfiles* out) {
-  out->ds_m = preview.ds_m;
-  out->s_start_m = preview.s_m(first);
-  out->single_track = preview.single_track;
-  out->map_cell_m = preview.map_cell_m;
-  out->z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);
-  out->z_right_m.assign(preview.z_right_m.begin() + first, preview.z_right_m.begin() + last + 1);
-  out->noise_var_left_m2.clear();
-  out->noise_var_right_m2.clear();
-}
 
 }  // namespace
 

@@ -13,6 +13,18 @@
 
 namespace tsa {
 
+void CopySamples(const TrackProfiles& from, std::size_t first, std::size_t last, TrackProfiles* out) {
+  out->ds_m = from.ds_m;
+  out->s_start_m = from.s_m(first);
+  out->single_track = from.single_track;
+  out->map_cell_m = from.map_cell_m;
+  const auto begin = static_cast<std::ptrdiff_t>(first), end = static_cast<std::ptrdiff_t>(last) + 1;
+  out->z_left_m.assign(from.z_left_m.begin() + begin, from.z_left_m.begin() + end);
+  out->z_right_m.assign(from.z_right_m.begin() + begin, from.z_right_m.begin() + end);
+  out->noise_var_left_m2.clear();
+  out->noise_var_right_m2.clear();
+}
+
 double TrackProfiles::valid_fraction() const {
   if (size() == 0) return 0.0;
   std::size_t known = 0;

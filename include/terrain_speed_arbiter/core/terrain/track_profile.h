@@ -44,6 +44,10 @@ struct TrackProfiles {
   std::string Inconsistency() const;
 };
 
+/// Samples [first, last] (inclusive, last < from.size()) of `from` into `out` as profiles of their own: the
+/// same s, spacing, single_track and map_cell_m, the heights only (no stated noise). Reuses out's storage.
+void CopySamples(const TrackProfiles& from, std::size_t first, std::size_t last, TrackProfiles* out);
+
 /// Calls visit(begin, end) for every maximal stretch [begin, end) of the n samples whose heights are
 /// finite on both tracks (z_right may be z_left for a single track), in order of s.
 template <typename Visit>
