@@ -50,6 +50,14 @@ bool ParseShardName(const std::string& text, int* index, int* count) {
   return *count >= 1 && *index >= 0 && *index < *count;
 }
 
+std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count) {
+  std::vector<std::size_t> levels;
+  for (std::size_t l = static_cast<std::size_t>(shard_index); l < level_count; l += static_cast<std::size_t>(shard_count)) {
+    levels.push_back(l);
+  }
+  return levels;
+}
+
 std::string AccelDatabaseToYaml(const AccelDatabase& database) {
   const AccelDatabaseProvenance& p = database.provenance();
   YAML::Emitter out;
@@ -198,7 +206,7 @@ AccelDatabaseLoadResult ParseAccelDatabase(const std::string& yaml_text, const A
     if (p.shard != "all") {
       // Slice i of N holds the recipe's levels i, i + N, i + 2N, ...
       std::vector<double> expected;
-      for (std::size_t l = static_cast<std::size_t>(shard_index); l < p.recipe_levels_s0_micro_m3.size(); l += static_cast<std::size_t>(shard_count)) {
+      for (const std::size_t l : ShardLevels(p.recipe_levels_s0_micro_m3.size(), shard_index, shard_count)) {
         expected.push_back(p.recipe_levels_s0_micro_m3[l]);
       }
       if (levels != expected) {

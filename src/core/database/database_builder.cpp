@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
-#include <map>
 #include <thread>
 #include <utility>
 
@@ -63,14 +62,6 @@ std::uint64_t RoadSeed(std::uint64_t base_seed, double level_s0, int road_index)
   static_assert(sizeof(level_bits) == sizeof(level_s0), "double must be 64 bits");
   std::memcpy(&level_bits, &level_s0, sizeof level_bits);
   return SplitMix64(SplitMix64(SplitMix64(base_seed) ^ level_bits) ^ static_cast<std::uint64_t>(road_index));
-}
-
-std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count) {
-  std::vector<std::size_t> levels;
-  for (std::size_t l = static_cast<std::size_t>(shard_index); l < level_count; l += static_cast<std::size_t>(shard_count)) {
-    levels.push_back(l);
-  }
-  return levels;
 }
 
 AccelDatabase BuildAccelDatabase(const DatabaseGridOptions& options, AccelDatabaseProvenance provenance,

@@ -100,6 +100,8 @@ struct AccelDatabaseProvenance {
 
 /// Reads a slice name "i/N" (0 <= i < N, plain decimal integers); false for anything else, "all" included.
 bool ParseShardName(const std::string& text, int* index, int* count);
+/// Level indices of one shard (l with l % shard_count == shard_index), in increasing order.
+std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count);
 
 /// Options of a lookup.
 struct AccelLookupOptions {

@@ -63,9 +63,6 @@ void FadeInFromLevel(double fade_length_m, TrackProfiles* road);
 /// number of threads or the shard.
 std::uint64_t RoadSeed(std::uint64_t base_seed, double level_s0, int road_index);
 
-/// Level indices of one shard (l with l % shard_count == shard_index), in increasing order.
-std::vector<std::size_t> ShardLevels(std::size_t level_count, int shard_index, int shard_count);
-
 /// Builds the shard's levels. `provenance` supplies vehicle, tool, generator and simulator fields; the
 /// builder sets base_seed, roads_per_level, shard and (for a slice) recipe_levels_s0_micro_m3. Throws std::invalid_argument on invalid options.
 /// A simulation that fails or throws is recorded as a failed run with its reason, never dropped.
