@@ -14,6 +14,15 @@ Eigen::Vector2d Xy(const CoursePose& pose) { return Eigen::Vector2d(pose.x_m, po
 
 }  // namespace
 
+const char* CourseSensorName(CourseSensor sensor) { return sensor == CourseSensor::kLidar ? "lidar" : "ideal"; }
+
+bool ParseCourseSensor(const std::string& name, CourseSensor* sensor) {
+  if (name == "ideal") *sensor = CourseSensor::kIdeal;
+  else if (name == "lidar") *sensor = CourseSensor::kLidar;
+  else return false;
+  return true;
+}
+
 bool CourseDriveOptions::IsValid(std::string* why) const {
   const auto positive = [&](double value, const char* name) {
     return (std::isfinite(value) && value > 0.0) || Invalid(why, std::string(name) + ": expected a finite value > 0, got " + DescribeValue(value));
@@ -32,6 +41,8 @@ bool CourseDriveOptions::IsValid(std::string* why) const {
 CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter, const std::string& mode_name,
                               const CourseDriveOptions& options) {
   RequireValid(options, "CourseDriveOptions");
+  Require(options.sensor == CourseSensor::kIdeal, "CourseDriveOptions.sensor", "ideal (the lidar sensor is not yet wired in)",
+          CourseSensorName(options.sensor));
   const OperationMode* mode = FindMode(arbiter.modes(), mode_name);
   Require(mode != nullptr, "DriveCourse mode", "one of " + ModeNames(arbiter.modes()), mode_name);
   double accel_limit_mps2 = 0.0;

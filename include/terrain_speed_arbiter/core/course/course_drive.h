@@ -17,8 +17,19 @@
 
 namespace tsa {
 
+/// What the arbiter's preview is made from.
+enum class CourseSensor {
+  kIdeal,  ///< the course's true height field
+  kLidar,  ///< the map a spinning lidar on the vehicle accumulates (CourseLidar), with its noise and gaps
+};
+/// "ideal", "lidar".
+const char* CourseSensorName(CourseSensor sensor);
+/// Parses "ideal" or "lidar"; false otherwise.
+bool ParseCourseSensor(const std::string& name, CourseSensor* sensor);
+
 /// How a closed-loop run is made.
 struct CourseDriveOptions {
+  CourseSensor sensor = CourseSensor::kIdeal;
   double decision_period_s = 0.1;   ///< simulated time between decisions [s], > 0, a multiple of the simulator's step
   double max_accel_mps2 = 1.0;      ///< the speed command rises at most this fast [m/s^2], > 0
   double max_decel_mps2 = 2.0;      ///< and falls at most this fast (braking) [m/s^2], > 0
