@@ -12,5 +12,5 @@ uint8 status              # one of STATUS_*
 string reason             # human-readable why, for DEGRADED and FAILSAFE (may note details when OK)
 RoadAssessment road       # assessment of the previewed road
 SpeedLimit[] limits       # one entry per configured operation mode
-float64[] profile_s       # [m] arc length along the path from the vehicle's position
+float64[] profile_s       # [m] arc length along the path from the vehicle's position (negative: under the vehicle)
 float64[] profile_speed   # [m/s] active mode's speed limit at each profile_s (same size)

@@ -60,9 +60,9 @@ void FillSpeedLimits(const SpeedDecisions& decisions, const std::string& active_
     limit.solve_time = decision.solve_time_s;
     msg->limits.push_back(limit);
     if (decision.mode == active_mode) {
-      // Arc length from the vehicle's position (the preview's first sample).
+      // Arc length from the vehicle's position (negative under the vehicle, where the preview begins).
       msg->profile_s.clear();
-      const double s_vehicle = decision.profile.s_m.empty() ? 0.0 : decision.profile.s_m.front();
+      const double s_vehicle = decision.profile.s_m.empty() ? 0.0 : decision.profile.s_m.front() + decisions.road.behind_vehicle_m;
       for (const double s : decision.profile.s_m) msg->profile_s.push_back(s - s_vehicle);
       msg->profile_speed = decision.profile.speed_mps;
     }
@@ -114,7 +114,7 @@ visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLi
       point.y = (*tracks[t])[i].y();
       point.z = std::isfinite((*tracks[t])[i].z()) ? (*tracks[t])[i].z() : 0.0;
       strip.points.push_back(point);
-      const double v = profile.s_m.empty() ? limits.commanded_speed : SpeedAt(profile, track_s_m[i] - track_s_m.front());
+      const double v = profile.s_m.empty() ? limits.commanded_speed : SpeedAt(profile, track_s_m[i]);
       strip.colors.push_back(SpeedColour(v, top));
     }
     markers.markers.push_back(strip);

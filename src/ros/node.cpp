@@ -484,7 +484,7 @@ bool SpeedArbiterNode::DecideOnce() {
   for (std::size_t i = 0; i < tracks.profiles.size(); ++i) {
     latest_left_track_.emplace_back(tracks.left_xy_m[i].x(), tracks.left_xy_m[i].y(), tracks.profiles.z_left_m[i]);
     latest_right_track_.emplace_back(tracks.right_xy_m[i].x(), tracks.right_xy_m[i].y(), tracks.profiles.z_right_m[i]);
-    latest_track_s_.push_back(tracks.profiles.s_m(i));
+    latest_track_s_.push_back(tracks.profiles.s_m(i) - tracks.profiles.s_start_m - tracks.profiles.behind_vehicle_m);
   }
   return new_map;
 }

@@ -121,7 +121,9 @@ TEST(Arbiter, DecidesEveryModeFromAGridAPathAndTheVehiclePosition) {
   DecisionWorkspace workspace(DecisionClock::Modelled());
   const ArbiterDecision decision = arbiter.Decide(grid, StraightPath(), Eigen::Vector2d(5.0, 0.0), &workspace);
   ASSERT_TRUE(decision.status.ok) << decision.status.reason;
-  EXPECT_NEAR(decision.tracks.profiles.length_m(), 30.0, 0.1);  // the default preview
+  // The default preview ahead, and the ground under the vehicle back to its rear wheels.
+  EXPECT_NEAR(decision.tracks.profiles.behind_vehicle_m, arbiter.options().tracks.behind_vehicle_m, 0.05);
+  EXPECT_NEAR(decision.tracks.profiles.length_m(), 30.0 + decision.tracks.profiles.behind_vehicle_m, 0.1);
   ASSERT_EQ(decision.decisions.modes.size(), arbiter.modes().size());
   EXPECT_TRUE(decision.decisions.road.status.ok) << decision.decisions.road.status.reason;
   for (std::size_t m = 0; m < decision.decisions.modes.size(); ++m) {

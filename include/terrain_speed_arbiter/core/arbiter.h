@@ -30,7 +30,9 @@ struct ArbiterOptions {
   /// differs from the vehicle's by more than 1 mm). It sets tracks.track_width_m and
   /// decision.features.track_width_m, whose own values are not used.
   double track_width_m = 0.0;
-  TrackExtractionOptions tracks;   ///< preview length, sample spacing, gap filling
+  /// Preview length, sample spacing, gap filling; behind_vehicle_m is set by the Arbiter to the reach of
+  /// the vehicle's rear wheels (its rear axle behind the reference point plus a wheel radius).
+  TrackExtractionOptions tracks;
   SpeedDecisionOptions decision;   ///< verification, time budget, unknown-terrain speed, braking
   FailSafeOptions fail_safe;       ///< input timeouts, fallback speed, hold and rise of the limit
 

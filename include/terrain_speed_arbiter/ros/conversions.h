@@ -27,7 +27,8 @@ void FillFallbackLimits(const std::vector<OperationMode>& modes, double fallback
                         terrain_speed_arbiter::SpeedLimits* msg);
 
 /// The wheel tracks as line strips coloured by the active mode's speed profile (red slow, green at the
-/// cap), and a text of the active limit above the vehicle. Points in `frame_id`; heights NaN are drawn at 0.
+/// cap), and a text of the active limit above the vehicle. Points in `frame_id`; heights NaN are drawn at 0;
+/// track_s_m: each point's arc length from the vehicle's position, as the limits' profile_s.
 visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLimits& limits,
                                             const std::vector<Eigen::Vector3d>& left_track,
                                             const std::vector<Eigen::Vector3d>& right_track,

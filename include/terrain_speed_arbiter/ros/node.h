@@ -105,7 +105,7 @@ class SpeedArbiterNode {
   std::string tf_reason_;
   SpeedDecisions latest_decisions_;
   std::vector<Eigen::Vector3d> latest_left_track_, latest_right_track_;  // map frame, for the markers
-  std::vector<double> latest_track_s_;
+  std::vector<double> latest_track_s_;  // each track point's arc length from the vehicle [m]
   std::string map_frame_;
   bool has_decisions_ = false;
   ros::Time decided_map_stamp_;  // header stamp of the map latest_decisions_ were made on

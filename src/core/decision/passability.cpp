@@ -107,6 +107,7 @@ PassabilityLimitsResult DerivePassabilityLimits(const VehicleModel& model) {
   limits.wheel_radius_m = r;
   limits.axle_spacing_m = spacing;
   limits.front_axle_ahead_m = front_x;
+  limits.rear_axle_behind_m = -rear_x;
   limits.slope_window_m = front_x - rear_x;
   const double track_width = std::abs(p.pivot_m[0].y() - p.pivot_m[3].y());
 

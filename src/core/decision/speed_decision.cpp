@@ -143,6 +143,7 @@ RoadAssessment SpeedDecider::Assess(const TrackProfiles& preview, DecisionWorksp
     return road;
   }
   road.preview_length_m = preview.length_m();
+  road.behind_vehicle_m = preview.behind_vehicle_m;
   road.valid_fraction = preview.valid_fraction();
   if (preview.size() < 2) {
     road.status = Status::Failure("insufficient data: the preview holds fewer than two samples");

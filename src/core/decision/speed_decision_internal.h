@@ -17,6 +17,9 @@ inline double SteadyNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// Where the vehicle's reference point is on a preview: its samples may begin under the vehicle.
+inline double VehicleS(const TrackProfiles& preview) { return preview.s_start_m + preview.behind_vehicle_m; }
+
 // The preview up to stop_s_m (inclusive) into `out`.
 inline void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfiles* out) {
   out->s_start_m = preview.s_start_m;
@@ -35,6 +38,7 @@ inline void CutPreview(const TrackProfiles& preview, double stop_s_m, TrackProfi
       out->noise_var_right_m2.push_back(preview.noise_var_right_m2[i]);
     }
   }
+  out->behind_vehicle_m = std::min(preview.behind_vehicle_m, out->length_m());
 }
 
 // `preview` into `out` with the samples inside `stretches` unknown (NaN).

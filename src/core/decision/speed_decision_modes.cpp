@@ -137,7 +137,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     }
   }
   decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
-  decision->max_speed_mps = std::min(SpeedAt(decision->profile, preview.s_start_m), setting.cap_mps);
+  decision->max_speed_mps = std::min(SpeedAt(decision->profile, decision_internal::VehicleS(preview)), setting.cap_mps);
   decision->source = first_source;
   // Verified: every stretch that can be simulated on this preview has its simulated answer (one the
   // preview's end cuts is simulated once more of it is seen; until then its windows are capped as above),
@@ -304,11 +304,11 @@ std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const Oper
     decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
     decision.windows.speed_mps.push_back(0.0);
     decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
-    decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
+    decision.max_speed_mps = std::min(SpeedAt(decision.profile, decision_internal::VehicleS(preview)), decision.speed_cap_mps);
     // The point estimate's speed under the same stop: its own, or the stop's envelope where lower.
     const WindowSpeeds stop{{s_first, s_stop}, {s_stop, std::max(s_stop, s_last)}, {decision.speed_cap_mps, 0.0}};
     decision.speed_at_point_estimate_mps = std::min(decision.speed_at_point_estimate_mps,
-                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), s_first));
+                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), decision_internal::VehicleS(preview)));
     decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
     decision.solve_time_s = SteadyNowS() - start_s;
     decision.status = Status::Ok();

@@ -32,8 +32,10 @@ class Polyline {
     const std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(upper - s_m_.begin(), 1)) - 1;
     return std::min(i, points_.size() - 2);
   }
+  // Before the start (s < 0) the first segment continues straight back; beyond the end, the end point.
   Eigen::Vector2d PointAt(double s) const {
-    s = std::clamp(s, 0.0, length_m());
+    if (s < 0.0) return points_[0] + s * (points_[1] - points_[0]).normalized();
+    s = std::min(s, length_m());
     const std::size_t i = SegmentAt(s);
     const double length = s_m_[i + 1] - s_m_[i];
     const double t = length > 0.0 ? (s - s_m_[i]) / length : 0.0;
@@ -164,6 +166,9 @@ bool TrackExtractionOptions::IsValid(std::string* why) const {
                             "] m, got " + DescribeValue(footprint_half_length_m) + " x " +
                             DescribeValue(footprint_half_width_m));
   }
+  if (!non_negative(behind_vehicle_m)) {
+    return Invalid(why, "behind_vehicle_m must be finite and >= 0, got " + DescribeValue(behind_vehicle_m));
+  }
   if (ds_m > 0.0 && ds_m > preview_length_m) {
     return Invalid(why, "ds_m (" + DescribeValue(ds_m) + ") must not exceed preview_length_m (" +
                             DescribeValue(preview_length_m) + ")");
@@ -199,8 +204,8 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
 
   const double ds = options.ds_m > 0.0 ? options.ds_m : std::max(0.5 * grid.resolution_m(), options.min_auto_ds_m);
   // On the path's lattice of ds: the first sample at or after the vehicle.
-  const double s_first = options.align_to_path ? std::ceil(result.s_vehicle_m / ds - 1e-9) * ds : result.s_vehicle_m;
-  const double ahead_m = line.length_m() - s_first;
+  const double s_at_vehicle = options.align_to_path ? std::ceil(result.s_vehicle_m / ds - 1e-9) * ds : result.s_vehicle_m;
+  const double ahead_m = line.length_m() - s_at_vehicle;
   const double covered_m = std::min(options.preview_length_m, ahead_m);
   const double steps = std::floor(covered_m / ds + 1e-9);
   if (steps < 1.0) {
@@ -208,9 +213,45 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
                                     DescribeValue(ds) + " m");
     return result;
   }
-  const std::size_t n = static_cast<std::size_t>(steps) + 1;
+  const double half_track = 0.5 * options.track_width_m;
+  const double h = options.heading_half_window_m;
+  // Aligned, s is its lattice index times ds: the same place gives the same s whatever the start.
+  const double vehicle_index = options.align_to_path ? std::round(s_at_vehicle / ds) : 0.0;
+  const auto s_of = [&](double k) { return options.align_to_path ? (vehicle_index + k) * ds : s_at_vehicle + k * ds; };
+  // Behind the vehicle the path continues straight back from its start where it begins at the vehicle.
+  const double s_low = std::min(0.0, s_of(-std::floor(options.behind_vehicle_m / ds + 1e-9)));
+  // The track points at s and the heading there.
+  const auto track_points = [&](double s, Eigen::Vector2d* left, Eigen::Vector2d* right, double* yaw) {
+    const Eigen::Vector2d p = line.PointAt(s);
+    // The chord stays centred on s (shrinking near the path ends) so that it stays parallel to the
+    // tangent; at the very ends, or where a hairpin brings both chord ends together, the local
+    // segment's direction is the heading.
+    const double half_window = std::min({h, s - s_low, line.length_m() - s});
+    Eigen::Vector2d tangent = line.PointAt(s + half_window) - line.PointAt(s - half_window);
+    tangent = tangent.norm() > 1e-6 ? tangent.normalized() : line.SegmentDirection(s);
+    const Eigen::Vector2d left_normal(-tangent.y(), tangent.x());
+    *left = p + half_track * left_normal;
+    *right = p - half_track * left_normal;
+    *yaw = std::atan2(tangent.y(), tangent.x());
+  };
+  const auto height_at = [&](const Eigen::Vector2d& xy, double yaw) {
+    if (options.sampling == TrackSampling::kBilinear) return grid.SampleDetailed(xy.x(), xy.y()).height_m;
+    return grid.Footprint(xy.x(), xy.y(), yaw, options.footprint_half_length_m, options.footprint_half_width_m).max_m;
+  };
+  // The ground under the vehicle, back to behind_vehicle_m, as far as the map knows it on both tracks
+  // without a break: a map without the ground under the vehicle gives the profile from the vehicle on.
+  std::size_t samples_behind = 0;
+  for (double k = 1.0; k * ds <= options.behind_vehicle_m * (1.0 + 1e-9); k += 1.0) {
+    Eigen::Vector2d left, right;
+    double yaw = 0.0;
+    track_points(s_of(-k), &left, &right, &yaw);
+    if (!std::isfinite(height_at(left, yaw)) || !std::isfinite(height_at(right, yaw))) break;
+    ++samples_behind;
+  }
+  const std::size_t n = static_cast<std::size_t>(steps) + 1 + samples_behind;
   TrackProfiles& profiles = result.profiles;
-  profiles.s_start_m = s_first;
+  profiles.s_start_m = s_of(-static_cast<double>(samples_behind));
+  profiles.behind_vehicle_m = samples_behind > 0 ? result.s_vehicle_m - profiles.s_start_m : 0.0;
   profiles.ds_m = ds;
   profiles.z_left_m.assign(n, kNaN);
   profiles.z_right_m.assign(n, kNaN);
@@ -247,27 +288,11 @@ TrackExtractionResult ExtractTrackProfiles(const HeightGrid& grid, const std::ve
     if (used_filled && std::isfinite(*z)) ++result.hole_filled_samples;
   };
 
-  const double half_track = 0.5 * options.track_width_m;
-  const double h = options.heading_half_window_m;
-  // Aligned, s is its lattice index times ds: the same place gives the same s whatever the start.
-  const double first_index = options.align_to_path ? std::round(s_first / ds) : 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double s = options.align_to_path ? (first_index + static_cast<double>(k)) * ds : profiles.s_m(k);
-    const Eigen::Vector2d p = line.PointAt(s);
-    // The chord stays centred on s (shrinking near the path ends) so that it stays parallel to the
-    // tangent; at the very ends, or where a hairpin brings both chord ends together, the local
-    // segment's direction is the heading.
-    const double half_window = std::min({h, s, line.length_m() - s});
-    Eigen::Vector2d tangent = line.PointAt(s + half_window) - line.PointAt(s - half_window);
-    tangent = tangent.norm() > 1e-6 ? tangent.normalized() : line.SegmentDirection(s);
-    const Eigen::Vector2d left_normal(-tangent.y(), tangent.x());
-    const Eigen::Vector2d left = p + half_track * left_normal;
-    const Eigen::Vector2d right = p - half_track * left_normal;
-    result.left_xy_m[k] = left;
-    result.right_xy_m[k] = right;
-    const double yaw = options.sampling == TrackSampling::kFootprintMax ? std::atan2(tangent.y(), tangent.x()) : 0.0;
-    sample(left, yaw, &profiles.z_left_m[k], &profiles.noise_var_left_m2, k);
-    sample(right, yaw, &profiles.z_right_m[k], &profiles.noise_var_right_m2, k);
+    double yaw = 0.0;
+    track_points(s_of(static_cast<double>(k) - static_cast<double>(samples_behind)), &result.left_xy_m[k], &result.right_xy_m[k], &yaw);
+    sample(result.left_xy_m[k], yaw, &profiles.z_left_m[k], &profiles.noise_var_left_m2, k);
+    sample(result.right_xy_m[k], yaw, &profiles.z_right_m[k], &profiles.noise_var_right_m2, k);
   }
 
   FillGaps(&profiles.z_left_m, Track::kLeft, profiles, options.max_gap_m, &result);
@@ -332,10 +357,12 @@ TrackCorridorResult TrackCorridorBounds(const std::vector<Eigen::Vector2d>& path
   if (!result.status.ok) return result;
   // The samples lie at s in [s_vehicle, s_vehicle + covered] on the polyline, the tracks half a track
   // width to either side (the normal is a unit vector), the footprints around those.
-  const double s0 = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
+  const double s_vehicle = vehicle_xy_m != nullptr ? line.NearestS(*vehicle_xy_m) : 0.0;
   // The first sample lies up to ds after the vehicle (align_to_path); with the automatic spacing (half a
-  // cell) that half cell lies within the two-cell border a map producer adds.
-  const double s1 = std::min(s0 + options.preview_length_m + (options.align_to_path ? options.ds_m : 0.0), line.length_m());
+  // cell) that half cell lies within the two-cell border a map producer adds. Behind the vehicle the path
+  // continues straight back from its start.
+  const double s0 = s_vehicle - options.behind_vehicle_m;
+  const double s1 = std::min(s_vehicle + options.preview_length_m + (options.align_to_path ? options.ds_m : 0.0), line.length_m());
   double margin_m = 0.5 * options.track_width_m;
   if (options.sampling == TrackSampling::kFootprintMax) {
     margin_m += std::hypot(options.footprint_half_length_m, options.footprint_half_width_m);

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "terrain_speed_arbiter/core/common/check.h"
 #include "terrain_speed_arbiter/core/common/csv.h"
 #include "terrain_speed_arbiter/core/common/text_file.h"
 
@@ -18,6 +19,7 @@ void CopySamples(const TrackProfiles& from, std::size_t first, std::size_t last,
   out->s_start_m = from.s_m(first);
   out->single_track = from.single_track;
   out->map_cell_m = from.map_cell_m;
+  out->behind_vehicle_m = 0.0;
   const auto begin = static_cast<std::ptrdiff_t>(first), end = static_cast<std::ptrdiff_t>(last) + 1;
   out->z_left_m.assign(from.z_left_m.begin() + begin, from.z_left_m.begin() + end);
   out->z_right_m.assign(from.z_right_m.begin() + begin, from.z_right_m.begin() + end);
@@ -48,6 +50,10 @@ std::string TrackProfiles::Inconsistency() const {
   if (!(std::isfinite(map_cell_m) && map_cell_m >= 0.0)) return "map_cell_m must be finite and >= 0";
   if (!std::isfinite(s_start_m)) return "s_start_m is not finite";
   if (size() > 0 && !(std::isfinite(ds_m) && ds_m > 0.0)) return "ds_m must be finite and > 0";
+  if (!(std::isfinite(behind_vehicle_m) && behind_vehicle_m >= 0.0 && behind_vehicle_m <= length_m())) {
+    return "behind_vehicle_m must be finite, >= 0 and within the samples' length " + DescribeValue(length_m()) + " m, got " +
+           DescribeValue(behind_vehicle_m);
+  }
   return {};
 }
 

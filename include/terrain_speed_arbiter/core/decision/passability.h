@@ -46,6 +46,7 @@ struct PassabilityLimits {
   double wheel_radius_m = 0.0;       ///< [m] > 0
   double axle_spacing_m = 0.0;       ///< largest distance between consecutive axles of a track [m] > 0
   double front_axle_ahead_m = 0.0;   ///< front axle ahead of the vehicle's reference point (the chassis CoM) [m]
+  double rear_axle_behind_m = 0.0;   ///< rear axle behind the vehicle's reference point [m]
   double slope_window_m = 0.0;       ///< front-to-rear axle distance, the window the slopes are measured over [m] > 0
   /// One line per limit: its value and whether it was stated in the vehicle file or derived (and from what).
   std::string description;

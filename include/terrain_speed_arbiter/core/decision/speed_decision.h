@@ -101,7 +101,8 @@ struct SpeedDecisionOptions {
 /// The assessed road (fields of RoadAssessment.msg).
 struct RoadAssessment {
   Status status;                    ///< failure ("insufficient data: ...") when the roughness could not be estimated
-  double preview_length_m = 0.0;    ///< [m]
+  double preview_length_m = 0.0;    ///< [m], the ground under the vehicle included
+  double behind_vehicle_m = 0.0;    ///< the preview begins this far behind the vehicle's reference point (TrackProfiles) [m]
   double valid_fraction = 0.0;      ///< [0, 1]
   /// Preview samples (both tracks) whose height used map cells filled across small holes
   /// (TrackExtractionResult::hole_filled_samples); 0 for profiles given directly.

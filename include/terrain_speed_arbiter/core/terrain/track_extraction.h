@@ -33,6 +33,11 @@ struct TrackExtractionOptions {
   double ds_m = 0.0;                 ///< sample spacing [m]; 0 = max(0.5 * grid resolution, min_auto_ds_m)
   double min_auto_ds_m = 0.02;       ///< lower bound of the automatic spacing [m], > 0
   double preview_length_m = 30.0;    ///< length of path ahead of the vehicle to sample [m], > 0
+  /// And behind it, the ground under the vehicle [m], >= 0: sampled back to this far (the path continued
+  /// straight back from its start where it begins at the vehicle) as long as the map knows both tracks
+  /// there; the profile's behind_vehicle_m says how far it reaches. The Arbiter sets it to the vehicle's
+  /// rear wheels' reach.
+  double behind_vehicle_m = 0.0;
   double max_gap_m = 0.5;            ///< unknown stretches up to this length are filled linearly [m], >= 0
   double heading_half_window_m = 0.5;  ///< h of the heading chord s-h .. s+h [m], > 0
   double duplicate_tolerance_m = 1e-6;  ///< consecutive path points closer than this are merged [m], >= 0

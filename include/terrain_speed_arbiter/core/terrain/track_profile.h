@@ -28,6 +28,10 @@ struct TrackProfiles {
   /// states none), or empty when the map states no noise (the estimator then estimates it).
   std::vector<double> noise_var_left_m2;
   std::vector<double> noise_var_right_m2;  ///< as noise_var_left_m2, for the right track
+  /// The samples begin this far behind the vehicle's reference point [m], >= 0: the ground under the
+  /// vehicle its middle and rear wheels have still to cross. The vehicle is at s_start_m +
+  /// behind_vehicle_m; 0: at the first sample (profile files, generated roads).
+  double behind_vehicle_m = 0.0;
 
   /// Number of samples n.
   std::size_t size() const { return z_left_m.size(); }
