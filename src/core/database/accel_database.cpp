@@ -41,6 +41,27 @@ Bracket Locate(const std::vector<double>& grid, double value, bool logarithmic) 
   return bracket;
 }
 
+// StudentTQuantile for a cell's count: a lookup reads a few cells, a decision makes hundreds of lookups,
+// and they come with the same few (probability, degrees of freedom), each a root search of the incomplete
+// beta function. The last few answers are kept per thread (the database is shared by threads).
+double CellStudentTQuantile(double probability, double dof) {
+  struct Entry {
+    double probability = 0.0;  // never a valid probability: an empty entry matches nothing
+    double dof = 0.0;
+    double t = 0.0;
+  };
+  constexpr std::size_t kEntries = 8;
+  thread_local Entry entries[kEntries];
+  thread_local std::size_t next = 0;
+  for (const Entry& entry : entries) {
+    if (entry.probability == probability && entry.dof == dof) return entry.t;
+  }
+  const double t = StudentTQuantile(probability, dof);
+  entries[next] = Entry{probability, dof, t};
+  next = (next + 1) % kEntries;
+  return t;
+}
+
 }  // namespace
 
 std::string ToString(AccelStatistic statistic) {
@@ -246,7 +267,7 @@ double AccelDatabase::Statistic(const AccelCell& cell, const AccelLookupOptions&
     case AccelStatistic::kQuantile: {
       if (st.count < 2) return kNaN;
       const double n = st.count;
-      return std::exp(st.log_mean + StudentTQuantile(options.quantile, n - 1.0) * st.log_stddev * std::sqrt(1.0 + 1.0 / n));
+      return std::exp(st.log_mean + CellStudentTQuantile(options.quantile, n - 1.0) * st.log_stddev * std::sqrt(1.0 + 1.0 / n));
     }
   }
   return kNaN;
