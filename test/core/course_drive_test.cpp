@@ -63,6 +63,9 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     std::cout << mode << ": " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit " << run.worst_ratio
               << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s\n";
     EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
+    // The reference vehicle states no drive limits: 1 m/s^2 up, and braking as the arbiter's envelope assumes.
+    EXPECT_EQ(run.max_accel_mps2, 1.0);
+    EXPECT_EQ(run.max_decel_mps2, arbiter->options().decision.a_brake_mps2);
     EXPECT_NEAR(run.mean_speed_mps, run.distance_m / run.time_s, 1e-12);
     // The trace covers the run: the front wheels from before the start to past the end, 0.1 s apart, the
     // speed never above the published limit by more than the drive's overshoot.
@@ -74,11 +77,11 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     for (std::size_t i = 1; i < run.trace.size(); ++i) {
       EXPECT_NEAR(run.trace[i].time_s - run.trace[i - 1].time_s, 0.1, 1e-9);
       if (run.trace[i].s_m > 0.0 && run.trace[i].s_m <= kLength_m) time_on_course_s += 0.1;
-      // The command never rises above the limit, rises at 1 m/s^2 and falls at 2 m/s^2 at most.
+      // The command never rises above the limit, rises and falls at most as fast as the drive allows.
       const double before = run.trace[i - 1].command_mps, now = run.trace[i].command_mps;
       EXPECT_LE(now, std::max(before, run.trace[i].limit_mps) + 1e-9);
-      EXPECT_LE(now - before, 1.0 * 0.1 + 1e-9);
-      EXPECT_GE(now - before, -2.0 * 0.1 - 1e-9);
+      EXPECT_LE(now - before, run.max_accel_mps2 * 0.1 + 1e-9);
+      EXPECT_GE(now - before, -run.max_decel_mps2 * 0.1 - 1e-9);
     }
     EXPECT_NEAR(time_on_course_s, run.time_s, 0.2);
     // Each exceedance is what it says: above the margin, on the course, in the stretch it names.
@@ -116,7 +119,7 @@ TEST(DriveCourse, RefusesAnUnknownModeAndBadOptions) {
   options.decision_period_s = 0.1005;  // not a multiple of the 1 ms step
   EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
   options = CourseDriveOptions{};
-  options.max_decel_mps2 = 0.0;
+  options.max_decel_mps2 = -1.0;
   EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
   options = CourseDriveOptions{};
   options.grid_piece_m = 20.0;  // shorter than the preview

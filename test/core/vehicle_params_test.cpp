@@ -88,6 +88,27 @@ TEST(VehicleParams, ErrorsNameTheField) {
 // Found by fuzz/vehicle_yaml_fuzz.cpp (corpus fuzz/corpus/vehicle_yaml/finding-huge-chassis-mass): a 1e300 kg chassis
 // passed validation and gave a mass matrix the integrator could not factorize. Values of the right sign
 // but outside the plausible range are refused, naming the field and the range.
+// The optional longitudinal limits of the drive: absent, NaN (the course runner's defaults); stated, a
+// finite plausible value, refused by name otherwise.
+TEST(VehicleParams, TheDrivesAccelerationLimitsAreOptionalAndCheckedByName) {
+  const VehicleParams reference = ParseVehicleParams(ReferenceText()).params;
+  EXPECT_TRUE(std::isnan(reference.drive_max_accel_mps2));
+  EXPECT_TRUE(std::isnan(reference.drive_max_decel_mps2));
+  const auto with = [](const std::string& lines) {
+    std::string text = ReferenceText();
+    const std::string key = "torque_limit: 1500.0";
+    const std::size_t at = text.find(key);
+    EXPECT_NE(at, std::string::npos);
+    return text.insert(at + key.size(), lines);
+  };
+  const VehicleParams stated = ParseVehicleParams(with("\n  max_accel: 0.8\n  max_decel: 3.5")).params;
+  EXPECT_DOUBLE_EQ(stated.drive_max_accel_mps2, 0.8);
+  EXPECT_DOUBLE_EQ(stated.drive_max_decel_mps2, 3.5);
+  EXPECT_NE(ErrorOf(with("\n  max_accel: .nan")).find("drive.max_accel: expected a finite value"), std::string::npos);
+  EXPECT_NE(ErrorOf(with("\n  max_decel: -2")).find("drive.max_decel"), std::string::npos);
+  EXPECT_NE(ErrorOf(with("\n  max_decel: 50")).find("drive.max_decel: expected a plausible value"), std::string::npos);
+}
+
 // The optional passability section (core/decision/passability.h): absent fields stay NaN (derived later);
 // a stated one must be a finite number in range, and an unknown key is refused, each by name.
 TEST(VehicleParams, PassabilityFieldsAreOptionalAndCheckedByName) {

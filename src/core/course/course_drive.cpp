@@ -12,6 +12,8 @@ namespace {
 
 Eigen::Vector2d Xy(const CoursePose& pose) { return Eigen::Vector2d(pose.x_m, pose.y_m); }
 
+constexpr double kPathSpacingM = 0.5;  // the planned path's points along the course [m]
+
 }  // namespace
 
 const char* CourseSensorName(CourseSensor sensor) { return sensor == CourseSensor::kLidar ? "lidar" : "ideal"; }
@@ -30,8 +32,8 @@ bool CourseDriveOptions::IsValid(std::string* why) const {
   const auto non_negative = [&](double value, const char* name) {
     return (std::isfinite(value) && value >= 0.0) || Invalid(why, std::string(name) + ": expected a finite value >= 0, got " + DescribeValue(value));
   };
-  return positive(decision_period_s, "decision_period_s") && positive(max_accel_mps2, "max_accel_mps2") &&
-         positive(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
+  return positive(decision_period_s, "decision_period_s") && non_negative(max_accel_mps2, "max_accel_mps2") &&
+         non_negative(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
          positive(grid_resolution_m, "grid_resolution_m") && non_negative(grid_margin_m, "grid_margin_m") &&
          positive(grid_piece_m, "grid_piece_m") && non_negative(exceedance_margin, "exceedance_margin") &&
          non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") &&
@@ -65,6 +67,12 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   CourseDriveResult result;
   result.mode = mode_name;
   result.accel_limit_mps2 = accel_limit_mps2;
+  const VehicleParams& vehicle = arbiter.vehicle();
+  const auto chosen = [](double given, double stated, double otherwise) {
+    return given > 0.0 ? given : std::isnan(stated) ? otherwise : stated;
+  };
+  result.max_accel_mps2 = chosen(options.max_accel_mps2, vehicle.drive_max_accel_mps2, 1.0);
+  result.max_decel_mps2 = chosen(options.max_decel_mps2, vehicle.drive_max_decel_mps2, arbiter.options().decision.a_brake_mps2);
   const double length_m = layout.length_m();
   // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
   // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.
@@ -91,6 +99,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   FailSafeSupervisor supervisor(arbiter.options().fail_safe);
   DecisionWorkspace decision_workspace(DecisionClock::Modelled());
   HeightGrid grid;
+  std::vector<Eigen::Vector2d> path_xy_m;
   double piece_begin_m = 0.0, piece_end_m = -1.0;
   const double max_time_s = options.max_time_per_m_s * length_m + 60.0;
   const double exceed_above_mps2 = (1.0 + options.exceedance_margin) * accel_limit_mps2;
@@ -106,16 +115,17 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     if (step % steps_per_decision == 0) {
       // A decision on the preview from where the vehicle's centre of mass is (the course's start before it).
       const double s_vehicle_m = std::min(std::max(session.state().q[0], 0.0), ground_length_m);
+      // The map and the planned path come in pieces that stay the same while the preview lies within one
+      // (a planner's path that changed every tick would change the preview's samples with it, and no
+      // simulation of the decisions before could be reused).
       if (s_vehicle_m + preview_m + 2.0 > piece_end_m && piece_end_m < ground_length_m) {
         piece_begin_m = std::max(0.0, s_vehicle_m - 5.0);
         piece_end_m = std::min(ground_length_m, piece_begin_m + options.grid_piece_m);
         grid = ground.LocalGrid(piece_begin_m, piece_end_m, options.grid_resolution_m, options.grid_margin_m);
+        path_xy_m.clear();
+        for (double s = piece_begin_m; s < piece_end_m; s += kPathSpacingM) path_xy_m.push_back(Xy(ground.PoseAt(s)));
+        path_xy_m.push_back(Xy(ground.PoseAt(piece_end_m)));
       }
-      std::vector<Eigen::Vector2d> path_xy_m;
-      for (double s = std::max(piece_begin_m, s_vehicle_m - 2.0); s < std::min(piece_end_m, s_vehicle_m + preview_m + 5.0); s += 0.5) {
-        path_xy_m.push_back(Xy(ground.PoseAt(s)));
-      }
-      path_xy_m.push_back(Xy(ground.PoseAt(std::min(piece_end_m, s_vehicle_m + preview_m + 5.0))));
       const ArbiterDecision decided = arbiter.Decide(grid, path_xy_m, Xy(ground.PoseAt(s_vehicle_m)), &decision_workspace);
       supervisor.MapReceived(time_s, time_s);
       supervisor.PathReceived(time_s, time_s);
@@ -134,8 +144,8 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
       ++result.decisions;
     }
     // The longitudinal controller: the command moves toward the limit within the acceleration limits.
-    command_mps = limit_mps > command_mps ? std::min(limit_mps, command_mps + options.max_accel_mps2 * dt)
-                                          : std::max(limit_mps, command_mps - options.max_decel_mps2 * dt);
+    command_mps = limit_mps > command_mps ? std::min(limit_mps, command_mps + result.max_accel_mps2 * dt)
+                                          : std::max(limit_mps, command_mps - result.max_decel_mps2 * dt);
     session.Step(command_mps);  // a failed step ends the loop; its reason comes with the result
     ++step;
     time_s += dt;

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
@@ -143,6 +144,8 @@ bool VehicleParams::IsValid(std::string* why) const {
   if (!CheckNonNegative(drive_kp_nms, "drive.kp", why)) return false;
   if (!CheckNonNegative(drive_ki_nm, "drive.ki", why)) return false;
   if (!CheckPositive(drive_torque_limit_nm, "drive.torque_limit", why)) return false;
+  if (!std::isnan(drive_max_accel_mps2) && !CheckPlausible(drive_max_accel_mps2, 0.0, kMaxDriveAccel_mps2, "drive.max_accel", why)) return false;
+  if (!std::isnan(drive_max_decel_mps2) && !CheckPlausible(drive_max_decel_mps2, 0.0, kMaxDriveAccel_mps2, "drive.max_decel", why)) return false;
   if (!CheckPlausible(speed_limit_mps, 0.0, kMaxVehicleSpeed_mps, "speed_limit", why)) return false;
   if (!CheckCoordinates(ride_point_m, "ride_point_m", why)) return false;
   const struct {
@@ -222,6 +225,12 @@ VehicleParams ParseOrThrow(const std::string& yaml_text) {
   p.drive_kp_nms = Number(drive, "kp", "drive");
   p.drive_ki_nm = Number(drive, "ki", "drive");
   p.drive_torque_limit_nm = Number(drive, "torque_limit", "drive");
+  // Optional; stated, a finite number (NaN means "not stated" inside the program).
+  for (const auto& [key, out] : {std::pair<const char*, double*>{"max_accel", &p.drive_max_accel_mps2}, {"max_decel", &p.drive_max_decel_mps2}}) {
+    if (!drive[key]) continue;
+    *out = Number(drive, key, "drive");
+    if (!std::isfinite(*out)) throw std::invalid_argument(std::string("drive.") + key + ": expected a finite value, got " + DescribeValue(*out));
+  }
 
   p.speed_limit_mps = Number(root, "speed_limit", "");
   if (root["ride_point_m"]) p.ride_point_m = Vector3(root, "ride_point_m", "");

@@ -31,10 +31,17 @@ bool ParseCourseSensor(const std::string& name, CourseSensor* sensor);
 struct CourseDriveOptions {
   CourseSensor sensor = CourseSensor::kIdeal;
   double decision_period_s = 0.1;   ///< simulated time between decisions [s], > 0, a multiple of the simulator's step
-  double max_accel_mps2 = 1.0;      ///< the speed command rises at most this fast [m/s^2], > 0
-  double max_decel_mps2 = 2.0;      ///< and falls at most this fast (braking) [m/s^2], > 0
+  /// The speed command rises at most this fast [m/s^2], >= 0; 0: the vehicle file's drive.max_accel,
+  /// 1 m/s^2 where it states none.
+  double max_accel_mps2 = 0.0;
+  /// And falls at most this fast (braking) [m/s^2], >= 0; 0: the vehicle file's drive.max_decel, the
+  /// arbiter's braking deceleration (its envelope's) where it states none.
+  double max_decel_mps2 = 0.0;
   double start_speed_mps = 0.5;     ///< rolling speed at the start, the front wheels the run-in before the course [m/s], > 0
-  double grid_resolution_m = 0.1;   ///< cells of the preview's height grid [m], > 0
+  /// Cells of the ideal sensor's height grid [m], > 0. Bilinear reading of cells this size rounds a
+  /// feature's crest: 0.1 m cells read a 0.12 m cosine bump 0.6 m long 8 mm low, and the vehicle then
+  /// crosses it 7 % harder than the arbiter predicted; 0.05 m cells read it within 2 mm.
+  double grid_resolution_m = 0.05;
   double grid_margin_m = 1.0;       ///< the grid's band beyond each track [m], >= 0
   /// The grid is cut from the course in pieces this long and reused while the preview lies within one [m],
   /// > preview length.
@@ -77,6 +84,8 @@ struct CourseDriveResult {
   Status status;                  ///< failure with the reason (the simulation failed, the vehicle stopped)
   std::string mode;
   double accel_limit_mps2 = 0.0;  ///< the mode's peak limit [m/s^2]
+  double max_accel_mps2 = 0.0;    ///< the command's rise and fall limits the run used [m/s^2]
+  double max_decel_mps2 = 0.0;
   double distance_m = 0.0;        ///< course length driven [m]
   double time_s = 0.0;            ///< the front wheels from the course start to its end [s]
   double mean_speed_mps = 0.0;    ///< distance / time [m/s]

@@ -33,6 +33,7 @@ constexpr double kMaxBodyLength_m = 10.0;         ///< arm length, wheel radius 
 constexpr double kMaxCoordinate_m = 50.0;         ///< |coordinate| of pivots and spring mounts
 constexpr double kMaxGravity_mps2 = 100.0;
 constexpr double kMaxVehicleSpeed_mps = 100.0;    ///< speed_limit
+constexpr double kMaxDriveAccel_mps2 = 20.0;      ///< drive.max_accel, drive.max_decel (about 2 g)
 
 /// Parameters of the reference vehicle. Positions are in the chassis frame C (origin at the chassis
 /// centre of mass, x forward, y left, z up) at the design configuration; inertias are about each body's
@@ -70,6 +71,11 @@ struct VehicleParams {
   double drive_kp_nms = 0.0;              ///< [N m s/rad] >= 0, PI gain on the wheel spin-rate error
   double drive_ki_nm = 0.0;               ///< [N m/rad] >= 0, PI gain on the integrated error
   double drive_torque_limit_nm = 0.0;     ///< [N m] > 0, per wheel
+  /// The optional `drive.max_accel` and `drive.max_decel` [m/s^2]: how fast the vehicle's longitudinal
+  /// controller lets its speed command rise and fall (the closed-loop course runner follows them). NaN: not
+  /// stated (the runner then takes 1 m/s^2 and the arbiter's braking deceleration). Stated: in (0, 20].
+  double drive_max_accel_mps2 = std::numeric_limits<double>::quiet_NaN();
+  double drive_max_decel_mps2 = std::numeric_limits<double>::quiet_NaN();
 
   double speed_limit_mps = 0.0;           ///< [m/s] in (0, kMaxVehicleSpeed_mps], the vehicle's top speed
 
