@@ -96,10 +96,12 @@ Arbiter::Arbiter(const VehicleParams& vehicle, AccelDatabase database, std::vect
   model_ = std::make_unique<VehicleModel>(vehicle);
   simulator_ = std::make_unique<Simulator>(*model_, SimulatorOptions{});
   decider_ = std::make_unique<SpeedDecider>(*simulator_, database_, std::move(modes), options_.decision);
-  // The preview begins under the vehicle, where its rear wheels meet the ground: a bump the front wheels
-  // have crossed still limits the speed until the rear wheels have.
+  // The preview begins under the vehicle: a bump the front wheels have crossed still limits the speed
+  // until the rear wheels have. It holds a feature whole (its detectors see it, a feature's cause range
+  // around it) while a rear tyre, a wheel diameter long over the ground, may touch it.
   const PassabilityLimits& reach = decider_->passability();
-  options_.tracks.behind_vehicle_m = std::max(0.0, reach.rear_axle_behind_m + reach.wheel_radius_m);
+  options_.tracks.behind_vehicle_m = std::max(
+      0.0, reach.rear_axle_behind_m + 2.0 * reach.wheel_radius_m + options_.decision.stretches.feature_half_length_m);
 }
 
 TrackCorridorResult Arbiter::Corridor(const std::vector<Eigen::Vector2d>& path_xy_m, const Eigen::Vector2d& vehicle_xy_m) const {

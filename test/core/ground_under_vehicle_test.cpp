@@ -131,10 +131,12 @@ HeightGrid BumpGrid(double bump_x_m) {
 TEST(GroundUnderTheVehicle, TheArbiterHoldsABumpsSpeedUntilTheRearWheelsHaveCrossedIt) {
   const std::unique_ptr<Arbiter> arbiter = ReferenceArbiter();
   ASSERT_NE(arbiter, nullptr);
-  // The reach: the rear axle behind the reference point (the chassis centre of mass) and a wheel radius.
+  // The reach: the rear axle behind the reference point (the chassis centre of mass), a wheel diameter and
+  // a feature's half length.
   const PassabilityLimits& vehicle = arbiter->decider().passability();
   EXPECT_GT(vehicle.rear_axle_behind_m, 0.9);
-  EXPECT_DOUBLE_EQ(arbiter->options().tracks.behind_vehicle_m, vehicle.rear_axle_behind_m + vehicle.wheel_radius_m);
+  EXPECT_DOUBLE_EQ(arbiter->options().tracks.behind_vehicle_m,
+                   vehicle.rear_axle_behind_m + 2.0 * vehicle.wheel_radius_m + arbiter->options().decision.stretches.feature_half_length_m);
   const auto patrol_speed = [&](const HeightGrid& grid, double vehicle_x_m) {
     DecisionWorkspace workspace(DecisionClock::Modelled());
     const ArbiterDecision decided = arbiter->Decide(grid, PathFromTheVehicle(), Eigen::Vector2d(vehicle_x_m, 0.0), &workspace);
@@ -151,10 +153,11 @@ TEST(GroundUnderTheVehicle, TheArbiterHoldsABumpsSpeedUntilTheRearWheelsHaveCros
   EXPECT_LT(approaching_mps, flat_mps - 0.5);
   // The bump between the middle and the rear wheels (its crest 0.4 m behind the reference point, the rear
   // axle about 1.06 m behind it): the front wheels have crossed it, the rear ones have not.
-  const double between_axles_mps = patrol_speed(BumpGrid(4.3), 5.0);
-  EXPECT_LE(between_axles_mps, approaching_mps + 0.1);
-  // Once the rear wheels' reach has passed it, the road's speed again.
-  EXPECT_NEAR(patrol_speed(BumpGrid(2.5), 5.0), flat_mps, 1e-9);
+  EXPECT_LE(patrol_speed(BumpGrid(4.3), 5.0), approaching_mps + 0.1);
+  // Under the rear wheels (their axles 1.06 m behind the reference point, on the crest).
+  EXPECT_LE(patrol_speed(BumpGrid(3.64), 5.0), approaching_mps + 0.1);
+  // Once the rear wheels have left it, the road's speed again.
+  EXPECT_NEAR(patrol_speed(BumpGrid(1.5), 5.0), flat_mps, 1e-9);
 }
 
 }  // namespace

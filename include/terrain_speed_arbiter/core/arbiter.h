@@ -31,7 +31,8 @@ struct ArbiterOptions {
   /// decision.features.track_width_m, whose own values are not used.
   double track_width_m = 0.0;
   /// Preview length, sample spacing, gap filling; behind_vehicle_m is set by the Arbiter to the reach of
-  /// the vehicle's rear wheels (its rear axle behind the reference point plus a wheel radius).
+  /// the vehicle's rear wheels: its rear axle behind the reference point, a wheel diameter and a
+  /// feature's half length (decision.stretches.feature_half_length_m).
   TrackExtractionOptions tracks;
   SpeedDecisionOptions decision;   ///< verification, time budget, unknown-terrain speed, braking
   FailSafeOptions fail_safe;       ///< input timeouts, fallback speed, hold and rise of the limit

@@ -46,6 +46,9 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
     return Invalid(why, "initial_simulation_cost_s_per_s must be finite and >= 0");
   }
   if (!(unverified_margin >= 0.0 && unverified_margin < 1.0)) return Invalid(why, "unverified_margin must be in [0, 1)");
+  if (!(speed_tracking_margin >= 0.0 && speed_tracking_margin <= 0.5)) {
+    return Invalid(why, "speed_tracking_margin must be in [0, 0.5], got " + DescribeValue(speed_tracking_margin));
+  }
   if (!(std::isfinite(feature_height_m) && feature_height_m > 0.0)) return Invalid(why, "feature_height_m must be finite and > 0");
   if (!(std::isfinite(feature_sigma_factor) && feature_sigma_factor >= 0.0)) {
     return Invalid(why, "feature_sigma_factor must be finite and >= 0");

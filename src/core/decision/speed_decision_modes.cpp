@@ -86,8 +86,9 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
         const std::string where = (stretch.kind == StretchKind::kTile ? "tile " : "feature ") + DescribeValue(stretch.begin_m) +
                                   ".." + DescribeValue(stretch.end_m) + " m";
         if (answer.answered) {
-          if (answer.search.v_det_mps <= speed) {
-            speed = answer.search.v_det_mps;
+          const double allowed_mps = answer.search.v_det_mps / (1.0 + options_.speed_tracking_margin);
+          if (allowed_mps <= speed) {
+            speed = allowed_mps;
             source = LimitSource::kSimulation;
             binding = &answer;
           }

@@ -78,6 +78,12 @@ struct SpeedDecisionOptions {
   /// Starting estimate of the time per simulated second [s/s], >= 0; 0: the calibration (a flat run).
   double initial_simulation_cost_s_per_s = 0.0;
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
+  /// A simulated stretch (a feature, a tile) allows its answer / (1 + this) [1], in [0, 0.5]: a vehicle
+  /// holds its speed command only within a few per cent (its drive sags and surges over a bump, and it
+  /// arrives off its command after a change), and over a bump a_max can rise 3 to 4 % per 1 % of speed (the
+  /// reference vehicle over a 0.12 m cosine bump 0.6 m long near 4.8 m/s). The answer's simulated speed
+  /// stays in StretchAnswer::search.
+  double speed_tracking_margin = 0.03;
   /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
   /// is at least feature_height_m high and stands out of the road's own roughness: at least
   /// feature_sigma_factor times the height standard deviation sigma the assessed S(Omega0) gives at
