@@ -1,11 +1,14 @@
 // The closed loop on a short course: the vehicle drives it at the speed the arbiter commands, and the run
-// reports what happened. These tests check the loop's bookkeeping and determinism on the paper's modes;
-// the zero-exceedance target on every mode is measured, not asserted, here (doc/course.md, Closed loop).
+// reports what happened. In every mode of the paper the chassis keeps within 1.1 times the mode's peak
+// limit (the target: no exceedance), and the time over the oracle's is reported; the bookkeeping of the
+// run and its determinism are checked.
 #include "terrain_speed_arbiter/core/course/course_drive.h"
+#include "terrain_speed_arbiter/core/course/course_oracle.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -37,7 +40,7 @@ const char* const kRest =
     "  - {type: road, name: rough, length_m: 100, turn_deg: 25, class: E, seed: 2}\n"
     "  - {type: road, name: medium, length_m: 100, turn_deg: -25, class: C, seed: 3}\n";
 const double kLength_m = 300.0;
-const std::vector<std::string> kModes = {"patrol", "attack"};
+const std::vector<std::string> kModes = {"patrol", "driving", "attack", "retreat"};
 #endif
 
 CourseLayout ShortCourse() {
@@ -60,8 +63,19 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
   for (const std::string& mode : kModes) {
     const CourseDriveResult run = DriveCourse(layout, *arbiter, mode);
     ASSERT_TRUE(run.status.ok) << mode << ": " << run.status.reason;
+    const CourseOracle oracle = ComputeCourseOracle(layout, Simulator(VehicleModel(arbiter->vehicle()), SimulatorOptions{}),
+                                                    *FindMode(arbiter->modes(), mode));
     std::cout << mode << ": " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit " << run.worst_ratio
-              << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s\n";
+              << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s; oracle "
+              << oracle.time_s << " s, time / oracle " << run.time_s / oracle.time_s << "\n";
+    // The target: the chassis never above 1.1 times the mode's limit.
+    EXPECT_TRUE(run.exceedances.empty()) << mode << ": " << run.exceedances.size() << " exceedances, the first at s = "
+                                         << run.exceedances.front().start_s_m << " m, " << run.exceedances.front().worst_ratio << " x the limit";
+    EXPECT_LE(run.worst_ratio, 1.1) << mode;
+    // Every stretch passable at a constant speed; the closed loop no faster than the oracle allows by much
+    // (it may vary its speed inside a stretch, the oracle holds one).
+    EXPECT_TRUE(std::isfinite(oracle.time_s)) << mode;
+    EXPECT_GT(run.time_s / oracle.time_s, 0.9) << mode;
     EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
     // The reference vehicle states no drive limits: 1 m/s^2 up, and braking as the arbiter's envelope assumes.
     EXPECT_EQ(run.max_accel_mps2, 1.0);
