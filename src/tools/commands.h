@@ -47,5 +47,9 @@ int RunDecide(const CommandLine& args);
 int RunPaperTables(const CommandLine& args);
 int RunModeSpeeds(const CommandLine& args);
 
+/// `tsa drive-course --course FILE --mode NAME [--sensor ideal|lidar] [--json] [--trace OUT.csv] [--no-oracle]`:
+/// the closed loop over a course, with the course oracle's time beside it (course_commands.cpp).
+int RunDriveCourse(const CommandLine& args);
+
 }  // namespace cli
 }  // namespace tsa

@@ -75,6 +75,24 @@ const Command kCommands[] = {
      "  --dof  degrees of freedom of the roughness estimate the confidence bounds (default 55: a 10 m window of the\n"
      "         default estimate); 0 m/s where the database has no answer",
      RunModeSpeeds, "allow-other-vehicle"},
+    {"drive-course", "drive a course in closed loop with one mode: time, exceedances, fallback, against the oracle",
+     "tsa drive-course --course FILE --mode NAME [--sensor ideal|lidar] [--vehicle FILE] [--database FILE]\n"
+     "       [--modes FILE] [--json] [--trace OUT.csv] [--no-oracle]\n\n"
+     "  --course    course file (format terrain_speed_arbiter/course, doc/course.md); a refused one is exit 2\n"
+     "  --mode      operation mode of --modes that drives it\n"
+     "  --sensor    what the arbiter's preview is made from: ideal (the course's height field, default) or lidar\n"
+     "  --vehicle   vehicle file (default config/vehicle_666.yaml)\n"
+     "  --database  acceleration database (default config/accel_db_vehicle_666.yaml)\n"
+     "  --modes     operation modes (default config/modes.yaml)\n"
+     "  --json      one JSON object on stdout instead of the text summary (non-finite numbers as null)\n"
+     "  --trace     CSV of the run every 0.1 s: time_s,s_m,speed_mps,command_mps,limit_mps,peak_accel_mps2,\n"
+     "              accel_limit_mps2,fallback,stretch,oracle_mps,z_left_m,z_right_m (written whole or not at all)\n"
+     "  --no-oracle skip the course oracle (the highest constant speed per stretch that keeps the mode's limits)\n\n"
+     "Prints the distance, time, mean speed, the exceedances of the mode's peak limit by more than 10 % (where,\n"
+     "which stretch, how long, how far), the time at the fallback, the decisions, the oracle's time and ours over\n"
+     "it, and the run's wall time. The run is deterministic. Exit 1 when the run fails (the reason on stderr) or\n"
+     "the trace cannot be written.",
+     RunDriveCourse, "json no-oracle"},
     {"paper-tables", "the paper's Tables 2 and 4 on the reference vehicle, beside the paper's values",
      "tsa paper-tables [--vehicle FILE] [--modes FILE] [--length 60] [--seed 2009]", RunPaperTables, ""},
     {"db-query", "look up a_max in an acceleration database (and the highest speed within a limit)",
