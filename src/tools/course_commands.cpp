@@ -28,7 +28,7 @@ namespace {
 constexpr double kG_mps2 = 9.80665;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A config file of the source tree, the default of --vehicle, --database and --modes (as tsa decide's --modes).
+// A config file of the source tree, the default of --vehicle, --db and --modes (as tsa decide's --modes).
 std::string DefaultConfigFile(const std::string& name) { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/" + name; }
 
 // "stretch 3 'speed bump'", or "stretch 3 (bump)" for an unnamed stretch: for the text output.
@@ -234,7 +234,7 @@ void WriteText(const std::string& course_file, const CourseLayout& layout, const
 }  // namespace
 
 int RunDriveCourse(const CommandLine& args) {
-  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "database", "modes", "json", "trace", "no-oracle"});
+  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "db", "modes", "json", "trace", "no-oracle"});
   const std::string course_file = args.String("course");
   const std::string mode_name = args.String("mode");
   const std::string sensor_name = args.String("sensor", "ideal");
@@ -251,7 +251,7 @@ int RunDriveCourse(const CommandLine& args) {
 
   ArbiterFiles files;
   files.vehicle_file = args.String("vehicle", DefaultConfigFile("vehicle_666.yaml"));
-  files.database_file = args.String("database", DefaultConfigFile("accel_db_vehicle_666.yaml"));
+  files.database_file = args.String("db", DefaultConfigFile("accel_db_vehicle_666.yaml"));
   files.modes_file = args.String("modes", DefaultConfigFile("modes.yaml"));
   const ArbiterLoadResult arbiter_loaded = Arbiter::Load(files, ArbiterOptions{});
   if (!arbiter_loaded.status.ok || !arbiter_loaded.database.ok) {

@@ -76,13 +76,13 @@ const Command kCommands[] = {
      "         default estimate); 0 m/s where the database has no answer",
      RunModeSpeeds, "allow-other-vehicle"},
     {"drive-course", "drive a course in closed loop with one mode: time, exceedances, fallback, against the oracle",
-     "tsa drive-course --course FILE --mode NAME [--sensor ideal|lidar] [--vehicle FILE] [--database FILE]\n"
+     "tsa drive-course --course FILE --mode NAME [--sensor ideal|lidar] [--vehicle FILE] [--db FILE]\n"
      "       [--modes FILE] [--json] [--trace OUT.csv] [--no-oracle]\n\n"
      "  --course    course file (format terrain_speed_arbiter/course, doc/course.md); a refused one is exit 2\n"
      "  --mode      operation mode of --modes that drives it\n"
      "  --sensor    what the arbiter's preview is made from: ideal (the course's height field, default) or lidar\n"
      "  --vehicle   vehicle file (default config/vehicle_666.yaml)\n"
-     "  --database  acceleration database (default config/accel_db_vehicle_666.yaml)\n"
+     "  --db        acceleration database (default config/accel_db_vehicle_666.yaml)\n"
      "  --modes     operation modes (default config/modes.yaml)\n"
      "  --json      one JSON object on stdout instead of the text summary (non-finite numbers as null)\n"
      "  --trace     CSV of the run every 0.1 s: time_s,s_m,speed_mps,command_mps,limit_mps,peak_accel_mps2,\n"

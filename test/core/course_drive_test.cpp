@@ -124,6 +124,30 @@ TEST(DriveCourse, IsDeterministic) {
   EXPECT_EQ(first.decisions, second.decisions);
 }
 
+// A step higher than the vehicle can climb: the arbiter stops the vehicle before it, and the run ends
+// there, failed and stopped, naming where and why, instead of waiting out its time limit.
+TEST(DriveCourse, AVehicleTheArbiterStopsEndsTheRunSayingWhere) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLoadResult loaded = ParseCourse(
+      "format: terrain_speed_arbiter/course\nformat_version: 1\nname: wall\nds_m: 0.05\ntrack_width_m: 1.6\n"
+      "stretches:\n"
+      "  - {type: road, name: approach, length_m: 30, class: A, seed: 1}\n"
+      "  - {type: step, name: wall, length_m: 20, height_m: 0.6, at_m: 5}\n");
+  ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
+  const CourseLayoutResult built = CourseLayout::Build(loaded.course);
+  ASSERT_TRUE(built.status.ok) << built.status.reason;
+  const CourseDriveResult run = DriveCourse(built.layout, *arbiter, "attack");
+  EXPECT_FALSE(run.status.ok);
+  EXPECT_TRUE(run.stopped);
+  EXPECT_LT(run.stop_s_m, 35.0);  // the front wheels before the step
+  EXPECT_GT(run.stop_s_m, 25.0);
+  EXPECT_NE(run.status.reason.find("the vehicle stopped at s = "), std::string::npos) << run.status.reason;
+  EXPECT_NE(run.status.reason.find("no progress for 10 s at a published limit of 0 m/s"), std::string::npos) << run.status.reason;
+  EXPECT_NE(run.status.reason.find("impassable: step up"), std::string::npos) << run.status.reason;
+  EXPECT_TRUE(run.exceedances.empty());
+}
+
 TEST(DriveCourse, RefusesAnUnknownModeAndBadOptions) {
   const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
   ASSERT_NE(arbiter, nullptr);

@@ -36,7 +36,7 @@ bool CourseDriveOptions::IsValid(std::string* why) const {
          non_negative(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
          positive(grid_resolution_m, "grid_resolution_m") && non_negative(grid_margin_m, "grid_margin_m") &&
          positive(grid_piece_m, "grid_piece_m") && non_negative(exceedance_margin, "exceedance_margin") &&
-         non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") &&
+         non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") && positive(stall_time_s, "stall_time_s") &&
          positive(trace_period_s, "trace_period_s");
 }
 
@@ -105,6 +105,9 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   const double exceed_above_mps2 = (1.0 + options.exceedance_margin) * accel_limit_mps2;
   double command_mps = start_speed_mps, limit_mps = 0.0, time_s = 0.0, sample_peak_mps2 = 0.0;
   double last_exceed_time_s = -1e300;
+  double progress_s_m = -1e300, progress_time_s = 0.0;  // where the front wheels last advanced 0.1 m, and when
+  std::string decision_reason;
+  double no_speed_from_s_m = -1.0;  // the latest decision's first window without a speed (course arc length), -1: none
   bool fallback = false, exceeding = false;
   long step = 0;
   const double exceed_merge_s = options.exceedance_merge_s;
@@ -135,6 +138,12 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
         for (const ModeDecision& decision : decided.decisions.modes) {
           if (decision.mode == mode_name) {
             supervisor.DecisionMade(decision.status, decision.max_speed_mps, decision.degraded, decision.reason, time_s);
+            decision_reason = decision.reason;
+            // Where it allows no speed: its first window at 0 (the path's arc length is the course's from the piece's start).
+            no_speed_from_s_m = -1.0;
+            for (std::size_t j = 0; j < decision.windows.speed_mps.size() && no_speed_from_s_m < 0.0; ++j) {
+              if (decision.windows.speed_mps[j] <= 0.0) no_speed_from_s_m = std::clamp(piece_begin_m + decision.windows.s_start_m[j], 0.0, length_m);
+            }
           }
         }
       }
@@ -191,6 +200,26 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
       sample_peak_mps2 = 0.0;
     }
     if (s_front_raw_m >= length_m + wheelbase_m + 1.0) break;  // the rear wheels have left the course
+    if (s_front_raw_m > progress_s_m + 0.1) {
+      progress_s_m = s_front_raw_m;
+      progress_time_s = time_s;
+    } else if (time_s - progress_time_s > options.stall_time_s && session.running()) {
+      result.stopped = true;
+      result.stop_s_m = std::clamp(s_front_raw_m, 0.0, length_m);
+      result.stop_stretch = layout.StretchIndexAt(result.stop_s_m);
+      const auto stretch_named = [&](double s_m) {
+        const std::size_t k = layout.StretchIndexAt(s_m);
+        return "stretch " + std::to_string(k) + " '" + layout.course().stretches[k].name + "'";
+      };
+      std::string why = "no progress for " + DescribeValue(options.stall_time_s) + " s at a published limit of " +
+                        DescribeValue(limit_mps) + " m/s";
+      if (no_speed_from_s_m >= 0.0) {
+        why += ": the mode's limits allow no speed from s = " + DescribeValue(std::round(no_speed_from_s_m * 10.0) / 10.0) +
+               " m (" + stretch_named(no_speed_from_s_m) + ")";
+      }
+      if (!decision_reason.empty()) why += " (" + decision_reason + ")";
+      session.Abort("the vehicle stopped at s = " + DescribeValue(result.stop_s_m) + " m (" + stretch_named(result.stop_s_m) + "); " + why);
+    }
     if (time_s > max_time_s && session.running()) {
       session.Abort("the vehicle had not finished the course after " + DescribeValue(time_s) + " s (at s = " +
                     DescribeValue(session.front_wheel_s_m()) + " m, limit " + DescribeValue(limit_mps) + " m/s)");

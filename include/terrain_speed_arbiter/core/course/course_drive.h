@@ -50,9 +50,12 @@ struct CourseDriveOptions {
   double exceedance_margin = 0.1;
   /// Exceedances closer together than this are one [s], >= 0.
   double exceedance_merge_s = 0.5;
-  /// The run fails when it takes longer than this many times the course length at 1 m/s [1], > 0
-  /// (a vehicle the arbiter has stopped).
+  /// The run fails when it takes longer than this many times the course length at 1 m/s [1], > 0.
   double max_time_per_m_s = 10.0;
+  /// The run ends, failed and `stopped`, when the front wheels advance less than 0.1 m in this much
+  /// simulated time [s], > 0: the arbiter allows no speed there (the mode's limits cannot be kept at the
+  /// lowest speed), or the vehicle cannot move.
+  double stall_time_s = 10.0;
   double trace_period_s = 0.1;      ///< the trace's sample period [s], > 0
 
   bool IsValid(std::string* why) const;
@@ -93,6 +96,11 @@ struct CourseDriveResult {
   double exceedance_time_s = 0.0;  ///< their total duration [s]
   double worst_ratio = 0.0;        ///< largest |vertical acceleration| over the limit on the course [1]
   double fallback_time_s = 0.0;    ///< time the supervisor was at its fallback [s]
+  /// The vehicle stopped on the course (stall_time_s): where its front wheels stood, in which stretch;
+  /// the status says why (the published limit there and the decision's reason).
+  bool stopped = false;
+  double stop_s_m = 0.0;
+  std::size_t stop_stretch = 0;
   long decisions = 0;
   std::vector<DriveSample> trace;
 };
