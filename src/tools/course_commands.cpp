@@ -234,11 +234,14 @@ void WriteText(const std::string& course_file, const CourseLayout& layout, const
 }  // namespace
 
 int RunDriveCourse(const CommandLine& args) {
-  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "db", "modes", "json", "trace", "no-oracle"});
+  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "db", "modes", "json", "trace", "no-oracle", "exceedance-margin"});
   const std::string course_file = args.String("course");
   const std::string mode_name = args.String("mode");
   const std::string sensor_name = args.String("sensor", "ideal");
   CourseDriveOptions options;
+  options.exceedance_margin = args.Number("exceedance-margin", options.exceedance_margin);
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("--exceedance-margin: " + why);
   if (!ParseCourseSensor(sensor_name, &options.sensor)) {
     throw std::invalid_argument("--sensor: expected ideal|lidar, got '" + sensor_name + "'");
   }
@@ -283,7 +286,7 @@ int RunDriveCourse(const CommandLine& args) {
   std::unique_ptr<CourseOracle> oracle;
   if (!oracle_skipped && result.status.ok) {
     const VehicleModel model(arbiter.vehicle());
-    const Simulator simulator(model, SimulatorOptions{});
+    const Simulator simulator(model, CourseSimulatorOptions());
     oracle = std::make_unique<CourseOracle>(ComputeCourseOracle(layout, simulator, mode));
   }
 

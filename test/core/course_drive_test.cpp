@@ -63,7 +63,7 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
   for (const std::string& mode : kModes) {
     const CourseDriveResult run = DriveCourse(layout, *arbiter, mode);
     ASSERT_TRUE(run.status.ok) << mode << ": " << run.status.reason;
-    const CourseOracle oracle = ComputeCourseOracle(layout, Simulator(VehicleModel(arbiter->vehicle()), SimulatorOptions{}),
+    const CourseOracle oracle = ComputeCourseOracle(layout, Simulator(VehicleModel(arbiter->vehicle()), CourseSimulatorOptions()),
                                                     *FindMode(arbiter->modes(), mode));
     std::cout << mode << ": " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit " << run.worst_ratio
               << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s; oracle "

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 
@@ -96,6 +98,56 @@ TEST(SimulationSession, RefusesWhatRunRefuses) {
   EXPECT_THROW(session.Step(std::nan("")), std::invalid_argument);
   EXPECT_THROW(session.Step(model.params().speed_limit_mps + 1.0), std::invalid_argument);
   EXPECT_TRUE(session.running());
+}
+
+// Over a long uneven road an unsteered vehicle turns away from its course: the left and right tracks
+// differ, and so do the wheels' grips. The heading hold's skid steering keeps it on the x axis.
+TEST(SimulationSession, TheHeadingHoldKeepsTheVehicleOnItsCourse) {
+  const VehicleModel model(Reference());
+  RoadGeneratorOptions options;
+  options.length_m = 600.0;
+  options.ds_m = 0.05;
+  TrackProfiles road = GenerateRandomRoad(RoadPsdModel::Paper(PaperClass('F').average_micro_m3), options, 11);
+  for (std::size_t i = 0; i < road.size(); ++i) road.z_right_m[i] -= 0.15 * std::min(1.0, road.s_m(i) / 20.0);  // a cross slope
+  const auto drive = [&](bool hold, double* worst_yaw_rad, double* worst_y_m) {
+    SimulatorOptions simulator_options;
+    simulator_options.heading_hold.enabled = hold;
+    const Simulator simulator(model, simulator_options);
+    SimulationWorkspace workspace;
+    SimulationSession session(simulator, road, 3.0, &workspace);
+    *worst_yaw_rad = *worst_y_m = 0.0;
+    while (session.Step(3.0) && session.front_wheel_s_m() < 500.0) {
+      const Eigen::Matrix3d& rotation = session.state().rotation;
+      *worst_yaw_rad = std::max(*worst_yaw_rad, std::abs(std::atan2(rotation(1, 0), rotation(0, 0))));
+      *worst_y_m = std::max(*worst_y_m, std::abs(session.state().q[1]));
+    }
+    return session.front_wheel_s_m();
+  };
+  double free_yaw_rad = 0.0, free_y_m = 0.0, held_yaw_rad = 0.0, held_y_m = 0.0;
+  drive(false, &free_yaw_rad, &free_y_m);
+  EXPECT_GE(drive(true, &held_yaw_rad, &held_y_m), 500.0);
+  std::cout << "over 500 m of class F with a 0.15 m cross level: |yaw| up to " << free_yaw_rad << " rad, |y| up to " << free_y_m
+            << " m unsteered; " << held_yaw_rad << " rad, " << held_y_m << " m with the heading hold\n";
+  EXPECT_GT(free_yaw_rad, 0.2);
+  EXPECT_LT(held_yaw_rad, 0.05);
+  EXPECT_LT(held_y_m, 0.3);
+}
+
+TEST(HeadingHold, RefusesBadGains) {
+  HeadingHold hold;
+  std::string why;
+  EXPECT_TRUE(hold.IsValid(&why)) << why;
+  hold.max_differential_fraction = 1.0;
+  EXPECT_FALSE(hold.IsValid(&why));
+  EXPECT_NE(why.find("max_differential_fraction"), std::string::npos) << why;
+  hold = HeadingHold{};
+  hold.yaw_gain_per_s = -1.0;
+  EXPECT_FALSE(hold.IsValid(&why));
+  EXPECT_NE(why.find("yaw_gain_per_s"), std::string::npos) << why;
+  SimulatorOptions options;
+  options.heading_hold.lateral_gain_rad_per_m = std::nan("");
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("heading_hold.lateral_gain_rad_per_m"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -84,7 +84,7 @@ TEST_F(CourseCommand, DrivesAShortCourseAndReportsItAsJsonWithATrace) {
     ASSERT_LT(stretch, 3u);
     EXPECT_EQ(e["stretch_name"].as<std::string>(), kStretchNames[stretch]);
     EXPECT_LE(e["start_s_m"].as<double>(), e["end_s_m"].as<double>());
-    EXPECT_GT(e["worst_ratio"].as<double>(), 1.1);
+    EXPECT_GT(e["worst_ratio"].as<double>(), 0.8);
     EXPECT_NEAR(e["worst_accel_mps2"].as<double>(), e["worst_ratio"].as<double>() * 2.0 * 9.80665, 1e-6);
     total_s += e["duration_s"].as<double>();
   }
@@ -168,7 +168,9 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
                                       "track_width_m: 1.6\nstretches:\n"
                                       "  - {type: road, name: smooth, length_m: 80, class: B, seed: 1}\n"
                                       "  - {type: bump, name: the bump, length_m: 20, height_m: 0.12, bump_length_m: 0.6}\n";
-  ASSERT_EQ(Run("drive-course --course " + Path("bump.yaml") + " --mode patrol --no-oracle --json"), 0) << Out() << Err();
+  // The arbiter keeps patrol within its limit over the bump: counting from 0.8 times the limit shows the crossing.
+  ASSERT_EQ(Run("drive-course --course " + Path("bump.yaml") + " --mode patrol --no-oracle --json --exceedance-margin -0.2"), 0)
+      << Out() << Err();
   const YAML::Node run = Json();
   EXPECT_TRUE(run["oracle"].IsNull());
   const double limit_mps2 = 0.8 * 9.80665;
@@ -177,8 +179,9 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
   const std::size_t count = exceedances["count"].as<std::size_t>();
   ASSERT_EQ(exceedances["list"].size(), count);
   EXPECT_NEAR(exceedances["per_km"].as<double>(), count / 0.1, 1e-9);
-  std::cout << "patrol over the 0.12 m bump: " << count << " exceedance(s), worst a / limit "
+  std::cout << "patrol over the 0.12 m bump: " << count << " crossing(s) of 0.8 x the limit, worst a / limit "
             << run["worst_ratio"].as<double>() << "\n";
+  EXPECT_GE(count, 1u);
   double total_s = 0.0, worst = 0.0;
   for (const YAML::Node& e : exceedances["list"]) {
     const std::size_t stretch = e["stretch"].as<std::size_t>();
@@ -188,7 +191,7 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
     EXPECT_LE(start_m, e["end_s_m"].as<double>());
     EXPECT_EQ(stretch, start_m < 80.0 ? 0u : 1u) << start_m;
     EXPECT_GT(e["duration_s"].as<double>(), 0.0);
-    EXPECT_GT(e["worst_ratio"].as<double>(), 1.1);
+    EXPECT_GT(e["worst_ratio"].as<double>(), 0.8);
     EXPECT_NEAR(e["worst_accel_mps2"].as<double>(), e["worst_ratio"].as<double>() * limit_mps2, 1e-6);
     total_s += e["duration_s"].as<double>();
     worst = std::max(worst, e["worst_ratio"].as<double>());
@@ -217,6 +220,9 @@ TEST_F(CourseCommand, RefusesBadArgumentsAsUsageErrors) {
   EXPECT_EQ(Run("drive-course" + course + " --mode attack --sensor sonar"), 2) << Out();
   EXPECT_NE(Err().find("ideal|lidar"), std::string::npos) << Err();
   EXPECT_NE(Err().find("sonar"), std::string::npos) << Err();
+
+  EXPECT_EQ(Run("drive-course" + course + " --mode attack --exceedance-margin -1"), 2) << Out();
+  EXPECT_NE(Err().find("exceedance_margin: expected a finite value > -1, got -1"), std::string::npos) << Err();
 
   std::ofstream(Path("negative.yaml")) << CourseText("-20");
   EXPECT_EQ(Run("drive-course --course " + Path("negative.yaml") + " --mode attack"), 2) << Out();

@@ -16,6 +16,12 @@ constexpr double kPathSpacingM = 0.5;  // the planned path's points along the co
 
 }  // namespace
 
+SimulatorOptions CourseSimulatorOptions() {
+  SimulatorOptions options;
+  options.heading_hold.enabled = true;
+  return options;
+}
+
 const char* CourseSensorName(CourseSensor sensor) { return sensor == CourseSensor::kLidar ? "lidar" : "ideal"; }
 
 bool ParseCourseSensor(const std::string& name, CourseSensor* sensor) {
@@ -35,7 +41,8 @@ bool CourseDriveOptions::IsValid(std::string* why) const {
   return positive(decision_period_s, "decision_period_s") && non_negative(max_accel_mps2, "max_accel_mps2") &&
          non_negative(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
          positive(grid_resolution_m, "grid_resolution_m") && non_negative(grid_margin_m, "grid_margin_m") &&
-         positive(grid_piece_m, "grid_piece_m") && non_negative(exceedance_margin, "exceedance_margin") &&
+         positive(grid_piece_m, "grid_piece_m") && ((std::isfinite(exceedance_margin) && exceedance_margin > -1.0) ||
+          Invalid(why, "exceedance_margin: expected a finite value > -1, got " + DescribeValue(exceedance_margin))) &&
          non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") && positive(stall_time_s, "stall_time_s") &&
          positive(trace_period_s, "trace_period_s");
 }
@@ -57,7 +64,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   Require(options.grid_piece_m > preview_m + 10.0, "CourseDriveOptions.grid_piece_m",
           "more than the preview length + 10 m (" + DescribeValue(preview_m + 10.0) + ")", options.grid_piece_m);
   const VehicleModel model(arbiter.vehicle());
-  const Simulator simulator(model, SimulatorOptions{});
+  const Simulator simulator(model, CourseSimulatorOptions());
   const double dt = simulator.options().newmark.time_step_s;
   const long steps_per_decision = std::lround(options.decision_period_s / dt);
   Require(steps_per_decision >= 1 && std::abs(steps_per_decision * dt - options.decision_period_s) < 1e-9 * options.decision_period_s + 1e-12,

@@ -119,8 +119,22 @@ NewmarkIntegrator::NewmarkIntegrator(const VehicleModel& model, const NewmarkOpt
   RequireValid(options, "NewmarkOptions");
 }
 
+bool HeadingHold::IsValid(std::string* why) const {
+  const auto non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!non_negative(yaw_gain_per_s)) return Invalid(why, "yaw_gain_per_s: expected a finite value >= 0, got " + DescribeValue(yaw_gain_per_s));
+  if (!non_negative(lateral_gain_rad_per_m)) {
+    return Invalid(why, "lateral_gain_rad_per_m: expected a finite value >= 0, got " + DescribeValue(lateral_gain_rad_per_m));
+  }
+  if (!non_negative(max_heading_rad)) return Invalid(why, "max_heading_rad: expected a finite value >= 0, got " + DescribeValue(max_heading_rad));
+  if (!(max_differential_fraction >= 0.0 && max_differential_fraction < 1.0)) {
+    return Invalid(why, "max_differential_fraction: expected a value in [0, 1), got " + DescribeValue(max_differential_fraction));
+  }
+  return true;
+}
+
 void NewmarkIntegrator::SetEnvironment(const IntegratorEnvironment& environment) {
   RequireValid(environment.speed_control, "IntegratorEnvironment.speed_control");
+  RequireValid(environment.heading_hold, "IntegratorEnvironment.heading_hold");
   Require(std::isfinite(environment.speed_target_mps) && environment.speed_target_mps >= 0.0,
           "IntegratorEnvironment.speed_target_mps", "a finite value >= 0", environment.speed_target_mps);
   environment_ = environment;
@@ -133,6 +147,17 @@ double NewmarkIntegrator::WheelRateReference(const VehicleState& s) const {
   const double limit = control.max_correction_fraction * speed;
   const double correction = std::min(limit, std::max(-limit, control.kp * error + control.ki_per_s * s.speed_error_integral_m));
   return (speed + correction) / model_.params().wheel_radius_m;
+}
+
+double NewmarkIntegrator::SteeringRate(const VehicleState& s) const {
+  const HeadingHold& hold = environment_.heading_hold;
+  if (!hold.enabled) return 0.0;
+  const double yaw_rad = std::atan2(s.rotation(1, 0), s.rotation(0, 0));
+  const double heading_ref_rad = std::clamp(-hold.lateral_gain_rad_per_m * s.q[1], -hold.max_heading_rad, hold.max_heading_rad);
+  const double half_track_m = 0.5 * std::abs(model_.params().pivot_m[0].y() - model_.params().pivot_m[3].y());
+  const double limit_mps = hold.max_differential_fraction * environment_.speed_target_mps;
+  const double differential_mps = std::clamp(half_track_m * hold.yaw_gain_per_s * (heading_ref_rad - yaw_rad), -limit_mps, limit_mps);
+  return differential_mps / model_.params().wheel_radius_m;
 }
 
 TSA_HOT_PATH
@@ -200,7 +225,7 @@ void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, Vehi
                                  : 0.0;
   s1->speed_error_integral_m = std::min(speed_bound, std::max(-speed_bound, s0.speed_error_integral_m + dt * speed_error));
   const VehicleParams& p = model_.params();
-  const double target = WheelRateReference(s0), half_dt = 0.5 * dt;
+  const double target = WheelRateReference(s0), steering = SteeringRate(s0), half_dt = 0.5 * dt;
   const double kp = p.drive_kp_nms, ki = p.drive_ki_nm, limit = p.drive_torque_limit_nm;
   const bool clamp = ki > 0.0;
   const double bound = clamp ? limit / ki : 0.0;
@@ -208,8 +233,9 @@ void NewmarkIntegrator::Advance(const VehicleState& s0, const Vector18d& a, Vehi
   // one would make it load the inputs again.
   alignas(16) double integral_out[kNumWheels], torque_out[kNumWheels];
   for (int i = 0; i < kNumWheels; ++i) {
-    const double e0 = target - s0.u[WheelDof(i)];
-    const double e1 = target - s1->u[WheelDof(i)];
+    const double wheel_target = IsLeftWheel(i) ? target - steering : target + steering;
+    const double e0 = wheel_target - s0.u[WheelDof(i)];
+    const double e1 = wheel_target - s1->u[WheelDof(i)];
     const double integral = s0.drive_integral_rad[i] + half_dt * (e0 + e1);
     const double clamped = clamp ? std::min(bound, std::max(-bound, integral)) : integral;
     integral_out[i] = clamped;

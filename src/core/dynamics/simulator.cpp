@@ -229,6 +229,7 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   std::string inner;
   if (!newmark.IsValid(&inner)) return Invalid(why, "newmark." + inner);
   if (!speed_control.IsValid(&inner)) return Invalid(why, "speed_control." + inner);
+  if (!heading_hold.IsValid(&inner)) return Invalid(why, "heading_hold." + inner);
   if (!(std::isfinite(run_in_length_m) && run_in_length_m > 0.0)) {
     return Invalid(why, "run_in_length_m: expected a finite value > 0, got " + DescribeValue(run_in_length_m));
   }
@@ -335,6 +336,7 @@ SimulationSession::SimulationSession(const Simulator& simulator, const TrackProf
   environment_.ground = &ws->ground;
   environment_.speed_target_mps = initial_speed_mps;
   environment_.speed_control = options.speed_control;
+  environment_.heading_hold = options.heading_hold;
   integrator_->SetEnvironment(environment_);
   Status init = integrator_->Initialize(&ws->state);
   if (!init.ok) {

@@ -27,6 +27,10 @@ const char* CourseSensorName(CourseSensor sensor);
 /// Parses "ideal" or "lidar"; false otherwise.
 bool ParseCourseSensor(const std::string& name, CourseSensor* sensor);
 
+/// The simulator of a course run (its closed loop and its oracle): the defaults with the heading hold on,
+/// so that the vehicle keeps to its course over kilometres (HeadingHold).
+SimulatorOptions CourseSimulatorOptions();
+
 /// How a closed-loop run is made.
 struct CourseDriveOptions {
   CourseSensor sensor = CourseSensor::kIdeal;
@@ -46,7 +50,8 @@ struct CourseDriveOptions {
   /// The grid is cut from the course in pieces this long and reused while the preview lies within one [m],
   /// > preview length.
   double grid_piece_m = 120.0;
-  /// An exceedance is the mode's peak limit exceeded by more than this fraction (0.1: above 1.1 limit), >= 0.
+  /// An exceedance is the mode's peak limit exceeded by more than this fraction (0.1: above 1.1 limit),
+  /// > -1 (a negative margin counts the near misses: -0.1, above 0.9 limit).
   double exceedance_margin = 0.1;
   /// Exceedances closer together than this are one [s], >= 0.
   double exceedance_merge_s = 0.5;

@@ -87,6 +87,22 @@ struct SpeedControl {
   bool IsValid(std::string* why) const;
 };
 
+/// Skid steering that keeps the vehicle on its course (the x axis): a side's wheels turn faster than the
+/// other's by dv = half track x r_cmd, the yaw rate r_cmd = yaw_gain (psi_ref - psi) toward the heading
+/// psi_ref = -lateral_gain y (clamped to +-max_heading_rad) that brings the chassis back to y = 0;
+/// |dv| <= max_differential_fraction x V. Off by default: the runs of the database and of the decisions
+/// are a few tens of metres, over which an unsteered vehicle's heading hardly drifts; over kilometres of
+/// uneven road it turns away (a closed-loop course run, SimulationSession).
+struct HeadingHold {
+  bool enabled = false;
+  double yaw_gain_per_s = 2.0;            ///< [1/s] >= 0
+  double lateral_gain_rad_per_m = 0.2;    ///< [rad/m] >= 0
+  double max_heading_rad = 0.2;           ///< [rad] >= 0
+  double max_differential_fraction = 0.2;  ///< in [0, 1)
+
+  bool IsValid(std::string* why) const;
+};
+
 /// What acts on the vehicle during the integration.
 struct IntegratorEnvironment {
   const TrackGround* ground = nullptr;  ///< nullptr: free flight, no tyre forces
@@ -94,6 +110,7 @@ struct IntegratorEnvironment {
   bool drive = true;                    ///< false: no drive torques
   double speed_target_mps = 0.0;        ///< V, the commanded chassis speed over the ground [m/s] >= 0
   SpeedControl speed_control;           ///< the outer loop's gains
+  HeadingHold heading_hold;             ///< skid steering toward y = 0, heading 0 (off by default)
 };
 
 /// Integrates one vehicle; holds the Newton matrix and scratch space, no allocation per step.
@@ -129,6 +146,8 @@ class NewmarkIntegrator {
  private:
   // The inner loops' wheel-rate reference at state `s` (SpeedControl) [rad/s].
   double WheelRateReference(const VehicleState& s) const;
+  // The right wheels' rate above the reference and the left wheels' below it (HeadingHold) [rad/s].
+  double SteeringRate(const VehicleState& s) const;
   // The state after one step with new accelerations `a` (positions, velocities, drive state).
   void Advance(const VehicleState& from, const Vector18d& a, VehicleState* to) const;
   // r = M a + h - Q at `state` (its a), with the drive torques already in the state.

@@ -30,6 +30,7 @@ namespace tsa {
 struct SimulatorOptions {
   NewmarkOptions newmark;             ///< integration (default dt = 1 ms, beta = 1/4, gamma = 1/2)
   SpeedControl speed_control;         ///< the drive's outer loop, holding the commanded chassis speed
+  HeadingHold heading_hold;           ///< skid steering along the course (off: the database's and decisions' runs)
   double run_in_length_m = 5.0;       ///< flat ground the front wheels drive before the profile [m] > wheel radius
   double max_tilt_rad = 1.0471975511965976;  ///< |roll| or |pitch| beyond this ends the run as overturned [rad] in (0, 1.5]
   bool record_trace = false;          ///< keep the time history (SimulationResult::trace)
