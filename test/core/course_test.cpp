@@ -581,5 +581,20 @@ TEST(CourseLocalGrid, TrackExtractionOverItGivesBackTheProfiles) {
   EXPECT_THROW(layout.LocalGrid(0.0, 40.0, 0.1, -0.5), std::invalid_argument);
 }
 
+TEST(CourseLocalGrid, CellsAreHeightAtXyAtTheirCentresAndItIsUnknownBeyondTheEnds) {
+  const CourseLayout layout = LaidText({"{type: road, length_m: 60, turn_deg: 60, class: C, seed: 5}",
+                                        "{type: pothole, length_m: 20, depth_m: 0.2, pothole_length_m: 1, side: left}"});
+  const HeightGrid grid = layout.LocalGrid(30.0, 75.0, 0.1, 1.0);
+  std::size_t compared = 0, differing = 0;
+  for (std::size_t i = 0; i < grid.cell_count(); ++i) {
+    const int ix = static_cast<int>(i % grid.size_x()), iy = static_cast<int>(i / grid.size_x());
+    if (std::isnan(grid.height(ix, iy))) continue;
+    ++compared;
+    differing += std::fabs(layout.HeightAtXy(grid.CellCenterX(ix), grid.CellCenterY(iy), 52.0) - grid.height(ix, iy)) > 1e-6;
+  }
+  EXPECT_TRUE(compared > 10000 && differing == 0) << differing << " of " << compared << " cells differ";
+  EXPECT_TRUE(std::isnan(layout.HeightAtXy(-0.5, 0.0, 1.0)));  // behind the start (the origin, heading +x)
+}
+
 }  // namespace
 }  // namespace tsa

@@ -37,6 +37,10 @@ CoursePose AlongArc(const CoursePose& start, double kappa_per_m, double u_m) {
 /// edges placed on the sample lattice act on the sample at the edge whatever the rounding of s.
 constexpr double kEdgeTolerance = 1e-6;
 
+/// A foot point held at an end of its range with the point still ahead of or behind it by more than this
+/// [m]: the point lies beyond that end.
+constexpr double kFootTolerance_m = 1e-6;
+
 /// Height of a stretch's feature x [m] from its start on each track, relative to the carried level.
 TrackHeights FeatureHeights(const CourseStretch& st, double x_m, double eps_m) {
   double z = 0.0;
@@ -268,20 +272,19 @@ TrackHeights CourseLayout::HeightsAt(double s_m) const {
 }
 
 double CourseLayout::FootPoint(double x_m, double y_m, double s_guess_m, double s_low_m, double s_high_m,
-                               double* along_m, double* lateral_m) const {
+                               double* along_m, double* lateral_m, int iterations) const {
   // Newton on the along-track offset a(s) of the point: da/ds = -(1 - kappa y) on an arc of curvature kappa
   // with the point y to the left, so s += a / (1 - kappa y); the step is bounded where the point lies
   // near or beyond the centre of curvature.
-  constexpr int kIterations = 6;
   constexpr double kConverged_m = 1e-9;
   double s = std::clamp(s_guess_m, s_low_m, s_high_m);
   double along = 0.0, lateral = 0.0;
-  for (int iteration = 0; iteration <= kIterations; ++iteration) {
+  for (int iteration = 0; iteration <= iterations; ++iteration) {
     const CoursePose pose = PoseAt(s);
     const double c = std::cos(pose.heading_rad), sn = std::sin(pose.heading_rad);
     along = (x_m - pose.x_m) * c + (y_m - pose.y_m) * sn;
     lateral = -(x_m - pose.x_m) * sn + (y_m - pose.y_m) * c;
-    if (iteration == kIterations || std::fabs(along) < kConverged_m) break;
+    if (iteration == iterations || std::fabs(along) < kConverged_m) break;
     const double kappa = spans_[StretchIndexAt(s)].curvature_per_m;
     s = std::clamp(s + along / std::max(0.2, 1.0 - kappa * lateral), s_low_m, s_high_m);
   }
@@ -290,39 +293,81 @@ double CourseLayout::FootPoint(double x_m, double y_m, double s_guess_m, double 
   return s;
 }
 
-HeightGrid CourseLayout::LocalGrid(double s_from_m, double s_to_m, double resolution_m, double margin_m) const {
+double CourseLayout::FieldHeight(double s_m, double lateral_m) const {
+  const TrackHeights z = Interpolate(profiles_, s_m);
+  const double t = std::clamp((lateral_m + 0.5 * course_.track_width_m) / course_.track_width_m, 0.0, 1.0);
+  return z.right_m + t * (z.left_m - z.right_m);
+}
+
+double CourseLayout::HeightAtXy(double x_m, double y_m, double s_guess_m) const {
+  Require(!spans_.empty() && std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(s_guess_m),
+          "CourseLayout::HeightAtXy x_m, y_m, s_guess_m", "finite values on a laid-out course",
+          DescribeValue(x_m) + ", " + DescribeValue(y_m) + ", " + DescribeValue(s_guess_m));
+  // More steps than LocalGrid's (whose guesses lie within a quarter metre): the guess may be metres off.
+  constexpr int kIterations = 30;
+  double along = 0.0, lateral = 0.0;
+  const double s = FootPoint(x_m, y_m, s_guess_m, 0.0, length_m_, &along, &lateral, kIterations);
+  if ((s == 0.0 || s == length_m_) && std::fabs(along) > kFootTolerance_m) return std::numeric_limits<double>::quiet_NaN();
+  return FieldHeight(s, lateral);
+}
+
+struct CourseLayout::BandSamples {
+  double s_a_m = 0.0, s_b_m = 0.0;  // the arc lengths covered: one cell beyond each end, within the course
+  double step_m = 0.0;              // spacing of the samples [m]
+  double band_m = 0.0;              // half width of the band [m]
+  std::vector<double> cs, cx, cy;   // arc length and world position of each sample
+  GridGeometry geometry;
+};
+
+CourseLayout::BandSamples CourseLayout::SampleBand(double s_from_m, double s_to_m, double resolution_m,
+                                                   double margin_m) const {
   Require(!spans_.empty() && std::isfinite(s_from_m) && std::isfinite(s_to_m) && s_from_m >= 0.0 && s_from_m < s_to_m &&
               s_to_m <= length_m_,
           "CourseLayout::LocalGrid s_from_m, s_to_m", "0 <= s_from_m < s_to_m <= " + DescribeValue(length_m_),
           DescribeValue(s_from_m) + ", " + DescribeValue(s_to_m));
   RequirePositive(resolution_m, "CourseLayout::LocalGrid resolution_m");
   RequireNonNegative(margin_m, "CourseLayout::LocalGrid margin_m");
-  const double half_track_m = 0.5 * course_.track_width_m;
-  const double band_m = half_track_m + margin_m;
-  const double s_a = std::max(0.0, s_from_m - resolution_m);
-  const double s_b = std::min(length_m_, s_to_m + resolution_m);
+  BandSamples band;
+  band.band_m = 0.5 * course_.track_width_m + margin_m;
+  band.s_a_m = std::max(0.0, s_from_m - resolution_m);
+  band.s_b_m = std::min(length_m_, s_to_m + resolution_m);
 
   // Centreline samples every quarter metre (quarter track width at most); each cell takes the nearest of
   // them as the start of its foot point search.
-  const double step_m = std::min(kSelfCrossingSpacing_m, 0.25 * course_.track_width_m);
-  const std::size_t n = static_cast<std::size_t>(std::ceil((s_b - s_a) / step_m)) + 1;
-  std::vector<double> cs(n), cx(n), cy(n);
+  band.step_m = std::min(kSelfCrossingSpacing_m, 0.25 * course_.track_width_m);
+  const std::size_t n = static_cast<std::size_t>(std::ceil((band.s_b_m - band.s_a_m) / band.step_m)) + 1;
+  band.cs.resize(n);
+  band.cx.resize(n);
+  band.cy.resize(n);
   double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x, min_y = min_x, max_y = -min_x;
   for (std::size_t k = 0; k < n; ++k) {
-    cs[k] = std::min(s_a + static_cast<double>(k) * step_m, s_b);
-    const CoursePose pose = PoseAt(cs[k]);
-    cx[k] = pose.x_m;
-    cy[k] = pose.y_m;
-    min_x = std::min(min_x, cx[k]);
-    max_x = std::max(max_x, cx[k]);
-    min_y = std::min(min_y, cy[k]);
-    max_y = std::max(max_y, cy[k]);
+    band.cs[k] = std::min(band.s_a_m + static_cast<double>(k) * band.step_m, band.s_b_m);
+    const CoursePose pose = PoseAt(band.cs[k]);
+    band.cx[k] = pose.x_m;
+    band.cy[k] = pose.y_m;
+    min_x = std::min(min_x, band.cx[k]);
+    max_x = std::max(max_x, band.cx[k]);
+    min_y = std::min(min_y, band.cy[k]);
+    max_y = std::max(max_y, band.cy[k]);
   }
-  const double reach_m = band_m + step_m;
-  const GridGeometry geometry =
-      AlignedGeometry(min_x - reach_m, max_x + reach_m, min_y - reach_m, max_y + reach_m, resolution_m);
-  Require(geometry.CellCount() <= static_cast<double>(HeightGrid::kDefaultMaxCells), "CourseLayout::LocalGrid",
-          "at most " + DescribeValue(HeightGrid::kDefaultMaxCells) + " cells", geometry.CellCount());
+  const double reach_m = band.band_m + band.step_m;
+  band.geometry = AlignedGeometry(min_x - reach_m, max_x + reach_m, min_y - reach_m, max_y + reach_m, resolution_m);
+  Require(band.geometry.CellCount() <= static_cast<double>(HeightGrid::kDefaultMaxCells), "CourseLayout::LocalGrid",
+          "at most " + DescribeValue(HeightGrid::kDefaultMaxCells) + " cells", band.geometry.CellCount());
+  return band;
+}
+
+GridGeometry CourseLayout::LocalGridGeometry(double s_from_m, double s_to_m, double resolution_m, double margin_m) const {
+  return SampleBand(s_from_m, s_to_m, resolution_m, margin_m).geometry;
+}
+
+HeightGrid CourseLayout::LocalGrid(double s_from_m, double s_to_m, double resolution_m, double margin_m) const {
+  const BandSamples band = SampleBand(s_from_m, s_to_m, resolution_m, margin_m);
+  const GridGeometry& geometry = band.geometry;
+  const double s_a = band.s_a_m, s_b = band.s_b_m, band_m = band.band_m;
+  const std::vector<double>&cs = band.cs, &cx = band.cx, &cy = band.cy;
+  const std::size_t n = cs.size();
+  const double reach_m = band_m + band.step_m;
   HeightGrid grid("world", geometry.origin_x_m, geometry.origin_y_m, resolution_m, static_cast<int>(geometry.size_x),
                   static_cast<int>(geometry.size_y));
   const int size_x = grid.size_x(), size_y = grid.size_y();
@@ -353,7 +398,6 @@ HeightGrid CourseLayout::LocalGrid(double s_from_m, double s_to_m, double resolu
 
   // From the nearest sample to the foot point on the centreline, then the height across from the two tracks.
   std::vector<float>& heights = grid.mutable_heights_m();
-  constexpr double kFootTolerance_m = 1e-6;
   for (int iy = 0; iy < size_y; ++iy) {
     for (int ix = 0; ix < size_x; ++ix) {
       const std::size_t index =
@@ -365,9 +409,7 @@ HeightGrid CourseLayout::LocalGrid(double s_from_m, double s_to_m, double resolu
       // A foot point held at an end with the cell still ahead of or behind it: the cell lies beyond the band's end.
       const bool beyond_end = (s == s_a || s == s_b) && std::fabs(along) > kFootTolerance_m;
       if (beyond_end || std::fabs(lateral) > band_m) continue;
-      const TrackHeights z = Interpolate(profiles_, s);
-      const double t = std::clamp((lateral + half_track_m) / course_.track_width_m, 0.0, 1.0);
-      heights[index] = static_cast<float>(z.right_m + t * (z.left_m - z.right_m));
+      heights[index] = static_cast<float>(FieldHeight(s, lateral));
     }
   }
   return grid;

@@ -164,12 +164,30 @@ class CourseLayout {
   /// std::invalid_argument unless 0 <= s_from_m < s_to_m <= length_m(), resolution_m > 0 and
   /// margin_m >= 0 are finite and the grid stays within HeightGrid::kDefaultMaxCells.
   HeightGrid LocalGrid(double s_from_m, double s_to_m, double resolution_m, double margin_m) const;
+  /// The geometry of LocalGrid(s_from_m, s_to_m, resolution_m, margin_m), with the same checks: the
+  /// grid aligned on multiples of the resolution over the band's bounding box.
+  GridGeometry LocalGridGeometry(double s_from_m, double s_to_m, double resolution_m, double margin_m) const;
+
+  /// The height [m] of the field LocalGrid samples at the world point (x, y) [m]: the centreline point
+  /// nearest to it, found by Newton from s_guess_m within [0, length_m()] (a guess within a few metres
+  /// of it; on a path that comes back near itself, the pass nearest the guess), and the point's lateral
+  /// offset y there: linear in y between the right and left track heights, held beyond the tracks, with
+  /// no limit on |y|. NaN when the nearest point is an end of the course with (x, y) beyond it. Throws
+  /// std::invalid_argument on a non-finite argument or an empty layout.
+  double HeightAtXy(double x_m, double y_m, double s_guess_m) const;
 
  private:
-  /// The arc length in [s_low, s_high] nearest the point (x, y) [m], by Newton from s_guess, with the
-  /// point's offsets along the heading and to the left of the centreline there [m].
+  /// The arc length in [s_low, s_high] nearest the point (x, y) [m], by Newton from s_guess (at most
+  /// `iterations` steps), with the point's offsets along the heading and to the left of the centreline
+  /// there [m].
   double FootPoint(double x_m, double y_m, double s_guess_m, double s_low_m, double s_high_m, double* along_m = nullptr,
-                   double* lateral_m = nullptr) const;
+                   double* lateral_m = nullptr, int iterations = 6) const;
+  /// The field's height at arc length s (in [0, length_m()]) and lateral offset y [m].
+  double FieldHeight(double s_m, double lateral_m) const;
+  /// Centreline samples every quarter metre (a quarter track width at most) between the arc lengths
+  /// LocalGrid covers for these arguments, and the aligned geometry of their band (checks the arguments).
+  struct BandSamples;
+  BandSamples SampleBand(double s_from_m, double s_to_m, double resolution_m, double margin_m) const;
 
   Course course_;
   double length_m_ = 0.0;
