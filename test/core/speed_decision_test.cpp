@@ -322,19 +322,29 @@ TEST_F(SpeedDeciderTest, ABlockedCostEstimateRecoversTowardsItsCalibration) {
 
 // Unknown stretches get the unknown-terrain speed, checked per mode: the database's roughest level has
 // a_max 16 m/s^2 at it (the 1 m/s cell of S(Omega0) 65536), above patrol's and driving's limits, which
-// therefore get the database's highest speed within their limit there: 0.
+// therefore get the database's highest speed within their limit there: 0. The windows over the unknown
+// stretch get it, and the braking envelope brings the vehicle to it before them: a gap ahead does not stop
+// the vehicle now.
 TEST_F(SpeedDeciderTest, UnknownStretchesGetTheUnknownTerrainSpeedCheckedPerMode) {
   SpeedDecisionOptions options;
   options.unknown_terrain_speed_mps = 0.7;
   SpeedDecider decider = MakeDecider(options);
   TrackProfiles preview = RandomRoad(16.0, 30.0, 3);
-  for (std::size_t i = 200; i < 260; ++i) preview.z_left_m[i] = std::nan("");  // 3 m unknown
+  for (std::size_t i = 200; i < 260; ++i) preview.z_left_m[i] = std::nan("");  // 3 m unknown, s = 10-13 m
   const SpeedDecisions decisions = decider.Decide(preview, &ws_);
   const double expected[] = {0.0, 0.0, 0.7, 0.7};  // patrol, driving, attack, retreat
   for (std::size_t m = 0; m < decisions.modes.size(); ++m) {
     const ModeDecision& mode = decisions.modes[m];
-    EXPECT_EQ(mode.source, LimitSource::kFallback) << mode.mode;
-    EXPECT_DOUBLE_EQ(mode.max_speed_mps, expected[m]) << mode.mode;
+    double first_unknown_m = 1e300;
+    for (std::size_t j = 0; j < mode.windows.speed_mps.size(); ++j) {
+      if (mode.windows.s_end_m[j] <= 10.0 || mode.windows.s_start_m[j] >= 13.0) continue;
+      EXPECT_LE(mode.windows.speed_mps[j], expected[m]) << mode.mode << " window at " << mode.windows.s_start_m[j];
+      first_unknown_m = std::min(first_unknown_m, mode.windows.s_start_m[j]);
+    }
+    ASSERT_LT(first_unknown_m, 10.0) << mode.mode;
+    EXPECT_LE(mode.max_speed_mps, std::sqrt(expected[m] * expected[m] + 2.0 * options.a_brake_mps2 * first_unknown_m) + 1e-9)
+        << mode.mode;
+    EXPECT_NEAR(SpeedAt(mode.profile, 10.0), expected[m], 1e-9) << mode.mode;  // at the unknown stretch
     EXPECT_NE(mode.reason.find("unknown"), std::string::npos) << mode.reason;
     std::string note;
     EXPECT_DOUBLE_EQ(decider.UnknownTerrainSpeedMps(decider.modes()[m], &note), expected[m]) << mode.mode;

@@ -14,6 +14,42 @@ Eigen::Vector2d Xy(const CoursePose& pose) { return Eigen::Vector2d(pose.x_m, po
 
 constexpr double kPathSpacingM = 0.5;  // the planned path's points along the course [m]
 
+// The lead-in is ground the vehicle has come over, and its map holds it: unknown cells of the lidar's map
+// there take the course's field (its variance the lidar's range noise). A vehicle that stood blind before
+// rings metres apart would never see enough road to start.
+void AddKnownLeadIn(const CourseLayout& ground, double lead_m, double piece_begin_m, const CourseLidarOptions& lidar,
+                    HeightGrid* map) {
+  if (piece_begin_m >= lead_m) return;
+  const HeightGrid known = ground.LocalGrid(piece_begin_m, lead_m, map->resolution_m(), lidar.map_margin_m);
+  const float variance_m2 = static_cast<float>(lidar.range_noise_sigma_m * lidar.range_noise_sigma_m);
+  for (int iy = 0; iy < map->size_y(); ++iy) {
+    for (int ix = 0; ix < map->size_x(); ++ix) {
+      if (std::isfinite(map->height(ix, iy))) continue;
+      int jx = 0, jy = 0;
+      if (!known.CellAt(map->CellCenterX(ix), map->CellCenterY(iy), &jx, &jy) || !std::isfinite(known.height(jx, jy))) continue;
+      map->set_height(ix, iy, known.height(jx, jy));
+      if (map->has_variance()) map->set_variance_m2(ix, iy, variance_m2);
+    }
+  }
+}
+
+// The vehicle frame (at the chassis centre of mass) in the course's world frame: the simulation drives the
+// course unrolled along x, its lateral offset and yaw relative to the centreline.
+LidarPose PoseOnCourse(const CourseLayout& ground, const VehicleState& state, double ground_length_m) {
+  const double s_m = std::clamp(state.q[0], 0.0, ground_length_m);
+  const CoursePose centre = ground.PoseAt(s_m);
+  const Eigen::Matrix3d& r = state.rotation;
+  LidarPose pose;
+  pose.s_m = s_m;
+  pose.x_m = centre.x_m - std::sin(centre.heading_rad) * state.q[1];
+  pose.y_m = centre.y_m + std::cos(centre.heading_rad) * state.q[1];
+  pose.z_m = state.q[2];
+  pose.yaw_rad = centre.heading_rad + std::atan2(r(1, 0), r(0, 0));
+  pose.pitch_rad = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  pose.roll_rad = std::atan2(r(2, 1), r(2, 2));
+  return pose;
+}
+
 }  // namespace
 
 SimulatorOptions CourseSimulatorOptions() {
@@ -32,6 +68,7 @@ bool ParseCourseSensor(const std::string& name, CourseSensor* sensor) {
 }
 
 bool CourseDriveOptions::IsValid(std::string* why) const {
+  std::string inner;
   const auto positive = [&](double value, const char* name) {
     return (std::isfinite(value) && value > 0.0) || Invalid(why, std::string(name) + ": expected a finite value > 0, got " + DescribeValue(value));
   };
@@ -39,19 +76,18 @@ bool CourseDriveOptions::IsValid(std::string* why) const {
     return (std::isfinite(value) && value >= 0.0) || Invalid(why, std::string(name) + ": expected a finite value >= 0, got " + DescribeValue(value));
   };
   return positive(decision_period_s, "decision_period_s") && non_negative(max_accel_mps2, "max_accel_mps2") &&
-         non_negative(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") &&
+         non_negative(max_decel_mps2, "max_decel_mps2") && positive(start_speed_mps, "start_speed_mps") && non_negative(lead_in_m, "lead_in_m") &&
          positive(grid_resolution_m, "grid_resolution_m") && non_negative(grid_margin_m, "grid_margin_m") &&
          positive(grid_piece_m, "grid_piece_m") && ((std::isfinite(exceedance_margin) && exceedance_margin > -1.0) ||
           Invalid(why, "exceedance_margin: expected a finite value > -1, got " + DescribeValue(exceedance_margin))) &&
          non_negative(exceedance_merge_s, "exceedance_merge_s") && positive(max_time_per_m_s, "max_time_per_m_s") && positive(stall_time_s, "stall_time_s") &&
-         positive(trace_period_s, "trace_period_s");
+         positive(trace_period_s, "trace_period_s") &&
+         (sensor != CourseSensor::kLidar || lidar.IsValid(&inner) || Invalid(why, "lidar." + inner));
 }
 
 CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter, const std::string& mode_name,
                               const CourseDriveOptions& options) {
   RequireValid(options, "CourseDriveOptions");
-  Require(options.sensor == CourseSensor::kIdeal, "CourseDriveOptions.sensor", "ideal (the lidar sensor is not yet wired in)",
-          CourseSensorName(options.sensor));
   const OperationMode* mode = FindMode(arbiter.modes(), mode_name);
   Require(mode != nullptr, "DriveCourse mode", "one of " + ModeNames(arbiter.modes()), mode_name);
   double accel_limit_mps2 = 0.0;
@@ -83,7 +119,20 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   const double length_m = layout.length_m();
   // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
   // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.
+  // Before its start, flat and straight ground the vehicle drives first, so that it meets the course at
+  // the arbiter's speed and, with the lidar, with a map of the ground ahead (a vehicle arrives; it does
+  // not start on the course). Arc lengths of the ground are the course's plus lead_m.
   Course extended_course = layout.course();
+  const double lead_m = options.lead_in_m;
+  if (lead_m > 0.0) {
+    CourseStretch lead_in;
+    lead_in.type = StretchType::kGrade;
+    lead_in.name = "lead-in";
+    lead_in.length_m = lead_m;
+    extended_course.stretches.insert(extended_course.stretches.begin(), lead_in);
+    extended_course.start_x_m -= lead_m * std::cos(extended_course.start_heading_rad);
+    extended_course.start_y_m -= lead_m * std::sin(extended_course.start_heading_rad);
+  }
   CourseStretch run_out;
   run_out.type = StretchType::kGrade;
   run_out.name = "run-out";
@@ -91,10 +140,14 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   extended_course.stretches.push_back(run_out);
   const CourseLayoutResult extended = CourseLayout::Build(extended_course);
   if (!extended.status.ok) {
-    result.status = Status::Failure("course '" + layout.course().name + "' with its run-out: " + extended.status.reason);
+    result.status = Status::Failure("course '" + layout.course().name + "' with its lead-in and run-out: " + extended.status.reason);
     return result;
   }
   const CourseLayout& ground = extended.layout;
+  // The lidar scans the ground with the run-out, as the vehicle drives it.
+  std::unique_ptr<CourseLidar> lidar;
+  if (options.sensor == CourseSensor::kLidar) lidar = std::make_unique<CourseLidar>(ground, options.lidar);
+  double next_scan_time_s = 0.0;
   const double ground_length_m = ground.length_m();
   const double start_speed_mps = std::min(options.start_speed_mps, arbiter.vehicle().speed_limit_mps);
   SimulationWorkspace workspace;
@@ -108,7 +161,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   HeightGrid grid;
   std::vector<Eigen::Vector2d> path_xy_m;
   double piece_begin_m = 0.0, piece_end_m = -1.0;
-  const double max_time_s = options.max_time_per_m_s * length_m + 60.0;
+  const double max_time_s = options.max_time_per_m_s * (length_m + lead_m) + 60.0;
   const double exceed_above_mps2 = (1.0 + options.exceedance_margin) * accel_limit_mps2;
   double command_mps = start_speed_mps, limit_mps = 0.0, time_s = 0.0, sample_peak_mps2 = 0.0;
   double last_exceed_time_s = -1e300;
@@ -131,10 +184,19 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
       if (s_vehicle_m + preview_m + 2.0 > piece_end_m && piece_end_m < ground_length_m) {
         piece_begin_m = std::max(0.0, s_vehicle_m - 5.0);
         piece_end_m = std::min(ground_length_m, piece_begin_m + options.grid_piece_m);
-        grid = ground.LocalGrid(piece_begin_m, piece_end_m, options.grid_resolution_m, options.grid_margin_m);
+        if (!lidar) grid = ground.LocalGrid(piece_begin_m, piece_end_m, options.grid_resolution_m, options.grid_margin_m);
         path_xy_m.clear();
         for (double s = piece_begin_m; s < piece_end_m; s += kPathSpacingM) path_xy_m.push_back(Xy(ground.PoseAt(s)));
         path_xy_m.push_back(Xy(ground.PoseAt(piece_end_m)));
+      }
+      if (lidar) {
+        // The rotations made up to now, each from the pose the vehicle had, then the map of their returns
+        // over the piece (the geometry stays while the piece does).
+        for (; next_scan_time_s <= time_s + 1e-9; next_scan_time_s += lidar->options().period_s()) {
+          lidar->Scan(next_scan_time_s, PoseOnCourse(ground, session.state(), ground_length_m));
+        }
+        grid = lidar->Map(piece_begin_m, piece_end_m);
+        AddKnownLeadIn(ground, lead_m, piece_begin_m, lidar->options(), &grid);
       }
       const ArbiterDecision decided = arbiter.Decide(grid, path_xy_m, Xy(ground.PoseAt(s_vehicle_m)), &decision_workspace);
       supervisor.MapReceived(time_s, time_s);
@@ -149,7 +211,9 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
             // Where it allows no speed: its first window at 0 (the path's arc length is the course's from the piece's start).
             no_speed_from_s_m = -1.0;
             for (std::size_t j = 0; j < decision.windows.speed_mps.size() && no_speed_from_s_m < 0.0; ++j) {
-              if (decision.windows.speed_mps[j] <= 0.0) no_speed_from_s_m = std::clamp(piece_begin_m + decision.windows.s_start_m[j], 0.0, length_m);
+              if (decision.windows.speed_mps[j] <= 0.0) {
+                no_speed_from_s_m = std::clamp(piece_begin_m + decision.windows.s_start_m[j] - lead_m, 0.0, length_m);
+              }
             }
           }
         }
@@ -165,7 +229,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     session.Step(command_mps);  // a failed step ends the loop; its reason comes with the result
     ++step;
     time_s += dt;
-    const double s_front_raw_m = session.front_wheel_s_m();
+    const double s_front_raw_m = session.front_wheel_s_m() - lead_m;  // on the course
     if (s_front_raw_m >= 0.0 && s_front_raw_m < length_m) {
       result.time_s += dt;
       if (fallback) result.fallback_time_s += dt;
@@ -197,7 +261,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     if (step % steps_per_sample == 0) {
       DriveSample sample;
       sample.time_s = time_s;
-      sample.s_m = session.front_wheel_s_m();
+      sample.s_m = s_front_raw_m;
       sample.speed_mps = session.state().VelocityW().x();
       sample.command_mps = command_mps;
       sample.limit_mps = limit_mps;
@@ -229,7 +293,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     }
     if (time_s > max_time_s && session.running()) {
       session.Abort("the vehicle had not finished the course after " + DescribeValue(time_s) + " s (at s = " +
-                    DescribeValue(session.front_wheel_s_m()) + " m, limit " + DescribeValue(limit_mps) + " m/s)");
+                    DescribeValue(s_front_raw_m) + " m, limit " + DescribeValue(limit_mps) + " m/s)");
     }
   }
   const bool left_the_course = session.running();

@@ -187,8 +187,6 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
     std::string why;
     if (!road.status.ok) {
       why = "road not assessed: " + road.status.reason;
-    } else if (road.valid_fraction < options_.min_valid_fraction) {
-      why = "preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")";
     } else if (setting.cap_mps < options_.search.min_speed_mps) {
       why = "speed cap below the minimum speed of the search";
     }

@@ -13,6 +13,7 @@
 #include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/common/status.h"
 #include "terrain_speed_arbiter/core/course/course.h"
+#include "terrain_speed_arbiter/core/course/course_lidar.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 
 namespace tsa {
@@ -34,6 +35,7 @@ SimulatorOptions CourseSimulatorOptions();
 /// How a closed-loop run is made.
 struct CourseDriveOptions {
   CourseSensor sensor = CourseSensor::kIdeal;
+  CourseLidarOptions lidar;  ///< the lidar sensor's (sensor kLidar); its map's cells are its grid_resolution_m
   double decision_period_s = 0.1;   ///< simulated time between decisions [s], > 0, a multiple of the simulator's step
   /// The speed command rises at most this fast [m/s^2], >= 0; 0: the vehicle file's drive.max_accel,
   /// 1 m/s^2 where it states none.
@@ -41,7 +43,10 @@ struct CourseDriveOptions {
   /// And falls at most this fast (braking) [m/s^2], >= 0; 0: the vehicle file's drive.max_decel, the
   /// arbiter's braking deceleration (its envelope's) where it states none.
   double max_decel_mps2 = 0.0;
-  double start_speed_mps = 0.5;     ///< rolling speed at the start, the front wheels the run-in before the course [m/s], > 0
+  double start_speed_mps = 0.5;     ///< rolling speed at the start of the lead-in [m/s], > 0
+  /// Flat straight ground before the course that the vehicle drives first [m], >= 0: it meets the course
+  /// at the arbiter's speed, and with the lidar with a map of the ground ahead.
+  double lead_in_m = 30.0;
   /// Cells of the ideal sensor's height grid [m], > 0. Bilinear reading of cells this size rounds a
   /// feature's crest: 0.1 m cells read a 0.12 m cosine bump 0.6 m long 8 mm low, and the vehicle then
   /// crosses it 7 % harder than the arbiter predicted; 0.05 m cells read it within 2 mm.

@@ -93,7 +93,7 @@ struct SpeedDecisionOptions {
   /// default flags about 1 % of random previews.
   double feature_height_m = 0.1;       ///< [m], > 0
   double feature_sigma_factor = 8.0;   ///< >= 0
-  double min_valid_fraction = 0.98;    ///< preview or window with less known data gets the unknown-terrain speed, in (0, 1]
+  double min_valid_fraction = 0.98;    ///< a window with less known data gets the unknown-terrain speed, in (0, 1]
   /// Speed on previews or windows with unknown stretches, and on previews too short to assess [m/s], >= 0.
   /// Per mode it is lowered where the database's roughest level with an answer there exceeds the mode's
   /// limit at it (SpeedDecider::UnknownTerrainSpeedMps).
