@@ -77,9 +77,9 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     EXPECT_TRUE(std::isfinite(oracle.time_s)) << mode;
     EXPECT_GT(run.time_s / oracle.time_s, 0.9) << mode;
     EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
-    // The reference vehicle states no drive limits: 1 m/s^2 up, and braking as the arbiter's envelope assumes.
+    // The reference vehicle states no drive limits: 1 m/s^2 up, and braking twice what the arbiter's envelope assumes.
     EXPECT_EQ(run.max_accel_mps2, 1.0);
-    EXPECT_EQ(run.max_decel_mps2, arbiter->options().decision.a_brake_mps2);
+    EXPECT_EQ(run.max_decel_mps2, 2.0 * arbiter->options().decision.a_brake_mps2);
     EXPECT_NEAR(run.mean_speed_mps, run.distance_m / run.time_s, 1e-12);
     // The trace covers the run: the front wheels from before the start to past the end, 0.1 s apart, the
     // speed never above the published limit by more than the drive's overshoot.
@@ -110,6 +110,25 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     EXPECT_EQ(run.fallback_time_s, 0.0) << mode;  // the ideal sensor: every input fresh and valid
   }
 }
+
+#if !defined(__SANITIZE_ADDRESS__)
+// With the lidar sensor: the map its scans make, with their noise, rings and shadows, and the same target.
+TEST(DriveCourse, WithTheLidarTheChassisKeepsWithinTheLimit) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLayout layout = ShortCourse();
+  CourseDriveOptions options;
+  options.sensor = CourseSensor::kLidar;
+  for (const std::string mode : {"driving", "attack"}) {
+    const CourseDriveResult run = DriveCourse(layout, *arbiter, mode, options);
+    ASSERT_TRUE(run.status.ok) << mode << ": " << run.status.reason;
+    std::cout << mode << " with the lidar: " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit "
+              << run.worst_ratio << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s\n";
+    EXPECT_TRUE(run.exceedances.empty()) << mode;
+    EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
+  }
+}
+#endif
 
 TEST(DriveCourse, IsDeterministic) {
   const std::unique_ptr<Arbiter> arbiter = LoadArbiter();

@@ -115,7 +115,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     return given > 0.0 ? given : std::isnan(stated) ? otherwise : stated;
   };
   result.max_accel_mps2 = chosen(options.max_accel_mps2, vehicle.drive_max_accel_mps2, 1.0);
-  result.max_decel_mps2 = chosen(options.max_decel_mps2, vehicle.drive_max_decel_mps2, arbiter.options().decision.a_brake_mps2);
+  result.max_decel_mps2 = chosen(options.max_decel_mps2, vehicle.drive_max_decel_mps2, 2.0 * arbiter.options().decision.a_brake_mps2);
   const double length_m = layout.length_m();
   // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
   // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.

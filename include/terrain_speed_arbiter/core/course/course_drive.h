@@ -40,8 +40,9 @@ struct CourseDriveOptions {
   /// The speed command rises at most this fast [m/s^2], >= 0; 0: the vehicle file's drive.max_accel,
   /// 1 m/s^2 where it states none.
   double max_accel_mps2 = 0.0;
-  /// And falls at most this fast (braking) [m/s^2], >= 0; 0: the vehicle file's drive.max_decel, the
-  /// arbiter's braking deceleration (its envelope's) where it states none.
+  /// And falls at most this fast (braking) [m/s^2], >= 0; 0: the vehicle file's drive.max_decel, where it
+  /// states none twice the arbiter's braking deceleration: the envelope plans with half of what the vehicle
+  /// can brake, and a limit that falls at once (a stop seen late) is followed as hard as the vehicle can.
   double max_decel_mps2 = 0.0;
   double start_speed_mps = 0.5;     ///< rolling speed at the start of the lead-in [m/s], > 0
   /// Flat straight ground before the course that the vehicle drives first [m], >= 0: it meets the course

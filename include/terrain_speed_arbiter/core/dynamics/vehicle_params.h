@@ -73,7 +73,7 @@ struct VehicleParams {
   double drive_torque_limit_nm = 0.0;     ///< [N m] > 0, per wheel
   /// The optional `drive.max_accel` and `drive.max_decel` [m/s^2]: how fast the vehicle's longitudinal
   /// controller lets its speed command rise and fall (the closed-loop course runner follows them). NaN: not
-  /// stated (the runner then takes 1 m/s^2 and the arbiter's braking deceleration). Stated: in (0, 20].
+  /// stated (the runner then takes 1 m/s^2 and twice the arbiter's braking deceleration). Stated: in (0, 20].
   double drive_max_accel_mps2 = std::numeric_limits<double>::quiet_NaN();
   double drive_max_decel_mps2 = std::numeric_limits<double>::quiet_NaN();
 
