@@ -43,17 +43,20 @@ const double kLength_m = 300.0;
 const std::vector<std::string> kModes = {"patrol", "driving", "attack", "retreat"};
 #endif
 
-CourseLayout ShortCourse() {
-  const CourseLoadResult loaded = ParseCourse(
-      std::string("format: terrain_speed_arbiter/course\nformat_version: 1\nname: short\nds_m: 0.05\ntrack_width_m: 1.6\n"
-                  "stretches:\n"
-                  "  - {type: road, name: smooth, length_m: 80, class: B, seed: 1}\n"
-                  "  - {type: bump, name: bump, length_m: 20, height_m: 0.12, bump_length_m: 0.6}\n") +
-      kRest);
+// A course file's text with the header, laid out.
+CourseLayout CourseFromStretches(const std::string& name, const std::string& stretches) {
+  const CourseLoadResult loaded = ParseCourse("format: terrain_speed_arbiter/course\nformat_version: 1\nname: " + name +
+                                              "\nds_m: 0.05\ntrack_width_m: 1.6\nstretches:\n" + stretches);
   EXPECT_TRUE(loaded.status.ok) << loaded.status.reason;
   const CourseLayoutResult built = CourseLayout::Build(loaded.course);
   EXPECT_TRUE(built.status.ok) << built.status.reason;
   return built.layout;
+}
+
+CourseLayout ShortCourse() {
+  return CourseFromStretches("short", std::string("  - {type: road, name: smooth, length_m: 80, class: B, seed: 1}\n"
+                                                  "  - {type: bump, name: bump, length_m: 20, height_m: 0.12, bump_length_m: 0.6}\n") +
+                                          kRest);
 }
 
 TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
@@ -148,15 +151,9 @@ TEST(DriveCourse, IsDeterministic) {
 TEST(DriveCourse, AVehicleTheArbiterStopsEndsTheRunSayingWhere) {
   const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
   ASSERT_NE(arbiter, nullptr);
-  const CourseLoadResult loaded = ParseCourse(
-      "format: terrain_speed_arbiter/course\nformat_version: 1\nname: wall\nds_m: 0.05\ntrack_width_m: 1.6\n"
-      "stretches:\n"
-      "  - {type: road, name: approach, length_m: 30, class: A, seed: 1}\n"
-      "  - {type: step, name: wall, length_m: 20, height_m: 0.6, at_m: 5}\n");
-  ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
-  const CourseLayoutResult built = CourseLayout::Build(loaded.course);
-  ASSERT_TRUE(built.status.ok) << built.status.reason;
-  const CourseDriveResult run = DriveCourse(built.layout, *arbiter, "attack");
+  const CourseLayout wall = CourseFromStretches("wall", "  - {type: road, name: approach, length_m: 30, class: A, seed: 1}\n"
+                                                      "  - {type: step, name: wall, length_m: 20, height_m: 0.6, at_m: 5}\n");
+  const CourseDriveResult run = DriveCourse(wall, *arbiter, "attack");
   EXPECT_FALSE(run.status.ok);
   EXPECT_TRUE(run.stopped);
   EXPECT_LT(run.stop_s_m, 35.0);  // the front wheels before the step

@@ -1,5 +1,7 @@
 #include "virtual_lidar.h"
 
+#include "terrain_speed_arbiter/core/course/course_lidar.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -362,13 +364,7 @@ double KnownTerrain::RayRange(const Eigen::Vector3d& origin_m, const Eigen::Vect
 // ---------------------------------------------------------------------------------------------------------
 // VirtualLidar
 
-std::vector<double> DefaultBeamElevationsDeg() {
-  std::vector<double> elevations;
-  constexpr int kBeams = 32;
-  constexpr double kLowest_deg = -30.67, kHighest_deg = 10.67;
-  for (int b = 0; b < kBeams; ++b) elevations.push_back(kLowest_deg + (kHighest_deg - kLowest_deg) * b / (kBeams - 1));
-  return elevations;
-}
+std::vector<double> DefaultBeamElevationsDeg() { return tsa::DefaultLidarBeamElevationsDeg(); }
 
 int LidarOptions::columns() const { return static_cast<int>(std::lround(360.0 / azimuth_step_deg)); }
 
