@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -48,13 +49,18 @@ tsa::LidarPose PoseAt(double s_m) {
   return pose;
 }
 
-/// A lidar that has driven the 40 m of history up to s_m.
+/// A copy of a lidar that has driven the 40 m of history up to s_m (driven once per s_m).
 std::unique_ptr<tsa::CourseLidar> DrivenTo(double s_m) {
-  auto lidar = std::make_unique<tsa::CourseLidar>(Mixed());
-  for (double s = s_m - lidar->options().map_history_m; s <= s_m + 1e-9; s += kStep_m) {
-    lidar->Scan(static_cast<double>(lidar->counters().scans) * 0.1, PoseAt(s));
+  static std::map<double, tsa::CourseLidar> driven;
+  auto found = driven.find(s_m);
+  if (found == driven.end()) {
+    tsa::CourseLidar lidar(Mixed());
+    for (double s = s_m - lidar.options().map_history_m; s <= s_m + 1e-9; s += kStep_m) {
+      lidar.Scan(static_cast<double>(lidar.counters().scans) * 0.1, PoseAt(s));
+    }
+    found = driven.emplace(s_m, std::move(lidar)).first;
   }
-  return lidar;
+  return std::make_unique<tsa::CourseLidar>(found->second);
 }
 
 /// The valid fraction of the 30 m track pair the arbiter's extraction (defaults: max_gap_m 0.5) reads
