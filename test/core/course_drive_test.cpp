@@ -1,11 +1,14 @@
 // The closed loop on a short course: the vehicle drives it at the speed the arbiter commands, and the run
-// reports what happened. These tests check the loop's bookkeeping and determinism on the paper's modes;
-// the zero-exceedance target on every mode is measured, not asserted, here (doc/course.md, Closed loop).
+// reports what happened. In every mode of the paper the chassis keeps within 1.1 times the mode's peak
+// limit (the target: no exceedance), and the time over the oracle's is reported; the bookkeeping of the
+// run and its determinism are checked.
 #include "terrain_speed_arbiter/core/course/course_drive.h"
+#include "terrain_speed_arbiter/core/course/course_oracle.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -37,7 +40,7 @@ const char* const kRest =
     "  - {type: road, name: rough, length_m: 100, turn_deg: 25, class: E, seed: 2}\n"
     "  - {type: road, name: medium, length_m: 100, turn_deg: -25, class: C, seed: 3}\n";
 const double kLength_m = 300.0;
-const std::vector<std::string> kModes = {"patrol", "attack"};
+const std::vector<std::string> kModes = {"patrol", "driving", "attack", "retreat"};
 #endif
 
 CourseLayout ShortCourse() {
@@ -60,9 +63,23 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
   for (const std::string& mode : kModes) {
     const CourseDriveResult run = DriveCourse(layout, *arbiter, mode);
     ASSERT_TRUE(run.status.ok) << mode << ": " << run.status.reason;
+    const CourseOracle oracle = ComputeCourseOracle(layout, Simulator(VehicleModel(arbiter->vehicle()), CourseSimulatorOptions()),
+                                                    *FindMode(arbiter->modes(), mode));
     std::cout << mode << ": " << run.time_s << " s, mean " << run.mean_speed_mps << " m/s, worst a / limit " << run.worst_ratio
-              << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s\n";
+              << ", exceedances " << run.exceedances.size() << ", fallback " << run.fallback_time_s << " s; oracle "
+              << oracle.time_s << " s, time / oracle " << run.time_s / oracle.time_s << "\n";
+    // The target: the chassis never above 1.1 times the mode's limit.
+    EXPECT_TRUE(run.exceedances.empty()) << mode << ": " << run.exceedances.size() << " exceedances, the first at s = "
+                                         << run.exceedances.front().start_s_m << " m, " << run.exceedances.front().worst_ratio << " x the limit";
+    EXPECT_LE(run.worst_ratio, 1.1) << mode;
+    // Every stretch passable at a constant speed; the closed loop no faster than the oracle allows by much
+    // (it may vary its speed inside a stretch, the oracle holds one).
+    EXPECT_TRUE(std::isfinite(oracle.time_s)) << mode;
+    EXPECT_GT(run.time_s / oracle.time_s, 0.9) << mode;
     EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
+    // The reference vehicle states no drive limits: 1 m/s^2 up, and braking as the arbiter's envelope assumes.
+    EXPECT_EQ(run.max_accel_mps2, 1.0);
+    EXPECT_EQ(run.max_decel_mps2, arbiter->options().decision.a_brake_mps2);
     EXPECT_NEAR(run.mean_speed_mps, run.distance_m / run.time_s, 1e-12);
     // The trace covers the run: the front wheels from before the start to past the end, 0.1 s apart, the
     // speed never above the published limit by more than the drive's overshoot.
@@ -74,11 +91,11 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     for (std::size_t i = 1; i < run.trace.size(); ++i) {
       EXPECT_NEAR(run.trace[i].time_s - run.trace[i - 1].time_s, 0.1, 1e-9);
       if (run.trace[i].s_m > 0.0 && run.trace[i].s_m <= kLength_m) time_on_course_s += 0.1;
-      // The command never rises above the limit, rises at 1 m/s^2 and falls at 2 m/s^2 at most.
+      // The command never rises above the limit, rises and falls at most as fast as the drive allows.
       const double before = run.trace[i - 1].command_mps, now = run.trace[i].command_mps;
       EXPECT_LE(now, std::max(before, run.trace[i].limit_mps) + 1e-9);
-      EXPECT_LE(now - before, 1.0 * 0.1 + 1e-9);
-      EXPECT_GE(now - before, -2.0 * 0.1 - 1e-9);
+      EXPECT_LE(now - before, run.max_accel_mps2 * 0.1 + 1e-9);
+      EXPECT_GE(now - before, -run.max_decel_mps2 * 0.1 - 1e-9);
     }
     EXPECT_NEAR(time_on_course_s, run.time_s, 0.2);
     // Each exceedance is what it says: above the margin, on the course, in the stretch it names.
@@ -107,6 +124,30 @@ TEST(DriveCourse, IsDeterministic) {
   EXPECT_EQ(first.decisions, second.decisions);
 }
 
+// A step higher than the vehicle can climb: the arbiter stops the vehicle before it, and the run ends
+// there, failed and stopped, naming where and why, instead of waiting out its time limit.
+TEST(DriveCourse, AVehicleTheArbiterStopsEndsTheRunSayingWhere) {
+  const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
+  ASSERT_NE(arbiter, nullptr);
+  const CourseLoadResult loaded = ParseCourse(
+      "format: terrain_speed_arbiter/course\nformat_version: 1\nname: wall\nds_m: 0.05\ntrack_width_m: 1.6\n"
+      "stretches:\n"
+      "  - {type: road, name: approach, length_m: 30, class: A, seed: 1}\n"
+      "  - {type: step, name: wall, length_m: 20, height_m: 0.6, at_m: 5}\n");
+  ASSERT_TRUE(loaded.status.ok) << loaded.status.reason;
+  const CourseLayoutResult built = CourseLayout::Build(loaded.course);
+  ASSERT_TRUE(built.status.ok) << built.status.reason;
+  const CourseDriveResult run = DriveCourse(built.layout, *arbiter, "attack");
+  EXPECT_FALSE(run.status.ok);
+  EXPECT_TRUE(run.stopped);
+  EXPECT_LT(run.stop_s_m, 35.0);  // the front wheels before the step
+  EXPECT_GT(run.stop_s_m, 25.0);
+  EXPECT_NE(run.status.reason.find("the vehicle stopped at s = "), std::string::npos) << run.status.reason;
+  EXPECT_NE(run.status.reason.find("no progress for 10 s at a published limit of 0 m/s"), std::string::npos) << run.status.reason;
+  EXPECT_NE(run.status.reason.find("impassable: step up"), std::string::npos) << run.status.reason;
+  EXPECT_TRUE(run.exceedances.empty());
+}
+
 TEST(DriveCourse, RefusesAnUnknownModeAndBadOptions) {
   const std::unique_ptr<Arbiter> arbiter = LoadArbiter();
   ASSERT_NE(arbiter, nullptr);
@@ -116,7 +157,7 @@ TEST(DriveCourse, RefusesAnUnknownModeAndBadOptions) {
   options.decision_period_s = 0.1005;  // not a multiple of the 1 ms step
   EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
   options = CourseDriveOptions{};
-  options.max_decel_mps2 = 0.0;
+  options.max_decel_mps2 = -1.0;
   EXPECT_THROW(DriveCourse(layout, *arbiter, "attack", options), std::invalid_argument);
   options = CourseDriveOptions{};
   options.grid_piece_m = 20.0;  // shorter than the preview

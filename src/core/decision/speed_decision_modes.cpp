@@ -86,8 +86,9 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
         const std::string where = (stretch.kind == StretchKind::kTile ? "tile " : "feature ") + DescribeValue(stretch.begin_m) +
                                   ".." + DescribeValue(stretch.end_m) + " m";
         if (answer.answered) {
-          if (answer.search.v_det_mps <= speed) {
-            speed = answer.search.v_det_mps;
+          const double allowed_mps = answer.search.v_det_mps / (1.0 + options_.speed_tracking_margin);
+          if (allowed_mps <= speed) {
+            speed = allowed_mps;
             source = LimitSource::kSimulation;
             binding = &answer;
           }
@@ -137,7 +138,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     }
   }
   decision->profile = BrakingEnvelope(decision->windows, options_.a_brake_mps2, options_.profile_ds_m);
-  decision->max_speed_mps = std::min(SpeedAt(decision->profile, preview.s_start_m), setting.cap_mps);
+  decision->max_speed_mps = std::min(SpeedAt(decision->profile, decision_internal::VehicleS(preview)), setting.cap_mps);
   decision->source = first_source;
   // Verified: every stretch that can be simulated on this preview has its simulated answer (one the
   // preview's end cuts is simulated once more of it is seen; until then its windows are capped as above),
@@ -186,8 +187,6 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
     std::string why;
     if (!road.status.ok) {
       why = "road not assessed: " + road.status.reason;
-    } else if (road.valid_fraction < options_.min_valid_fraction) {
-      why = "preview has unknown stretches (valid fraction " + DescribeValue(road.valid_fraction) + ")";
     } else if (setting.cap_mps < options_.search.min_speed_mps) {
       why = "speed cap below the minimum speed of the search";
     }
@@ -304,11 +303,11 @@ std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const Oper
     decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
     decision.windows.speed_mps.push_back(0.0);
     decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
-    decision.max_speed_mps = std::min(SpeedAt(decision.profile, s_first), decision.speed_cap_mps);
+    decision.max_speed_mps = std::min(SpeedAt(decision.profile, decision_internal::VehicleS(preview)), decision.speed_cap_mps);
     // The point estimate's speed under the same stop: its own, or the stop's envelope where lower.
     const WindowSpeeds stop{{s_first, s_stop}, {s_stop, std::max(s_stop, s_last)}, {decision.speed_cap_mps, 0.0}};
     decision.speed_at_point_estimate_mps = std::min(decision.speed_at_point_estimate_mps,
-                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), s_first));
+                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), decision_internal::VehicleS(preview)));
     decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
     decision.solve_time_s = SteadyNowS() - start_s;
     decision.status = Status::Ok();

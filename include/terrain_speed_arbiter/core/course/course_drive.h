@@ -13,6 +13,7 @@
 #include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/common/status.h"
 #include "terrain_speed_arbiter/core/course/course.h"
+#include "terrain_speed_arbiter/core/course/course_lidar.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 
 namespace tsa {
@@ -27,25 +28,44 @@ const char* CourseSensorName(CourseSensor sensor);
 /// Parses "ideal" or "lidar"; false otherwise.
 bool ParseCourseSensor(const std::string& name, CourseSensor* sensor);
 
+/// The simulator of a course run (its closed loop and its oracle): the defaults with the heading hold on,
+/// so that the vehicle keeps to its course over kilometres (HeadingHold).
+SimulatorOptions CourseSimulatorOptions();
+
 /// How a closed-loop run is made.
 struct CourseDriveOptions {
   CourseSensor sensor = CourseSensor::kIdeal;
+  CourseLidarOptions lidar;  ///< the lidar sensor's (sensor kLidar); its map's cells are its grid_resolution_m
   double decision_period_s = 0.1;   ///< simulated time between decisions [s], > 0, a multiple of the simulator's step
-  double max_accel_mps2 = 1.0;      ///< the speed command rises at most this fast [m/s^2], > 0
-  double max_decel_mps2 = 2.0;      ///< and falls at most this fast (braking) [m/s^2], > 0
-  double start_speed_mps = 0.5;     ///< rolling speed at the start, the front wheels the run-in before the course [m/s], > 0
-  double grid_resolution_m = 0.1;   ///< cells of the preview's height grid [m], > 0
+  /// The speed command rises at most this fast [m/s^2], >= 0; 0: the vehicle file's drive.max_accel,
+  /// 1 m/s^2 where it states none.
+  double max_accel_mps2 = 0.0;
+  /// And falls at most this fast (braking) [m/s^2], >= 0; 0: the vehicle file's drive.max_decel, the
+  /// arbiter's braking deceleration (its envelope's) where it states none.
+  double max_decel_mps2 = 0.0;
+  double start_speed_mps = 0.5;     ///< rolling speed at the start of the lead-in [m/s], > 0
+  /// Flat straight ground before the course that the vehicle drives first [m], >= 0: it meets the course
+  /// at the arbiter's speed, and with the lidar with a map of the ground ahead.
+  double lead_in_m = 30.0;
+  /// Cells of the ideal sensor's height grid [m], > 0. Bilinear reading of cells this size rounds a
+  /// feature's crest: 0.1 m cells read a 0.12 m cosine bump 0.6 m long 8 mm low, and the vehicle then
+  /// crosses it 7 % harder than the arbiter predicted; 0.05 m cells read it within 2 mm.
+  double grid_resolution_m = 0.05;
   double grid_margin_m = 1.0;       ///< the grid's band beyond each track [m], >= 0
   /// The grid is cut from the course in pieces this long and reused while the preview lies within one [m],
   /// > preview length.
   double grid_piece_m = 120.0;
-  /// An exceedance is the mode's peak limit exceeded by more than this fraction (0.1: above 1.1 limit), >= 0.
+  /// An exceedance is the mode's peak limit exceeded by more than this fraction (0.1: above 1.1 limit),
+  /// > -1 (a negative margin counts the near misses: -0.1, above 0.9 limit).
   double exceedance_margin = 0.1;
   /// Exceedances closer together than this are one [s], >= 0.
   double exceedance_merge_s = 0.5;
-  /// The run fails when it takes longer than this many times the course length at 1 m/s [1], > 0
-  /// (a vehicle the arbiter has stopped).
+  /// The run fails when it takes longer than this many times the course length at 1 m/s [1], > 0.
   double max_time_per_m_s = 10.0;
+  /// The run ends, failed and `stopped`, when the front wheels advance less than 0.1 m in this much
+  /// simulated time [s], > 0: the arbiter allows no speed there (the mode's limits cannot be kept at the
+  /// lowest speed), or the vehicle cannot move.
+  double stall_time_s = 10.0;
   double trace_period_s = 0.1;      ///< the trace's sample period [s], > 0
 
   bool IsValid(std::string* why) const;
@@ -77,6 +97,8 @@ struct CourseDriveResult {
   Status status;                  ///< failure with the reason (the simulation failed, the vehicle stopped)
   std::string mode;
   double accel_limit_mps2 = 0.0;  ///< the mode's peak limit [m/s^2]
+  double max_accel_mps2 = 0.0;    ///< the command's rise and fall limits the run used [m/s^2]
+  double max_decel_mps2 = 0.0;
   double distance_m = 0.0;        ///< course length driven [m]
   double time_s = 0.0;            ///< the front wheels from the course start to its end [s]
   double mean_speed_mps = 0.0;    ///< distance / time [m/s]
@@ -84,6 +106,11 @@ struct CourseDriveResult {
   double exceedance_time_s = 0.0;  ///< their total duration [s]
   double worst_ratio = 0.0;        ///< largest |vertical acceleration| over the limit on the course [1]
   double fallback_time_s = 0.0;    ///< time the supervisor was at its fallback [s]
+  /// The vehicle stopped on the course (stall_time_s): where its front wheels stood, in which stretch;
+  /// the status says why (the published limit there and the decision's reason).
+  bool stopped = false;
+  double stop_s_m = 0.0;
+  std::size_t stop_stretch = 0;
   long decisions = 0;
   std::vector<DriveSample> trace;
 };

@@ -78,6 +78,12 @@ struct SpeedDecisionOptions {
   /// Starting estimate of the time per simulated second [s/s], >= 0; 0: the calibration (a flat run).
   double initial_simulation_cost_s_per_s = 0.0;
   double unverified_margin = 0.2;      ///< when simulation cannot finish: database answer for (1 - margin) a_lim, in [0, 1)
+  /// A simulated stretch (a feature, a tile) allows its answer / (1 + this) [1], in [0, 0.5]: a vehicle
+  /// holds its speed command only within a few per cent (its drive sags and surges over a bump, and it
+  /// arrives off its command after a change), and over a bump a_max can rise 3 to 4 % per 1 % of speed (the
+  /// reference vehicle over a 0.12 m cosine bump 0.6 m long near 4.8 m/s). The answer's simulated speed
+  /// stays in StretchAnswer::search.
+  double speed_tracking_margin = 0.03;
   /// A step, bump or pothole is "discrete" (decided by simulation, not the random-road database) when it
   /// is at least feature_height_m high and stands out of the road's own roughness: at least
   /// feature_sigma_factor times the height standard deviation sigma the assessed S(Omega0) gives at
@@ -87,7 +93,7 @@ struct SpeedDecisionOptions {
   /// default flags about 1 % of random previews.
   double feature_height_m = 0.1;       ///< [m], > 0
   double feature_sigma_factor = 8.0;   ///< >= 0
-  double min_valid_fraction = 0.98;    ///< preview or window with less known data gets the unknown-terrain speed, in (0, 1]
+  double min_valid_fraction = 0.98;    ///< a window with less known data gets the unknown-terrain speed, in (0, 1]
   /// Speed on previews or windows with unknown stretches, and on previews too short to assess [m/s], >= 0.
   /// Per mode it is lowered where the database's roughest level with an answer there exceeds the mode's
   /// limit at it (SpeedDecider::UnknownTerrainSpeedMps).
@@ -101,7 +107,8 @@ struct SpeedDecisionOptions {
 /// The assessed road (fields of RoadAssessment.msg).
 struct RoadAssessment {
   Status status;                    ///< failure ("insufficient data: ...") when the roughness could not be estimated
-  double preview_length_m = 0.0;    ///< [m]
+  double preview_length_m = 0.0;    ///< [m], the ground under the vehicle included
+  double behind_vehicle_m = 0.0;    ///< the preview begins this far behind the vehicle's reference point (TrackProfiles) [m]
   double valid_fraction = 0.0;      ///< [0, 1]
   /// Preview samples (both tracks) whose height used map cells filled across small holes
   /// (TrackExtractionResult::hole_filled_samples); 0 for profiles given directly.
