@@ -301,12 +301,25 @@ TEST_F(PassabilityTest, TheUnknownTerrainSpeedIsCheckedAgainstTheRoughestLevelPe
   EXPECT_DOUBLE_EQ(less_sure.UnknownTerrainSpeedMps(modes[2], &note), 1.0);
   EXPECT_TRUE(note.empty()) << note;
   EXPECT_DOUBLE_EQ(decider.UnknownTerrainSpeedMps(modes[3]), 1.0);
-  // A preview with unknown stretches gets it.
+  // A preview with an unknown stretch gets it there: the windows over it, the braking envelope before them.
   TrackProfiles holes = StepRoad(0.0);
   for (int i = 300; i < 340; ++i) holes.z_left_m[i] = std::nan("");
+  const double hole_begin_m = holes.s_m(300), hole_end_m = holes.s_m(339);
   const SpeedDecisions decisions = decider.Decide(holes, &ws_);
-  EXPECT_DOUBLE_EQ(decisions.modes[0].max_speed_mps, 0.0) << decisions.modes[0].reason;
-  EXPECT_DOUBLE_EQ(decisions.modes[3].max_speed_mps, 1.0) << decisions.modes[3].reason;
+  for (const auto& [m, expected_mps] : {std::pair<std::size_t, double>{0, 0.0}, {3, 1.0}}) {
+    const ModeDecision& mode = decisions.modes[m];
+    double first_window_m = 1e300;
+    for (std::size_t j = 0; j < mode.windows.speed_mps.size(); ++j) {
+      if (mode.windows.s_end_m[j] <= hole_begin_m || mode.windows.s_start_m[j] >= hole_end_m) continue;
+      EXPECT_LE(mode.windows.speed_mps[j], expected_mps + 1e-9) << mode.mode;
+      first_window_m = std::min(first_window_m, mode.windows.s_start_m[j]);
+    }
+    EXPECT_NEAR(SpeedAt(mode.profile, hole_begin_m), expected_mps, 1e-9) << mode.mode;
+    EXPECT_LE(mode.max_speed_mps, std::sqrt(expected_mps * expected_mps + 2.0 * SpeedDecisionOptions{}.a_brake_mps2 *
+                                                                          (first_window_m - holes.s_start_m)) + 1e-9)
+        << mode.reason;
+    EXPECT_NE(mode.reason.find("unknown stretches in the window"), std::string::npos) << mode.reason;
+  }
 }
 
 }  // namespace

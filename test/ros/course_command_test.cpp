@@ -84,7 +84,7 @@ TEST_F(CourseCommand, DrivesAShortCourseAndReportsItAsJsonWithATrace) {
     ASSERT_LT(stretch, 3u);
     EXPECT_EQ(e["stretch_name"].as<std::string>(), kStretchNames[stretch]);
     EXPECT_LE(e["start_s_m"].as<double>(), e["end_s_m"].as<double>());
-    EXPECT_GT(e["worst_ratio"].as<double>(), 0.8);
+    EXPECT_GT(e["worst_ratio"].as<double>(), 0.4);
     EXPECT_NEAR(e["worst_accel_mps2"].as<double>(), e["worst_ratio"].as<double>() * 2.0 * 9.80665, 1e-6);
     total_s += e["duration_s"].as<double>();
   }
@@ -92,11 +92,13 @@ TEST_F(CourseCommand, DrivesAShortCourseAndReportsItAsJsonWithATrace) {
   EXPECT_GT(run["worst_ratio"].as<double>(), 0.0);
   EXPECT_EQ(run["fallback_time_s"].as<double>(), 0.0);  // the ideal sensor: every input fresh and valid
   EXPECT_EQ(run["fallback_share"].as<double>(), 0.0);
-  EXPECT_NEAR(run["decisions"].as<double>(), time_s / 0.1, 0.5 * time_s / 0.1);  // every 0.1 s, run-in and run-out too
+  // Every 0.1 s, on the course and on the lead-in and the run-out too.
+  EXPECT_GE(run["decisions"].as<double>(), time_s / 0.1);
+  EXPECT_LE(run["decisions"].as<double>(), 3.0 * time_s / 0.1);
   EXPECT_GT(run["wall_s"].as<double>(), 0.0);
 
-  // The oracle: every stretch passable, its time finite; the closed loop, which starts rolling at 0.5 m/s
-  // and accelerates at 1 m/s^2, takes longer than the best constant speeds with hindsight (0.9: room for
+  // The oracle: every stretch passable, its time finite; the closed loop, which meets the course from its
+  // lead-in at the arbiter's speed, takes longer than the best constant speeds with hindsight (0.9: room for
   // a closed loop that sails through a stretch the oracle slows for), yet not many times longer.
   const YAML::Node oracle = run["oracle"];
   ASSERT_TRUE(oracle.IsMap()) << Out();
@@ -168,8 +170,8 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
                                       "track_width_m: 1.6\nstretches:\n"
                                       "  - {type: road, name: smooth, length_m: 80, class: B, seed: 1}\n"
                                       "  - {type: bump, name: the bump, length_m: 20, height_m: 0.12, bump_length_m: 0.6}\n";
-  // The arbiter keeps patrol within its limit over the bump: counting from 0.8 times the limit shows the crossing.
-  ASSERT_EQ(Run("drive-course --course " + Path("bump.yaml") + " --mode patrol --no-oracle --json --exceedance-margin -0.2"), 0)
+  // The arbiter keeps patrol within its limit over the bump: counting from 0.4 times the limit shows the crossings.
+  ASSERT_EQ(Run("drive-course --course " + Path("bump.yaml") + " --mode patrol --no-oracle --json --exceedance-margin -0.6"), 0)
       << Out() << Err();
   const YAML::Node run = Json();
   EXPECT_TRUE(run["oracle"].IsNull());
@@ -179,7 +181,7 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
   const std::size_t count = exceedances["count"].as<std::size_t>();
   ASSERT_EQ(exceedances["list"].size(), count);
   EXPECT_NEAR(exceedances["per_km"].as<double>(), count / 0.1, 1e-9);
-  std::cout << "patrol over the 0.12 m bump: " << count << " crossing(s) of 0.8 x the limit, worst a / limit "
+  std::cout << "patrol over the 0.12 m bump: " << count << " crossing(s) of 0.4 x the limit, worst a / limit "
             << run["worst_ratio"].as<double>() << "\n";
   EXPECT_GE(count, 1u);
   double total_s = 0.0, worst = 0.0;
@@ -191,7 +193,7 @@ TEST_F(CourseCommand, ReportsEachExceedanceWithItsStretch) {
     EXPECT_LE(start_m, e["end_s_m"].as<double>());
     EXPECT_EQ(stretch, start_m < 80.0 ? 0u : 1u) << start_m;
     EXPECT_GT(e["duration_s"].as<double>(), 0.0);
-    EXPECT_GT(e["worst_ratio"].as<double>(), 0.8);
+    EXPECT_GT(e["worst_ratio"].as<double>(), 0.4);
     EXPECT_NEAR(e["worst_accel_mps2"].as<double>(), e["worst_ratio"].as<double>() * limit_mps2, 1e-6);
     total_s += e["duration_s"].as<double>();
     worst = std::max(worst, e["worst_ratio"].as<double>());

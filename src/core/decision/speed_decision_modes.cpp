@@ -303,7 +303,10 @@ std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const Oper
     decision.windows.s_end_m.push_back(std::max(s_stop, s_last));
     decision.windows.speed_mps.push_back(0.0);
     decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
-    decision.max_speed_mps = std::min(SpeedAt(decision.profile, decision_internal::VehicleS(preview)), decision.speed_cap_mps);
+    // A stop at or behind the vehicle: 0 (not the envelope read between its samples).
+    decision.max_speed_mps = s_stop <= decision_internal::VehicleS(preview)
+                                 ? 0.0
+                                 : std::min(SpeedAt(decision.profile, decision_internal::VehicleS(preview)), decision.speed_cap_mps);
     // The point estimate's speed under the same stop: its own, or the stop's envelope where lower.
     const WindowSpeeds stop{{s_first, s_stop}, {s_stop, std::max(s_stop, s_last)}, {decision.speed_cap_mps, 0.0}};
     decision.speed_at_point_estimate_mps = std::min(decision.speed_at_point_estimate_mps,
