@@ -117,11 +117,9 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
   result.max_accel_mps2 = chosen(options.max_accel_mps2, vehicle.drive_max_accel_mps2, 1.0);
   result.max_decel_mps2 = chosen(options.max_decel_mps2, vehicle.drive_max_decel_mps2, 2.0 * arbiter.options().decision.a_brake_mps2);
   const double length_m = layout.length_m();
-  // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
-  // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.
-  // Before its start, flat and straight ground the vehicle drives first, so that it meets the course at
-  // the arbiter's speed and, with the lidar, with a map of the ground ahead (a vehicle arrives; it does
-  // not start on the course). Arc lengths of the ground are the course's plus lead_m.
+  // Before the course's start, flat and straight ground the vehicle drives first, so that it meets the
+  // course at the arbiter's speed and, with the lidar, with a map of the ground ahead (a vehicle arrives;
+  // it does not start on the course). Arc lengths of the ground are the course's plus lead_m.
   Course extended_course = layout.course();
   const double lead_m = options.lead_in_m;
   if (lead_m > 0.0) {
@@ -133,6 +131,8 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     extended_course.start_x_m -= lead_m * std::cos(extended_course.start_heading_rad);
     extended_course.start_y_m -= lead_m * std::sin(extended_course.start_heading_rad);
   }
+  // The ground goes on past the course's end, level and straight, so that the arbiter sees road ahead
+  // (not the end of a planned path, where it stops the vehicle) until the vehicle has left the course.
   CourseStretch run_out;
   run_out.type = StretchType::kGrade;
   run_out.name = "run-out";
@@ -144,7 +144,7 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
     return result;
   }
   const CourseLayout& ground = extended.layout;
-  // The lidar scans the ground with the run-out, as the vehicle drives it.
+  // The lidar scans the ground with the lead-in and the run-out, as the vehicle drives it.
   std::unique_ptr<CourseLidar> lidar;
   if (options.sensor == CourseSensor::kLidar) lidar = std::make_unique<CourseLidar>(ground, options.lidar);
   double next_scan_time_s = 0.0;
