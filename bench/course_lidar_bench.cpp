@@ -37,17 +37,7 @@ const tsa::CourseLayout& Mixed() {
   return *layout;
 }
 
-tsa::LidarPose PoseAt(double s_m) {
-  const tsa::CoursePose at = Mixed().PoseAt(s_m);
-  const tsa::TrackHeights z = Mixed().HeightsAt(s_m);
-  tsa::LidarPose pose;
-  pose.x_m = at.x_m;
-  pose.y_m = at.y_m;
-  pose.z_m = 0.5 * (z.left_m + z.right_m) + kFrameHeight_m;
-  pose.yaw_rad = at.heading_rad;
-  pose.s_m = s_m;
-  return pose;
-}
+tsa::LidarPose PoseAt(double s_m) { return tsa::LevelPoseOnCourse(Mixed(), s_m, kFrameHeight_m); }
 
 /// A copy of a lidar that has driven the 40 m of history up to s_m (driven once per s_m).
 std::unique_ptr<tsa::CourseLidar> DrivenTo(double s_m) {

@@ -33,17 +33,7 @@ CourseLayout Laid(const std::string& stretches) {
 constexpr double kFrameHeight_m = 0.8;
 
 /// The vehicle level on the centreline at s, kFrameHeight_m above the ground there, heading along the path.
-LidarPose PoseOn(const CourseLayout& layout, double s_m) {
-  const CoursePose at = layout.PoseAt(s_m);
-  const TrackHeights z = layout.HeightsAt(s_m);
-  LidarPose pose;
-  pose.x_m = at.x_m;
-  pose.y_m = at.y_m;
-  pose.z_m = 0.5 * (z.left_m + z.right_m) + kFrameHeight_m;
-  pose.yaw_rad = at.heading_rad;
-  pose.s_m = s_m;
-  return pose;
-}
+LidarPose PoseOn(const CourseLayout& layout, double s_m) { return LevelPoseOnCourse(layout, s_m, kFrameHeight_m); }
 
 /// Scans every step_m of travel from s_from_m up to s_to_m (10 Hz: 3 m/s is a step of 0.3 m).
 void Drive(CourseLidar* lidar, const CourseLayout& layout, double s_from_m, double s_to_m, double step_m) {

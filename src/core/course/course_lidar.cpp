@@ -96,6 +96,18 @@ Eigen::Matrix3d CourseLidar::VehicleRotation(const LidarPose& pose) {
       .toRotationMatrix();
 }
 
+LidarPose LevelPoseOnCourse(const CourseLayout& layout, double s_m, double frame_height_m) {
+  const CoursePose at = layout.PoseAt(s_m);
+  const TrackHeights z = layout.HeightsAt(s_m);
+  LidarPose pose;
+  pose.x_m = at.x_m;
+  pose.y_m = at.y_m;
+  pose.z_m = 0.5 * (z.left_m + z.right_m) + frame_height_m;
+  pose.yaw_rad = at.heading_rad;
+  pose.s_m = s_m;
+  return pose;
+}
+
 Eigen::Vector3d CourseLidar::SensorOrigin(const LidarPose& pose) const {
   return Eigen::Vector3d(pose.x_m, pose.y_m, pose.z_m) +
          VehicleRotation(pose) * Eigen::Vector3d(options_.mount_forward_m, 0.0, options_.mount_height_m);

@@ -87,6 +87,11 @@ struct LidarPose {
   double s_m = 0.0;
 };
 
+/// The vehicle level on the centreline at arc length s_m (0 <= s_m <= length), heading along it, its frame
+/// frame_height_m above the mean of the two tracks' heights there: scans along a course without a
+/// simulated vehicle.
+LidarPose LevelPoseOnCourse(const CourseLayout& layout, double s_m, double frame_height_m);
+
 /// What the lidar has done and holds.
 struct CourseLidarCounters {
   std::uint64_t scans = 0;         ///< Scan calls
