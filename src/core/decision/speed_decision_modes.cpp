@@ -272,6 +272,7 @@ std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const Oper
   // The ground before the stop by itself; then speed 0 from the stop to the end of the preview, and the
   // braking envelope brings the vehicle to rest before it.
   const double s_first = preview.s_start_m, s_last = preview.s_m(preview.size() - 1);
+  const double s_vehicle = decision_internal::VehicleS(preview);
   const double s_stop = std::max(s_first, road.stop_s_m);
   CutPreview(preview, road.stop_s_m, &ws->passable_preview);
   std::vector<ModeDecision> decisions;
@@ -304,13 +305,11 @@ std::vector<ModeDecision> SpeedDecider::DecideModes(const std::vector<const Oper
     decision.windows.speed_mps.push_back(0.0);
     decision.profile = BrakingEnvelope(decision.windows, options_.a_brake_mps2, options_.profile_ds_m);
     // A stop at or behind the vehicle: 0 (not the envelope read between its samples).
-    decision.max_speed_mps = s_stop <= decision_internal::VehicleS(preview)
-                                 ? 0.0
-                                 : std::min(SpeedAt(decision.profile, decision_internal::VehicleS(preview)), decision.speed_cap_mps);
+    decision.max_speed_mps = s_stop <= s_vehicle ? 0.0 : std::min(SpeedAt(decision.profile, s_vehicle), decision.speed_cap_mps);
     // The point estimate's speed under the same stop: its own, or the stop's envelope where lower.
     const WindowSpeeds stop{{s_first, s_stop}, {s_stop, std::max(s_stop, s_last)}, {decision.speed_cap_mps, 0.0}};
     decision.speed_at_point_estimate_mps = std::min(decision.speed_at_point_estimate_mps,
-                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), decision_internal::VehicleS(preview)));
+                                                    SpeedAt(BrakingEnvelope(stop, options_.a_brake_mps2, options_.profile_ds_m), s_vehicle));
     decision.reason = decision.reason.empty() ? reason : reason + "; " + decision.reason;
     decision.solve_time_s = SteadyNowS() - start_s;
     decision.status = Status::Ok();
