@@ -138,7 +138,8 @@ int RunModeSpeeds(const CommandLine& args) {
       estimate.status = Status::Ok();
       estimate.s0_micro_m3 = s0;
       estimate.degrees_of_freedom = dof;
-      const RoughnessBound roughness{s0, RoughnessUpperBound(estimate, std::sqrt(options.decision.confidence))};
+      const RoughnessBound roughness{s0, RoughnessUpperBound(estimate, std::sqrt(options.decision.confidence)),
+                                     RoughnessPosteriorDof(estimate)};
       const SpeedForLimitResult sure = decider.DatabaseSpeed(mode, roughness, false);
       const SpeedForLimitResult point = decider.DatabaseSpeed(mode, roughness, true);
       at_confidence.push_back(sure.status.ok ? sure.speed_mps : 0.0);

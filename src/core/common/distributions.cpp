@@ -1,6 +1,9 @@
 #include "terrain_speed_arbiter/core/common/distributions.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "terrain_speed_arbiter/core/common/check.h"
 
@@ -84,6 +87,60 @@ double NormalQuantile(double probability) {
     (0.5 * std::erfc(-mid / std::sqrt(2.0)) < probability ? low : high) = mid;
   }
   return 0.5 * (low + high);
+}
+
+StudentT::StudentT(int dof) : dof_(dof) {
+  Require(dof >= 1 && dof <= 1000, "StudentT dof", "a whole number in [1, 1000]", dof);
+  const double nu = dof;
+  pdf_scale_ = std::exp(std::lgamma(0.5 * (nu + 1.0)) - std::lgamma(0.5 * nu)) / std::sqrt(nu * 3.14159265358979323846);
+}
+
+double StudentT::Cdf(double t) const {
+  if (std::isnan(t)) return t;
+  if (std::isinf(t)) return t > 0.0 ? 1.0 : 0.0;
+  // A(t) = P(|T| <= |t|) from theta = atan(t / sqrt(dof)); odd in t, so the sign carries through.
+  const double theta = std::atan(t / std::sqrt(static_cast<double>(dof_)));
+  const double c = std::cos(theta), s = std::sin(theta), c2 = c * c;
+  double a = 0.0;
+  if (dof_ % 2 == 1) {
+    double sum = 0.0, term = 1.0;  // cos + 2/3 cos^3 + (2 4)/(3 5) cos^5 + ..., up to cos^(dof - 2)
+    for (int j = 0; 2 * j + 3 <= dof_; ++j) {
+      if (j > 0) term *= c2 * (2.0 * j) / (2.0 * j + 1.0);
+      sum += term;
+    }
+    a = (2.0 / 3.14159265358979323846) * (theta + (dof_ > 1 ? s * c * sum : 0.0));
+  } else {
+    double sum = 0.0, term = 1.0;  // 1 + 1/2 cos^2 + (1 3)/(2 4) cos^4 + ..., up to cos^(dof - 2)
+    for (int j = 0; 2 * j + 2 <= dof_; ++j) {
+      if (j > 0) term *= c2 * (2.0 * j - 1.0) / (2.0 * j);
+      sum += term;
+    }
+    a = s * sum;
+  }
+  return std::min(1.0, std::max(0.0, 0.5 + 0.5 * a));
+}
+
+double StudentT::Pdf(double t) const {
+  const double nu = dof_;
+  return pdf_scale_ * std::pow(1.0 + t * t / nu, -0.5 * (nu + 1.0));
+}
+
+NormalQuadrature GaussHermiteNormal(int count) {
+  Require(count >= 1 && count <= 64, "GaussHermiteNormal count", "a whole number in [1, 64]", count);
+  // The Jacobi matrix of the probabilists' Hermite polynomials: zero diagonal, sqrt(k) beside it. Its
+  // eigenvalues are the nodes; the squared first components of its unit eigenvectors the weights.
+  Eigen::MatrixXd jacobi = Eigen::MatrixXd::Zero(count, count);
+  for (int k = 1; k < count; ++k) jacobi(k - 1, k) = jacobi(k, k - 1) = std::sqrt(static_cast<double>(k));
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(jacobi);
+  NormalQuadrature rule;
+  double total = 0.0;
+  for (int i = 0; i < count; ++i) {
+    rule.nodes.push_back(solver.eigenvalues()(i));
+    rule.weights.push_back(solver.eigenvectors()(0, i) * solver.eigenvectors()(0, i));
+    total += rule.weights.back();
+  }
+  for (double& w : rule.weights) w /= total;
+  return rule;
 }
 
 }  // namespace tsa

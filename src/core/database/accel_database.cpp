@@ -71,13 +71,15 @@ std::string ToString(AccelStatistic statistic) {
     case AccelStatistic::kP90: return "p90";
     case AccelStatistic::kMax: return "max";
     case AccelStatistic::kQuantile: return "quantile";
+    case AccelStatistic::kPosteriorQuantile: return "posterior-quantile";
   }
   return "unknown";
 }
 
 bool ParseAccelStatistic(const std::string& name, AccelStatistic* statistic) {
   for (const AccelStatistic candidate : {AccelStatistic::kMean, AccelStatistic::kMeanPlusKSigma,
-                                         AccelStatistic::kP90, AccelStatistic::kMax, AccelStatistic::kQuantile}) {
+                                         AccelStatistic::kP90, AccelStatistic::kMax, AccelStatistic::kQuantile,
+                                         AccelStatistic::kPosteriorQuantile}) {
     if (name == ToString(candidate)) {
       *statistic = candidate;
       return true;
@@ -193,6 +195,9 @@ LevelFit FitMinimaxLine(const std::vector<double>& x, const std::vector<double>&
 bool AccelLookupOptions::IsValid(std::string* why) const {
   if (!(std::isfinite(k_sigma) && k_sigma >= 0.0)) return Invalid(why, "k_sigma must be finite and >= 0");
   if (!(quantile > 0.0 && quantile < 1.0)) return Invalid(why, "quantile must be in (0, 1), got " + DescribeValue(quantile));
+  if (statistic == AccelStatistic::kPosteriorQuantile && !(std::isfinite(roughness_dof) && roughness_dof >= 2.0)) {
+    return Invalid(why, "roughness_dof of posterior-quantile must be finite and >= 2, got " + DescribeValue(roughness_dof));
+  }
   return true;
 }
 
@@ -269,6 +274,7 @@ double AccelDatabase::Statistic(const AccelCell& cell, const AccelLookupOptions&
       const double n = st.count;
       return std::exp(st.log_mean + CellStudentTQuantile(options.quantile, n - 1.0) * st.log_stddev * std::sqrt(1.0 + 1.0 / n));
     }
+    case AccelStatistic::kPosteriorQuantile: return kNaN;  // not a statistic of one cell: PosteriorQuantile
   }
   return kNaN;
 }
@@ -317,6 +323,7 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0_micro_m3, co
     result.beyond_vehicle = true;
     return result;
   }
+  if (options.statistic == AccelStatistic::kPosteriorQuantile) return PosteriorQuantile(speed_mps, s0_micro_m3, options);
   const Bracket in_level = Locate(levels_s0_micro_m3_, std::max(s0_micro_m3, levels_s0_micro_m3_.front()), true);
   const Bracket in_speed = Locate(speeds_mps_, std::max(speed_mps, speeds_mps_.front()), false);
   double value = 0.0;
@@ -346,6 +353,122 @@ AccelLookupResult AccelDatabase::Lookup(double speed_mps, double s0_micro_m3, co
     }
   }
   result.a_mps2 = value;
+  result.status = Status::Ok();
+  return result;
+}
+
+namespace {
+// One roughness of the posterior: the cell's predictive distribution of ln(value) there.
+struct PosteriorComponent {
+  double weight = 0.0;
+  double log_mean = 0.0;
+  double log_scale = 0.0;  // log deviation x sqrt(1 + 1/n)
+};
+
+constexpr int kPosteriorNodes = 16;
+
+const NormalQuadrature& PosteriorRule() {
+  static const NormalQuadrature rule = GaussHermiteNormal(kPosteriorNodes);
+  return rule;
+}
+}  // namespace
+
+AccelLookupResult AccelDatabase::PosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const {
+  AccelLookupResult result;
+  const NormalQuadrature& rule = PosteriorRule();
+  const double nu = options.roughness_dof;
+  const double wh = std::sqrt(2.0 / (9.0 * nu));  // chi2_nu ~ nu (1 - 2 / (9 nu) + z wh)^3, z standard normal
+  const Bracket in_speed = Locate(speeds_mps_, std::max(speed_mps, speeds_mps_.front()), false);
+  std::array<PosteriorComponent, kPosteriorNodes> parts;
+  std::size_t count = 0;
+  double known_weight = 0.0;
+  int roads = std::numeric_limits<int>::max();
+  std::string above_top, failed_cell;  // why some of the roughness allowed is beyond the database
+  for (int k = 0; k < kPosteriorNodes; ++k) {
+    const double base = 1.0 - 2.0 / (9.0 * nu) + rule.nodes[k] * wh;
+    const double s0 = base > 0.0 ? s0_micro_m3 / (base * base * base) : std::numeric_limits<double>::infinity();
+    if (!(s0 <= levels_s0_micro_m3_.back())) {
+      above_top = "S(Omega0) above the database's roughest level " + DescribeValue(levels_s0_micro_m3_.back());
+      continue;
+    }
+    const Bracket in_level = Locate(levels_s0_micro_m3_, std::max(s0, levels_s0_micro_m3_.front()), true);
+    PosteriorComponent part;
+    part.weight = rule.weights[k];
+    double log_sd = 0.0;
+    bool failed = false;
+    for (int dl = 0; dl <= 1 && !failed; ++dl) {
+      const double wl = dl == 0 ? 1.0 - in_level.weight : in_level.weight;
+      if (wl == 0.0) continue;
+      for (int ds = 0; ds <= 1; ++ds) {
+        const double ws = ds == 0 ? 1.0 - in_speed.weight : in_speed.weight;
+        if (ws == 0.0) continue;
+        const AccelCell& c = cell(in_level.index + dl, in_speed.index + ds);
+        if (c.failed_runs > 0) {
+          failed = true;
+          if (failed_cell.empty()) {
+            failed_cell = "cell S(Omega0) " + DescribeValue(levels_s0_micro_m3_[in_level.index + dl]) + " at " +
+                     DescribeValue(speeds_mps_[in_speed.index + ds]) + " m/s has " + std::to_string(c.failed_runs) + " failed runs";
+          }
+          break;
+        }
+        const CriterionStatistics& st = c.statistics[static_cast<int>(options.criterion)];
+        if (st.count < 2 || !std::isfinite(st.log_mean) || !std::isfinite(st.log_stddev)) {
+          result.status = Status::Failure("cell S(Omega0) " + DescribeValue(levels_s0_micro_m3_[in_level.index + dl]) + " at " +
+                                          DescribeValue(speeds_mps_[in_speed.index + ds]) + " m/s has no posterior-quantile of " +
+                                          CriterionKey(options.criterion) + " (too few roads)");
+          return result;
+        }
+        roads = std::min(roads, st.count);
+        part.log_mean += wl * ws * st.log_mean;
+        log_sd += wl * ws * st.log_stddev;
+      }
+    }
+    if (failed) continue;
+    known_weight += part.weight;
+    part.log_scale = std::max(log_sd * std::sqrt(1.0 + 1.0 / roads), 1e-9);
+    parts[count++] = part;
+  }
+  const double q = options.quantile;
+  const auto beyond_database = [&result, &above_top, &failed_cell, q]() {
+    const std::string why = above_top + (above_top.empty() || failed_cell.empty() ? "" : "; ") + failed_cell;
+    result.status = Status::Failure("a probability of at least " + DescribeValue(1.0 - q) +
+                                    " that the road is beyond the vehicle's database: " + why);
+    result.beyond_vehicle = true;
+    return result;
+  };
+  if (count == 0 || known_weight <= q) return beyond_database();
+  // ln(value) with P = sum w_k T((x - m_k) / s_k) = q: between the components' own quantiles (widened
+  // above while the roughness beyond the database takes its share), by Newton's steps kept in the bracket.
+  const StudentT t(roads - 1);
+  const double t_q = CellStudentTQuantile(q, roads - 1.0);
+  double low = std::numeric_limits<double>::infinity(), high = -low, widest = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    low = std::min(low, parts[k].log_mean + t_q * parts[k].log_scale);
+    high = std::max(high, parts[k].log_mean + t_q * parts[k].log_scale);
+    widest = std::max(widest, parts[k].log_scale);
+  }
+  const auto probability = [&](double x, double* density) {
+    double p = 0.0, d = 0.0;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double u = (x - parts[k].log_mean) / parts[k].log_scale;
+      p += parts[k].weight * t.Cdf(u);
+      d += parts[k].weight * t.Pdf(u) / parts[k].log_scale;
+    }
+    *density = d;
+    return p;
+  };
+  double density = 0.0;
+  for (int i = 0; i < 200 && probability(high, &density) < q; ++i) high += widest;
+  if (probability(high, &density) < q) return beyond_database();
+  double x = 0.5 * (low + high);
+  for (int i = 0; i < 100 && high - low > 1e-12; ++i) {
+    const double p = probability(x, &density);
+    if (std::fabs(p - q) < 1e-12) break;
+    (p < q ? low : high) = x;
+    const double newton = density > 0.0 ? x - (p - q) / density : 0.5 * (low + high);
+    x = newton > low && newton < high ? newton : 0.5 * (low + high);
+  }
+  result.a_mps2 = std::exp(x);
   result.status = Status::Ok();
   return result;
 }

@@ -252,22 +252,35 @@ double SpeedDecider::DiscreteFeatureHeightM(const RoadAssessment& road) const {
   return std::max(options_.feature_height_m, options_.feature_sigma_factor * sigma_m);
 }
 
-AccelLookupOptions SpeedDecider::Lookup(RideCriterion criterion, bool at_point) const {
-  AccelLookupOptions lookup = options_.lookup;
-  if (!at_point) {
-    lookup.statistic = AccelStatistic::kQuantile;
-    lookup.quantile = std::sqrt(options_.confidence);
-  }
-  lookup.criterion = criterion;
-  return lookup;
+double RoughnessPosteriorDof(const RoadPsdEstimate& estimate) {
+  const double nu = estimate.degrees_of_freedom;
+  return estimate.status.ok && !estimate.noise_limited && std::isfinite(nu) && nu >= 2.0 ? nu : 0.0;
 }
 
-AccelLookupResult SpeedDecider::DatabaseIndex(const std::vector<CriterionLimit>& limits, double speed_mps, double s0_micro_m3,
+SpeedDecider::DatabaseRead SpeedDecider::Read(RideCriterion criterion, const RoughnessBound& roughness, bool at_point) const {
+  DatabaseRead read;
+  read.options = options_.lookup;
+  read.s0_micro_m3 = roughness.s0_micro_m3;
+  if (!at_point && roughness.degrees_of_freedom > 0.0) {
+    read.options.statistic = AccelStatistic::kPosteriorQuantile;
+    read.options.quantile = options_.confidence;
+    read.options.roughness_dof = roughness.degrees_of_freedom;
+  } else if (!at_point) {
+    read.options.statistic = AccelStatistic::kQuantile;
+    read.options.quantile = std::sqrt(options_.confidence);
+    read.s0_micro_m3 = roughness.s0_bound_micro_m3;
+  }
+  read.options.criterion = criterion;
+  return read;
+}
+
+AccelLookupResult SpeedDecider::DatabaseIndex(const std::vector<CriterionLimit>& limits, double speed_mps, const RoughnessBound& roughness,
                                               bool at_point, RideCriterion* binding) const {
   RideCriteriaValues values;
   AccelLookupResult result;
   for (const CriterionLimit& limit : limits) {
-    const AccelLookupResult found = database_.Lookup(speed_mps, s0_micro_m3, Lookup(limit.criterion, at_point));
+    const DatabaseRead read = Read(limit.criterion, roughness, at_point);
+    const AccelLookupResult found = database_.Lookup(speed_mps, read.s0_micro_m3, read.options);
     if (!found.status.ok) return found;
     values.Set(limit.criterion, found.a_mps2);
   }
@@ -276,12 +289,12 @@ AccelLookupResult SpeedDecider::DatabaseIndex(const std::vector<CriterionLimit>&
   return result;
 }
 
-SpeedForLimitResult SpeedDecider::DatabaseMaxSpeed(const std::vector<CriterionLimit>& limits, double fraction, double s0_micro_m3,
-                                                   bool at_point) const {
+SpeedForLimitResult SpeedDecider::DatabaseMaxSpeed(const std::vector<CriterionLimit>& limits, double fraction,
+                                                   const RoughnessBound& roughness, bool at_point) const {
   SpeedForLimitResult lowest;
   for (std::size_t i = 0; i < limits.size(); ++i) {
-    const SpeedForLimitResult within =
-        database_.MaxSpeedWithin(limits[i].limit * fraction, s0_micro_m3, Lookup(limits[i].criterion, at_point));
+    const DatabaseRead read = Read(limits[i].criterion, roughness, at_point);
+    const SpeedForLimitResult within = database_.MaxSpeedWithin(limits[i].limit * fraction, read.s0_micro_m3, read.options);
     if (!within.status.ok) return within;
     if (i == 0 || within.speed_mps < lowest.speed_mps) lowest = within;
   }
@@ -289,18 +302,19 @@ SpeedForLimitResult SpeedDecider::DatabaseMaxSpeed(const std::vector<CriterionLi
 }
 
 SpeedForLimitResult SpeedDecider::DatabaseSpeed(const OperationMode& mode, const RoughnessBound& roughness, bool at_point) const {
-  SpeedForLimitResult result = DatabaseMaxSpeed(ModeLimits(mode), 1.0, at_point ? roughness.s0_micro_m3 : roughness.s0_bound_micro_m3, at_point);
+  SpeedForLimitResult result = DatabaseMaxSpeed(ModeLimits(mode), 1.0, roughness, at_point);
   const double cap_mps = std::min(mode.speed_cap_mps, simulator_.model().params().speed_limit_mps);
   if (result.status.ok && result.speed_mps > cap_mps) result.speed_mps = cap_mps;
   return result;
 }
 
-SpeedSearchResult SpeedDecider::DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps, double s0_micro_m3,
-                                               double v1_guess_mps, bool at_point, std::string* beyond) const {
+SpeedSearchResult SpeedDecider::DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps,
+                                               const RoughnessBound& roughness, double v1_guess_mps, bool at_point,
+                                               std::string* beyond) const {
   // Where the database knows the vehicle cannot go (rougher than its roughest level, or its runs failed
   // there), the ride index is beyond every limit: the search goes below it, to 0 when nothing is left.
-  const AccelAtSpeed lookup = [this, &setting, s0_micro_m3, at_point, beyond](double speed_mps) {
-    const AccelLookupResult found = DatabaseIndex(setting.limits, speed_mps, s0_micro_m3, at_point);
+  const AccelAtSpeed lookup = [this, &setting, &roughness, at_point, beyond](double speed_mps) {
+    const AccelLookupResult found = DatabaseIndex(setting.limits, speed_mps, roughness, at_point);
     if (!found.status.ok && found.beyond_vehicle) {
       if (beyond != nullptr) *beyond = found.status.reason;
       return AccelSample{Status::Ok(), std::numeric_limits<double>::infinity()};
@@ -344,7 +358,8 @@ RoughnessBound SpeedDecider::WindowRoughness(const TrackProfiles& preview, const
   }
   ws->window_estimator->Estimate(scratch, &ws->window_estimate);
   if (!ws->window_estimate.status.ok) return fallback;
-  return RoughnessBound{ws->window_estimate.s0_micro_m3, RoughnessUpperBound(ws->window_estimate, std::sqrt(options_.confidence))};
+  return RoughnessBound{ws->window_estimate.s0_micro_m3, RoughnessUpperBound(ws->window_estimate, std::sqrt(options_.confidence)),
+                        RoughnessPosteriorDof(ws->window_estimate)};
 }
 
 namespace {
@@ -379,7 +394,7 @@ std::vector<RoughnessBound> SpeedDecider::WindowRoughnesses(const TrackProfiles&
       }
     }
     if (found != nullptr) {
-      s0[j] = RoughnessBound{found->s0_micro_m3, found->s0_bound_micro_m3};
+      s0[j] = RoughnessBound{found->s0_micro_m3, found->s0_bound_micro_m3, found->degrees_of_freedom};
       kept.push_back(*found);
       continue;
     }
@@ -401,6 +416,7 @@ std::vector<RoughnessBound> SpeedDecider::WindowRoughnesses(const TrackProfiles&
     memo.z_right_m.assign(preview.z_right_m.begin() + window.first_sample, preview.z_right_m.begin() + end);
     memo.s0_micro_m3 = s0[j].s0_micro_m3;
     memo.s0_bound_micro_m3 = s0[j].s0_bound_micro_m3;
+    memo.degrees_of_freedom = s0[j].degrees_of_freedom;
     kept.push_back(std::move(memo));
   }
   ws->window_roughness = std::move(kept);
@@ -421,14 +437,14 @@ SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const
     }
   }
   if (setting.unknown_speed_mps < 0.0) setting.unknown_speed_mps = UnknownTerrainSpeedMps(mode);
-  setting.roughness = RoughnessBound{road.s0_micro_m3, road.s0_bound_micro_m3};
+  setting.roughness = RoughnessBound{road.s0_micro_m3, road.s0_bound_micro_m3, RoughnessPosteriorDof(road.psd)};
   setting.discrete_height_m = DiscreteFeatureHeightM(road);
   if (!road.status.ok) return setting;
   if (options_.first_guess == FirstGuess::kFuzzy) {
     setting.v1_mps = FuzzyFirstGuess({road.max_step_height_m, road.s0_micro_m3, std::max(road.max_grade_rad, road.max_cross_slope_rad)},
                                      setting.cap_mps);
   } else {
-    const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, road.s0_bound_micro_m3, false);
+    const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, setting.roughness, false);
     if (inverse.status.ok) setting.v1_mps = inverse.speed_mps;
   }
   return setting;
@@ -442,10 +458,11 @@ double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::stri
   for (std::size_t l = levels.size(); l-- > 0;) {
     const std::vector<CriterionLimit> limits = ModeLimits(mode);
     RideCriterion binding = limits.front().criterion;
-    const AccelLookupResult found = DatabaseIndex(limits, speed, levels[l], false, &binding);
+    const RoughnessBound level{levels[l], levels[l], 0.0};
+    const AccelLookupResult found = DatabaseIndex(limits, speed, level, false, &binding);
     if (!found.status.ok) continue;
     if (found.a_mps2 <= limits.front().limit) return speed;
-    const SpeedForLimitResult within = DatabaseMaxSpeed(limits, 1.0, levels[l], false);
+    const SpeedForLimitResult within = DatabaseMaxSpeed(limits, 1.0, level, false);
     const double lowered = within.status.ok ? std::min(speed, within.speed_mps) : 0.0;
     if (note != nullptr) {
       *note = "unknown_terrain_speed " + DescribeValue(speed) + " m/s exceeds mode " + mode.name + "'s limit of " +

@@ -48,10 +48,9 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     FallBack("preview too short for a window", setting.unknown_speed_mps, road.preview_length_m, decision);
     return;
   }
-  const auto pick = [at_point](const RoughnessBound& r) { return at_point ? r.s0_micro_m3 : r.s0_bound_micro_m3; };
   const double margin_limit = setting.reference_limit * (1.0 - options_.unverified_margin);
   LimitSource first_source = LimitSource::kDatabase;
-  double first_s0_micro_m3 = pick(setting.roughness);
+  RoughnessBound first_roughness = setting.roughness;
   const StretchAnswer* first_binding = nullptr;
   bool first_verified = !sims.stretches.empty();
   bool first_has_tile = false;
@@ -59,18 +58,18 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     const SpeedWindow& window = windows[j];
     double speed = setting.unknown_speed_mps;
     LimitSource source = LimitSource::kFallback;
-    double window_s0_micro_m3 = pick(setting.roughness);
+    RoughnessBound window_s0 = setting.roughness;
     const StretchAnswer* binding = nullptr;
     if (KnownFraction(preview, window.first_sample, window.sample_count) < options_.min_valid_fraction) {
       AddNote("unknown stretches in the window at s = " + DescribeValue(window.s_start_m) + " m", &decision->reason);
       if (j == 0) first_verified = false;
     } else {
-      window_s0_micro_m3 = pick(window_roughness[j]);
+      window_s0 = window_roughness[j];
       // First guess from the window's own roughness, so that its answer depends on its ground alone.
-      const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, window_s0_micro_m3, at_point);
+      const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, window_s0, at_point);
       const double v1_mps = inverse.status.ok ? inverse.speed_mps : setting.v1_mps;
       const SpeedSearchResult window_db =
-          DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, window_s0_micro_m3, v1_mps, at_point, nullptr);
+          DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, window_s0, v1_mps, at_point, nullptr);
       if (window_db.status.ok) {
         speed = window_db.v_det_mps;
         source = LimitSource::kDatabase;
@@ -111,7 +110,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
         // for the reduced limit, never more than the database gives; with nothing known of a feature's
         // response, no more than the unknown-terrain speed either.
         const SpeedSearchResult margin =
-            DatabaseSearch(setting, margin_limit, setting.db_cap_mps, window_s0_micro_m3, setting.v1_mps, at_point, nullptr);
+            DatabaseSearch(setting, margin_limit, setting.db_cap_mps, window_s0, setting.v1_mps, at_point, nullptr);
         double capped = margin.status.ok ? margin.v_det_mps : 0.0;
         if (stretch.kind == StretchKind::kFeature) {
           if (by_database.status.ok) capped = std::min(capped, by_database.v_det_mps);
@@ -133,7 +132,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     decision->windows.speed_mps.push_back(std::max(speed, 0.0));
     if (j == 0) {
       first_source = source;
-      first_s0_micro_m3 = window_s0_micro_m3;
+      first_roughness = window_s0;
       first_binding = binding;
     }
   }
@@ -160,7 +159,8 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
     const double speed = std::max(decision->max_speed_mps, database_.speeds_mps().front());
     for (const RideCriterion c : AllRideCriteria()) {
       if (!database_.HasCriterion(c)) continue;
-      const AccelLookupResult at_speed = database_.Lookup(speed, first_s0_micro_m3, Lookup(c, at_point));
+      const DatabaseRead read = Read(c, first_roughness, at_point);
+      const AccelLookupResult at_speed = database_.Lookup(speed, read.s0_micro_m3, read.options);
       if (at_speed.status.ok) decision->predicted.Set(c, at_speed.a_mps2);
     }
     bound = !std::isnan(setting.Index(decision->predicted, &binding_criterion));
@@ -227,7 +227,7 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
   // The windows along the path and their roughness, shared by the modes.
   const std::vector<SpeedWindow> windows = SplitIntoPathWindows(preview, options_.windows);
   const std::vector<RoughnessBound> window_roughness = WindowRoughnesses(
-      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, RoughnessBound{road.s0_micro_m3, road.s0_bound_micro_m3}, ws);
+      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, settings.front().roughness, ws);
 
   for (std::size_t i = 0; i < active.size(); ++i) {
     const ModeSetting& setting = settings[i];
@@ -236,10 +236,10 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
     SpeedSearchResult by_database, by_database_at_point;
     std::string beyond_database;  // why the database says the vehicle cannot traverse, where it does
     if (setting.db_cap_mps >= options_.search.min_speed_mps) {
-      by_database = DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, setting.roughness.s0_bound_micro_m3,
-                                   setting.v1_mps, false, &beyond_database);
-      by_database_at_point = DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, setting.roughness.s0_micro_m3,
-                                            setting.v1_mps, true, nullptr);
+      by_database = DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, setting.roughness, setting.v1_mps, false,
+                                   &beyond_database);
+      by_database_at_point =
+          DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, setting.roughness, setting.v1_mps, true, nullptr);
     } else {
       by_database.status = by_database_at_point.status = Status::Failure("database top speed below the minimum speed");
     }

@@ -2,6 +2,8 @@
 // (the predictive distribution of a new road's criterion from a database cell's few roads).
 #pragma once
 
+#include <vector>
+
 namespace tsa {
 
 /// Cumulative distribution of Student's t with `dof` degrees of freedom at t. dof > 0 (throws otherwise).
@@ -13,5 +15,30 @@ double StudentTQuantile(double probability, double dof);
 
 /// Quantile of the standard normal distribution (bisection on erfc), probability in (0, 1).
 double NormalQuantile(double probability);
+
+/// Student's t of a whole number of degrees of freedom, for evaluations in a loop: the cumulative
+/// distribution in closed form (Abramowitz and Stegun 26.7.3-4, a finite series in cos(atan(t / sqrt(dof))))
+/// and the density with its constant computed once.
+class StudentT {
+ public:
+  /// dof in [1, 1000] (throws otherwise).
+  explicit StudentT(int dof);
+  int dof() const { return dof_; }
+  double Cdf(double t) const;
+  double Pdf(double t) const;
+
+ private:
+  int dof_;
+  double pdf_scale_;
+};
+
+/// Nodes and weights of the Gauss-Hermite rule for the standard normal: E[f(Z)] ~ sum w_i f(z_i), exact
+/// for polynomials of degree < 2 count (Golub-Welsch). Nodes in increasing order, weights summing to 1.
+struct NormalQuadrature {
+  std::vector<double> nodes;
+  std::vector<double> weights;
+};
+/// count in [1, 64] (throws otherwise).
+NormalQuadrature GaussHermiteNormal(int count);
 
 }  // namespace tsa

@@ -29,9 +29,18 @@ enum class AccelStatistic {
   /// standard deviation of the logarithms of the n values, t Student's): the value a road not among the
   /// n stays within with probability q.
   kQuantile,
+  /// kQuantile's quantile when S(Omega0) itself is known only as an estimate: the lookup's S(Omega0) is
+  /// the estimate, whose spread is a chi-square of AccelLookupOptions::roughness_dof degrees of freedom
+  /// (RoadPsdEstimate::degrees_of_freedom), so the roughness is S = nu s0 / chi2_nu. The value returned
+  /// is the quantile of a new road's value over both: the cell's predictive distribution (log-normal
+  /// with Student's t, its log mean and log deviation interpolated as the other statistics are)
+  /// integrated over that roughness (Gauss-Hermite on the Wilson-Hilferty normal form of chi2_nu).
+  /// Roughness beyond the roughest level, or on cells with failed runs, counts as above every value; a
+  /// failure (beyond_vehicle) when that alone leaves less than the quantile.
+  kPosteriorQuantile,
 };
 
-/// "mean", "mean+ksigma", "p90", "max", "quantile".
+/// "mean", "mean+ksigma", "p90", "max", "quantile", "posterior-quantile".
 std::string ToString(AccelStatistic statistic);
 /// Parses the names of ToString; false on anything else.
 bool ParseAccelStatistic(const std::string& name, AccelStatistic* statistic);
@@ -108,7 +117,8 @@ struct AccelLookupOptions {
   AccelStatistic statistic = AccelStatistic::kMean;  ///< which statistic to interpolate
   double k_sigma = 1.0;                               ///< k of kMeanPlusKSigma, >= 0
   RideCriterion criterion = RideCriterion::kPeak;     ///< which criterion
-  double quantile = 0.9;                              ///< q of kQuantile, in (0, 1)
+  double quantile = 0.9;                              ///< q of kQuantile and kPosteriorQuantile, in (0, 1)
+  double roughness_dof = 0.0;                         ///< nu of kPosteriorQuantile, finite and >= 2 there
 
   bool IsValid(std::string* why) const;
 };
@@ -168,6 +178,8 @@ class AccelDatabase {
 
  private:
   double Statistic(const AccelCell& cell, const AccelLookupOptions& options) const;
+  /// kPosteriorQuantile's lookup, its inputs checked.
+  AccelLookupResult PosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const;
 
   AccelDatabaseProvenance provenance_;
   std::vector<double> levels_s0_micro_m3_;

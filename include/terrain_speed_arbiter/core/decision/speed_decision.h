@@ -191,13 +191,24 @@ struct WindowRoughnessMemo {
   std::vector<double> z_left_m, z_right_m;  ///< the heights it was estimated on (NaN where unknown)
   double s0_micro_m3 = 0.0;
   double s0_bound_micro_m3 = 0.0;           ///< its upper bound at the decision's confidence
+  double degrees_of_freedom = 0.0;          ///< RoughnessBound::degrees_of_freedom of its estimate
 };
 
-/// A roughness as the decision reads the database with it: the point estimate and its upper bound.
+/// A roughness as the decision reads the database with it: the point estimate, its spread and its upper
+/// bound.
 struct RoughnessBound {
   double s0_micro_m3 = 0.0;        ///< [1e-6 m^3]
-  double s0_bound_micro_m3 = 0.0;  ///< [1e-6 m^3]
+  double s0_bound_micro_m3 = 0.0;  ///< at probability sqrt(confidence) (RoughnessUpperBound) [1e-6 m^3]
+  /// The estimate's chi-square degrees of freedom (RoughnessPosteriorDof): the database is read over the
+  /// roughness they allow (AccelStatistic::kPosteriorQuantile at the confidence). 0: no stated spread
+  /// (an estimate bounded by the noise, a level taken as it is): read at the bound, the cell's quantile
+  /// at sqrt(confidence).
+  double degrees_of_freedom = 0.0;
 };
+
+/// The degrees of freedom a RoughnessBound reads an estimate with: its own when it succeeded, states them
+/// (>= 2, finite) and is not bounded by the noise (then its S(Omega0) is already an upper bound); else 0.
+double RoughnessPosteriorDof(const RoadPsdEstimate& estimate);
 
 /// A stretch's last complete simulated answer for one limit, held for the decisions after it.
 struct HeldAnswer {
@@ -321,19 +332,23 @@ class SpeedDecider {
   void Bind(DecisionWorkspace* workspace) const;  // starts the workspace afresh if another decider used it
   RoughnessBound WindowRoughness(const TrackProfiles& preview, const SpeedWindow& window, const RoughnessBound& fallback,
                                  DecisionWorkspace* workspace) const;
-  // The database's lookup options for a criterion: at the confidence's quantile, or options_.lookup's
-  // statistic at the point estimate.
-  AccelLookupOptions Lookup(RideCriterion criterion, bool at_point) const;
-  // The mode's ride index at (speed, S(Omega0)) from the database (ModeSetting::Index); `binding`
+  // How the database is read for a criterion on a roughness: at the confidence (over the estimate's
+  // spread, or at its bound: RoughnessBound), or with options_.lookup's statistic at the point estimate.
+  struct DatabaseRead {
+    double s0_micro_m3 = 0.0;
+    AccelLookupOptions options;
+  };
+  DatabaseRead Read(RideCriterion criterion, const RoughnessBound& roughness, bool at_point) const;
+  // The mode's ride index at (speed, roughness) from the database (ModeSetting::Index); `binding`
   // (optional) receives the criterion that gives it.
-  AccelLookupResult DatabaseIndex(const std::vector<CriterionLimit>& limits, double speed_mps, double s0_micro_m3,
+  AccelLookupResult DatabaseIndex(const std::vector<CriterionLimit>& limits, double speed_mps, const RoughnessBound& roughness,
                                   bool at_point, RideCriterion* binding = nullptr) const;
   // Highest speed with every limit, scaled by `fraction`, kept for every v up to it (the first crossing).
-  SpeedForLimitResult DatabaseMaxSpeed(const std::vector<CriterionLimit>& limits, double fraction, double s0_micro_m3,
+  SpeedForLimitResult DatabaseMaxSpeed(const std::vector<CriterionLimit>& limits, double fraction, const RoughnessBound& roughness,
                                        bool at_point) const;
   // The search on the database for the ride index <= index_limit. `beyond` (optional) receives the reason
   // where the database says the vehicle cannot traverse.
-  SpeedSearchResult DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps, double s0_micro_m3,
+  SpeedSearchResult DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps, const RoughnessBound& roughness,
                                    double v1_guess_mps, bool at_point, std::string* beyond) const;
 
   const Simulator& simulator_;
