@@ -96,11 +96,32 @@ StudentT::StudentT(int dof) : dof_(dof) {
 }
 
 double StudentT::Cdf(double t) const {
-  if (std::isnan(t)) return t;
-  if (std::isinf(t)) return t > 0.0 ? 1.0 : 0.0;
-  // A(t) = P(|T| <= |t|) from theta = atan(t / sqrt(dof)); odd in t, so the sign carries through.
-  const double theta = std::atan(t / std::sqrt(static_cast<double>(dof_)));
-  const double c = std::cos(theta), s = std::sin(theta), c2 = c * c;
+  double pdf = 0.0;
+  return CdfAndPdf(t, &pdf);
+}
+
+double StudentT::Pdf(double t) const {
+  double pdf = 0.0;
+  CdfAndPdf(t, &pdf);
+  return pdf;
+}
+
+double StudentT::CdfAndPdf(double t, double* pdf) const {
+  if (std::isnan(t)) {
+    *pdf = t;
+    return t;
+  }
+  if (std::isinf(t)) {
+    *pdf = 0.0;
+    return t > 0.0 ? 1.0 : 0.0;
+  }
+  // With theta = atan(t / sqrt(dof)): A(t) = P(|T| <= |t|) is a finite series in cos(theta), odd in t,
+  // and the density is its constant times cos(theta)^(dof + 1).
+  const double x = t / std::sqrt(static_cast<double>(dof_));
+  const double c = 1.0 / std::sqrt(1.0 + x * x), s = x * c, c2 = c * c;
+  double power = c;  // cos^(dof + 1)
+  for (int k = 0; k < dof_; ++k) power *= c;
+  *pdf = pdf_scale_ * power;
   double a = 0.0;
   if (dof_ % 2 == 1) {
     double sum = 0.0, term = 1.0;  // cos + 2/3 cos^3 + (2 4)/(3 5) cos^5 + ..., up to cos^(dof - 2)
@@ -108,7 +129,7 @@ double StudentT::Cdf(double t) const {
       if (j > 0) term *= c2 * (2.0 * j) / (2.0 * j + 1.0);
       sum += term;
     }
-    a = (2.0 / 3.14159265358979323846) * (theta + (dof_ > 1 ? s * c * sum : 0.0));
+    a = (2.0 / 3.14159265358979323846) * (std::atan(x) + (dof_ > 1 ? s * c * sum : 0.0));
   } else {
     double sum = 0.0, term = 1.0;  // 1 + 1/2 cos^2 + (1 3)/(2 4) cos^4 + ..., up to cos^(dof - 2)
     for (int j = 0; 2 * j + 2 <= dof_; ++j) {
@@ -118,11 +139,6 @@ double StudentT::Cdf(double t) const {
     a = s * sum;
   }
   return std::min(1.0, std::max(0.0, 0.5 + 0.5 * a));
-}
-
-double StudentT::Pdf(double t) const {
-  const double nu = dof_;
-  return pdf_scale_ * std::pow(1.0 + t * t / nu, -0.5 * (nu + 1.0));
 }
 
 NormalQuadrature GaussHermiteNormal(int count) {

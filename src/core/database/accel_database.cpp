@@ -1,6 +1,8 @@
 #include "terrain_speed_arbiter/core/database/accel_database.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -214,6 +216,8 @@ AccelDatabase::AccelDatabase(AccelDatabaseProvenance provenance, std::vector<dou
       levels_s0_micro_m3_(std::move(levels_s0_micro_m3)),
       speeds_mps_(std::move(speeds_mps)),
       cells_(std::move(cells)) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id++;
   Require(StrictlyIncreasingPositive(levels_s0_micro_m3_), "AccelDatabase levels_s0", "a non-empty, strictly increasing list of finite values > 0", levels_s0_micro_m3_.size());
   Require(StrictlyIncreasingPositive(speeds_mps_), "AccelDatabase speeds_mps", "a non-empty, strictly increasing list of finite values > 0", speeds_mps_.size());
   Require(cells_.size() == levels_s0_micro_m3_.size() * speeds_mps_.size(), "AccelDatabase cells",
@@ -373,7 +377,54 @@ const NormalQuadrature& PosteriorRule() {
 }
 }  // namespace
 
+namespace {
+// The last posterior quantiles found, per thread: a decision reads the same windows' roughness at the same
+// speeds as the decision before it, and each is a root search over 16 roughnesses. Direct-mapped by a hash
+// of the key; only successful lookups are kept.
+struct PosteriorMemo {
+  std::uint64_t database_id = 0;  // 0: empty
+  double speed_mps = 0.0, s0_micro_m3 = 0.0, dof = 0.0, quantile = 0.0;
+  int criterion = 0;
+  double a_mps2 = 0.0;
+};
+constexpr std::size_t kPosteriorMemoEntries = 1024;
+
+std::uint64_t Bits(double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+PosteriorMemo& PosteriorMemoSlot(std::uint64_t database_id, double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) {
+  thread_local std::vector<PosteriorMemo> memo(kPosteriorMemoEntries);
+  std::uint64_t h = database_id * 0x9E3779B97F4A7C15ull;
+  for (const std::uint64_t part : {Bits(speed_mps), Bits(s0_micro_m3), Bits(options.roughness_dof), Bits(options.quantile),
+                                   static_cast<std::uint64_t>(options.criterion)}) {
+    h = (h ^ part) * 0x100000001B3ull;
+    h ^= h >> 29;
+  }
+  return memo[h % kPosteriorMemoEntries];
+}
+}  // namespace
+
 AccelLookupResult AccelDatabase::PosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const {
+  AccelLookupResult result;
+  PosteriorMemo& slot = PosteriorMemoSlot(id_, speed_mps, s0_micro_m3, options);
+  if (slot.database_id == id_ && slot.speed_mps == speed_mps && slot.s0_micro_m3 == s0_micro_m3 && slot.dof == options.roughness_dof &&
+      slot.quantile == options.quantile && slot.criterion == static_cast<int>(options.criterion)) {
+    result.a_mps2 = slot.a_mps2;
+    result.status = Status::Ok();
+    return result;
+  }
+  result = SolvePosteriorQuantile(speed_mps, s0_micro_m3, options);
+  if (result.status.ok) {
+    slot = PosteriorMemo{id_, speed_mps, s0_micro_m3, options.roughness_dof, options.quantile, static_cast<int>(options.criterion),
+                         result.a_mps2};
+  }
+  return result;
+}
+
+AccelLookupResult AccelDatabase::SolvePosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const {
   AccelLookupResult result;
   const NormalQuadrature& rule = PosteriorRule();
   const double nu = options.roughness_dof;
@@ -450,9 +501,9 @@ AccelLookupResult AccelDatabase::PosteriorQuantile(double speed_mps, double s0_m
   const auto probability = [&](double x, double* density) {
     double p = 0.0, d = 0.0;
     for (std::size_t k = 0; k < count; ++k) {
-      const double u = (x - parts[k].log_mean) / parts[k].log_scale;
-      p += parts[k].weight * t.Cdf(u);
-      d += parts[k].weight * t.Pdf(u) / parts[k].log_scale;
+      double pdf = 0.0;
+      p += parts[k].weight * t.CdfAndPdf((x - parts[k].log_mean) / parts[k].log_scale, &pdf);
+      d += parts[k].weight * pdf / parts[k].log_scale;
     }
     *density = d;
     return p;
@@ -460,10 +511,16 @@ AccelLookupResult AccelDatabase::PosteriorQuantile(double speed_mps, double s0_m
   double density = 0.0;
   for (int i = 0; i < 200 && probability(high, &density) < q; ++i) high += widest;
   if (probability(high, &density) < q) return beyond_database();
-  double x = 0.5 * (low + high);
+  // Start from the mean component's quantile: the mixture's is near it.
+  double start = 0.0, total = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    start += parts[k].weight * (parts[k].log_mean + t_q * parts[k].log_scale);
+    total += parts[k].weight;
+  }
+  double x = std::min(std::max(start / total, low), high);
   for (int i = 0; i < 100 && high - low > 1e-12; ++i) {
     const double p = probability(x, &density);
-    if (std::fabs(p - q) < 1e-12) break;
+    if (std::fabs(p - q) < 1e-11) break;
     (p < q ? low : high) = x;
     const double newton = density > 0.0 ? x - (p - q) / density : 0.5 * (low + high);
     x = newton > low && newton < high ? newton : 0.5 * (low + high);

@@ -321,8 +321,12 @@ SpeedSearchResult SpeedDecider::DatabaseSearch(const ModeSetting& setting, doubl
     }
     return AccelSample{found.status, found.a_mps2};
   };
+  // A lookup costs microseconds, not a simulation: the search goes to its speed resolution, with a
+  // tolerance that is the same small share of the limit in whatever unit the mode's first limit is.
   SpeedSearchOptions search = options_.search;
   search.time_budget_s = std::numeric_limits<double>::infinity();
+  search.tolerance_mps2 = 1e-3 * index_limit;
+  search.max_evaluations = std::max(search.max_evaluations, 40);
   return SearchSpeed(v1_guess_mps, index_limit, cap_mps, lookup, search);
 }
 

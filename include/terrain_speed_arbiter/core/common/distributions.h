@@ -26,6 +26,8 @@ class StudentT {
   int dof() const { return dof_; }
   double Cdf(double t) const;
   double Pdf(double t) const;
+  /// Both at once (one square root, one arc tangent for an odd dof).
+  double CdfAndPdf(double t, double* pdf) const;
 
  private:
   int dof_;

@@ -178,8 +178,9 @@ class AccelDatabase {
 
  private:
   double Statistic(const AccelCell& cell, const AccelLookupOptions& options) const;
-  /// kPosteriorQuantile's lookup, its inputs checked.
+  /// kPosteriorQuantile's lookup, its inputs checked: from the thread's memo, or SolvePosteriorQuantile.
   AccelLookupResult PosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const;
+  AccelLookupResult SolvePosteriorQuantile(double speed_mps, double s0_micro_m3, const AccelLookupOptions& options) const;
 
   AccelDatabaseProvenance provenance_;
   std::vector<double> levels_s0_micro_m3_;
@@ -187,6 +188,7 @@ class AccelDatabase {
   std::vector<AccelCell> cells_;
   std::vector<LevelFit> fits_;
   std::array<bool, kNumRideCriteria> has_criterion_{};
+  std::uint64_t id_ = 0;  ///< unique per constructed database (copies share it): the key of the lookups kept per thread
 };
 
 /// What loading checks beyond the file's own consistency.

@@ -2,7 +2,7 @@
 // wheel-track profiles, assess the road (roughness with the discrete features taken out, steps, slope),
 // then for each mode find the highest speed whose predicted ride criteria (the paper's: the max vertical
 // chassis acceleration) stay within the mode's limits: from the database on random roughness, at the
-// stated confidence (the roughness at its upper bound, the cell's road-to-road spread: doc/method.md,
+// stated confidence (over the roughness the estimate allows and the cell's road-to-road spread: doc/method.md,
 // "Confidence"), and from simulation of the actual profile over
 // each discrete bump, step or pothole (and, with verification on, over tiles covering the preview). The
 // simulations are of stretches (stretch_simulation.h), shared by every mode: one a_max(V) per stretch on
@@ -53,9 +53,9 @@ enum class FirstGuess {
 struct SpeedDecisionOptions {
   SpeedSearchOptions search;           ///< min speed, tolerance, evaluations (its time budget is ignored: see below)
   /// The probability with which a decided speed keeps every limit of the mode on random road, in (0.5,
-  /// 0.999): the database is read at the upper bound of S(Omega0) at sqrt(confidence) and at the cell's
-  /// predictive quantile sqrt(confidence) (AccelStatistic::kQuantile); the two together hold with at
-  /// least the confidence.
+  /// 0.999): the database is read at the confidence's quantile of a new road's value over the roughness
+  /// the estimate allows and the cell's road-to-road spread (AccelStatistic::kPosteriorQuantile; where an
+  /// estimate states no spread, at its bound and the cell's quantile, each at sqrt(confidence)).
   double confidence = 0.9;
   /// The database statistic of the point estimate (the paper's: the cell mean at the estimated
   /// S(Omega0)), reported beside the decision (ModeDecision::speed_at_point_estimate_mps); its criterion
