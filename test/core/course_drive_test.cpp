@@ -79,6 +79,8 @@ TEST(DriveCourse, DrivesTheWholeCourseAndAccountsForItsTime) {
     // (it may vary its speed inside a stretch, the oracle holds one).
     EXPECT_TRUE(std::isfinite(oracle.time_s)) << mode;
     EXPECT_GT(run.time_s / oracle.time_s, 0.9) << mode;
+    // The other target: safe without crawling.
+    EXPECT_LE(run.time_s / oracle.time_s, 1.25) << mode;
     EXPECT_DOUBLE_EQ(run.distance_m, kLength_m);
     // The reference vehicle states no drive limits: 1 m/s^2 up, and braking twice what the arbiter's envelope assumes.
     EXPECT_EQ(run.max_accel_mps2, 1.0);
