@@ -58,6 +58,8 @@ TEST(Distributions, StudentTInClosedFormMatchesTheIncompleteBeta) {
       EXPECT_NEAR(t.Pdf(x), (t.Cdf(x + h) - t.Cdf(x - h)) / (2.0 * h), 1e-8) << "dof " << dof << " t " << x;
     }
   }
+  // A cell of many roads: the normal's value.
+  EXPECT_NEAR(StudentT(4001).Cdf(1.6448536269514722), 0.95, 1e-4);
   EXPECT_THROW(StudentT(0), std::invalid_argument);
 }
 

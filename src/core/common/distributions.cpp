@@ -90,7 +90,7 @@ double NormalQuantile(double probability) {
 }
 
 StudentT::StudentT(int dof) : dof_(dof) {
-  Require(dof >= 1 && dof <= 1000, "StudentT dof", "a whole number in [1, 1000]", dof);
+  Require(dof >= 1, "StudentT dof", "a whole number >= 1", dof);
   const double nu = dof;
   pdf_scale_ = std::exp(std::lgamma(0.5 * (nu + 1.0)) - std::lgamma(0.5 * nu)) / std::sqrt(nu * 3.14159265358979323846);
 }

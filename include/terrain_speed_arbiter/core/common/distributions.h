@@ -21,7 +21,7 @@ double NormalQuantile(double probability);
 /// and the density with its constant computed once.
 class StudentT {
  public:
-  /// dof in [1, 1000] (throws otherwise).
+  /// dof >= 1 (throws otherwise); the series has about dof / 2 terms.
   explicit StudentT(int dof);
   int dof() const { return dof_; }
   double Cdf(double t) const;
