@@ -340,6 +340,38 @@ TEST(RoadPsdEstimator, UnknownStretchesUseTheKnownPieces) {
   EXPECT_NEAR(sum / seeds, 1.0, 0.03);
 }
 
+// A profile whose known stretches are each shorter than two 6.4 m segments (a lidar's shadows every
+// 5 m): estimated with 3.2 m segments, the truth within its interval, less sure than the whole profile.
+TEST(RoadPsdEstimator, AGappyProfileIsEstimatedWithShorterSegments) {
+  RoadGeneratorOptions generator;
+  generator.length_m = 30.0;
+  generator.ds_m = 0.05;
+  int covered = 0;
+  const int seeds = 200;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const TrackProfiles whole = GenerateRandomRoad(RoadPsdModel::Paper(256.0), generator, seed);
+    TrackProfiles gappy = whole;
+    for (std::size_t i = 100; i + 12 < gappy.size(); i += 100) {
+      for (std::size_t k = i; k < i + 12; ++k) gappy.z_left_m[k] = kNaN;  // 0.6 m gaps every 5 m
+    }
+    const RoadPsdEstimate full = EstimateRoadPsd(whole);
+    const RoadPsdEstimate estimate = EstimateRoadPsd(gappy);
+    ASSERT_TRUE(estimate.status.ok) << estimate.status.reason;
+    EXPECT_EQ(full.segment_samples, 128);
+    EXPECT_EQ(estimate.segment_samples, 64);
+    EXPECT_LT(estimate.degrees_of_freedom, full.degrees_of_freedom);
+    covered += estimate.s0_ci95_low_micro_m3 <= 256.0 && 256.0 <= estimate.s0_ci95_high_micro_m3 ? 1 : 0;
+  }
+  EXPECT_GE(covered, 182) << covered << " of " << seeds;  // 95 % less 2.5 binomial standard deviations
+  RoadPsdOptions none;
+  none.gappy_segment_length_m = 0.0;
+  TrackProfiles gappy = GenerateRandomRoad(RoadPsdModel::Paper(256.0), generator, 1);
+  for (std::size_t i = 100; i + 12 < gappy.size(); i += 100) {
+    for (std::size_t k = i; k < i + 12; ++k) gappy.z_left_m[k] = kNaN;
+  }
+  EXPECT_FALSE(EstimateRoadPsd(gappy, none).status.ok);
+}
+
 TEST(RoadPsdEstimator, InsufficientOrBadInputIsReportedNotGuessed) {
   // All unknown.
   TrackProfiles unknown = Flat(601, 0.05);
@@ -350,14 +382,15 @@ TEST(RoadPsdEstimator, InsufficientOrBadInputIsReportedNotGuessed) {
   EXPECT_EQ(estimate.level.road_class, '\0');
   EXPECT_EQ(estimate.s0_micro_m3, 0.0);
 
-  // Fewer samples than two segments (128 each at 0.05 m).
-  estimate = EstimateRoadPsd(Flat(200, 0.05));
+  // Fewer samples than two gappy segments (64 each at 0.05 m).
+  estimate = EstimateRoadPsd(Flat(120, 0.05));
   EXPECT_FALSE(estimate.status.ok);
   EXPECT_NE(estimate.status.reason.find("insufficient data"), std::string::npos);
+  EXPECT_NE(estimate.status.reason.find("two of 64"), std::string::npos) << estimate.status.reason;
 
-  // Known stretches each shorter than a segment.
+  // Known stretches each shorter than a gappy segment.
   TrackProfiles holes = Flat(601, 0.05);
-  for (std::size_t i = 100; i < holes.size(); i += 100) holes.z_right_m[i] = kNaN;
+  for (std::size_t i = 60; i < holes.size(); i += 60) holes.z_right_m[i] = kNaN;
   estimate = EstimateRoadPsd(holes);
   EXPECT_FALSE(estimate.status.ok);
 

@@ -336,6 +336,7 @@ RoughnessBound SpeedDecider::WindowRoughness(const TrackProfiles& preview, const
     RoadPsdOptions psd = options_.psd;
     psd.segment_length_m = options_.windows.window_length_m / 3.0;
     psd.max_segment_length_m = std::max(psd.max_segment_length_m, psd.segment_length_m);
+    psd.gappy_segment_length_m = 0.0;  // a window's segments are short already
     try {
       ws->window_estimator = std::make_unique<RoadPsdEstimator>(psd, preview.ds_m);
     } catch (const std::invalid_argument&) {

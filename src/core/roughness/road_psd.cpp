@@ -25,6 +25,9 @@ bool RoadPsdOptions::IsValid(std::string* why) const {
     return Invalid(why, "max_segment_length_m: expected a finite value >= segment_length_m " +
                             DescribeValue(segment_length_m) + " [m], got " + DescribeValue(max_segment_length_m));
   }
+  if (!(std::isfinite(gappy_segment_length_m) && gappy_segment_length_m >= 0.0)) {
+    return Invalid(why, "gappy_segment_length_m: expected a finite value >= 0 [m], got " + DescribeValue(gappy_segment_length_m));
+  }
   if (!(std::isfinite(overlap_fraction) && overlap_fraction >= 0.0 && overlap_fraction <= 0.75)) {
     return Invalid(why, "overlap_fraction: expected a value in [0, 0.75], got " + DescribeValue(overlap_fraction));
   }
@@ -78,6 +81,14 @@ RoadPsdEstimator::RoadPsdEstimator(const RoadPsdOptions& options, double ds_m) :
   n_max_ = std::max(n_min_, SegmentSamples(options.max_segment_length_m, ds_m));
   // The shortest segment's band must exist at this ds (checked, and its model kept for direct samples).
   Model(n_min_, 0.0);
+  if (options.gappy_segment_length_m > 0.0) {
+    n_gappy_ = SegmentSamples(options.gappy_segment_length_m, ds_m);
+    if (n_gappy_ >= n_min_) {
+      n_gappy_ = 0;  // the same number of samples at this ds: no shorter segment to fall back to
+    } else {
+      Model(n_gappy_, 0.0);
+    }
+  }
 }
 
 RoadPsdEstimator::~RoadPsdEstimator() = default;
@@ -142,14 +153,19 @@ void RoadPsdEstimator::Estimate(const TrackProfiles& profiles, RoadPsdEstimate* 
   };
   std::size_t n_seg = n_min_;
   while (2 * n_seg <= n_max_ && usable_for(2 * n_seg) >= 6 * n_seg) n_seg *= 2;
-  const std::size_t usable = usable_for(n_seg);
+  std::size_t usable = usable_for(n_seg);
+  if (usable < 2 * n_seg && n_gappy_ > 0 && usable_for(n_gappy_) >= 2 * n_gappy_) {
+    n_seg = n_gappy_;  // a gappy profile: its shorter stretches in shorter segments
+    usable = usable_for(n_seg);
+  }
   r.segment_samples = static_cast<int>(n_seg);
   if (usable < 2 * n_seg) {
     r.status = Status::Failure(
         "insufficient data: " + std::to_string(known_samples) + " of " + std::to_string(n) +
         " samples known, longest known stretch " + std::to_string(longest) +
         " samples; the stretches of at least one segment must hold two Welch segments of " +
-        std::to_string(n_seg) + " samples (" + DescribeValue(static_cast<double>(n_seg) * ds_m_) + " m)");
+        std::to_string(n_seg) + " samples (" + DescribeValue(static_cast<double>(n_seg) * ds_m_) + " m)" +
+        (n_gappy_ > 0 ? ", or those of at least " + std::to_string(n_gappy_) + " two of " + std::to_string(n_gappy_) : std::string()));
     return;
   }
   const double map_cell_m = profiles.map_cell_m;

@@ -103,6 +103,11 @@ struct RoadPsdOptions {
   /// longer segments reach longer wavelengths, where a smooth road stands above the measurement noise.
   /// Default 25.6 m (a 30 m preview keeps 6.4 m segments; a 200 m profile uses 25.6 m).
   double max_segment_length_m = 51.2;
+  /// Shortest segment where the known stretches do not hold two of segment_length_m [m], >= 0; 0, or no
+  /// fewer samples than segment_length_m gives: none. A lidar's map keeps gaps (shadows behind crests, thinning far
+  /// rings) and on rough road few stretches between them are 6.4 m long; shorter segments fit the same PSD
+  /// shape over fewer low-frequency bins, and the estimate's degrees of freedom carry the cost.
+  double gappy_segment_length_m = 3.2;
   /// Least overlap of successive segments, fraction of a segment in [0, 0.75]. Segments are spread
   /// evenly over each known stretch so that every sample is used; the actual overlaps enter the CI.
   double overlap_fraction = 0.5;
@@ -135,7 +140,8 @@ const char* NoiseSourceName(NoiseSource source);
 
 /// Result of one estimate. status.ok is false with the reason ("insufficient data: ...") when the
 /// known stretches at least one segment long hold fewer samples than two segments (2 x 128 samples,
-/// 12.8 m, at the defaults and ds = 0.05 m); every number is then left at its default.
+/// 12.8 m, at the defaults and ds = 0.05 m), nor those at least a gappy segment long two of those (2 x 64,
+/// 6.4 m); every number is then left at its default.
 struct RoadPsdEstimate {
   Status status;
 
@@ -253,6 +259,7 @@ class RoadPsdEstimator {
   double ds_m_ = 0.0;
   std::size_t n_min_ = 0;  // shortest segment
   std::size_t n_max_ = 0;  // longest segment
+  std::size_t n_gappy_ = 0;  // segment where the stretches hold too few of n_min_ (0: none)
   std::vector<std::unique_ptr<internal::WelchModel>> models_;
   // Scratch, grown on first use.
   std::vector<std::complex<double>> buffer_;
