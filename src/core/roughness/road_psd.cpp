@@ -15,56 +15,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-}  // namespace
-
-bool RoadPsdOptions::IsValid(std::string* why) const {
-  if (!(std::isfinite(segment_length_m) && segment_length_m > 0.0)) {
-    return Invalid(why, "segment_length_m: expected a finite value > 0 [m], got " + DescribeValue(segment_length_m));
-  }
-  if (!(std::isfinite(max_segment_length_m) && max_segment_length_m >= segment_length_m)) {
-    return Invalid(why, "max_segment_length_m: expected a finite value >= segment_length_m " +
-                            DescribeValue(segment_length_m) + " [m], got " + DescribeValue(max_segment_length_m));
-  }
-  if (!(std::isfinite(gappy_segment_length_m) && gappy_segment_length_m >= 0.0)) {
-    return Invalid(why, "gappy_segment_length_m: expected a finite value >= 0 [m], got " + DescribeValue(gappy_segment_length_m));
-  }
-  if (!(std::isfinite(overlap_fraction) && overlap_fraction >= 0.0 && overlap_fraction <= 0.75)) {
-    return Invalid(why, "overlap_fraction: expected a value in [0, 0.75], got " + DescribeValue(overlap_fraction));
-  }
-  if (!(std::isfinite(max_frequency_cpm) && max_frequency_cpm > 0.0)) {
-    return Invalid(why, "max_frequency_cpm: expected a finite value > 0 [cycle/m], got " +
-                            DescribeValue(max_frequency_cpm));
-  }
-  if (!(std::isfinite(noise_band_top_fraction) && noise_band_top_fraction > 0.0 && noise_band_top_fraction <= 1.0)) {
-    return Invalid(why, "noise_band_top_fraction: expected a value in (0, 1], got " +
-                            DescribeValue(noise_band_top_fraction));
-  }
-  if (!(std::isfinite(stated_noise_relative_sigma) && stated_noise_relative_sigma > 0.0)) {
-    return Invalid(why, "stated_noise_relative_sigma: expected a finite value > 0, got " +
-                            DescribeValue(stated_noise_relative_sigma));
-  }
-  if (!(std::isfinite(coherence_low_max_cpm) && coherence_low_max_cpm > 0.0)) {
-    return Invalid(why, "coherence_low_max_cpm: expected a finite value > 0 [cycle/m], got " +
-                            DescribeValue(coherence_low_max_cpm));
-  }
-  if (!(std::isfinite(coherence_high_min_cpm) && coherence_high_min_cpm > 0.0)) {
-    return Invalid(why, "coherence_high_min_cpm: expected a finite value > 0 [cycle/m], got " +
-                            DescribeValue(coherence_high_min_cpm));
-  }
-  return true;
-}
-
-const char* NoiseSourceName(NoiseSource source) {
-  switch (source) {
-    case NoiseSource::kNone: return "none";
-    case NoiseSource::kProfile: return "profile";
-    case NoiseSource::kStated: return "stated";
-  }
-  return "none";
-}
-
-namespace {
-
 std::size_t SegmentSamples(double length_m, double ds_m) {
   const double exponent = std::round(std::log2(length_m / ds_m));
   Require(exponent <= 16.0, "RoadPsdOptions segment length / ds_m", "at most 65536 samples per segment",
@@ -81,13 +31,13 @@ RoadPsdEstimator::RoadPsdEstimator(const RoadPsdOptions& options, double ds_m) :
   n_max_ = std::max(n_min_, SegmentSamples(options.max_segment_length_m, ds_m));
   // The shortest segment's band must exist at this ds (checked, and its model kept for direct samples).
   Model(n_min_, 0.0);
-  if (options.gappy_segment_length_m > 0.0) {
-    n_gappy_ = SegmentSamples(options.gappy_segment_length_m, ds_m);
-    if (n_gappy_ >= n_min_) {
-      n_gappy_ = 0;  // the same number of samples at this ds: no shorter segment to fall back to
-    } else {
-      Model(n_gappy_, 0.0);
-    }
+  // The gappy segment where it is shorter at this ds and its band exists (else no fallback).
+  const std::size_t gappy = options.gappy_segment_length_m > 0.0 ? SegmentSamples(options.gappy_segment_length_m, ds_m) : 0;
+  try {
+    if (gappy > 0 && gappy < n_min_) Model(gappy, 0.0);
+    n_gappy_ = gappy < n_min_ ? gappy : 0;
+  } catch (const std::invalid_argument&) {
+    n_gappy_ = 0;
   }
 }
 
