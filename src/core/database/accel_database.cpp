@@ -375,9 +375,7 @@ const NormalQuadrature& PosteriorRule() {
   static const NormalQuadrature rule = GaussHermiteNormal(kPosteriorNodes);
   return rule;
 }
-}  // namespace
 
-namespace {
 // The last posterior quantiles found, per thread: a decision reads the same windows' roughness at the same
 // speeds as the decision before it, and each is a root search over 16 roughnesses. Direct-mapped by a hash
 // of the key; only successful lookups are kept.

@@ -442,7 +442,7 @@ SpeedDecider::ModeSetting SpeedDecider::Setting(const OperationMode& mode, const
     }
   }
   if (setting.unknown_speed_mps < 0.0) setting.unknown_speed_mps = UnknownTerrainSpeedMps(mode);
-  setting.roughness = RoughnessBound{road.s0_micro_m3, road.s0_bound_micro_m3, RoughnessPosteriorDof(road.psd)};
+  setting.roughness = decision_internal::RoadRoughness(road);
   setting.discrete_height_m = DiscreteFeatureHeightM(road);
   if (!road.status.ok) return setting;
   if (options_.first_guess == FirstGuess::kFuzzy) {

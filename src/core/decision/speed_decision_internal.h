@@ -17,6 +17,11 @@ inline double SteadyNowS() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The assessed road's roughness as the decision reads the database with it.
+inline RoughnessBound RoadRoughness(const RoadAssessment& road) {
+  return RoughnessBound{road.s0_micro_m3, road.s0_bound_micro_m3, RoughnessPosteriorDof(road.psd)};
+}
+
 // Where the vehicle's reference point is on a preview: its samples may begin under the vehicle.
 inline double VehicleS(const TrackProfiles& preview) { return preview.s_start_m + preview.behind_vehicle_m; }
 

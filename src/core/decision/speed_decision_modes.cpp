@@ -227,7 +227,7 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
   // The windows along the path and their roughness, shared by the modes.
   const std::vector<SpeedWindow> windows = SplitIntoPathWindows(preview, options_.windows);
   const std::vector<RoughnessBound> window_roughness = WindowRoughnesses(
-      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, settings.front().roughness, ws);
+      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, decision_internal::RoadRoughness(road), ws);
 
   for (std::size_t i = 0; i < active.size(); ++i) {
     const ModeSetting& setting = settings[i];
