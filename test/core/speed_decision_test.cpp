@@ -15,11 +15,12 @@ namespace {
 // A database whose a_max grows as 0.25 V sqrt(S0 / 16): a stand-in with the real one's shape, so the
 // decision logic is tested on its own (the committed database is checked in accel_db_default_test). Two
 // equal roads per cell: no road-to-road spread, so the confidence acts through the roughness alone.
-AccelDatabase SyntheticDatabase() {
+AccelDatabase SyntheticDatabase(double lowest_speed_mps = 1.0) {
   AccelDatabaseProvenance provenance;
   provenance.roads_per_level = 2;
   std::vector<double> levels = {1, 4, 16, 64, 256, 1024, 4096, 16384, 65536};
-  std::vector<double> speeds = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<double> speeds;
+  for (double v = lowest_speed_mps; v <= 9.0; v += 1.0) speeds.push_back(v);
   std::vector<AccelCell> cells;
   for (const double s0 : levels) {
     for (const double v : speeds) {
@@ -240,7 +241,7 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
       bumped.z_right_m[k] += 0.2;
     }
   }
-  SpeedDecider database_decider = MakeDecider();  // the road alone, by the database
+  SpeedDecider database_decider = MakeDecider();  // the road alone (the database, simulations below its lowest speed)
   const SpeedDecisions plain = database_decider.Decide(rough, &ws_);
   const SpeedDecisions with_bump = decider.Decide(bumped, &ws_);
   ASSERT_TRUE(with_bump.road.status.ok) << with_bump.road.status.reason;
@@ -248,7 +249,7 @@ TEST_F(SpeedDeciderTest, FailedBumpSimulationNeverGivesMoreThanTheDatabase) {
   ASSERT_GE(with_bump.road.max_step_height_m, decider.DiscreteFeatureHeightM(with_bump.road));
   const ModeDecision& patrol_plain = plain.modes[0];
   const ModeDecision& patrol = with_bump.modes[0];
-  ASSERT_EQ(patrol_plain.source, LimitSource::kDatabase) << patrol_plain.reason;
+  ASSERT_NE(patrol_plain.source, LimitSource::kFallback) << patrol_plain.reason;
   ASSERT_LT(patrol_plain.max_speed_mps, options.unknown_terrain_speed_mps);  // the case this test is about
   EXPECT_FALSE(patrol.verified);
   EXPECT_TRUE(patrol.degraded) << patrol.reason;
@@ -461,6 +462,56 @@ TEST_F(SpeedDeciderTest, VerifiedDecisionIsWithinTheLimitBySimulation) {
     ASSERT_TRUE(check.status.ok) << check.status.reason;
     EXPECT_LE(check.a_max_mps2, mode.accel_limit_mps2 * 1.001) << mode.mode;
   }
+}
+
+// Where the database's lowest speed is already over a mode's limit, the database cannot tell a lower
+// speed. Without verification, the windows there are simulated on short tiles up to that speed, and the
+// mode goes as fast as they allow; the modes the database answers are decided as without those tiles;
+// with no simulation in the budget the mode keeps the database's 0.
+TEST_F(SpeedDeciderTest, BelowTheDatabasesLowestSpeedTheSimulationDecides) {
+  const AccelDatabase from_2 = SyntheticDatabase(2.0);  // no answer below 2 m/s; patrol's limit is over it at 2
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 1000.0;
+  const SpeedDecider decider(simulator_, from_2, PaperModes(), options);
+  const TrackProfiles preview = RandomRoad(4096.0, 30.0, 8);
+  const SpeedDecisions decisions = decider.Decide(preview, &ws_);
+  ASSERT_TRUE(decisions.road.status.ok) << decisions.road.status.reason;
+  const ModeDecision& patrol = decisions.modes[0];
+  ASSERT_EQ(patrol.source, LimitSource::kSimulation) << patrol.reason;
+  EXPECT_NE(patrol.reason.find("below the database's lowest speed"), std::string::npos) << patrol.reason;
+  ASSERT_FALSE(patrol.windows.speed_mps.empty());
+  const double first_window_mps = patrol.windows.speed_mps.front();
+  EXPECT_GT(first_window_mps, 0.0) << patrol.reason;
+  EXPECT_LE(first_window_mps, 2.0);
+  EXPECT_LE(patrol.max_speed_mps, first_window_mps + 1e-9);
+  // Independent re-run over the first window and its settling, from the preview's start, at the speed the
+  // tiles allowed (before the tracking margin): within 10 % of the limit (the tiles start their runs apart).
+  const double v = first_window_mps * (1.0 + options.speed_tracking_margin);
+  TrackProfiles first = preview;
+  const auto n = static_cast<std::size_t>(std::lround((patrol.windows.s_end_m.front() + 1.0) / preview.ds_m)) + 1;
+  first.z_left_m.resize(n);
+  first.z_right_m.resize(n);
+  SimulationWorkspace workspace;
+  const SimulationResult check = simulator_.Run(first, v, &workspace);
+  ASSERT_TRUE(check.status.ok) << check.status.reason;
+  EXPECT_LE(check.a_max_mps2, 1.1 * patrol.accel_limit_mps2) << "at " << v << " m/s";
+
+  std::vector<OperationMode> others = PaperModes();
+  others.erase(others.begin());
+  const SpeedDecider without_patrol(simulator_, from_2, others, options);
+  DecisionWorkspace own(DecisionClock::Modelled());
+  const SpeedDecisions alone = without_patrol.Decide(preview, &own);
+  for (std::size_t m = 0; m < alone.modes.size(); ++m) {
+    EXPECT_EQ(alone.modes[m].max_speed_mps, decisions.modes[m + 1].max_speed_mps) << alone.modes[m].mode;
+    EXPECT_EQ(alone.modes[m].source, decisions.modes[m + 1].source) << alone.modes[m].mode;
+  }
+
+  options.decision_budget_s = 1e-9;
+  const SpeedDecider no_budget(simulator_, from_2, PaperModes(), options);
+  DecisionWorkspace fresh(DecisionClock::Modelled());
+  const ModeDecision starved = no_budget.Decide(preview, &fresh).modes[0];
+  EXPECT_EQ(starved.max_speed_mps, 0.0) << starved.reason;
+  EXPECT_EQ(starved.source, LimitSource::kDatabase) << starved.reason;
 }
 
 TEST_F(SpeedDeciderTest, BrakesBeforeARoughStretchAhead) {

@@ -308,6 +308,19 @@ SpeedForLimitResult SpeedDecider::DatabaseSpeed(const OperationMode& mode, const
   return result;
 }
 
+SpeedSearchResult SpeedDecider::WindowDatabaseSearch(const ModeSetting& setting, const RoughnessBound& roughness, bool at_point,
+                                                     bool* below_database) const {
+  // First guess from the window's own roughness, so that its answer depends on its ground alone.
+  const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, roughness, at_point);
+  const double v1_mps = inverse.status.ok ? inverse.speed_mps : setting.v1_mps;
+  std::string beyond;
+  const SpeedSearchResult found =
+      DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, roughness, v1_mps, at_point, &beyond);
+  *below_database = found.status.ok && found.v_det_mps == 0.0 && beyond.empty() &&
+                    database_.speeds_mps().front() > options_.search.min_speed_mps;
+  return found;
+}
+
 SpeedSearchResult SpeedDecider::DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps,
                                                const RoughnessBound& roughness, double v1_guess_mps, bool at_point,
                                                std::string* beyond) const {

@@ -3,6 +3,7 @@
 // vehicle before it.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "speed_decision_internal.h"
 #include "terrain_speed_arbiter/core/common/check.h"
@@ -24,7 +25,9 @@ void FallBack(const std::string& why, double speed_mps, double preview_length_m,
   decision->profile = SpeedProfile{{0.0, std::max(preview_length_m, 0.0)}, {speed_mps, speed_mps}};
 }
 
+// A feature's cause range touching a window counts; a tile must share some of the window's ground.
 bool Overlaps(const Stretch& stretch, const SpeedWindow& window) {
+  if (stretch.kind == StretchKind::kTile) return stretch.begin_m < window.s_end_m && stretch.end_m > window.s_start_m;
   return stretch.begin_m <= window.s_end_m && stretch.end_m >= window.s_start_m;
 }
 
@@ -65,11 +68,8 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
       if (j == 0) first_verified = false;
     } else {
       window_s0 = window_roughness[j];
-      // First guess from the window's own roughness, so that its answer depends on its ground alone.
-      const SpeedForLimitResult inverse = DatabaseMaxSpeed(setting.limits, 1.0, window_s0, at_point);
-      const double v1_mps = inverse.status.ok ? inverse.speed_mps : setting.v1_mps;
-      const SpeedSearchResult window_db =
-          DatabaseSearch(setting, setting.reference_limit, setting.db_cap_mps, window_s0, v1_mps, at_point, nullptr);
+      bool below_database = false;
+      const SpeedSearchResult window_db = WindowDatabaseSearch(setting, window_s0, at_point, &below_database);
       if (window_db.status.ok) {
         speed = window_db.v_det_mps;
         source = LimitSource::kDatabase;
@@ -77,14 +77,25 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
         speed = by_database.v_det_mps;
         source = LimitSource::kDatabase;
       }
+      // The database holds no speed below its lowest: where that speed is already over the limits (and the
+      // road is not beyond the vehicle), the window may go as fast as the simulations of a tile and of
+      // every other stretch over it allow, up to that lowest speed; without them it keeps the database's 0.
+      if (below_database) {
+        speed = std::min(database_.speeds_mps().front(), setting.cap_mps);
+        source = LimitSource::kSimulation;
+      }
+      bool simulated_over = false, all_simulated = true;
       for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
         const Stretch& stretch = sims.stretches[k];
         if (!Overlaps(stretch, window)) continue;
+        if (std::isfinite(stretch.max_speed_mps) && !below_database) continue;  // it answers below the database only
         if (j == 0 && stretch.kind == StretchKind::kTile) first_has_tile = true;
         const StretchAnswer& answer = sims.answers[k][m];
         const std::string where = (stretch.kind == StretchKind::kTile ? "tile " : "feature ") + DescribeValue(stretch.begin_m) +
                                   ".." + DescribeValue(stretch.end_m) + " m";
+        all_simulated = all_simulated && answer.answered;
         if (answer.answered) {
+          if (stretch.kind == StretchKind::kTile) simulated_over = true;
           const double allowed_mps = answer.search.v_det_mps / (1.0 + options_.speed_tracking_margin);
           if (allowed_mps <= speed) {
             speed = allowed_mps;
@@ -126,6 +137,16 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
                     (stretch.kind == StretchKind::kFeature ? ", at most the unknown-terrain speed" : ""),
                 &decision->reason);
       }
+      if (below_database) {
+        if (simulated_over && all_simulated) {
+          AddNote("below the database's lowest speed at s = " + DescribeValue(window.s_start_m) + " m: the simulated answer",
+                  &decision->reason);
+        } else {
+          speed = 0.0;
+          source = LimitSource::kDatabase;
+          binding = nullptr;
+        }
+      }
     }
     decision->windows.s_start_m.push_back(window.s_start_m);
     decision->windows.s_end_m.push_back(window.s_end_m);
@@ -144,6 +165,7 @@ void SpeedDecider::DecideWindows(const ModeSetting& setting, std::size_t m, cons
   // and with verification a tile covers the first window.
   bool all_answered = !sims.stretches.empty();
   for (std::size_t k = 0; k < sims.stretches.size(); ++k) {
+    if (std::isfinite(sims.stretches[k].max_speed_mps)) continue;  // windows below the database: 0 unless answered
     const StretchAnswer& answer = sims.answers[k][m];
     all_answered = all_answered && (answer.answered || !answer.possible);
   }
@@ -206,28 +228,44 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
   for (const Stretch& stretch : road.discrete_stretches) {
     if (stretch.begin_m <= s_last) stretches.push_back(stretch);
   }
-  if (options_.verify) {
-    const double tile_m = options_.stretches.tile_length_m;
-    for (double t = std::floor(s_first / tile_m) * tile_m; t < s_last; t += tile_m) {
+  // The windows along the path and their roughness, shared by the modes.
+  if (!road.discrete_stretches.empty()) MaskStretches(preview, road.discrete_stretches, &ws->masked_preview);
+  const std::vector<SpeedWindow> windows = SplitIntoPathWindows(preview, options_.windows);
+  const std::vector<RoughnessBound> window_roughness = WindowRoughnesses(
+      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, decision_internal::RoadRoughness(road), ws);
+  // Tiles: with verification, covering the preview; without it, over the windows below the database in
+  // some mode, simulated up to the database's lowest speed only.
+  const auto add_tiles = [&](double from_m, double to_m, double tile_m, double max_speed_mps) {
+    for (double t = std::floor(from_m / tile_m) * tile_m; t < to_m; t += tile_m) {
+      if (!stretches.empty() && stretches.back().kind == StretchKind::kTile && stretches.back().begin_m >= t) continue;
       Stretch tile;
       tile.kind = StretchKind::kTile;
       tile.begin_m = t;
       tile.end_m = t + tile_m;
+      tile.max_speed_mps = max_speed_mps;
       stretches.push_back(tile);
     }
-    std::stable_sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.begin_m < b.begin_m; });
+  };
+  if (options_.verify) {
+    add_tiles(s_first, s_last, options_.stretches.tile_length_m, std::numeric_limits<double>::infinity());
+  } else {
+    for (std::size_t j = 0; j < windows.size(); ++j) {
+      if (KnownFraction(preview, windows[j].first_sample, windows[j].sample_count) < options_.min_valid_fraction) continue;
+      bool below = false;
+      for (std::size_t i = 0; i < settings.size() && !below; ++i) WindowDatabaseSearch(settings[i], window_roughness[j], false, &below);
+      if (below) {
+        add_tiles(windows[j].s_start_m, std::min(windows[j].s_end_m, s_last), options_.stretches.below_database_tile_length_m,
+                  database_.speeds_mps().front());
+      }
+    }
   }
+  std::stable_sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.begin_m < b.begin_m; });
   const Simulations sims = Simulate(settings, preview, stretches, ws);
   counts->stretches += sims.counts.stretches;
   counts->runs += sims.counts.runs;
   counts->reused += sims.counts.reused;
   counts->skipped += sims.counts.skipped;
   counts->simulated_s += sims.counts.simulated_s;
-  if (!road.discrete_stretches.empty()) MaskStretches(preview, road.discrete_stretches, &ws->masked_preview);
-  // The windows along the path and their roughness, shared by the modes.
-  const std::vector<SpeedWindow> windows = SplitIntoPathWindows(preview, options_.windows);
-  const std::vector<RoughnessBound> window_roughness = WindowRoughnesses(
-      road.discrete_stretches.empty() ? preview : ws->masked_preview, windows, decision_internal::RoadRoughness(road), ws);
 
   for (std::size_t i = 0; i < active.size(); ++i) {
     const ModeSetting& setting = settings[i];

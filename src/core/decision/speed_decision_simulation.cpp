@@ -184,15 +184,18 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
     bool impossible = false;  // a grid speed the preview cannot hold
     bool needs_v_min = false;
   };
+  // A mode's cap on a stretch: its own, or the stretch's ceiling where lower.
+  const auto cap_on = [&](std::size_t k, const ModeSetting& s) { return std::min(s.cap_mps, stretches[k].max_speed_mps); };
   const auto stand = [&](std::size_t k, const ModeSetting& s) {
     Standing st;
     const std::map<double, Point>& curve = curves[k];
+    const double cap_mps = cap_on(k, s);
     std::vector<double> speeds;  // grid speeds within the cap and every point, ascending
     for (double g : grid) {
-      if (g <= s.cap_mps) speeds.push_back(g);
+      if (g <= cap_mps) speeds.push_back(g);
     }
     for (const auto& entry : curve) {
-      if (entry.first <= s.cap_mps) speeds.push_back(entry.first);
+      if (entry.first <= cap_mps) speeds.push_back(entry.first);
     }
     std::sort(speeds.begin(), speeds.end());
     speeds.erase(std::unique(speeds.begin(), speeds.end()), speeds.end());
@@ -227,7 +230,11 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
   const auto decide_group = [&](const std::vector<std::size_t>& group) {
     std::vector<std::pair<std::size_t, double>> wanted;
     for (std::size_t k : group) {
-      for (double g : grid) wanted.emplace_back(k, g);
+      const double ceiling_mps = stretches[k].max_speed_mps;
+      for (double g : grid) {
+        if (g < ceiling_mps) wanted.emplace_back(k, g);
+      }
+      if (ceiling_mps >= v_min && std::isfinite(ceiling_mps)) wanted.emplace_back(k, ceiling_mps);
     }
     run_batch(wanted, true);
     wanted.clear();
@@ -280,8 +287,9 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       StretchAnswer& answer = out.answers[k][m];
       SpeedSearchResult& result = answer.search;
       result.a_lim_mps2 = s.reference_limit;
+      const double cap_mps = cap_on(k, s);
       for (const auto& entry : curves[k]) {
-        if (entry.first > s.cap_mps) continue;
+        if (entry.first > cap_mps) continue;
         result.speeds_mps.push_back(entry.first);
         result.accels_mps2.push_back(s.Index(entry.second.criteria));
       }
@@ -321,7 +329,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       result.checked_below = st.complete || !std::isnan(st.unsafe_v);
       result.converged = result.checked_below &&
                          (std::isnan(st.unsafe_v) || st.unsafe_v - st.safe_v < search.speed_resolution_mps ||
-                          st.safe_a >= s.reference_limit - search.tolerance_mps2 || st.safe_v == s.cap_mps);
+                          st.safe_a >= s.reference_limit - search.tolerance_mps2 || st.safe_v == cap_mps);
       result.status = Status::Ok(result.checked_below ? "" : "stands on the speeds simulated below one left out");
       if (!result.checked_below) answer.reason = st.impossible ? "the preview ends before a higher speed can be simulated"
                                                                : "the time budget left a higher speed unsimulated";
@@ -352,7 +360,7 @@ void SpeedDecider::Hold(const std::vector<ModeSetting>& settings, const TrackPro
     // A held answer of this stretch and limit whose heights cover these and lie within the tolerance.
     const auto matching = [&](const HeldAnswer& held, const ModeSetting& s) {
       if (held.kind != stretch.kind || held.begin_m != stretch.begin_m || held.end_m != stretch.end_m || held.ds_m != ds ||
-          held.limits != s.limits || held.cap_mps != s.cap_mps || held.first_k > first_k) {
+          held.limits != s.limits || held.cap_mps != std::min(s.cap_mps, stretch.max_speed_mps) || held.first_k > first_k) {
         return false;
       }
       const auto offset = static_cast<std::size_t>(first_k - held.first_k);
@@ -375,7 +383,7 @@ void SpeedDecider::Hold(const std::vector<ModeSetting>& settings, const TrackPro
         held.begin_m = stretch.begin_m;
         held.end_m = stretch.end_m;
         held.limits = settings[m].limits;
-        held.cap_mps = settings[m].cap_mps;
+        held.cap_mps = std::min(settings[m].cap_mps, stretch.max_speed_mps);
         held.ds_m = ds;
         held.first_k = first_k;
         held.z_left_m.assign(preview.z_left_m.begin() + first, preview.z_left_m.begin() + last + 1);

@@ -215,7 +215,7 @@ struct HeldAnswer {
   StretchKind kind = StretchKind::kFeature;
   double begin_m = 0.0, end_m = 0.0;  ///< the stretch's cause range [m]
   std::vector<CriterionLimit> limits;   ///< the limits it answers
-  double cap_mps = 0.0;                 ///< and the cap
+  double cap_mps = 0.0;                 ///< and the cap (the stretch's ceiling where lower)
   double ds_m = 0.0;
   long first_k = 0;                         ///< lattice index round(s / ds) of the first height kept
   std::vector<double> z_left_m, z_right_m;  ///< the heights under the stretch it was simulated on
@@ -350,6 +350,11 @@ class SpeedDecider {
   // where the database says the vehicle cannot traverse.
   SpeedSearchResult DatabaseSearch(const ModeSetting& setting, double index_limit, double cap_mps, const RoughnessBound& roughness,
                                    double v1_guess_mps, bool at_point, std::string* beyond) const;
+  // The database's answer for a window of roughness `roughness`, and whether the window lies below the
+  // database: its lowest speed is already over the limits, on a road not beyond the vehicle, so that only
+  // a simulation can tell a lower speed.
+  SpeedSearchResult WindowDatabaseSearch(const ModeSetting& setting, const RoughnessBound& roughness, bool at_point,
+                                         bool* below_database) const;
 
   const Simulator& simulator_;
   const AccelDatabase& database_;

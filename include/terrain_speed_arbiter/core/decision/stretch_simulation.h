@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -42,6 +43,10 @@ struct StretchOptions {
   double quantum_m = 0.5;
   /// With verification: the preview is covered by tiles of this length on multiples of it [m], > 0.
   double tile_length_m = 10.0;
+  /// Without verification, the windows below the database's lowest speed are covered by tiles of this
+  /// length on multiples of it [m], > 0: short enough that one run at the search's minimum speed fits a
+  /// decision's budget.
+  double below_database_tile_length_m = 5.0;
   /// Flat ground before the simulated profile (the vehicle starts on it in static equilibrium) [m],
   /// > the wheel radius.
   double flat_run_in_m = 1.0;
@@ -62,6 +67,9 @@ struct Stretch {
   double begin_m = 0.0;   ///< cause range [m] (path arc length, as TrackProfiles::s_m)
   double end_m = 0.0;
   double height_m = 0.0;  ///< the largest feature in it (0 for a tile) [m]
+  /// Simulated at no higher speed [m/s]: finite for a tile that only answers below the database's lowest
+  /// speed (see SpeedDecider), where the database holds no answer.
+  double max_speed_mps = std::numeric_limits<double>::infinity();
 };
 
 /// The features of `features` at least `height_m` high on `preview` as stretches, by increasing s: each its
