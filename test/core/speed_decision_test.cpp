@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "terrain_speed_arbiter/core/common/units.h"
@@ -110,6 +111,47 @@ TEST_F(SpeedDeciderTest, ABumpIsDecidedBySimulationOfTheActualPreview) {
   EXPECT_GT(attack.search.evaluations, 0);
   // The bump window is simulated; the windows before it may be faster, but the vehicle brakes in time.
   EXPECT_GE(attack.max_speed_mps, attack.search.v_det_mps - 1e-9);
+}
+
+// A high obstacle that patrol's limit allows only below the search's minimum speed: as a feature it is
+// simulated once more at feature_min_speed_mps, and patrol creeps over it instead of stopping; a lower
+// floor than that refuses it.
+TEST_F(SpeedDeciderTest, AHighObstacleIsCreptOverBelowTheSearchsMinimumSpeed) {
+  SpeedDecisionOptions options;
+  options.decision_budget_s = 1000.0;
+  BumpRoadOptions bump;
+  bump.shape = BumpShape::kHalfRound;
+  bump.height_m = 0.3;
+  bump.length_m = 0.6;
+  bump.run_in_m = 12.0;
+  bump.run_out_m = 17.0;
+  const TrackProfiles preview = GenerateBumpRoad(bump);
+  const SpeedDecider decider = MakeDecider(options);
+  const auto slowest_window_mps = [](const ModeDecision& mode) {
+    double slowest = std::numeric_limits<double>::infinity();
+    for (const double v : mode.windows.speed_mps) slowest = std::min(slowest, v);
+    return slowest;
+  };
+  const ModeDecision patrol = decider.Decide(preview, &ws_).modes[0];
+  const double over_bump_mps = slowest_window_mps(patrol) * (1.0 + options.speed_tracking_margin);  // as simulated
+  EXPECT_GT(over_bump_mps, options.stretches.feature_min_speed_mps) << patrol.reason;
+  EXPECT_LT(over_bump_mps, options.search.min_speed_mps) << patrol.reason;
+  // Independent re-run of the whole road at that speed: within the limit.
+  SimulationWorkspace workspace;
+  const SimulationResult check = simulator_.Run(preview, over_bump_mps, &workspace);
+  ASSERT_TRUE(check.status.ok) << check.status.reason;
+  EXPECT_LE(check.a_max_mps2, 1.05 * patrol.accel_limit_mps2) << "at " << over_bump_mps << " m/s";
+
+  options.stretches.feature_min_speed_mps = options.search.min_speed_mps;  // no lower floor: it stops
+  const SpeedDecider no_floor = MakeDecider(options);
+  DecisionWorkspace fresh(DecisionClock::Modelled());
+  const ModeDecision stopped = no_floor.Decide(preview, &fresh).modes[0];
+  EXPECT_EQ(slowest_window_mps(stopped), 0.0) << stopped.reason;
+
+  options.stretches.feature_min_speed_mps = 0.6;  // above the search's minimum: refused
+  std::string why;
+  EXPECT_FALSE(options.IsValid(&why));
+  EXPECT_NE(why.find("feature_min_speed_mps"), std::string::npos) << why;
 }
 
 // One bump on flat ground: the road around it reads flat (class A or B) and the bump is one stretch,

@@ -39,6 +39,9 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
   if (!psd.IsValid(&inner)) return Invalid(why, "psd: " + inner);
   if (!features.IsValid(&inner)) return Invalid(why, "features: " + inner);
   if (!stretches.IsValid(&inner)) return Invalid(why, "stretches: " + inner);
+  if (stretches.feature_min_speed_mps > search.min_speed_mps) {
+    return Invalid(why, "stretches.feature_min_speed_mps must be <= search.min_speed_mps " + DescribeValue(search.min_speed_mps));
+  }
   if (simulation_threads < -1) return Invalid(why, "simulation_threads must be >= 0, or -1 for the hardware concurrency minus one");
   if (refine_rounds < 0) return Invalid(why, "refine_rounds must be >= 0");
   if (!(std::isfinite(decision_budget_s) && decision_budget_s > 0.0)) return Invalid(why, "decision_budget_s must be finite and > 0");

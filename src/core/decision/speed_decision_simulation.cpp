@@ -1,6 +1,6 @@
 // SpeedDecider: simulation of the stretches of a preview, shared by every mode. Each stretch is simulated
-// on a grid of speeds (the check speeds of the search, every mode's cap, and the lowest speed where a
-// mode needs it), then each mode's speed is refined between its highest safe and lowest unsafe grid speed
+// on a grid of speeds (the check speeds of the search, every mode's cap, and where a mode needs them the
+// search's minimum speed, then for a feature its own lower one), then each mode's speed is refined between its highest safe and lowest unsafe grid speed
 // by secant steps, the refinements of every mode and stretch in one batch per round. Every batch runs on
 // the decider's pool within the time budget: the runs that fit the budget on the estimated cost are
 // planned onto the pool's lanes, nearest stretch and lowest speed first. Runs are reused from the
@@ -182,7 +182,11 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
     std::string failure;
     bool complete = true;     // every grid speed up to the answer (or the cap) was simulated
     bool impossible = false;  // a grid speed the preview cannot hold
-    bool needs_v_min = false;
+    double needs_mps = std::numeric_limits<double>::quiet_NaN();  // the lower speed to simulate next, if any
+  };
+  // The lowest speed a stretch is simulated at: the search's minimum, a feature's own below it.
+  const auto lowest_on = [&](std::size_t k) {
+    return stretches[k].kind == StretchKind::kFeature ? options_.stretches.feature_min_speed_mps : v_min;
   };
   // A mode's cap on a stretch: its own, or the stretch's ceiling where lower.
   const auto cap_on = [&](std::size_t k, const ModeSetting& s) { return std::min(s.cap_mps, stretches[k].max_speed_mps); };
@@ -217,8 +221,14 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       st.safe_a = index;
       st.safe_criteria = found->second.criteria;
     }
-    if (std::isnan(st.safe_v) && !std::isnan(st.unsafe_v) && st.unsafe_v > v_min && curve.count(v_min) == 0) {
-      st.needs_v_min = true;
+    // Above the limit at every speed simulated: next the search's minimum, then a feature's own lower one.
+    if (std::isnan(st.safe_v) && !std::isnan(st.unsafe_v)) {
+      for (const double lower : {v_min, lowest_on(k)}) {
+        if (st.unsafe_v > lower && curve.count(lower) == 0) {
+          st.needs_mps = lower;
+          break;
+        }
+      }
     }
     return st;
   };
@@ -237,15 +247,19 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       if (ceiling_mps >= v_min && std::isfinite(ceiling_mps)) wanted.emplace_back(k, ceiling_mps);
     }
     run_batch(wanted, true);
-    wanted.clear();
-    for (std::size_t k : group) {
-      for (const ModeSetting& s : settings) {
-        if (stand(k, s).needs_v_min && std::find(wanted.begin(), wanted.end(), std::make_pair(k, v_min)) == wanted.end()) {
-          wanted.emplace_back(k, v_min);
+    for (int step_down = 0; step_down < 2; ++step_down) {  // the search's minimum, then a feature's own
+      wanted.clear();
+      for (std::size_t k : group) {
+        for (const ModeSetting& s : settings) {
+          const double lower = stand(k, s).needs_mps;
+          if (!std::isnan(lower) && std::find(wanted.begin(), wanted.end(), std::make_pair(k, lower)) == wanted.end()) {
+            wanted.emplace_back(k, lower);
+          }
         }
       }
+      if (wanted.empty()) break;
+      run_batch(wanted, false);
     }
-    run_batch(wanted, false);
     for (int round = 0; round < options_.refine_rounds; ++round) {
       wanted.clear();
       for (std::size_t k : group) {
@@ -304,7 +318,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       }
       result.deadline_hit = answer.deadline_hit = deadline_hit && !st.complete;
       answer.possible = !st.impossible;
-      const bool cannot = std::isnan(st.safe_v) && st.unsafe_v == v_min && st.failure.empty();
+      const bool cannot = std::isnan(st.safe_v) && st.unsafe_v == lowest_on(k) && st.failure.empty();
       if (cannot) {
         answer.answered = true;
         result.status = Status::Ok("limit exceeded at the lowest speed: cannot traverse");

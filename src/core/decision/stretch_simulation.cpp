@@ -18,6 +18,7 @@ bool StretchOptions::IsValid(std::string* why) const {
   if (!non_negative(merge_gap_m)) return Invalid(why, "merge_gap_m must be finite and >= 0");
   if (!positive(quantum_m)) return Invalid(why, "quantum_m must be finite and > 0");
   if (!positive(tile_length_m)) return Invalid(why, "tile_length_m must be finite and > 0");
+  if (!positive(feature_min_speed_mps)) return Invalid(why, "feature_min_speed_mps must be finite and > 0");
   if (!positive(below_database_tile_length_m)) return Invalid(why, "below_database_tile_length_m must be finite and > 0");
   if (!positive(flat_run_in_m)) return Invalid(why, "flat_run_in_m must be finite and > 0");
   if (!non_negative(hold_height_tolerance_m)) return Invalid(why, "hold_height_tolerance_m must be finite and >= 0");

@@ -43,6 +43,10 @@ struct StretchOptions {
   double quantum_m = 0.5;
   /// With verification: the preview is covered by tiles of this length on multiples of it [m], > 0.
   double tile_length_m = 10.0;
+  /// A discrete feature above the limit at the search's minimum speed is simulated once more at this
+  /// lower speed [m/s], in (0, SpeedSearchOptions::min_speed_mps]: a short stretch, so the run fits a
+  /// decision's budget, and a high obstacle may still be crept over.
+  double feature_min_speed_mps = 0.25;
   /// Without verification, the windows below the database's lowest speed are covered by tiles of this
   /// length on multiples of it [m], > 0: short enough that one run at the search's minimum speed fits a
   /// decision's budget.
