@@ -527,7 +527,8 @@ TEST_F(SpeedDeciderTest, BelowTheDatabasesLowestSpeedTheSimulationDecides) {
   EXPECT_LE(first_window_mps, 2.0);
   EXPECT_LE(patrol.max_speed_mps, first_window_mps + 1e-9);
   // Independent re-run over the first window and its settling, from the preview's start, at the speed the
-  // tiles allowed (before the tracking margin): within 10 % of the limit (the tiles start their runs apart).
+  // tiles allowed (before the tracking margin): within the limit (the tiles keep 1 - below_database_margin
+  // of it, for the chassis state their runs do not start from).
   const double v = first_window_mps * (1.0 + options.speed_tracking_margin);
   TrackProfiles first = preview;
   const auto n = static_cast<std::size_t>(std::lround((patrol.windows.s_end_m.front() + 1.0) / preview.ds_m)) + 1;
@@ -536,7 +537,7 @@ TEST_F(SpeedDeciderTest, BelowTheDatabasesLowestSpeedTheSimulationDecides) {
   SimulationWorkspace workspace;
   const SimulationResult check = simulator_.Run(first, v, &workspace);
   ASSERT_TRUE(check.status.ok) << check.status.reason;
-  EXPECT_LE(check.a_max_mps2, 1.1 * patrol.accel_limit_mps2) << "at " << v << " m/s";
+  EXPECT_LE(check.a_max_mps2, patrol.accel_limit_mps2) << "at " << v << " m/s";  // the tiles keep a margin
 
   std::vector<OperationMode> others = PaperModes();
   others.erase(others.begin());
@@ -546,6 +547,27 @@ TEST_F(SpeedDeciderTest, BelowTheDatabasesLowestSpeedTheSimulationDecides) {
   for (std::size_t m = 0; m < alone.modes.size(); ++m) {
     EXPECT_EQ(alone.modes[m].max_speed_mps, decisions.modes[m + 1].max_speed_mps) << alone.modes[m].mode;
     EXPECT_EQ(alone.modes[m].source, decisions.modes[m + 1].source) << alone.modes[m].mode;
+  }
+
+  // A high obstacle on that road: the tiles run on the road around it (bridged), the obstacle by its own
+  // simulation, so its windows get a crawl, not the 0 a tile over it would give at the search's minimum.
+  TrackProfiles bumped = preview;
+  for (std::size_t k = 0; k < bumped.size(); ++k) {
+    const double x = bumped.s_m(k) - 15.0;
+    if (std::abs(x) < 0.3) {
+      const double h = 0.3 * std::sqrt(1.0 - (x / 0.3) * (x / 0.3));
+      bumped.z_left_m[k] += h;
+      bumped.z_right_m[k] += h;
+    }
+  }
+  DecisionWorkspace bumped_ws(DecisionClock::Modelled());
+  const SpeedDecisions over_bump = decider.Decide(bumped, &bumped_ws);
+  ASSERT_EQ(over_bump.road.discrete_stretches.size(), 1u);
+  const ModeDecision& crawl = over_bump.modes[0];
+  for (std::size_t j = 0; j < crawl.windows.speed_mps.size(); ++j) {
+    if (crawl.windows.s_end_m[j] < 14.0 || crawl.windows.s_start_m[j] > 16.0) continue;
+    EXPECT_GT(crawl.windows.speed_mps[j], 0.0) << "window at " << crawl.windows.s_start_m[j] << ": " << crawl.reason;
+    EXPECT_LT(crawl.windows.speed_mps[j], options.search.min_speed_mps) << "window at " << crawl.windows.s_start_m[j];
   }
 
   options.decision_budget_s = 1e-9;

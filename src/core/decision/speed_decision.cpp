@@ -49,6 +49,7 @@ bool SpeedDecisionOptions::IsValid(std::string* why) const {
     return Invalid(why, "initial_simulation_cost_s_per_s must be finite and >= 0");
   }
   if (!(unverified_margin >= 0.0 && unverified_margin < 1.0)) return Invalid(why, "unverified_margin must be in [0, 1)");
+  if (!(below_database_margin >= 0.0 && below_database_margin < 1.0)) return Invalid(why, "below_database_margin must be in [0, 1)");
   if (!(speed_tracking_margin >= 0.0 && speed_tracking_margin <= 0.5)) {
     return Invalid(why, "speed_tracking_margin must be in [0, 0.5], got " + DescribeValue(speed_tracking_margin));
   }

@@ -59,6 +59,28 @@ inline void MaskStretches(const TrackProfiles& preview, const std::vector<Stretc
   }
 }
 
+// `preview` into `out` with the samples inside `stretches` on the straight line between the known samples
+// either side of each (left unknown where a side is unknown or beyond the preview): the road around them.
+inline void BridgeStretches(const TrackProfiles& preview, const std::vector<Stretch>& stretches, TrackProfiles* out) {
+  *out = preview;
+  const std::size_t n = preview.size();
+  if (n < 2) return;
+  const double ds = preview.ds_m;
+  for (const Stretch& stretch : stretches) {
+    const double before = std::floor((stretch.begin_m - preview.s_start_m) / ds - 1e-9);
+    const double after = std::ceil((stretch.end_m - preview.s_start_m) / ds + 1e-9);
+    if (before < 0.0 || after > static_cast<double>(n - 1)) continue;
+    const auto a = static_cast<std::size_t>(before), b = static_cast<std::size_t>(after);
+    for (std::vector<double>* z : {&out->z_left_m, &out->z_right_m}) {
+      const double za = (*z)[a], zb = (*z)[b];
+      for (std::size_t i = a + 1; i < b; ++i) {
+        const double w = static_cast<double>(i - a) / static_cast<double>(b - a);
+        (*z)[i] = std::isfinite(za) && std::isfinite(zb) ? za + w * (zb - za) : std::numeric_limits<double>::quiet_NaN();
+      }
+    }
+  }
+}
+
 // Fraction of samples [first, first + count) known on both tracks.
 inline double KnownFraction(const TrackProfiles& profiles, std::size_t first, std::size_t count) {
   if (count == 0) return 0.0;

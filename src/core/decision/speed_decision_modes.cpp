@@ -260,7 +260,11 @@ std::vector<ModeDecision> SpeedDecider::DecidePassable(const std::vector<const O
     }
   }
   std::stable_sort(stretches.begin(), stretches.end(), [](const Stretch& a, const Stretch& b) { return a.begin_m < b.begin_m; });
-  const Simulations sims = Simulate(settings, preview, stretches, ws);
+  bool below_database_tiles = false;
+  for (const Stretch& stretch : stretches) below_database_tiles = below_database_tiles || std::isfinite(stretch.max_speed_mps);
+  const bool bridge = below_database_tiles && !road.discrete_stretches.empty();
+  if (bridge) decision_internal::BridgeStretches(preview, road.discrete_stretches, &ws->bridged_preview);
+  const Simulations sims = Simulate(settings, preview, stretches, bridge ? &ws->bridged_preview : nullptr, ws);
   counts->stretches += sims.counts.stretches;
   counts->runs += sims.counts.runs;
   counts->reused += sims.counts.reused;

@@ -32,6 +32,7 @@ RideCriteriaValues Failed() {
 
 struct Task {
   std::size_t stretch = 0;
+  const TrackProfiles* profile = nullptr;  // the preview it runs on
   double speed_mps = 0.0;
   StretchRun run;
   double predicted_s = 0.0;  // on the workspace's clock
@@ -44,7 +45,8 @@ struct Task {
 }  // namespace
 
 SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>& settings, const TrackProfiles& preview,
-                                                 const std::vector<Stretch>& stretches, DecisionWorkspace* ws) const {
+                                                 const std::vector<Stretch>& stretches, const TrackProfiles* bridged,
+                                                 DecisionWorkspace* ws) const {
   Simulations out;
   out.stretches = stretches;
   out.answers.assign(stretches.size(), std::vector<StretchAnswer>(settings.size()));
@@ -84,17 +86,20 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       Task task;
       task.stretch = k;
       task.speed_mps = speed;
-      task.run = PlanStretchRun(preview, stretches[k], speed, options_.stretches);
+      // A tile below the database answers for the road around the discrete features, as the database would.
+      task.profile = bridged != nullptr && std::isfinite(stretches[k].max_speed_mps) ? bridged : &preview;
+      const TrackProfiles& source = *task.profile;
+      task.run = PlanStretchRun(source, stretches[k], speed, options_.stretches);
       if (!task.run.possible) {
         impossible[k][speed] = true;
         continue;
       }
-      if (const CachedRun* cached = ws->runs.Find(preview, task.run, speed)) {
+      if (const CachedRun* cached = ws->runs.Find(source, task.run, speed)) {
         curves[k][speed] = Point{speed, cached->criteria, {}};
         ++out.counts.reused;
         continue;
       }
-      const double length_m = preview.s_m(task.run.last) - preview.s_m(task.run.first);
+      const double length_m = source.s_m(task.run.last) - source.s_m(task.run.first);
       const double simulated_s = (options_.stretches.flat_run_in_m + length_m + wheelbase_m_) / speed;
       task.predicted_s = simulated_s * ws->simulation_cost_s_per_s;
       tasks.push_back(std::move(task));
@@ -123,7 +128,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       if (!clock.modelled() && clock.NowS() + task.predicted_s > budget_end_s) return;
       thread_local TrackProfiles profile;
       TrackProfiles& on = sim_ws == &ws->simulation ? caller_profile : profile;
-      CopySamples(preview, task.run.first, task.run.last, &on);
+      CopySamples(*task.profile, task.run.first, task.run.last, &on);
       const double start_s = SteadyNowS();
       try {
         task.result = stretch_simulator_->Run(on, task.speed_mps, sim_ws, task.run.measure_from_s_m);
@@ -151,7 +156,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       Point point{task.speed_mps, Failed(), {}};
       if (task.result.status.ok && std::isfinite(task.result.a_max_mps2)) {
         point.criteria = task.result.criteria;
-        ws->runs.Insert(preview, task.run, task.speed_mps, AccelSample{Status::Ok(), task.result.a_max_mps2}, task.result.sim_time_s,
+        ws->runs.Insert(*task.profile, task.run, task.speed_mps, AccelSample{Status::Ok(), task.result.a_max_mps2}, task.result.sim_time_s,
                         point.criteria);
       } else {
         point.failure = task.result.status.ok ? std::string("a_max not a number") : task.result.status.reason;
@@ -190,6 +195,10 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
   };
   // A mode's cap on a stretch: its own, or the stretch's ceiling where lower.
   const auto cap_on = [&](std::size_t k, const ModeSetting& s) { return std::min(s.cap_mps, stretches[k].max_speed_mps); };
+  // The limit a mode keeps on a stretch: its own, with a margin on a tile below the database.
+  const auto limit_on = [&](std::size_t k, const ModeSetting& s) {
+    return std::isfinite(stretches[k].max_speed_mps) ? s.reference_limit * (1.0 - options_.below_database_margin) : s.reference_limit;
+  };
   const auto stand = [&](std::size_t k, const ModeSetting& s) {
     Standing st;
     const std::map<double, Point>& curve = curves[k];
@@ -211,7 +220,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
         break;
       }
       const double index = s.Index(found->second.criteria);
-      if (!(index <= s.reference_limit)) {
+      if (!(index <= limit_on(k, s))) {
         st.unsafe_v = v;
         st.unsafe_a = index;
         st.failure = found->second.failure;
@@ -267,11 +276,11 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
           const Standing st = stand(k, s);
           if (std::isnan(st.safe_v) || std::isnan(st.unsafe_v)) continue;
           if (st.unsafe_v - st.safe_v < search.speed_resolution_mps) continue;
-          if (st.safe_a >= s.reference_limit - search.tolerance_mps2) continue;
+          if (st.safe_a >= limit_on(k, s) - search.tolerance_mps2) continue;
           const double low = st.safe_v, high = st.unsafe_v;
           double next = 0.5 * (low + high);
           if (std::isfinite(st.unsafe_a) && st.unsafe_a > st.safe_a) {
-            next = low + (s.reference_limit - st.safe_a) * (high - low) / (st.unsafe_a - st.safe_a);
+            next = low + (limit_on(k, s) - st.safe_a) * (high - low) / (st.unsafe_a - st.safe_a);
           }
           // Strictly inside the bracket, on the snap lattice so that modes asking alike share the run.
           next = std::clamp(next, low + 0.1 * (high - low), high - 0.1 * (high - low));
@@ -300,7 +309,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       const Standing st = stand(k, s);
       StretchAnswer& answer = out.answers[k][m];
       SpeedSearchResult& result = answer.search;
-      result.a_lim_mps2 = s.reference_limit;
+      result.a_lim_mps2 = limit_on(k, s);
       const double cap_mps = cap_on(k, s);
       for (const auto& entry : curves[k]) {
         if (entry.first > cap_mps) continue;
@@ -343,7 +352,7 @@ SpeedDecider::Simulations SpeedDecider::Simulate(const std::vector<ModeSetting>&
       result.checked_below = st.complete || !std::isnan(st.unsafe_v);
       result.converged = result.checked_below &&
                          (std::isnan(st.unsafe_v) || st.unsafe_v - st.safe_v < search.speed_resolution_mps ||
-                          st.safe_a >= s.reference_limit - search.tolerance_mps2 || st.safe_v == cap_mps);
+                          st.safe_a >= limit_on(k, s) - search.tolerance_mps2 || st.safe_v == cap_mps);
       result.status = Status::Ok(result.checked_below ? "" : "stands on the speeds simulated below one left out");
       if (!result.checked_below) answer.reason = st.impossible ? "the preview ends before a higher speed can be simulated"
                                                                : "the time budget left a higher speed unsimulated";

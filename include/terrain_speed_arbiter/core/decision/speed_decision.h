@@ -93,6 +93,11 @@ struct SpeedDecisionOptions {
   /// default flags about 1 % of random previews.
   double feature_height_m = 0.1;       ///< [m], > 0
   double feature_sigma_factor = 8.0;   ///< >= 0
+  /// A tile below the database (see StretchOptions::below_database_tile_length_m) keeps each limit with
+  /// this margin, a_max <= (1 - margin) x limit, in [0, 1): one run from rest on 5 m of rough road at a
+  /// walking pace, against the database's statistics of whole roads, does not see the chassis state the
+  /// vehicle brings to it.
+  double below_database_margin = 0.2;
   double min_valid_fraction = 0.98;    ///< a window with less known data gets the unknown-terrain speed, in (0, 1]
   /// Speed on previews or windows with unknown stretches, and on previews too short to assess [m/s], >= 0.
   /// Per mode it is lowered where the database's roughest level with an answer there exceeds the mode's
@@ -250,6 +255,7 @@ struct DecisionWorkspace {
   std::vector<WindowRoughnessMemo> window_roughness;  ///< of the latest preview's windows
   TrackProfiles passable_preview;  ///< the preview before RoadAssessment::stop_s_m
   TrackProfiles masked_preview;    ///< the preview with its discrete stretches unknown (NaN)
+  TrackProfiles bridged_preview;   ///< the preview with its discrete stretches bridged (for tiles below the database)
   TrackProfiles window_scratch;
   RoadPsdEstimate window_estimate;
 };
@@ -324,8 +330,9 @@ class SpeedDecider {
   std::vector<RoughnessBound> WindowRoughnesses(const TrackProfiles& preview, const std::vector<SpeedWindow>& windows,
                                                 const RoughnessBound& fallback, DecisionWorkspace* workspace) const;
   // Simulation of the stretches (speed_decision_simulation.cpp).
+  // `bridged` (or null): the preview the tiles with a speed ceiling run on (its discrete stretches bridged).
   Simulations Simulate(const std::vector<ModeSetting>& settings, const TrackProfiles& preview,
-                       const std::vector<Stretch>& stretches, DecisionWorkspace* workspace) const;
+                       const std::vector<Stretch>& stretches, const TrackProfiles* bridged, DecisionWorkspace* workspace) const;
   void Hold(const std::vector<ModeSetting>& settings, const TrackProfiles& preview, Simulations* simulations,
             DecisionWorkspace* workspace) const;
   void Calibrate(DecisionWorkspace* workspace) const;
