@@ -1,7 +1,8 @@
 // SpeedDecider: simulation of the stretches of a preview, shared by every mode. Each stretch is simulated
 // on a grid of speeds (the check speeds of the search, every mode's cap, and where a mode needs them the
-// search's minimum speed, then for a feature its own lower one), then each mode's speed is refined between its highest safe and lowest unsafe grid speed
-// by secant steps, the refinements of every mode and stretch in one batch per round. Every batch runs on
+// search's minimum speed, then for a feature its own lower one), then each mode's speed is refined
+// between its highest safe and lowest unsafe grid speed by secant steps, the refinements of every mode
+// and stretch in one batch per round. Every batch runs on
 // the decider's pool within the time budget: the runs that fit the budget on the estimated cost are
 // planned onto the pool's lanes, nearest stretch and lowest speed first. Runs are reused from the
 // workspace's cache when the profile they ran on is unchanged.
