@@ -62,7 +62,9 @@ TEST(ModelCheckEstimator, AVehicleAsModelledKeepsScaleOne) {
   ModelCheckEstimator check;
   for (int k = 0; k < 200; ++k) {
     ASSERT_TRUE(check.Add(Stretch(k, NoisyRatio(1.0, 0.1, &rng))).ok);
-    if (k >= 20) EXPECT_NEAR(check.estimate().ratio, 1.0, 0.1) << "after " << k + 1 << " stretches";
+    if (k >= 20) {
+      EXPECT_NEAR(check.estimate().ratio, 1.0, 0.1) << "after " << k + 1 << " stretches";
+    }
     EXPECT_GE(check.estimate().scale, 1.0);
     EXPECT_LE(check.estimate().scale, 1.05) << "after " << k + 1 << " stretches";
   }
