@@ -109,14 +109,14 @@ TrackCorridorResult Arbiter::Corridor(const std::vector<Eigen::Vector2d>& path_x
 }
 
 ArbiterDecision Arbiter::Decide(const HeightGrid& grid, const std::vector<Eigen::Vector2d>& path_xy_m,
-                                const Eigen::Vector2d& vehicle_xy_m, DecisionWorkspace* workspace) const {
+                                const Eigen::Vector2d& vehicle_xy_m, DecisionWorkspace* workspace, double ride_scale) const {
   ArbiterDecision decision;
   decision.tracks = ExtractTrackProfiles(grid, path_xy_m, options_.tracks, &vehicle_xy_m);
   if (!decision.tracks.status.ok) {
     decision.status = Status::Failure("tracks: " + decision.tracks.status.reason);
     return decision;
   }
-  decision.decisions = decider_->Decide(decision.tracks.profiles, workspace);
+  decision.decisions = decider_->Decide(decision.tracks.profiles, workspace, ride_scale);
   decision.decisions.road.hole_filled_samples = decision.tracks.hole_filled_samples;
   decision.status = Status::Ok();
   return decision;

@@ -121,6 +121,42 @@ TEST_F(SpeedDecisionCriteriaTest, TheConfidenceCostsSpeedAndTheCostIsReported) {
   }
 }
 
+// The model check's scale k: a vehicle whose accelerations are k times the model's keeps the mode's limits
+// when the model keeps them divided by k (squared for the absorbed power). The decision at k is the one on
+// those divided limits, reported with the mode's own limits and the prediction times k; it is slower.
+TEST_F(SpeedDecisionCriteriaTest, ARideScaleDecidesOnTheLimitsDividedByItAndReportsTheScaledPrediction) {
+  ASSERT_TRUE(database_->status.ok) << database_->status.reason;
+  const double peak = 0.8 * kStandardGravity_mps2, power = 6.0, k = 1.3;
+  const std::vector<OperationMode> modes = {Mode("peak_power", {{RideCriterion::kPeak, peak}, {RideCriterion::kAbsorbedPower, power}})};
+  const std::vector<OperationMode> divided = {
+      Mode("peak_power", {{RideCriterion::kPeak, peak / k}, {RideCriterion::kAbsorbedPower, power / (k * k)}})};
+  const SpeedDecider decider(*simulator_, database_->database, modes, SpeedDecisionOptions{});
+  const SpeedDecider by_hand(*simulator_, database_->database, divided, SpeedDecisionOptions{});
+  EXPECT_EQ(ScaledForRide(modes[0], k).limits, divided[0].limits);
+  EXPECT_EQ(ScaledForRide(modes[0], k).accel_limit_mps2, peak / k);
+  for (const double s0 : {256.0, 1024.0}) {
+    DecisionWorkspace ws_a(DecisionClock::Modelled()), ws_b(DecisionClock::Modelled()), ws_c(DecisionClock::Modelled());
+    const TrackProfiles preview = Preview(s0, 11);
+    const ModeDecision plain = decider.Decide(preview, &ws_a).modes.front();
+    const ModeDecision scaled = decider.Decide(preview, &ws_b, k).modes.front();
+    const ModeDecision reference = by_hand.Decide(preview, &ws_c).modes.front();
+    EXPECT_EQ(plain.ride_scale, 1.0);
+    EXPECT_EQ(scaled.ride_scale, k);
+    EXPECT_EQ(scaled.max_speed_mps, reference.max_speed_mps) << s0;
+    EXPECT_LT(scaled.max_speed_mps, plain.max_speed_mps) << s0;
+    EXPECT_EQ(scaled.limits, ModeLimits(modes[0]));
+    EXPECT_EQ(scaled.accel_limit_mps2, peak);
+    EXPECT_DOUBLE_EQ(scaled.predicted_accel_mps2, k * reference.predicted_accel_mps2) << s0;
+    EXPECT_DOUBLE_EQ(scaled.predicted.Get(RideCriterion::kAbsorbedPower),
+                     k * k * reference.predicted.Get(RideCriterion::kAbsorbedPower)) << s0;
+    EXPECT_LE(scaled.predicted_accel_mps2, peak * (1.0 + 1e-6)) << s0;
+  }
+  for (const double bad : {0.0, -1.0, std::nan(""), HUGE_VAL}) {
+    DecisionWorkspace ws(DecisionClock::Modelled());
+    EXPECT_THROW(decider.Decide(Preview(64.0, 11), &ws, bad), std::invalid_argument) << bad;
+  }
+}
+
 TEST_F(SpeedDecisionCriteriaTest, BadConfidenceOrACriterionTheDatabaseLacksIsRefusedByName) {
   for (const double bad : {0.5, 0.999, 1.2, -1.0, std::nan("")}) {
     SpeedDecisionOptions options;

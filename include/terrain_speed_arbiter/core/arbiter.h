@@ -86,9 +86,9 @@ class Arbiter {
   Arbiter& operator=(const Arbiter&) = delete;
 
   /// The tracks along `path_xy_m` (grid frame) ahead of the vehicle at `vehicle_xy_m`, their road and
-  /// every mode.
+  /// every mode (with the model check's `ride_scale`: SpeedDecider::Decide).
   ArbiterDecision Decide(const HeightGrid& grid, const std::vector<Eigen::Vector2d>& path_xy_m,
-                         const Eigen::Vector2d& vehicle_xy_m, DecisionWorkspace* workspace) const;
+                         const Eigen::Vector2d& vehicle_xy_m, DecisionWorkspace* workspace, double ride_scale = 1.0) const;
   /// Every mode on profiles already extracted.
   SpeedDecisions DecideProfiles(const TrackProfiles& preview, DecisionWorkspace* workspace) const;
 

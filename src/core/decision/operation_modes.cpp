@@ -144,6 +144,25 @@ std::vector<CriterionLimit> ModeLimits(const OperationMode& mode) {
   return {CriterionLimit{RideCriterion::kPeak, mode.accel_limit_mps2}};
 }
 
+int RideScaleExponent(RideCriterion criterion) {
+  switch (criterion) {
+    case RideCriterion::kAbsorbedPower:
+      return 2;
+    case RideCriterion::kCrestFactor:
+      return 0;
+    default:
+      return 1;
+  }
+}
+
+OperationMode ScaledForRide(const OperationMode& mode, double ride_scale) {
+  Require(std::isfinite(ride_scale) && ride_scale > 0.0, "ScaledForRide ride_scale", "a finite value > 0", ride_scale);
+  OperationMode scaled = mode;
+  scaled.accel_limit_mps2 = mode.accel_limit_mps2 / ride_scale;
+  for (CriterionLimit& limit : scaled.limits) limit.limit /= std::pow(ride_scale, RideScaleExponent(limit.criterion));
+  return scaled;
+}
+
 std::string DescribeLimits(const std::vector<CriterionLimit>& limits) {
   std::string text;
   for (const CriterionLimit& limit : limits) {

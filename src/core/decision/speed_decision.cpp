@@ -497,12 +497,33 @@ double SpeedDecider::UnknownTerrainSpeedMps(const OperationMode& mode, std::stri
   return 0.0;
 }
 
-SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview, DecisionWorkspace* ws) const {
+SpeedDecisions SpeedDecider::Decide(const TrackProfiles& preview, DecisionWorkspace* ws, double ride_scale) const {
+  Require(std::isfinite(ride_scale) && ride_scale > 0.0, "SpeedDecider::Decide ride_scale", "a finite value > 0", ride_scale);
   SpeedDecisions decisions;
   decisions.road = Assess(preview, ws);
+  std::vector<OperationMode> scaled;
+  scaled.reserve(modes_.size());
   std::vector<const OperationMode*> modes;
-  for (const OperationMode& mode : modes_) modes.push_back(&mode);
+  for (const OperationMode& mode : modes_) {
+    if (ride_scale == 1.0) {
+      modes.push_back(&mode);
+    } else {
+      scaled.push_back(ScaledForRide(mode, ride_scale));
+      modes.push_back(&scaled.back());
+    }
+  }
   decisions.modes = DecideModes(modes, preview, decisions.road, ws, &decisions.simulations);
+  if (ride_scale == 1.0) return decisions;
+  for (std::size_t m = 0; m < decisions.modes.size(); ++m) {
+    ModeDecision& decision = decisions.modes[m];
+    decision.accel_limit_mps2 = modes_[m].accel_limit_mps2;
+    decision.limits = ModeLimits(modes_[m]);
+    for (const RideCriterion criterion : AllRideCriteria()) {
+      decision.predicted.Set(criterion, decision.predicted.Get(criterion) * std::pow(ride_scale, RideScaleExponent(criterion)));
+    }
+    decision.predicted_accel_mps2 *= ride_scale;
+    decision.ride_scale = ride_scale;
+  }
   return decisions;
 }
 

@@ -33,6 +33,14 @@ struct OperationMode {
 
 /// The mode's limits: `limits`, or {peak, accel_limit_mps2} when empty.
 std::vector<CriterionLimit> ModeLimits(const OperationMode& mode);
+/// How a criterion grows when every acceleration of the ride grows by a factor k: as k^exponent. 1 for
+/// the peak, the RMS, the Wk-weighted RMS and the VDV (linear in the acceleration); 2 for the absorbed
+/// power (a mean square); 0 for the crest factor (a ratio of two of them).
+int RideScaleExponent(RideCriterion criterion);
+/// The mode a model whose accelerations are `ride_scale` times too small must keep, so that the vehicle
+/// keeps `mode`'s limits: each limit divided by ride_scale^RideScaleExponent (the peak limit
+/// accel_limit_mps2 with it). Throws std::invalid_argument unless ride_scale is finite and > 0.
+OperationMode ScaledForRide(const OperationMode& mode, double ride_scale);
 /// "a_max_mps2 <= 13.7, absorbed_power_w <= 6": for messages.
 std::string DescribeLimits(const std::vector<CriterionLimit>& limits);
 

@@ -164,6 +164,9 @@ struct ModeDecision {
   bool degraded = false;             ///< stands with a caveat (see reason)
   std::string reason;                ///< why fallback or degraded; notes otherwise
   double solve_time_s = 0.0;         ///< wall time of the decision it came from, every mode decided with it together [s]
+  /// The model check's scale the decision applied to the model's predictions (SpeedDecider::Decide): 1
+  /// when none; `predicted` and predicted_accel_mps2 include it.
+  double ride_scale = 1.0;
   /// The whole-preview search (the paper's Table 2 columns); its accelerations are the mode's ride index
   /// (SpeedDecider's: each criterion over its limit, in the unit of the first limit; a_max for the paper's modes).
   SpeedSearchResult search;
@@ -287,8 +290,11 @@ class SpeedDecider {
   ModeDecision DecideMode(const OperationMode& mode, const TrackProfiles& preview, const RoadAssessment& road,
                           DecisionWorkspace* workspace, SimulationCounts* counts = nullptr) const;
 
-  /// Assess, then every mode.
-  SpeedDecisions Decide(const TrackProfiles& preview, DecisionWorkspace* workspace) const;
+  /// Assess, then every mode. With `ride_scale` k != 1 (the model check's scale, model_check.h: the
+  /// vehicle's accelerations are k times the model's) every mode is decided on its limits ScaledForRide
+  /// by k, and reported with its own limits, its predictions multiplied by k^RideScaleExponent and
+  /// ModeDecision::ride_scale k. Throws std::invalid_argument unless k is finite and > 0.
+  SpeedDecisions Decide(const TrackProfiles& preview, DecisionWorkspace* workspace, double ride_scale = 1.0) const;
 
   /// What the vehicle can cross (its file's passability section, or derived).
   const PassabilityLimits& passability() const { return passability_; }
