@@ -28,7 +28,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io)
 find_package(octomap REQUIRED)
 
-add_message_files(FILES RoadAssessment.msg SpeedLimit.msg SpeedLimits.msg)
+add_message_files(FILES ModelCheck.msg RoadAssessment.msg SpeedLimit.msg SpeedLimits.msg)
 add_service_files(FILES SetMode.srv)
 generate_messages(DEPENDENCIES std_msgs)
 

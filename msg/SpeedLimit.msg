@@ -14,4 +14,5 @@ float64 max_speed_at_point_estimate  # [m/s] the same decision at the roughness'
 float64 predicted_accel     # [m/s^2] predicted max vertical chassis acceleration at max_speed (at the confidence)
 uint8 source                # where predicted_accel came from: one of SOURCE_*
 bool verified               # true when max_speed was confirmed by simulation of the actual preview
+float64 ride_scale          # the model check's scale on the predictions the limit was decided with (adapt_to_imu; 1: none): predicted_accel includes it
 float64 solve_time          # [s] wall time of the decision this limit came from (the modes decided together, sharing their simulations)

@@ -57,6 +57,7 @@ void FillSpeedLimits(const SpeedDecisions& decisions, const std::string& active_
     limit.predicted_accel = std::isfinite(decision.predicted_accel_mps2) ? decision.predicted_accel_mps2 : 0.0;
     limit.source = static_cast<std::uint8_t>(decision.source);
     limit.verified = decision.verified;
+    limit.ride_scale = decision.ride_scale;
     limit.solve_time = decision.solve_time_s;
     msg->limits.push_back(limit);
     if (decision.mode == active_mode) {
@@ -79,6 +80,7 @@ void FillFallbackLimits(const std::vector<OperationMode>& modes, double fallback
     limit.accel_limit = mode.accel_limit_mps2;
     limit.limits = DescribeLimits(ModeLimits(mode));
     limit.max_speed_at_point_estimate = limit.max_speed;
+    limit.ride_scale = 1.0;
     limit.source = terrain_speed_arbiter::SpeedLimit::SOURCE_FALLBACK;
     msg->limits.push_back(limit);
   }

@@ -75,6 +75,13 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
     cmd_vel_subscriber_ = nh_.subscribe("cmd_vel_in", 10, &SpeedArbiterNode::OnCmdVel, this);
     cmd_vel_publisher_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
   }
+  if (!options_.imu_topic.empty()) {
+    if (arbiter_) {
+      model_check_ = std::make_unique<ImuModelCheck>(nh_, private_nh_, options_, *arbiter_, tf_buffer_);
+    } else {
+      ROS_WARN_STREAM("speed_arbiter: no model check on " << options_.imu_topic << ": the database is unusable");
+    }
+  }
   diagnostics_.setHardwareID("terrain_speed_arbiter");
   diagnostics_.add("speed arbiter", this, &SpeedArbiterNode::Diagnose);
 
@@ -402,6 +409,7 @@ bool SpeedArbiterNode::DecideOnce() {
   const std::string path_frame = NormalizeFrameId(path->header.frame_id);
   std::vector<Eigen::Vector2d> path_xy;
   Eigen::Vector2d vehicle_xy;
+  double vehicle_stamp_s = 0.0;
   try {
     const geometry_msgs::TransformStamped path_to_map = tf_buffer_.lookupTransform(map_frame, path_frame, ros::Time(0));
     for (const geometry_msgs::PoseStamped& pose : path->poses) {
@@ -411,6 +419,7 @@ bool SpeedArbiterNode::DecideOnce() {
     }
     const geometry_msgs::TransformStamped base = tf_buffer_.lookupTransform(map_frame, options_.base_frame, ros::Time(0));
     vehicle_xy = Eigen::Vector2d(base.transform.translation.x, base.transform.translation.y);
+    vehicle_stamp_s = base.header.stamp.toSec();
   } catch (const tf2::TransformException& error) {
     std::lock_guard<std::mutex> lock(mutex_);
     tf_reason_ = error.what();
@@ -457,7 +466,8 @@ bool SpeedArbiterNode::DecideOnce() {
     grid_ = std::move(converted.grid);
   }
   const auto start = std::chrono::steady_clock::now();
-  ArbiterDecision decided = arbiter_->Decide(grid_, path_xy, vehicle_xy, &workspace_);
+  const double ride_scale = model_check_ ? model_check_->DecisionScale() : 1.0;
+  ArbiterDecision decided = arbiter_->Decide(grid_, path_xy, vehicle_xy, &workspace_, ride_scale);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!decided.status.ok) {
     fail_tracks(decided.tracks.status.reason);
@@ -465,6 +475,10 @@ bool SpeedArbiterNode::DecideOnce() {
   }
   const TrackExtractionResult& tracks = decided.tracks;
   SpeedDecisions& decisions = decided.decisions;
+  if (model_check_) {
+    model_check_->AddPreview(tracks.profiles, tracks.profiles.s_start_m + tracks.profiles.behind_vehicle_m, vehicle_xy,
+                             grid_.frame_id(), vehicle_stamp_s);
+  }
 
   std::lock_guard<std::mutex> lock(mutex_);
   last_solve_time_s_ = solve_s;
@@ -548,6 +562,7 @@ void SpeedArbiterNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("tf", tf_reason_.empty() ? std::string("ok") : tf_reason_);
   status.add("database", database_status_.ok ? options_.database_file : database_status_.reason);
   status.add("solve time [s]", last_solve_time_s_);
+  if (model_check_) model_check_->Diagnose(status, now);
 }
 
 }  // namespace tsa

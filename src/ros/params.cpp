@@ -106,6 +106,10 @@ bool NodeOptions::IsValid(std::string* why) const {
     return Invalid(why, "octomap_min_z/octomap_max_z: expected finite values with min < max");
   }
   if (base_frame.empty()) return Invalid(why, "base_frame: expected a frame id");
+  if (!Positive(imu_timeout_s)) return Invalid(why, "imu_timeout: expected a finite value > 0, got " + DescribeValue(imu_timeout_s));
+  if (adapt_to_imu && imu_topic.empty()) return Invalid(why, "adapt_to_imu: needs imu_topic");
+  std::string check;
+  if (!model_check.IsValid(&check)) return Invalid(why, "model_check_*: " + check);
   std::string inner;
   if (!arbiter.IsValid(&inner)) return Invalid(why, "arbiter options: " + inner);
   return true;
@@ -114,6 +118,7 @@ bool NodeOptions::IsValid(std::string* why) const {
 Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
   std::string why;
   ArbiterOptions& a = options->arbiter;
+  DrivenRideOptions& c = options->model_check;
   const bool read =
       ReadString(nh, "map_type", &options->map_type, &why) && ReadString(nh, "map_layer", &options->map_layer, &why) &&
       ReadString(nh, "variance_layer", &options->variance_layer, &why) &&
@@ -143,7 +148,18 @@ Status LoadNodeOptions(const ros::NodeHandle& nh, NodeOptions* options) {
       ReadDouble(nh, "rise_rate", &a.fail_safe.governor.rise_rate_mps2, &why) &&
       ReadDouble(nh, "a_brake", &a.decision.a_brake_mps2, &why) && ReadString(nh, "base_frame", &options->base_frame, &why) &&
       ReadBool(nh, "clamp_cmd_vel", &options->clamp_cmd_vel, &why) &&
-      ReadDouble(nh, "cmd_vel_timeout", &options->cmd_vel_timeout_s, &why);
+      ReadDouble(nh, "cmd_vel_timeout", &options->cmd_vel_timeout_s, &why) &&
+      ReadString(nh, "imu_topic", &options->imu_topic, &why) && ReadBool(nh, "adapt_to_imu", &options->adapt_to_imu, &why) &&
+      ReadDouble(nh, "imu_timeout", &options->imu_timeout_s, &why) &&
+      ReadDouble(nh, "model_check_stretch", &c.stretch_length_m, &why) &&
+      ReadDouble(nh, "model_check_run_in", &c.run_in_m, &why) &&
+      ReadInt(nh, "model_check_window", &c.estimator.window_stretches, &why) &&
+      ReadDouble(nh, "model_check_prior_weight", &c.estimator.prior_weight, &why) &&
+      ReadDouble(nh, "model_check_warn_excess", &c.estimator.warn_excess, &why) &&
+      ReadInt(nh, "model_check_warn_stretches", &c.estimator.warn_stretches, &why) &&
+      ReadDouble(nh, "model_check_min_scale", &c.estimator.min_scale, &why) &&
+      ReadDouble(nh, "model_check_max_scale", &c.estimator.max_scale, &why) &&
+      ReadDouble(nh, "model_check_max_fall", &c.estimator.max_fall_per_stretch, &why);
   // A decision stands while its inputs are fresh; it must not outlive the slower of them.
   a.fail_safe.decision_timeout_s = std::max(a.fail_safe.map_timeout_s, a.fail_safe.path_timeout_s);
   if (!read) return Status::Failure(why);

@@ -179,9 +179,11 @@ TEST_F(DrivenRideCheckTest, AStopOrAJumpIsNotCheckedAndBadInputIsIgnored) {
     if (!s.status.ok && s.status.reason.find("below min_speed_mps") != std::string::npos) saw_stop = true;
   }
   EXPECT_TRUE(saw_stop);
-  // On flat ground the prediction is ~0 and so is the ride: the estimator refuses predicted <= 0, or takes
-  // a tiny ratio; either way nothing is NaN.
-  for (const DrivenStretch& s : stretches) EXPECT_TRUE(std::isfinite(s.estimate.ratio));
+  // On flat ground the prediction is ~0: too smooth to compare, never a ratio of noise.
+  for (const DrivenStretch& s : stretches) {
+    EXPECT_FALSE(s.status.ok);
+    EXPECT_EQ(s.estimate.stretches, 0);
+  }
 
   const double odometer = check.odometer_m();
   check.AddPose(31.0, Eigen::Vector2d(x + 50.0, 0.0));  // a jump: the odometer does not take it

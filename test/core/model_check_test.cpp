@@ -124,6 +124,19 @@ TEST(ModelCheckEstimator, OneOutlyingStretchMovesTheEstimateLittle) {
   EXPECT_NEAR(check.estimate().latest_ratio, 5.0, 1e-12);
 }
 
+// Stretches that disagree with each other and with the prior (two tight clusters, the estimate between
+// them): the interval is wide, finite, and holds the estimate.
+TEST(ModelCheckEstimator, StretchesThatDisagreeGiveAWideFiniteInterval) {
+  ModelCheckEstimator check;
+  const double ratios[] = {0.7, 1.5, 1.25, 1.29, 1.28, 1.31};
+  for (int k = 0; k < 6; ++k) ASSERT_TRUE(check.Add(Stretch(k, ratios[k])).ok);
+  const ModelCheckEstimate& e = check.estimate();
+  EXPECT_TRUE(std::isfinite(e.lower) && std::isfinite(e.upper)) << e.lower << " .. " << e.upper;
+  EXPECT_GT(e.lower, 0.0);
+  EXPECT_LT(e.lower, e.ratio);
+  EXPECT_GT(e.upper, e.ratio);
+}
+
 TEST(ModelCheckEstimator, WarnsAfterSeveralStretchesInARowAboveTheMargin) {
   ModelCheckEstimator check;
   check.Add(Stretch(0, 1.4));

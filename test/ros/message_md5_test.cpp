@@ -10,6 +10,7 @@
 
 #include <terrain_speed_arbiter/RoadAssessment.h>
 #include <terrain_speed_arbiter/SetMode.h>
+#include <terrain_speed_arbiter/ModelCheck.h>
 #include <terrain_speed_arbiter/SpeedLimit.h>
 #include <terrain_speed_arbiter/SpeedLimits.h>
 
@@ -62,7 +63,8 @@ TEST(Messages, SpeedLimitsCarriesStatusAndSourceConstants) {
 // change of fields shows here (and must come with the consumers' update).
 TEST(MessageMd5, OwnMessagesArePinned) {
   EXPECT_EQ(Md5Of<terrain_speed_arbiter::RoadAssessment>(), "4cc2dde665b98394bc514f83825b6a55");
-  EXPECT_EQ(Md5Of<terrain_speed_arbiter::SpeedLimits>(), "e81739948938d5c2720ceceec9e03e0e");
+  EXPECT_EQ(Md5Of<terrain_speed_arbiter::SpeedLimits>(), "8611981b2b9f7fb0a1e7ce88a37007fa");
+  EXPECT_EQ(Md5Of<terrain_speed_arbiter::ModelCheck>(), "7973f3bcf629800b1e02360e59378c00");
 }
 
 TEST(Messages, RoadAssessmentCarriesHoleFillingAndNoiseFields) {

@@ -27,6 +27,7 @@
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
 #include "terrain_speed_arbiter/core/terrain/height_grid.h"
 #include "terrain_speed_arbiter/ros/guarded_message.h"
+#include "terrain_speed_arbiter/ros/imu_model_check.h"
 #include "terrain_speed_arbiter/ros/params.h"
 
 namespace tsa {
@@ -86,6 +87,7 @@ class SpeedArbiterNode {
   ros::ServiceServer set_mode_service_;
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
+  std::unique_ptr<ImuModelCheck> model_check_;  // with imu_topic and a usable database
 
   // Shared between callbacks, timer and worker; guarded by mutex_.
   std::mutex mutex_;

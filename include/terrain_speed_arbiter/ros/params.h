@@ -8,6 +8,7 @@
 
 #include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/common/status.h"
+#include "terrain_speed_arbiter/core/decision/driven_ride_check.h"
 
 namespace tsa {
 
@@ -36,6 +37,14 @@ struct NodeOptions {
   std::string base_frame = "base_link"; ///< the vehicle's frame (its origin is the vehicle position)
   bool clamp_cmd_vel = false;           ///< also cap cmd_vel_in -> cmd_vel by the commanded limit
   double cmd_vel_timeout_s = 0.5;       ///< clamp: a commanded limit older than this gives zero cmd_vel [s], > 0
+  /// The model check (doc/model_check.md): sensor_msgs/Imu topic, "" = off.
+  std::string imu_topic;
+  bool adapt_to_imu = false;            ///< decide with the model check's scale on the predictions
+  double imu_timeout_s = 0.5;           ///< no accepted IMU message for this long: the IMU is stale [s], > 0
+  /// model_check_stretch, model_check_run_in, model_check_window, model_check_prior_weight,
+  /// model_check_warn_excess, model_check_warn_stretches, model_check_min_scale, model_check_max_scale,
+  /// model_check_max_fall (per stretch)
+  DrivenRideOptions model_check;
   /// track_width (0: the vehicle's), preview_length, profile_ds, max_gap (tracks); verification,
   /// time_budget, unknown_terrain_speed, a_brake (decision); map_timeout, path_timeout, fallback_speed,
   /// hold_time, rise_rate (fail_safe; a decision stands no longer than the slower input's timeout).

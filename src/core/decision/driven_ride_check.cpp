@@ -23,6 +23,9 @@ bool DrivenRideOptions::IsValid(std::string* why) const {
     return Invalid(why, "ground_kept_m must be finite and >= run_in_m + stretch_length_m");
   }
   if (!positive(min_speed_mps)) return Invalid(why, "min_speed_mps must be finite and > 0");
+  if (!(std::isfinite(min_predicted_mps2) && min_predicted_mps2 >= 0.0)) {
+    return Invalid(why, "min_predicted_mps2 must be finite and >= 0");
+  }
   if (!positive(max_ride_gap_s)) return Invalid(why, "max_ride_gap_s must be finite and > 0");
   if (!positive(max_pose_jump_m)) return Invalid(why, "max_pose_jump_m must be finite and > 0");
   std::string estimator_why;
@@ -182,6 +185,10 @@ DrivenStretch DrivenRideCheck::Check(double a_m, double b_m, double t_a, double 
   std::string why;
   const double predicted = Predict(a_m, b_m, speeds, &why);
   if (std::isnan(predicted)) return unchecked(why);
+  if (predicted < options_.min_predicted_mps2) {
+    return unchecked("predicted peak " + DescribeValue(predicted) + " m/s^2 is below min_predicted_mps2 " +
+                     DescribeValue(options_.min_predicted_mps2) + ": too smooth to compare");
+  }
   stretch.sample.predicted = predicted;
   stretch.sample.measured = measured;
   const Status added = estimator_.Add(stretch.sample);

@@ -95,7 +95,10 @@ void ModelCheckEstimator::Update() {
     psi2 += std::min(r * r, k * k);
     dpsi += std::abs(r) <= k ? 1.0 : 0.0;
   }
-  const double se = n >= 2 && dpsi > 0.0 ? spread * std::sqrt(psi2 / n) / (dpsi / n) / std::sqrt(static_cast<double>(n) + prior)
+  // When the prior pulls the estimate so far that no stretch lies within k spreads of it, count one: the
+  // interval is then wide (the data disagree with the estimate) instead of infinite.
+  dpsi = std::max(dpsi, 1.0);
+  const double se = n >= 2 ? spread * std::sqrt(psi2 / n) / (dpsi / n) / std::sqrt(static_cast<double>(n) + prior)
                                          : std::numeric_limits<double>::infinity();
   const double half = n >= 2 ? StudentTQuantile(0.5 * (1.0 + options_.confidence), static_cast<double>(n - 1)) * se : se;
   estimate_.stretches = static_cast<int>(n);

@@ -34,6 +34,9 @@ struct DrivenRideOptions {
   double ds_m = 0.05;               ///< spacing of the recorded ground [m], > 0
   double ground_kept_m = 100.0;     ///< ground kept behind the vehicle [m], >= run_in_m + stretch_length_m
   double min_speed_mps = 0.5;       ///< a stretch driven slower on any metre is not checked [m/s], > 0
+  /// A stretch whose predicted peak is below this is not checked [m/s^2], >= 0: on smooth ground the IMU's
+  /// noise and bias are a large part of what it measures, and the ratio says nothing about the model.
+  double min_predicted_mps2 = 1.0;
   double max_ride_gap_s = 0.1;      ///< a stretch with a longer gap between ride samples is not checked [s], > 0
   double max_pose_jump_m = 2.0;     ///< a pose this far from the previous one restarts the odometer [m], > 0
   ModelCheckOptions estimator;
