@@ -92,17 +92,17 @@ def make_terrain(rng, half_width_m):
     return x, y, z
 
 
-def grid_map_message(z, x, y, ix0, ix1, stamp):
-    """GridMap of cells ix0..ix1-1 (all y), grid_map's layout: column-major, rows along x, unwrapped
-    (0, 0) at the +x,+y corner, row index growing toward -x, column index toward -y."""
+def grid_map_message(z, x, y, ix0, ix1, stamp, resolution_m=RESOLUTION_M):
+    """GridMap of cells ix0..ix1-1 (all y) of side resolution_m, grid_map's layout: column-major, rows
+    along x, unwrapped (0, 0) at the +x,+y corner, row index growing toward -x, column index toward -y."""
     window = z[ix0:ix1, :]
     rows, cols = window.shape
     msg = GridMap()
     msg.info.header.stamp = stamp
     msg.info.header.frame_id = "map"
-    msg.info.resolution = RESOLUTION_M
-    msg.info.length_x = rows * RESOLUTION_M
-    msg.info.length_y = cols * RESOLUTION_M
+    msg.info.resolution = resolution_m
+    msg.info.length_x = rows * resolution_m
+    msg.info.length_y = cols * resolution_m
     msg.info.pose.position.x = 0.5 * (x[ix0] + x[ix1 - 1])
     msg.info.pose.position.y = 0.5 * (y[0] + y[-1])
     msg.info.pose.orientation.w = 1.0

@@ -18,6 +18,15 @@ double FrontReachM(const Arbiter& arbiter) {
   return reach.front_axle_ahead_m + reach.wheel_radius_m;
 }
 
+// The kind of an ImuRide refusal, for the counts.
+std::string ReadingRefusalKind(const std::string& reason) {
+  if (reason.find("not finite") != std::string::npos) return "not finite";
+  if (reason.find("spike") != std::string::npos) return "spike";
+  if (reason.find("quaternion") != std::string::npos) return "bad orientation";
+  if (reason.find("not after") != std::string::npos) return "out of order";
+  return "other";
+}
+
 }  // namespace
 
 ImuModelCheck::ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options,
@@ -32,8 +41,9 @@ ImuModelCheck::ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, con
                                                    << " m stretches, adapt_to_imu " << (options_.adapt_to_imu ? "on" : "off"));
 }
 
-void ImuModelCheck::Refuse(const std::string& reason) {
+void ImuModelCheck::Refuse(const std::string& kind, const std::string& reason) {
   ++refused_;
+  ++refused_by_kind_[kind];
   last_refusal_ = reason;
   ROS_WARN_STREAM_THROTTLE(5.0, "speed_arbiter: IMU message ignored: " << reason);
 }
@@ -43,16 +53,16 @@ void ImuModelCheck::OnImu(const sensor_msgs::Imu::ConstPtr& msg) {
   const double stamp_s = msg->header.stamp.toSec();
   std::lock_guard<std::mutex> lock(mutex_);
   if (stamp_s > now_s + options_.imu_timeout_s) {
-    Refuse("stamp " + DescribeValue(stamp_s) + " s is in the future (now " + DescribeValue(now_s) + " s)");
+    Refuse("future stamp", "stamp " + DescribeValue(stamp_s) + " s is in the future (now " + DescribeValue(now_s) + " s)");
     return;
   }
   if (msg->linear_acceleration_covariance[0] == -1.0) {
-    Refuse("linear acceleration marked invalid (linear_acceleration_covariance[0] = -1)");
+    Refuse("marked invalid", "linear acceleration marked invalid (linear_acceleration_covariance[0] = -1)");
     return;
   }
   const std::string frame = NormalizeFrameId(msg->header.frame_id);
   if (frame.empty()) {
-    Refuse("no frame id");
+    Refuse("no frame id", "no frame id");
     return;
   }
   auto found = rides_.find(frame);
@@ -65,7 +75,7 @@ void ImuModelCheck::OnImu(const sensor_msgs::Imu::ConstPtr& msg) {
       mount.R_BI = Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
       mount.p_BI_B_m = Eigen::Vector3d(imu.transform.translation.x, imu.transform.translation.y, imu.transform.translation.z);
     } catch (const tf2::TransformException& error) {
-      Refuse("no transform from frame '" + frame + "' to " + options_.base_frame + ": " + error.what());
+      Refuse("no transform", "no transform from frame '" + frame + "' to " + options_.base_frame + ": " + error.what());
       return;
     }
     found = rides_.emplace(frame, std::make_unique<ImuRide>(mount)).first;
@@ -82,7 +92,7 @@ void ImuModelCheck::OnImu(const sensor_msgs::Imu::ConstPtr& msg) {
   reading.q_WI = Eigen::Quaterniond(o.w, o.x, o.y, o.z);
   const ImuRideSample ride = found->second->Add(reading);
   if (!ride.status.ok) {
-    Refuse(ride.status.reason);
+    Refuse(ReadingRefusalKind(ride.status.reason), ride.status.reason);
     return;
   }
   ++accepted_;
@@ -163,6 +173,9 @@ void ImuModelCheck::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
   status.add("model check imu_topic", options_.imu_topic);
   status.add("model check IMU messages accepted", accepted_);
   status.add("model check IMU messages refused", refused_);
+  std::string kinds;
+  for (const auto& [kind, count] : refused_by_kind_) kinds += (kinds.empty() ? "" : ", ") + kind + " " + std::to_string(count);
+  status.add("model check IMU messages refused by kind", kinds);
   status.add("model check last refusal", last_refusal_);
   status.add("model check estimate", e.ratio);
   status.add("model check interval", DescribeValue(e.lower) + " .. " + DescribeValue(e.upper));

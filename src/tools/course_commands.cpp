@@ -90,7 +90,7 @@ class AtomicTextFile {
 // One row per trace sample; stretch, oracle speed and track heights only on the course (0 <= s <= length).
 void WriteTrace(std::FILE* out, const CourseLayout& layout, const CourseDriveResult& result, const CourseOracle* oracle) {
   std::fprintf(out, "time_s,s_m,speed_mps,command_mps,limit_mps,peak_accel_mps2,accel_limit_mps2,fallback,stretch,"
-                    "oracle_mps,z_left_m,z_right_m\n");
+                    "oracle_mps,z_left_m,z_right_m,accel_mps2,com_s_m\n");
   for (const DriveSample& sample : result.trace) {
     std::fprintf(out, "%.3f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d,", sample.time_s, sample.s_m, sample.speed_mps, sample.command_mps,
                  sample.limit_mps, sample.peak_accel_mps2, result.accel_limit_mps2, sample.fallback ? 1 : 0);
@@ -99,10 +99,11 @@ void WriteTrace(std::FILE* out, const CourseLayout& layout, const CourseDriveRes
       const TrackHeights z = layout.HeightsAt(sample.s_m);
       std::fprintf(out, "%zu,", stretch);
       if (oracle != nullptr) std::fprintf(out, "%.4f", oracle->stretches[stretch].speed_mps);
-      std::fprintf(out, ",%.6f,%.6f\n", z.left_m, z.right_m);
+      std::fprintf(out, ",%.6f,%.6f,", z.left_m, z.right_m);
     } else {
-      std::fprintf(out, "-1,,,\n");
+      std::fprintf(out, "-1,,,,");
     }
+    std::fprintf(out, "%.6f,%.6f\n", sample.accel_mps2, sample.com_s_m);
   }
 }
 
@@ -234,14 +235,16 @@ void WriteText(const std::string& course_file, const CourseLayout& layout, const
 }  // namespace
 
 int RunDriveCourse(const CommandLine& args) {
-  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "db", "modes", "json", "trace", "no-oracle", "exceedance-margin"});
+  args.RejectUnknown({"course", "mode", "sensor", "vehicle", "db", "modes", "json", "trace", "trace-period", "profile-out",
+                      "no-oracle", "exceedance-margin"});
   const std::string course_file = args.String("course");
   const std::string mode_name = args.String("mode");
   const std::string sensor_name = args.String("sensor", "ideal");
   CourseDriveOptions options;
   options.exceedance_margin = args.Number("exceedance-margin", options.exceedance_margin);
+  options.trace_period_s = args.Number("trace-period", options.trace_period_s);
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("--exceedance-margin: " + why);
+  if (!options.IsValid(&why)) throw std::invalid_argument("--exceedance-margin or --trace-period: " + why);
   if (!ParseCourseSensor(sensor_name, &options.sensor)) {
     throw std::invalid_argument("--sensor: expected ideal|lidar, got '" + sensor_name + "'");
   }
@@ -269,6 +272,22 @@ int RunDriveCourse(const CommandLine& args) {
     trace = std::make_unique<AtomicTextFile>(args.String("trace"));
     if (!trace->ok()) {
       std::cerr << "tsa drive-course: --trace " << args.String("trace") << ": " << trace->error() << "\n";
+      return 1;
+    }
+  }
+
+  if (args.Has("profile-out")) {
+    AtomicTextFile profile(args.String("profile-out"));
+    if (profile.ok()) {
+      std::fprintf(profile.stream(), "s,z_left,z_right\n");
+      const double ds = layout.course().ds_m;
+      for (long k = 0; k * ds <= layout.length_m() + 1e-9; ++k) {
+        const TrackHeights z = layout.HeightsAt(std::min(k * ds, layout.length_m()));
+        std::fprintf(profile.stream(), "%.4f,%.6f,%.6f\n", k * ds, z.left_m, z.right_m);
+      }
+    }
+    if (!profile.ok() || !profile.Commit()) {
+      std::cerr << "tsa drive-course: --profile-out " << args.String("profile-out") << ": " << profile.error() << "\n";
       return 1;
     }
   }

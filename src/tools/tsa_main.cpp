@@ -77,7 +77,7 @@ const Command kCommands[] = {
      RunModeSpeeds, "allow-other-vehicle"},
     {"drive-course", "drive a course in closed loop with one mode: time, exceedances, fallback, against the oracle",
      "tsa drive-course --course FILE --mode NAME [--sensor ideal|lidar] [--vehicle FILE] [--db FILE]\n"
-     "       [--modes FILE] [--json] [--trace OUT.csv] [--no-oracle]\n\n"
+     "       [--modes FILE] [--json] [--trace OUT.csv [--trace-period S]] [--profile-out OUT.csv] [--no-oracle]\n\n"
      "  --course    course file (format terrain_speed_arbiter/course, doc/course.md); a refused one is exit 2\n"
      "  --mode      operation mode of --modes that drives it\n"
      "  --sensor    what the arbiter's preview is made from: ideal (the course's height field, default) or lidar\n"
@@ -85,8 +85,11 @@ const Command kCommands[] = {
      "  --db        acceleration database (default config/accel_db_vehicle_666.yaml)\n"
      "  --modes     operation modes (default config/modes.yaml)\n"
      "  --json      one JSON object on stdout instead of the text summary (non-finite numbers as null)\n"
-     "  --trace     CSV of the run every 0.1 s: time_s,s_m,speed_mps,command_mps,limit_mps,peak_accel_mps2,\n"
-     "              accel_limit_mps2,fallback,stretch,oracle_mps,z_left_m,z_right_m (written whole or not at all)\n"
+     "  --trace     CSV of the run every --trace-period (default 0.1 s): time_s,s_m (front wheels),speed_mps,\n"
+     "              command_mps,limit_mps,peak_accel_mps2 (since the previous row),accel_limit_mps2,fallback,stretch,\n"
+     "              oracle_mps,z_left_m,z_right_m,accel_mps2 (the ride point's, at the row),com_s_m (the centre of\n"
+     "              mass's arc length) (written whole or not at all)\n"
+     "  --profile-out  CSV s,z_left,z_right of the course's wheel tracks every ds_m of the course file\n"
      "  --no-oracle skip the course oracle (the highest constant speed per stretch that keeps the mode's limits)\n"
      "  --exceedance-margin M  count |a| above (1 + M) x the mode's peak limit (default 0.1; > -1, negative for near misses)\n\n"
      "Prints the distance, time, mean speed, the exceedances of the mode's peak limit by more than 10 % (where,\n"

@@ -131,14 +131,15 @@ TEST_F(CourseCommand, DrivesAShortCourseAndReportsItAsJsonWithATrace) {
   std::string line;
   ASSERT_TRUE(std::getline(trace, line));
   EXPECT_EQ(line, "time_s,s_m,speed_mps,command_mps,limit_mps,peak_accel_mps2,accel_limit_mps2,fallback,stretch,oracle_mps,"
-                  "z_left_m,z_right_m");
+                  "z_left_m,z_right_m,accel_mps2,com_s_m");
   std::vector<std::vector<std::string>> rows;
   while (std::getline(trace, line)) rows.push_back(SplitCsv(line));
   ASSERT_GT(rows.size(), static_cast<std::size_t>(time_s / 0.1));
   bool before = false, on = false, after = false;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::vector<std::string>& row = rows[i];
-    ASSERT_EQ(row.size(), 12u) << i;
+    ASSERT_EQ(row.size(), 14u) << i;
+    EXPECT_LT(std::stod(row[13]), std::stod(row[1])) << i;                   // the centre of mass behind the front wheels
     if (i > 0) EXPECT_NEAR(std::stod(row[0]) - std::stod(rows[i - 1][0]), 0.1, 1.5e-3) << i;
     EXPECT_TRUE(row[7] == "0" || row[7] == "1") << i;
     EXPECT_NEAR(std::stod(row[6]), 2.0 * 9.80665, 1e-5);
@@ -151,6 +152,7 @@ TEST_F(CourseCommand, DrivesAShortCourseAndReportsItAsJsonWithATrace) {
       continue;
     }
     on = true;
+    EXPECT_LE(std::abs(std::stod(row[12])), std::stod(row[5]) + 1e-6) << i;  // the instant's ride within the row's peak
     EXPECT_EQ(row[7], "0") << i;  // on the course the ideal sensor keeps the supervisor off its fallback
     const int stretch = std::stoi(row[8]);
     ASSERT_TRUE(stretch >= 0 && stretch < 3) << i;

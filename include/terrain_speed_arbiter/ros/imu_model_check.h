@@ -38,7 +38,8 @@ class ImuModelCheck {
 
  private:
   void OnImu(const sensor_msgs::Imu::ConstPtr& msg);
-  void Refuse(const std::string& reason);
+  // Counts a refused message under its kind ("future stamp", "not finite", ...) and keeps the reason.
+  void Refuse(const std::string& kind, const std::string& reason);
   void Publish(const DrivenStretch& stretch, const ros::Time& stamp);
 
   NodeOptions options_;
@@ -56,6 +57,7 @@ class ImuModelCheck {
   double last_stamp_s_ = -1.0;
   long accepted_ = 0, refused_ = 0;
   std::string last_refusal_;
+  std::map<std::string, long> refused_by_kind_;
   DrivenStretch last_stretch_;
   bool has_stretch_ = false;
 };

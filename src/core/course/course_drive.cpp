@@ -266,6 +266,8 @@ CourseDriveResult DriveCourse(const CourseLayout& layout, const Arbiter& arbiter
       sample.command_mps = command_mps;
       sample.limit_mps = limit_mps;
       sample.peak_accel_mps2 = sample_peak_mps2;
+      sample.accel_mps2 = session.vertical_accel_mps2();
+      sample.com_s_m = session.state().q[0] - lead_m;
       sample.fallback = fallback;
       result.trace.push_back(sample);
       sample_peak_mps2 = 0.0;

@@ -90,6 +90,8 @@ struct DriveSample {
   double command_mps = 0.0;       ///< the drive's speed command [m/s]
   double limit_mps = 0.0;         ///< the published limit [m/s]
   double peak_accel_mps2 = 0.0;   ///< largest |vertical acceleration| since the previous sample [m/s^2]
+  double accel_mps2 = 0.0;        ///< the vertical acceleration at the ride point at the sample, gravity excluded [m/s^2]
+  double com_s_m = 0.0;           ///< chassis centre of mass's arc length on the course [m] (negative on the lead-in)
   bool fallback = false;          ///< the supervisor was at its fallback (FAILSAFE)
 };
 
