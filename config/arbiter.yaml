@@ -32,3 +32,16 @@ a_brake: 2.0                # [m/s^2] braking deceleration of the speed profile'
 base_frame: base_link       # the vehicle's frame; its origin is the vehicle's position on the path
 clamp_cmd_vel: false        # also subscribe cmd_vel_in and publish cmd_vel capped by the limit
 cmd_vel_timeout: 0.5        # [s] (with clamp_cmd_vel) a limit published longer ago than this gives zero velocity
+# The model check (doc/model_check.md): the ride an IMU measures on each driven stretch against the ride predicted there.
+imu_topic: ""               # sensor_msgs/Imu topic; "" = no model check
+adapt_to_imu: false         # decide with the model check's scale on the predictions (needs imu_topic)
+imu_timeout: 0.5            # [s] no accepted IMU message for this long: stale (WARN; the scale stands); a stamp this far ahead of the clock is refused
+model_check_stretch: 10.0   # [m] driven distance per checked stretch
+model_check_run_in: 5.0     # [m] previewed ground the prediction drives before each stretch
+model_check_window: 20      # stretches in the running estimate
+model_check_prior_weight: 4.0  # the prior ratio 1 counts as this many stretches (fading as the window fills)
+model_check_warn_excess: 0.25  # WARN when measured > (1 + this) x predicted ...
+model_check_warn_stretches: 3  # ... on this many stretches in a row
+model_check_min_scale: 1.0  # the scale never falls below this (below 1 lets a vehicle that rides better than its model go faster)
+model_check_max_scale: 2.0  # nor rises above this
+model_check_max_fall: 0.01  # the scale falls by at most this per checked stretch (it rises at once)
