@@ -1,5 +1,6 @@
 #include "terrain_speed_arbiter/ros/imu_model_check.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <geometry_msgs/TransformStamped.h>
@@ -18,6 +19,19 @@ double FrontReachM(const Arbiter& arbiter) {
   return reach.front_axle_ahead_m + reach.wheel_radius_m;
 }
 
+// The check's options with every criterion a mode limits.
+DrivenRideOptions WithModeCriteria(DrivenRideOptions options, const Arbiter& arbiter) {
+  for (const OperationMode& mode : arbiter.modes()) {
+    for (const CriterionLimit& limit : ModeLimits(mode)) {
+      if (limit.criterion != RideCriterion::kPeak &&
+          std::find(options.criteria.begin(), options.criteria.end(), limit.criterion) == options.criteria.end()) {
+        options.criteria.push_back(limit.criterion);
+      }
+    }
+  }
+  return options;
+}
+
 // The kind of an ImuRide refusal, for the counts.
 std::string ReadingRefusalKind(const std::string& reason) {
   if (reason.find("not finite") != std::string::npos) return "not finite";
@@ -34,7 +48,7 @@ ImuModelCheck::ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, con
     : options_(options),
       tf_(tf),
       ride_point_B_m_(arbiter.vehicle().ride_point_m),
-      check_(arbiter.decider().simulator(), FrontReachM(arbiter), options.model_check) {
+      check_(arbiter.decider().simulator(), FrontReachM(arbiter), WithModeCriteria(options.model_check, arbiter)) {
   publisher_ = private_nh.advertise<terrain_speed_arbiter::ModelCheck>("model_check", 20);
   subscriber_ = nh.subscribe(options_.imu_topic, 200, &ImuModelCheck::OnImu, this);
   ROS_INFO_STREAM("speed_arbiter: model check on " << options_.imu_topic << ", " << options_.model_check.stretch_length_m
@@ -114,6 +128,16 @@ void ImuModelCheck::OnImu(const sensor_msgs::Imu::ConstPtr& msg) {
 }
 
 void ImuModelCheck::Publish(const DrivenStretch& stretch, const ros::Time& stamp) {
+  // One message per criterion compared (the peak first); an unchecked stretch once, for the peak.
+  const std::size_t count = stretch.status.ok ? stretch.criteria.size() : 1;
+  for (std::size_t i = 0; i < count; ++i) {
+    const DrivenCriterion* c = stretch.status.ok ? &stretch.criteria[i] : nullptr;
+    PublishOne(stretch, c, c != nullptr ? c->estimate : stretch.estimate, stamp);
+  }
+}
+
+void ImuModelCheck::PublishOne(const DrivenStretch& stretch, const DrivenCriterion* criterion,
+                               const ModelCheckEstimate& e, const ros::Time& stamp) {
   terrain_speed_arbiter::ModelCheck out;
   out.header.stamp = stamp;
   out.header.frame_id = options_.base_frame;
@@ -122,19 +146,18 @@ void ImuModelCheck::Publish(const DrivenStretch& stretch, const ros::Time& stamp
   out.stretch_start = stretch.sample.s_start_m;
   out.stretch_end = stretch.sample.s_end_m;
   out.speed = stretch.sample.speed_mps;
-  out.criterion = ride_criterion_;
-  if (stretch.status.ok) {
-    out.predicted = stretch.sample.predicted;
-    out.measured = stretch.sample.measured;
-    out.ratio = stretch.sample.measured / stretch.sample.predicted;
+  out.criterion = CriterionKey(criterion != nullptr ? criterion->criterion : RideCriterion::kPeak);
+  if (criterion != nullptr) {
+    out.predicted = criterion->predicted;
+    out.measured = criterion->measured;
+    out.ratio = criterion->predicted > 0.0 ? criterion->measured / criterion->predicted : 0.0;
   }
-  const ModelCheckEstimate& e = stretch.estimate;
   out.estimate = e.ratio;
   out.estimate_lower = e.lower;
   out.estimate_upper = e.upper;
   out.estimate_confidence = options_.model_check.estimator.confidence;
   out.stretches = e.stretches;
-  out.scale = e.scale;
+  out.scale = stretch.estimate.scale;  // the peak's: the one the limits use
   out.applied = options_.adapt_to_imu;
   out.warn = e.warn;
   publisher_.publish(out);
@@ -164,11 +187,15 @@ void ImuModelCheck::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status
                         last_accepted_s_ < 0.0 ? "no IMU message accepted yet: " + scale_note
                                                : "IMU stale for " + DescribeValue(now_s - last_accepted_s_) + " s: " + scale_note);
   }
-  if (e.warn) {
-    status.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN,
-                        "ride measured above the prediction by more than " +
-                            DescribeValue(100.0 * options_.model_check.estimator.warn_excess) + " % on " +
-                            std::to_string(e.exceeding_in_a_row) + " stretches in a row");
+  for (std::size_t i = 0; i < check_.criteria().size(); ++i) {
+    const ModelCheckEstimate& c = check_.estimate(i);
+    if (c.warn) {
+      status.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN,
+                          std::string(CriterionKey(check_.criteria()[i])) + " measured above the prediction by more than " +
+                              DescribeValue(100.0 * options_.model_check.estimator.warn_excess) + " % on " +
+                              std::to_string(c.exceeding_in_a_row) + " stretches in a row");
+    }
+    if (i > 0) status.add("model check estimate " + std::string(CriterionKey(check_.criteria()[i])), c.ratio);
   }
   status.add("model check imu_topic", options_.imu_topic);
   status.add("model check IMU messages accepted", accepted_);

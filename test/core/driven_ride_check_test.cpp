@@ -128,6 +128,41 @@ TEST_F(DrivenRideCheckTest, TheEstimateFindsTheVehiclesScale) {
   }
 }
 
+// The other ride criteria, compared the same way: a vehicle whose accelerations are 1.3 x the model's reads
+// 1.3 x its RMS, Wk-weighted RMS and VDV and 1.69 x its absorbed power; its crest factor is the model's.
+TEST_F(DrivenRideCheckTest, EveryCriterionGrowsAsTheRideDoes) {
+  DrivenRideOptions options;
+  options.criteria = {RideCriterion::kRms, RideCriterion::kWkRms, RideCriterion::kVdv, RideCriterion::kAbsorbedPower,
+                      RideCriterion::kCrestFactor};
+  DrivenRideCheck check(*simulator_, kFrontReachM, options);
+  ASSERT_EQ(check.criteria().size(), 6u);
+  Drive drive;
+  drive.scale = 1.3;
+  const std::vector<DrivenStretch> stretches = DriveRoad(drive, &check);
+  const double expected[] = {1.3, 1.3, 1.3, 1.3, 1.69, 1.0};
+  const double per_stretch[] = {0.15, 0.15, 0.15, 0.15, 0.15, 0.25};  // a ratio of two: the crest factor spreads more
+  int checked = 0;
+  for (const DrivenStretch& s : stretches) {
+    if (!s.status.ok) continue;
+    ++checked;
+    ASSERT_EQ(s.criteria.size(), 6u);
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_EQ(s.criteria[i].criterion, check.criteria()[i]);
+      EXPECT_GT(s.criteria[i].predicted, 0.0) << CriterionKey(s.criteria[i].criterion);
+      EXPECT_NEAR(s.criteria[i].measured / s.criteria[i].predicted, expected[i], per_stretch[i] * expected[i])
+          << CriterionKey(s.criteria[i].criterion) << " on stretch " << s.sample.s_start_m;
+    }
+    EXPECT_EQ(s.criteria[0].measured, s.sample.measured);
+  }
+  EXPECT_GE(checked, 17);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_NEAR(check.estimate(i).ratio, expected[i], 0.06 * expected[i]) << CriterionKey(check.criteria()[i]);
+  }
+  DrivenRideOptions twice;
+  twice.criteria = {RideCriterion::kRms, RideCriterion::kRms};
+  EXPECT_THROW(DrivenRideCheck(*simulator_, kFrontReachM, twice), std::invalid_argument);
+}
+
 // Ground the previews never knew, and a stretch without ride samples, are not checked: they say why and
 // leave the estimate as it stood.
 TEST_F(DrivenRideCheckTest, UnknownGroundOrAGapInTheRideLeavesTheStretchUnchecked) {

@@ -134,20 +134,32 @@ TEST(ModelCheck, ARougherVehicleIsFoundAndItsLimitsFall) {
   EXPECT_GE(after_stop, 20);
 }
 
-// The vehicle as modelled: the estimate stays within 1 +- 0.05 though a message in 50 is broken; every
-// broken kind is counted and ignored.
+// The vehicle as modelled: the estimate stays within 1 +- 0.05 though a message in 50 is broken (the
+// absorbed power's within 1 +- 0.1); every broken kind is counted and ignored.
 TEST(ModelCheck, AVehicleAsModelledStaysAtOneAndBrokenMessagesAreIgnored) {
   std::lock_guard<std::mutex> lock(g_mutex);
   const Recorded& nominal = g_recorded["nominal"];
-  int checked = 0;
+  int checked = 0, power = 0;
+  double last_peak = NAN, last_power = NAN;
   for (const auto& c : nominal.checks) {
     if (!c.checked) continue;
-    ++checked;
-    EXPECT_NEAR(c.estimate, 1.0, 0.05) << "stretch " << c.stretch_start;
     EXPECT_LE(c.scale, 1.05);
     EXPECT_GE(c.scale, 1.0);
+    if (c.criterion == "a_max_mps2") {
+      ++checked;
+      EXPECT_NEAR(c.estimate, 1.0, 0.05) << "stretch " << c.stretch_start;
+      last_peak = c.estimate;
+    } else {
+      // A mode limits the absorbed power: it is compared on the same stretches, with its own estimate.
+      ++power;
+      EXPECT_EQ(c.criterion, "absorbed_power_w");
+      EXPECT_NEAR(c.estimate, 1.0, 0.1) << "stretch " << c.stretch_start;
+      last_power = c.estimate;
+    }
   }
   EXPECT_GE(checked, 15);
+  EXPECT_EQ(power, checked);
+  std::cout << "nominal: final estimates " << last_peak << " (a_max_mps2), " << last_power << " (absorbed_power_w)\n";
   ASSERT_FALSE(nominal.diagnostics.empty());
   const auto& last = nominal.diagnostics.back();
   const long refused = std::stol(Value(last, "model check IMU messages refused"));

@@ -41,10 +41,11 @@ class ImuModelCheck {
   // Counts a refused message under its kind ("future stamp", "not finite", ...) and keeps the reason.
   void Refuse(const std::string& kind, const std::string& reason);
   void Publish(const DrivenStretch& stretch, const ros::Time& stamp);
+  void PublishOne(const DrivenStretch& stretch, const DrivenCriterion* criterion, const ModelCheckEstimate& estimate,
+                  const ros::Time& stamp);
 
   NodeOptions options_;
   const tf2_ros::Buffer& tf_;
-  std::string ride_criterion_ = "a_max_mps2";
   Eigen::Vector3d ride_point_B_m_ = Eigen::Vector3d::Zero();
   ros::Subscriber subscriber_;
   ros::Publisher publisher_;

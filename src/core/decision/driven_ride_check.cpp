@@ -28,14 +28,26 @@ bool DrivenRideOptions::IsValid(std::string* why) const {
   }
   if (!positive(max_ride_gap_s)) return Invalid(why, "max_ride_gap_s must be finite and > 0");
   if (!positive(max_pose_jump_m)) return Invalid(why, "max_pose_jump_m must be finite and > 0");
+  for (std::size_t i = 0; i < criteria.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (criteria[i] == criteria[j]) return Invalid(why, std::string("criteria: ") + CriterionKey(criteria[i]) + " twice");
+    }
+  }
+  if (!(meter_dt_s > 0.0 && meter_dt_s <= 0.01)) return Invalid(why, "meter_dt_s must be in (0, 0.01]");
+  if (!(std::isfinite(meter_settle_s) && meter_settle_s >= 0.0)) return Invalid(why, "meter_settle_s must be finite and >= 0");
   std::string estimator_why;
   if (!estimator.IsValid(&estimator_why)) return Invalid(why, "estimator: " + estimator_why);
   return true;
 }
 
 DrivenRideCheck::DrivenRideCheck(const Simulator& simulator, double front_reach_m, const DrivenRideOptions& options)
-    : simulator_(simulator), front_reach_m_(front_reach_m), options_(options), estimator_(options.estimator) {
+    : simulator_(simulator), front_reach_m_(front_reach_m), options_(options) {
   RequireValid(options_, "DrivenRideCheck options");
+  criteria_.push_back(RideCriterion::kPeak);
+  for (const RideCriterion criterion : options_.criteria) {
+    if (criterion != RideCriterion::kPeak) criteria_.push_back(criterion);
+  }
+  for (std::size_t i = 0; i < criteria_.size(); ++i) estimators_.emplace_back(options_.estimator);
   Require(std::isfinite(front_reach_m) && front_reach_m >= 0.0, "DrivenRideCheck front_reach_m", "a finite value >= 0",
           front_reach_m);
 }
@@ -129,13 +141,14 @@ std::vector<DrivenStretch> DrivenRideCheck::AddRide(double stamp_s, double verti
     if (std::isnan(t_b) || rides_.back().stamp_s < t_b) break;
     closed.push_back(Check(a, b, StampAt(a), t_b));
     stretch_start_m_ = b;
-    // What the next stretch needs: the poses from the last one before t_b, the rides from t_b.
+    // What the next stretch needs: the poses from the last one before t_b, the rides from t_b and those
+    // that settle the meter before it.
     while (poses_.size() > 1 && poses_[1].stamp_s <= t_b) poses_.pop_front();
-    while (!rides_.empty() && rides_.front().stamp_s < t_b) rides_.pop_front();
+    while (!rides_.empty() && rides_.front().stamp_s < t_b - options_.meter_settle_s) rides_.pop_front();
   }
   // Without a stretch under way (no pose yet), keep only a short tail of rides.
   if (!stretch_started_) {
-    while (!rides_.empty() && rides_.front().stamp_s < stamp_s - 1.0) rides_.pop_front();
+    while (!rides_.empty() && rides_.front().stamp_s < stamp_s - options_.meter_settle_s) rides_.pop_front();
   }
   return closed;
 }
@@ -149,7 +162,7 @@ DrivenStretch DrivenRideCheck::Check(double a_m, double b_m, double t_a, double 
   stretch.sample.speed_mps = (b_m - a_m) / (t_b - t_a);
   const auto unchecked = [&](const std::string& why) {
     stretch.status = Status::Failure(why);
-    stretch.estimate = estimator_.estimate();
+    stretch.estimate = estimator().estimate();
     ++unchecked_;
     return stretch;
   };
@@ -183,29 +196,64 @@ DrivenStretch DrivenRideCheck::Check(double a_m, double b_m, double t_a, double 
                      DescribeValue(options_.max_ride_gap_s) + ")");
   }
   std::string why;
-  const double predicted = Predict(a_m, b_m, speeds, &why);
-  if (std::isnan(predicted)) return unchecked(why);
-  if (predicted < options_.min_predicted_mps2) {
-    return unchecked("predicted peak " + DescribeValue(predicted) + " m/s^2 is below min_predicted_mps2 " +
+  RideCriteriaValues predicted;
+  if (!Predict(a_m, b_m, speeds, &predicted, &why)) return unchecked(why);
+  const double predicted_peak = predicted.Get(RideCriterion::kPeak);
+  if (predicted_peak < options_.min_predicted_mps2) {
+    return unchecked("predicted peak " + DescribeValue(predicted_peak) + " m/s^2 is below min_predicted_mps2 " +
                      DescribeValue(options_.min_predicted_mps2) + ": too smooth to compare");
   }
-  stretch.sample.predicted = predicted;
+  RideCriteriaValues measured_values = criteria_.size() > 1 ? Measure(t_a, t_b) : RideCriteriaValues{};
+  measured_values.Set(RideCriterion::kPeak, measured);
+  const double rms = measured_values.Get(RideCriterion::kRms);
+  measured_values.Set(RideCriterion::kCrestFactor, rms > 0.0 ? measured / rms : 0.0);
+  stretch.sample.predicted = predicted_peak;
   stretch.sample.measured = measured;
-  const Status added = estimator_.Add(stretch.sample);
+  const Status added = estimators_.front().Add(stretch.sample);
   if (!added.ok) return unchecked(added.reason);
+  for (std::size_t i = 0; i < criteria_.size(); ++i) {
+    DrivenCriterion c;
+    c.criterion = criteria_[i];
+    c.predicted = predicted.Get(c.criterion);
+    c.measured = measured_values.Get(c.criterion);
+    if (i > 0) {
+      ModelCheckSample sample = stretch.sample;
+      sample.predicted = c.predicted;
+      sample.measured = c.measured;
+      estimators_[i].Add(sample);  // a refused one (a prediction of 0) is counted in its estimate
+    }
+    c.estimate = estimators_[i].estimate();
+    stretch.criteria.push_back(c);
+  }
   stretch.status = Status::Ok();
-  stretch.estimate = estimator_.estimate();
+  stretch.estimate = estimator().estimate();
   return stretch;
 }
 
-double DrivenRideCheck::Predict(double a_m, double b_m, const std::vector<double>& speeds_mps, std::string* why) {
+RideCriteriaValues DrivenRideCheck::Measure(double t_a, double t_b) const {
+  RideCriteriaMeter meter(options_.meter_dt_s);
+  if (rides_.empty()) return meter.Values();
+  const double dt = options_.meter_dt_s;
+  std::size_t j = 0;
+  for (double t = std::max(rides_.front().stamp_s, t_a - options_.meter_settle_s); t < t_b; t += dt) {
+    while (j + 1 < rides_.size() && rides_[j + 1].stamp_s <= t) ++j;
+    const Ride& p = rides_[j];
+    const Ride& q = j + 1 < rides_.size() ? rides_[j + 1] : p;
+    const double w = q.stamp_s > p.stamp_s ? std::clamp((t - p.stamp_s) / (q.stamp_s - p.stamp_s), 0.0, 1.0) : 0.0;
+    meter.Add(p.accel_mps2 + w * (q.accel_mps2 - p.accel_mps2), t >= t_a);
+  }
+  return meter.Values();
+}
+
+bool DrivenRideCheck::Predict(double a_m, double b_m, const std::vector<double>& speeds_mps, RideCriteriaValues* predicted,
+                              std::string* why) {
   const double ds = options_.ds_m;
   const long k0 = static_cast<long>(std::floor((a_m - options_.run_in_m) / ds));
   const long k1 = static_cast<long>(std::ceil((b_m + front_reach_m_) / ds)) + 1;
   if (z_left_m_.empty() || k0 < first_k_ || k1 >= first_k_ + static_cast<long>(z_left_m_.size())) {
     *why = "ground not previewed: the record holds no heights over odometer " + DescribeValue(k0 * ds) + " .. " +
            DescribeValue(k1 * ds) + " m";
-    return kNaN;
+    return false;
   }
   TrackProfiles ground;
   ground.s_start_m = static_cast<double>(k0) * ds;
@@ -214,26 +262,32 @@ double DrivenRideCheck::Predict(double a_m, double b_m, const std::vector<double
     const double left = z_left_m_[k - first_k_], right = z_right_m_[k - first_k_];
     if (!std::isfinite(left) || !std::isfinite(right)) {
       *why = "ground not previewed: unknown height at odometer " + DescribeValue(static_cast<double>(k) * ds) + " m";
-      return kNaN;
+      return false;
     }
     ground.z_left_m.push_back(left);
     ground.z_right_m.push_back(right);
   }
   if (ground.length_m() < simulator_.options().run_in_length_m) {
     *why = "ground of " + DescribeValue(ground.length_m()) + " m is shorter than the simulator's run-in";
-    return kNaN;
+    return false;
   }
   SimulationSession session(simulator_, ground, speeds_mps.front(), &workspace_);
   if (!session.running()) {
     *why = "prediction: " + session.Result().status.reason;
-    return kNaN;
+    return false;
   }
   const double dt = simulator_.options().newmark.time_step_s;
   const long max_steps = static_cast<long>(4.0 * (ground.length_m() + 20.0) / options_.min_speed_mps / dt);
+  RideCriteriaMeter meter(dt);
   double peak = 0.0, target = speeds_mps.front();
   while (session.Step(target)) {
     const double x = session.state().q[0];
-    if (x >= b_m) return peak;
+    if (x >= b_m) {
+      *predicted = meter.Values();
+      predicted->Set(RideCriterion::kPeak, peak);
+      return true;
+    }
+    meter.Add(session.vertical_accel_mps2(), x >= a_m);
     if (x >= a_m) {
       peak = std::max(peak, std::abs(session.vertical_accel_mps2()));
       // Linear between the metres' middles: a command that steps would jerk the drive.
@@ -244,7 +298,7 @@ double DrivenRideCheck::Predict(double a_m, double b_m, const std::vector<double
     if (session.steps() > max_steps) session.Abort("prediction: more than " + DescribeValue(max_steps) + " steps");
   }
   *why = "prediction: " + session.Result().status.reason;
-  return kNaN;
+  return false;
 }
 
 }  // namespace tsa

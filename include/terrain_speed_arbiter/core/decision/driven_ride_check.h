@@ -11,7 +11,11 @@
 // acceleration| while the reference point was in it. Predicted: the arbiter's simulator drives the
 // previewed ground from `run_in_m` before a (after its own flat run-in), its speed command following the
 // speed the vehicle drove each metre, and the largest |ride acceleration| while its reference point (the
-// chassis centre of mass) is in [a, b). Both are the peak criterion at the same ride point.
+// chassis centre of mass) is in [a, b). Both at the same ride point. Besides the peak (the paper's
+// criterion, from which the scale is learned), every criterion in `criteria` is compared the same way: the
+// measured ride resampled every `meter_dt_s` and the prediction's every simulator step go through a
+// RideCriteriaMeter (ride_criteria.h) settled over the ride before the stretch, accumulated over it; each
+// criterion has its own estimate.
 #pragma once
 
 #include <deque>
@@ -22,6 +26,7 @@
 
 #include "terrain_speed_arbiter/core/common/status.h"
 #include "terrain_speed_arbiter/core/decision/model_check.h"
+#include "terrain_speed_arbiter/core/dynamics/ride_criteria.h"
 #include "terrain_speed_arbiter/core/dynamics/simulator.h"
 #include "terrain_speed_arbiter/core/terrain/track_profile.h"
 
@@ -39,9 +44,21 @@ struct DrivenRideOptions {
   double min_predicted_mps2 = 1.0;
   double max_ride_gap_s = 0.1;      ///< a stretch with a longer gap between ride samples is not checked [s], > 0
   double max_pose_jump_m = 2.0;     ///< a pose this far from the previous one restarts the odometer [m], > 0
+  /// The criteria compared besides the peak (the peak always is, first); each once.
+  std::vector<RideCriterion> criteria;
+  double meter_dt_s = 0.005;        ///< the measured ride's resampling for the meter [s], in (0, 0.01]
+  double meter_settle_s = 2.0;      ///< ride before the stretch that settles the meter's filters [s], >= 0
   ModelCheckOptions estimator;
 
   bool IsValid(std::string* why) const;
+};
+
+/// One criterion of a checked stretch.
+struct DrivenCriterion {
+  RideCriterion criterion = RideCriterion::kPeak;
+  double predicted = 0.0;      ///< in the criterion's unit
+  double measured = 0.0;
+  ModelCheckEstimate estimate;  ///< that criterion's, after the stretch
 };
 
 /// One driven stretch, checked or not.
@@ -51,7 +68,9 @@ struct DrivenStretch {
   Status status;
   double start_stamp_s = 0.0, end_stamp_s = 0.0;  ///< when the reference point entered and left it [s]
   ModelCheckSample sample;          ///< odometer range, mean speed, predicted and measured peak [m/s^2]
-  ModelCheckEstimate estimate;      ///< after it
+  ModelCheckEstimate estimate;      ///< the peak's, after it (the scale)
+  /// When checked: the peak, then each of DrivenRideOptions::criteria, with its values and estimate.
+  std::vector<DrivenCriterion> criteria;
 };
 
 /// The driven stretches of one vehicle. Not thread-safe; deterministic for the same calls.
@@ -74,7 +93,12 @@ class DrivenRideCheck {
   std::vector<DrivenStretch> AddRide(double stamp_s, double vertical_accel_mps2);
 
   double odometer_m() const { return odometer_m_; }
-  const ModelCheckEstimator& estimator() const { return estimator_; }
+  /// The peak's estimator (the scale).
+  const ModelCheckEstimator& estimator() const { return estimators_.front(); }
+  /// The criteria compared: the peak, then DrivenRideOptions::criteria.
+  const std::vector<RideCriterion>& criteria() const { return criteria_; }
+  /// The estimate of criteria()[i].
+  const ModelCheckEstimate& estimate(std::size_t i) const { return estimators_.at(i).estimate(); }
   const DrivenRideOptions& options() const { return options_; }
   long unchecked_stretches() const { return unchecked_; }
 
@@ -89,13 +113,18 @@ class DrivenRideCheck {
   // When the reference point passed odometer `o`, by the poses (NaN if they do not reach it).
   double StampAt(double odometer_m) const;
   DrivenStretch Check(double a_m, double b_m, double t_a, double t_b);
-  // The ride predicted over [a, b) with `speeds_mps` the speed driven on each metre from a (NaN on failure, why in `why`).
-  double Predict(double a_m, double b_m, const std::vector<double>& speeds_mps, std::string* why);
+  // The ride predicted over [a, b) with `speeds_mps` the speed driven on each metre from a: false on failure
+  // (why in `why`).
+  bool Predict(double a_m, double b_m, const std::vector<double>& speeds_mps, RideCriteriaValues* predicted,
+               std::string* why);
+  // The measured criteria over [t_a, t_b) from the rides kept.
+  RideCriteriaValues Measure(double t_a, double t_b) const;
 
   const Simulator& simulator_;
   double front_reach_m_;
   DrivenRideOptions options_;
-  ModelCheckEstimator estimator_;
+  std::vector<RideCriterion> criteria_;
+  std::vector<ModelCheckEstimator> estimators_;  // one per criterion
   SimulationWorkspace workspace_;
   // The recorded ground: sample k at odometer (first_k_ + k) * ds.
   long first_k_ = 0;
