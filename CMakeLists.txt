@@ -138,7 +138,9 @@ install(TARGETS ${TSA_NODES} tsa RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTIN
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The demo's printer and its summary module, and its bag player (launch/demo.launch).
-catkin_install_python(PROGRAMS scripts/print_limits.py scripts/demo_summary.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# What the demo needs from an install space: its printer and summary, the bag's writer, the player.
+catkin_install_python(PROGRAMS scripts/print_limits.py scripts/demo_summary.py scripts/make_demo_bag.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # The plot of a closed-loop course run (doc/course.md): executable, so installed (catkin_lint).
 catkin_install_python(PROGRAMS scripts/plot_course_run.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(PROGRAMS scripts/play_demo_bag.sh scripts/slurm_build_db.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

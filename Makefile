@@ -5,7 +5,7 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 BUILD_DIR ?= $(CURDIR)/.build
 export TSA_BUILD_DIR := $(BUILD_DIR)
 
-.PHONY: all deps build demo test test-asan test-cluster fuzz lint bench clean
+.PHONY: all deps build demo test test-asan test-cluster test-install fuzz lint bench clean
 
 all: build
 
@@ -24,6 +24,10 @@ demo: build
 test: build
 	@bash scripts/lint.sh
 	@bash scripts/run_tests.sh
+
+# The install space: a staged install, then the installed node, tsa and demo with only it sourced.
+test-install: build
+	@bash scripts/test_install.sh
 
 # Core unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (plain CMake, no ROS).
 test-asan: deps

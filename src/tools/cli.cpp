@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 namespace tsa {
@@ -199,6 +200,18 @@ JsonWriter& JsonWriter::NumberArray(const std::vector<double>& values) {
   BeginArray();
   for (const double v : values) Value(v);
   return EndArray();
+}
+
+std::string DefaultConfigFile(const std::string& name) {
+  namespace fs = std::filesystem;
+  if (const char* dir = std::getenv("TSA_CONFIG_DIR"); dir != nullptr && *dir != '\0') return (fs::path(dir) / name).string();
+  std::error_code error;
+  const fs::path exe = fs::canonical("/proc/self/exe", error);
+  if (!error) {
+    const fs::path share = exe.parent_path().parent_path().parent_path() / "share" / "terrain_speed_arbiter" / "config" / name;
+    if (fs::exists(share, error)) return share.string();
+  }
+  return (fs::path(TSA_SOURCE_DIR_FOR_TOOLS) / "config" / name).string();
 }
 
 }  // namespace cli

@@ -39,6 +39,12 @@ class CommandLine {
   std::vector<std::string> positional_;
 };
 
+/// The package's config file `name` (e.g. "vehicle_666.yaml"), the default of --vehicle, --db and --modes:
+/// in $TSA_CONFIG_DIR when set; else in the share directory of the install space the tool runs from
+/// (<prefix>/share/terrain_speed_arbiter/config beside <prefix>/lib/terrain_speed_arbiter/tsa); else in the
+/// source tree it was built from (a devel space).
+std::string DefaultConfigFile(const std::string& name);
+
 /// Minimal JSON writer: objects, arrays, numbers (non-finite as null), strings, booleans.
 class JsonWriter {
  public:

@@ -29,7 +29,6 @@ constexpr double kG_mps2 = 9.80665;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A config file of the source tree, the default of --vehicle, --db and --modes (as tsa decide's --modes).
-std::string DefaultConfigFile(const std::string& name) { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/" + name; }
 
 // "stretch 3 'speed bump'", or "stretch 3 (bump)" for an unnamed stretch: for the text output.
 std::string StretchText(const Course& course, std::size_t index) {

@@ -12,14 +12,12 @@ namespace tsa {
 namespace cli {
 namespace {
 
-std::string DefaultModesFile() { return std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/modes.yaml"; }
-
-// --vehicle, --db, --modes (default config/modes.yaml) and --allow-other-vehicle.
+// --vehicle, --db, --modes (by default the package's config files) and --allow-other-vehicle.
 ArbiterFiles FilesOf(const CommandLine& args) {
   ArbiterFiles files;
-  files.vehicle_file = args.String("vehicle");
-  files.database_file = args.String("db");
-  files.modes_file = args.String("modes", DefaultModesFile());
+  files.vehicle_file = args.String("vehicle", DefaultConfigFile("vehicle_666.yaml"));
+  files.database_file = args.String("db", DefaultConfigFile("accel_db_vehicle_666.yaml"));
+  files.modes_file = args.String("modes", DefaultConfigFile("modes.yaml"));
   files.allow_other_vehicle = args.Has("allow-other-vehicle");
   return files;
 }
@@ -155,10 +153,10 @@ int RunModeSpeeds(const CommandLine& args) {
 
 int RunPaperTables(const CommandLine& args) {
   args.RejectUnknown({"vehicle", "modes", "length", "seed"});
-  const VehicleParams params = VehicleFromFile(args.String("vehicle", std::string(TSA_SOURCE_DIR_FOR_TOOLS) + "/config/vehicle_666.yaml"));
+  const VehicleParams params = VehicleFromFile(args.String("vehicle", DefaultConfigFile("vehicle_666.yaml")));
   const VehicleModel model(params);
   const Simulator simulator(model, SimulatorOptions{});
-  const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultModesFile()));
+  const OperationModesResult modes = LoadOperationModes(args.String("modes", DefaultConfigFile("modes.yaml")));
   if (!modes.status.ok) {
     std::cerr << "tsa paper-tables: " << modes.status.reason << "\n";
     return 1;

@@ -1,5 +1,6 @@
 // `tsa`: the package's command-line tool (rosrun terrain_speed_arbiter tsa <command> ...).
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -14,10 +15,13 @@ namespace {
 
 // Every subcommand, in the order `tsa --help` lists them.
 const Command kCommands[] = {
-    {"version", "print the package version", "tsa version",
+    {"version", "print the package version and where the package's config files are read from",
+     "tsa version   (first line: the version; second: \"config: DIR\", the directory of the default vehicle,\n"
+     "              database and modes)",
      [](const CommandLine& args) {
        args.RejectUnknown({});
-       std::cout << TSA_VERSION << "\n";
+       std::cout << TSA_VERSION << "\n"
+                 << "config: " << std::filesystem::path(DefaultConfigFile("modes.yaml")).parent_path().string() << "\n";
        return 0;
      },
      ""},
@@ -61,8 +65,9 @@ const Command kCommands[] = {
      "file's build date is now, or SOURCE_DATE_EPOCH when set (then two builds of one recipe are identical).",
      RunBuildDb, "plan"},
     {"decide", "maximum safe speed of one operation mode over a profile (database, or simulation with --verify)",
-     "tsa decide --vehicle FILE --db FILE --profile FILE.csv --mode NAME [--modes FILE] [--verify] [--budget S] [--threads N]\n"
-     "       [--confidence P] [--fuzzy] [--allow-other-vehicle] [--json]\n"
+     "tsa decide --profile FILE.csv --mode NAME [--vehicle FILE] [--db FILE] [--modes FILE] [--verify] [--budget S]\n"
+     "       [--threads N] [--confidence P] [--fuzzy] [--allow-other-vehicle] [--json]\n"
+     "  --vehicle, --db, --modes  default: the package's config/vehicle_666.yaml, accel_db_vehicle_666.yaml, modes.yaml\n"
      "  --confidence probability with which the limit keeps the mode's limits on random road, in (0.5, 0.999)\n"
      "              (default 0.9); the speed at the point estimate is printed beside it\n"
      "  --budget    time for the simulations of the decision [s] (default 0.06), counted on a modelled clock at 2 ms per\n"
@@ -71,7 +76,7 @@ const Command kCommands[] = {
      "              threads + 1 lanes, so the answer depends on it and not on the machine",
      RunDecide, "verify json fuzzy allow-other-vehicle"},
     {"mode-speeds", "each mode's database speed at every roughness level, at the confidence and at the point estimate (JSON)",
-     "tsa mode-speeds --vehicle FILE --db FILE [--modes FILE] [--confidence P] [--dof NU] [--allow-other-vehicle]\n"
+     "tsa mode-speeds [--vehicle FILE] [--db FILE] [--modes FILE] [--confidence P] [--dof NU] [--allow-other-vehicle]\n"
      "  --dof  degrees of freedom of the roughness estimate the confidence bounds (default 55: a 10 m window of the\n"
      "         default estimate); 0 m/s where the database has no answer",
      RunModeSpeeds, "allow-other-vehicle"},
@@ -81,9 +86,9 @@ const Command kCommands[] = {
      "  --course    course file (format terrain_speed_arbiter/course, doc/course.md); a refused one is exit 2\n"
      "  --mode      operation mode of --modes that drives it\n"
      "  --sensor    what the arbiter's preview is made from: ideal (the course's height field, default) or lidar\n"
-     "  --vehicle   vehicle file (default config/vehicle_666.yaml)\n"
-     "  --db        acceleration database (default config/accel_db_vehicle_666.yaml)\n"
-     "  --modes     operation modes (default config/modes.yaml)\n"
+     "  --vehicle   vehicle file (default the package's config/vehicle_666.yaml)\n"
+     "  --db        acceleration database (default the package's config/accel_db_vehicle_666.yaml)\n"
+     "  --modes     operation modes (default the package's config/modes.yaml)\n"
      "  --json      one JSON object on stdout instead of the text summary (non-finite numbers as null)\n"
      "  --trace     CSV of the run every --trace-period (default 0.1 s): time_s,s_m (front wheels),speed_mps,\n"
      "              command_mps,limit_mps,peak_accel_mps2 (since the previous row),accel_limit_mps2,fallback,stretch,\n"
@@ -144,7 +149,9 @@ const Command kCommands[] = {
 };
 
 void PrintOverview(std::ostream& out) {
-  out << "usage: tsa <command> [options]   (tsa <command> --help for its options)\n\ncommands:\n";
+  out << "usage: tsa <command> [options]   (tsa <command> --help for its options)\n"
+         "The package's config files (the default vehicle, database and modes) are read from $TSA_CONFIG_DIR when\n"
+         "set, else from the install space's share/terrain_speed_arbiter/config, else from the source tree.\n\ncommands:\n";
   for (const Command& command : kCommands) {
     out << "  " << command.name << std::string(16 - std::string(command.name).size(), ' ') << command.summary
         << "\n";
