@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace tsa {
 namespace {
 
@@ -213,6 +215,42 @@ TEST(FailSafeSupervisor, LateDecisionsStandOnlyWhileTheInputsAreFresh) {
   const auto late = supervisor.Step(12.0, Status::Ok(), Status::Ok());
   EXPECT_EQ(late.status, ArbiterStatus::kFailsafe);
   EXPECT_DOUBLE_EQ(late.commanded_speed_mps, 0.0);
+}
+
+// Live tuning: a new fallback speed, hold time and rise rate take effect from the next cycle, the state
+// kept; invalid tuning is refused and changes nothing.
+TEST(FailSafeSupervisor, TuningTakesEffectNextCycleAndInvalidTuningIsRefused) {
+  FailSafeSupervisor supervisor = Running();
+  ASSERT_DOUBLE_EQ(supervisor.Step(10.08, Status::Ok(), Status::Ok()).commanded_speed_mps, 6.0);
+  FailSafeOptions tuned = Options();
+  tuned.governor.hold_time_s = 1.0;
+  tuned.governor.rise_rate_mps2 = 1.0;
+  tuned.fallback_speed_mps = 0.5;
+  ASSERT_TRUE(supervisor.SetTuning(tuned).ok);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.1, Status::Ok(), Status::Ok()).commanded_speed_mps, 6.0);  // the decision stands
+  supervisor.DecisionMade(Status::Ok(), 2.0, false, "", 10.2);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.2, Status::Ok(), Status::Ok()).commanded_speed_mps, 2.0);  // falls at once
+  supervisor.DecisionMade(Status::Ok(), 6.0, false, "", 10.5);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.5, Status::Ok(), Status::Ok()).commanded_speed_mps, 2.0);  // held (1 s)
+  ASSERT_TRUE(supervisor.MapReceived(10.9, 10.9).ok);
+  ASSERT_TRUE(supervisor.PathReceived(10.9, 10.9).ok);
+  EXPECT_DOUBLE_EQ(supervisor.Step(11.1, Status::Ok(), Status::Ok()).commanded_speed_mps, 2.0);  // still held
+  const double rising = supervisor.Step(11.7, Status::Ok(), Status::Ok()).commanded_speed_mps;
+  EXPECT_GT(rising, 2.0);
+  EXPECT_LE(rising, 2.0 + 1.0 * (11.7 - 11.1) + 1e-9);  // at 1 m/s^2, not 100
+  // The fallback: 0.5 m/s once the inputs age out (never above what stands).
+  const auto stale = supervisor.Step(13.0, Status::Ok(), Status::Ok());
+  EXPECT_EQ(stale.status, ArbiterStatus::kFailsafe);
+  EXPECT_DOUBLE_EQ(stale.commanded_speed_mps, 0.5);
+  FailSafeOptions bad = tuned;
+  bad.governor.rise_rate_mps2 = 0.0;
+  EXPECT_FALSE(supervisor.SetTuning(bad).ok);
+  bad = tuned;
+  bad.fallback_speed_mps = std::nan("");
+  const Status refused = supervisor.SetTuning(bad);
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("fallback"), std::string::npos) << refused.reason;
+  EXPECT_DOUBLE_EQ(supervisor.Step(13.1, Status::Ok(), Status::Ok()).commanded_speed_mps, 0.5);
 }
 
 TEST(FailSafeSupervisor, RejectsInvalidOptions) {

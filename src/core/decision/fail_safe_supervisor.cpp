@@ -93,4 +93,16 @@ SupervisorOutput FailSafeSupervisor::Step(double now_s, const Status& database, 
   return out;
 }
 
+Status FailSafeSupervisor::SetTuning(const FailSafeOptions& options) {
+  FailSafeOptions next = options_;
+  next.fallback_speed_mps = options.fallback_speed_mps;
+  next.governor.hold_time_s = options.governor.hold_time_s;
+  next.governor.rise_rate_mps2 = options.governor.rise_rate_mps2;
+  std::string why;
+  if (!next.IsValid(&why)) return Status::Failure(why);
+  options_ = next;
+  governor_.SetTiming(next.governor.hold_time_s, next.governor.rise_rate_mps2);
+  return Status::Ok();
+}
+
 }  // namespace tsa

@@ -47,4 +47,12 @@ double LimitGovernor::Update(double target_mps, double now_s) {
   return commanded_mps_;
 }
 
+void LimitGovernor::SetTiming(double hold_time_s, double rise_rate_mps2) {
+  LimitGovernorOptions next = options_;
+  next.hold_time_s = hold_time_s;
+  next.rise_rate_mps2 = rise_rate_mps2;
+  RequireValid(next, "LimitGovernor timing");
+  options_ = next;
+}
+
 }  // namespace tsa

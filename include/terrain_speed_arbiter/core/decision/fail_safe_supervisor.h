@@ -58,6 +58,11 @@ class FailSafeSupervisor {
   /// Forget the last decision (e.g. the active mode changed and its speed is not decided yet).
   void ClearDecision() { has_decision_ = false; }
 
+  /// Live tuning: the fallback speed and the governor's hold time and rise rate of `options` from the
+  /// next cycle on (the timeouts stay as they are); the state (inputs, decision, commanded limit) is kept.
+  /// Invalid options are refused with the reason and change nothing.
+  Status SetTuning(const FailSafeOptions& options);
+
   /// One publishing cycle at now_s; `database` and `tf` are the current health of those inputs.
   SupervisorOutput Step(double now_s, const Status& database, const Status& tf);
 

@@ -29,6 +29,10 @@ class LimitGovernor {
   /// restarts the hold without raising the limit.
   double Update(double target_mps, double now_s);
 
+  /// New hold time and rise rate (valid as LimitGovernorOptions' are, else std::invalid_argument), from
+  /// the next update on; the commanded limit and the time of the last fall stay.
+  void SetTiming(double hold_time_s, double rise_rate_mps2);
+
   /// The last commanded limit [m/s].
   double commanded_mps() const { return commanded_mps_; }
 
