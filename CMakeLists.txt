@@ -9,6 +9,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   grid_map_msgs
   message_generation
@@ -31,12 +32,14 @@ find_package(octomap REQUIRED)
 add_message_files(FILES ModelCheck.msg RoadAssessment.msg SpeedLimit.msg SpeedLimits.msg)
 add_service_files(FILES SetMode.srv)
 generate_messages(DEPENDENCIES std_msgs)
+# Live tuning (dynamic_reconfigure): terrain_speed_arbiter/SpeedArbiterConfig.h.
+generate_dynamic_reconfigure_options(cfg/SpeedArbiter.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS
-    diagnostic_updater geometry_msgs grid_map_msgs message_runtime nav_msgs octomap_msgs
+    diagnostic_updater dynamic_reconfigure geometry_msgs grid_map_msgs message_runtime nav_msgs octomap_msgs
     pcl_conversions roscpp sensor_msgs std_msgs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
@@ -71,7 +74,7 @@ target_compile_definitions(tsa PRIVATE TSA_SOURCE_DIR_FOR_TOOLS="${PROJECT_SOURC
 file(GLOB TSA_ROS_SOURCES CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(${PROJECT_NAME}_ros ${TSA_ROS_SOURCES})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_adapters ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS} ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 file(GLOB TSA_NODE_SOURCES CONFIGURE_DEPENDS src/nodes/*_main.cpp)
 set(TSA_NODES)
 foreach(node_source ${TSA_NODE_SOURCES})

@@ -24,6 +24,7 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>

@@ -17,7 +17,7 @@ packages=(
   # ROS libraries and tools
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-eigen-dev libdiagnostic-updater-dev librosbag-dev
   python3-rostest python3-roslaunch python3-rosbag python3-rostopic python3-rosnode python3-rosservice
-  python3-rosmsg python3-rosparam rosbash
+  python3-rosmsg python3-rosparam rosbash libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
   # terrain and maths libraries
   libpcl-dev libpcl-conversions-dev liboctomap-dev libeigen3-dev libyaml-cpp-dev
   # tests, benchmarks, the independent dynamics engine and the sanitizer/fuzzer toolchain

@@ -44,11 +44,12 @@ std::string ReadingRefusalKind(const std::string& reason) {
 }  // namespace
 
 ImuModelCheck::ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options,
-                             const Arbiter& arbiter, const tf2_ros::Buffer& tf)
+                             std::shared_ptr<const Arbiter> arbiter, const tf2_ros::Buffer& tf)
     : options_(options),
+      arbiter_(std::move(arbiter)),
       tf_(tf),
-      ride_point_B_m_(arbiter.vehicle().ride_point_m),
-      check_(arbiter.decider().simulator(), FrontReachM(arbiter), WithModeCriteria(options.model_check, arbiter)) {
+      ride_point_B_m_(arbiter_->vehicle().ride_point_m),
+      check_(arbiter_->decider().simulator(), FrontReachM(*arbiter_), WithModeCriteria(options.model_check, *arbiter_)) {
   publisher_ = private_nh.advertise<terrain_speed_arbiter::ModelCheck>("model_check", 20);
   subscriber_ = nh.subscribe(options_.imu_topic, 200, &ImuModelCheck::OnImu, this);
   ROS_INFO_STREAM("speed_arbiter: model check on " << options_.imu_topic << ", " << options_.model_check.stretch_length_m

@@ -77,7 +77,7 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
   }
   if (!options_.imu_topic.empty()) {
     if (arbiter_) {
-      model_check_ = std::make_unique<ImuModelCheck>(nh_, private_nh_, options_, *arbiter_, tf_buffer_);
+      model_check_ = std::make_unique<ImuModelCheck>(nh_, private_nh_, options_, arbiter_, tf_buffer_);
     } else {
       ROS_WARN_STREAM("speed_arbiter: no model check on " << options_.imu_topic << ": the database is unusable");
     }
@@ -85,6 +85,10 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
   diagnostics_.setHardwareID("terrain_speed_arbiter");
   diagnostics_.add("speed arbiter", this, &SpeedArbiterNode::Diagnose);
 
+  live_.modes = modes_;
+  live_.options = options_.arbiter;
+  live_.active_mode = active_mode_;
+  StartLiveTuning();
   timer_ = nh_.createTimer(ros::Duration(1.0 / options_.rate_hz), &SpeedArbiterNode::OnTimer, this);
   worker_ = std::thread(&SpeedArbiterNode::WorkerLoop, this);
   ROS_INFO_STREAM("speed_arbiter: map_type " << options_.map_type << ", modes " << ModeNames(modes_) << ", active "
@@ -93,6 +97,7 @@ SpeedArbiterNode::SpeedArbiterNode(ros::NodeHandle nh, ros::NodeHandle private_n
 }
 
 SpeedArbiterNode::~SpeedArbiterNode() {
+  reconfigure_server_.reset();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
@@ -194,6 +199,7 @@ bool SpeedArbiterNode::SwitchMode(const std::string& mode, std::string* message)
     return false;
   }
   active_mode_ = mode;
+  live_.active_mode = mode;
   // The new mode's speed from the latest decision (every mode is decided each cycle).
   supervisor_.ClearDecision();
   if (has_decisions_) {
@@ -211,6 +217,7 @@ bool SpeedArbiterNode::SwitchMode(const std::string& mode, std::string* message)
 void SpeedArbiterNode::OnModeTopic(const std_msgs::String::ConstPtr& msg) {
   std::string message;
   if (SwitchMode(msg->data, &message)) {
+    PublishLiveSettings();
     ROS_INFO_STREAM("speed_arbiter: " << message);
   } else {
     ROS_WARN_STREAM("speed_arbiter: " << message);
@@ -220,6 +227,7 @@ void SpeedArbiterNode::OnModeTopic(const std_msgs::String::ConstPtr& msg) {
 bool SpeedArbiterNode::OnSetMode(terrain_speed_arbiter::SetMode::Request& request,
                                  terrain_speed_arbiter::SetMode::Response& response) {
   response.success = SwitchMode(request.mode, &response.message);
+  if (response.success) PublishLiveSettings();
   return true;
 }
 
@@ -319,7 +327,14 @@ void SpeedArbiterNode::WorkerLoop() {
 }
 
 bool SpeedArbiterNode::DecideOnce() {
-  if (!arbiter_) return false;
+  std::shared_ptr<const Arbiter> arbiter;
+  std::uint64_t generation = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    arbiter = arbiter_;
+    generation = live_generation_;
+  }
+  if (!arbiter) return false;
   grid_map_msgs::GridMap::ConstPtr grid_map;
   sensor_msgs::PointCloud2::ConstPtr cloud;
   octomap_msgs::Octomap::ConstPtr octomap;
@@ -432,7 +447,7 @@ bool SpeedArbiterNode::DecideOnce() {
     supervisor_.DecisionMade(Status::Failure("tracks: " + reason), 0.0, false, "", ros::Time::now().toSec());
   };
   if (grid_map) {
-    const TrackCorridorResult corridor = arbiter_->Corridor(path_xy, vehicle_xy);
+    const TrackCorridorResult corridor = arbiter->Corridor(path_xy, vehicle_xy);
     if (!corridor.status.ok) {
       fail_tracks(corridor.status.reason);
       return new_map;
@@ -467,7 +482,7 @@ bool SpeedArbiterNode::DecideOnce() {
   }
   const auto start = std::chrono::steady_clock::now();
   const double ride_scale = model_check_ ? model_check_->DecisionScale() : 1.0;
-  ArbiterDecision decided = arbiter_->Decide(grid_, path_xy, vehicle_xy, &workspace_, ride_scale);
+  ArbiterDecision decided = arbiter->Decide(grid_, path_xy, vehicle_xy, &workspace_, ride_scale);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!decided.status.ok) {
     fail_tracks(decided.tracks.status.reason);
@@ -482,6 +497,7 @@ bool SpeedArbiterNode::DecideOnce() {
 
   std::lock_guard<std::mutex> lock(mutex_);
   last_solve_time_s_ = solve_s;
+  if (generation == live_generation_) supervisor_.ReleaseSettingsHold();  // decided with the settings in force
   for (const ModeDecision& decision : decisions.modes) {
     if (decision.mode == active_mode_) {
       supervisor_.DecisionMade(decision.status, decision.max_speed_mps, decision.degraded, decision.reason,
@@ -562,6 +578,7 @@ void SpeedArbiterNode::Diagnose(diagnostic_updater::DiagnosticStatusWrapper& sta
   status.add("tf", tf_reason_.empty() ? std::string("ok") : tf_reason_);
   status.add("database", database_status_.ok ? options_.database_file : database_status_.reason);
   status.add("solve time [s]", last_solve_time_s_);
+  status.add("live tuning", reconfigure_reason_.empty() ? std::string("ok") : "last change refused: " + reconfigure_reason_);
   if (model_check_) model_check_->Diagnose(status, now);
 }
 

@@ -253,6 +253,28 @@ TEST(FailSafeSupervisor, TuningTakesEffectNextCycleAndInvalidTuningIsRefused) {
   EXPECT_DOUBLE_EQ(supervisor.Step(13.1, Status::Ok(), Status::Ok()).commanded_speed_mps, 0.5);
 }
 
+// A change of settings holds the target at what is commanded until a decision made with the change: a
+// mode switched to a faster one meanwhile (its speed decided with the old settings) waits, a slower one
+// falls at once; after the release the limit rises as the governor lets it.
+TEST(FailSafeSupervisor, ASettingsChangeHoldsTheLimitUntilItsDecision) {
+  FailSafeSupervisor supervisor = Running();
+  ASSERT_DOUBLE_EQ(supervisor.Step(10.08, Status::Ok(), Status::Ok()).commanded_speed_mps, 6.0);
+  supervisor.HoldForSettingsChange();
+  EXPECT_TRUE(supervisor.settings_hold());
+  supervisor.DecisionMade(Status::Ok(), 9.0, false, "", 10.1);  // the faster mode's old decision
+  const auto held = supervisor.Step(10.1, Status::Ok(), Status::Ok());
+  EXPECT_DOUBLE_EQ(held.commanded_speed_mps, 6.0);
+  EXPECT_TRUE(Says(held, "held at 6 m/s until a decision made with the new settings")) << held.reason;
+  supervisor.DecisionMade(Status::Ok(), 4.0, false, "", 10.2);  // lower: at once
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.2, Status::Ok(), Status::Ok()).commanded_speed_mps, 4.0);
+  supervisor.HoldForSettingsChange();  // a second change: the lower hold stands
+  supervisor.DecisionMade(Status::Ok(), 9.0, false, "", 10.3);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.3, Status::Ok(), Status::Ok()).commanded_speed_mps, 4.0);
+  supervisor.ReleaseSettingsHold();
+  supervisor.DecisionMade(Status::Ok(), 9.0, false, "", 10.4);
+  EXPECT_DOUBLE_EQ(supervisor.Step(10.5, Status::Ok(), Status::Ok()).commanded_speed_mps, 9.0);
+}
+
 TEST(FailSafeSupervisor, RejectsInvalidOptions) {
   FailSafeOptions options = Options();
   options.map_timeout_s = 0.0;

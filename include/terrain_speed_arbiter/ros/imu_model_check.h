@@ -24,9 +24,10 @@ namespace tsa {
 
 class ImuModelCheck {
  public:
-  /// Subscribes to options.imu_topic and advertises ~model_check. `arbiter` and `tf` must outlive it.
-  ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options, const Arbiter& arbiter,
-                const tf2_ros::Buffer& tf);
+  /// Subscribes to options.imu_topic and advertises ~model_check. `tf` must outlive it; the arbiter whose
+  /// simulator predicts (the one at start: live tuning changes neither the vehicle nor its simulator) is kept.
+  ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options,
+                std::shared_ptr<const Arbiter> arbiter, const tf2_ros::Buffer& tf);
 
   /// A decision's preview, with the vehicle at `vehicle_xy_m` in `map_frame` at arc length `vehicle_s_m`.
   void AddPreview(const TrackProfiles& preview, double vehicle_s_m, const Eigen::Vector2d& vehicle_xy_m,
@@ -45,6 +46,7 @@ class ImuModelCheck {
                   const ros::Time& stamp);
 
   NodeOptions options_;
+  std::shared_ptr<const Arbiter> arbiter_;
   const tf2_ros::Buffer& tf_;
   Eigen::Vector3d ride_point_B_m_ = Eigen::Vector3d::Zero();
   ros::Subscriber subscriber_;

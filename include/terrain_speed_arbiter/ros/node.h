@@ -9,7 +9,9 @@
 #include <string>
 #include <thread>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <geometry_msgs/Twist.h>
 #include <grid_map_msgs/GridMap.h>
 #include <nav_msgs/Path.h>
@@ -21,10 +23,12 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "terrain_speed_arbiter/SetMode.h"
+#include "terrain_speed_arbiter/SpeedArbiterConfig.h"
 #include "terrain_speed_arbiter/SpeedLimits.h"
 #include "terrain_speed_arbiter/core/arbiter.h"
 #include "terrain_speed_arbiter/core/decision/fail_safe_supervisor.h"
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
+#include "terrain_speed_arbiter/core/live_settings.h"
 #include "terrain_speed_arbiter/core/terrain/height_grid.h"
 #include "terrain_speed_arbiter/ros/guarded_message.h"
 #include "terrain_speed_arbiter/ros/imu_model_check.h"
@@ -72,13 +76,21 @@ class SpeedArbiterNode {
   Status TfHealth(const std::string& path_frame);
   void Publish(const SupervisorOutput& out, const ros::Time& now);
   void Diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
+  // Live tuning (node_live_tuning.cpp): the dynamic_reconfigure server, started last in the constructor;
+  // a change is validated (ApplyLiveSettings), refused whole or applied: the arbiter rebuilt when the modes
+  // or the decision's options change, the supervisor retuned, the active mode switched; the commanded limit
+  // cannot rise until a decision made with the change.
+  void StartLiveTuning();
+  void OnReconfigure(terrain_speed_arbiter::SpeedArbiterConfig& config, std::uint32_t level);
+  // The server's config from the settings in force (after a mode switch by topic or service).
+  void PublishLiveSettings();
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
   NodeOptions options_;
   std::vector<OperationMode> modes_;
   Status database_status_;
-  std::unique_ptr<const Arbiter> arbiter_;  // empty when the database is unusable
+  std::shared_ptr<const Arbiter> arbiter_;  // empty when the database is unusable; replaced by live tuning (mutex_)
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
@@ -88,6 +100,8 @@ class SpeedArbiterNode {
   ros::Timer timer_;
   diagnostic_updater::Updater diagnostics_;
   std::unique_ptr<ImuModelCheck> model_check_;  // with imu_topic and a usable database
+  boost::recursive_mutex reconfigure_mutex_;  // dynamic_reconfigure's, held while its callback runs
+  std::unique_ptr<dynamic_reconfigure::Server<terrain_speed_arbiter::SpeedArbiterConfig>> reconfigure_server_;
 
   // Shared between callbacks, timer and worker; guarded by mutex_.
   std::mutex mutex_;
@@ -117,6 +131,10 @@ class SpeedArbiterNode {
   ros::Time last_publish_time_;
   ArbiterStatus last_status_ = ArbiterStatus::kFailsafe;
   std::mutex cycle_mutex_;  // one publishing cycle at a time (timer and worker); taken before mutex_
+  LiveConfiguration live_;          // the settings in force (modes, options, active mode)
+  std::uint64_t live_generation_ = 0;  // counts the changes taken
+  bool live_started_ = false;       // the server's first call (the start-up settings) is not a change
+  std::string reconfigure_reason_;  // why the latest change was refused, for diagnostics
 
   // Worker-only state.
   std::uint64_t converted_map_version_ = 0;

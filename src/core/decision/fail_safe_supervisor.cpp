@@ -89,8 +89,18 @@ SupervisorOutput FailSafeSupervisor::Step(double now_s, const Status& database, 
     out.status = ArbiterStatus::kFailsafe;
     out.reason = failure;
   }
+  if (settings_hold_ && out.target_speed_mps > settings_hold_mps_) {
+    out.target_speed_mps = settings_hold_mps_;
+    out.reason += (out.reason.empty() ? "" : "; ") +
+                  std::string("held at ") + DescribeValue(settings_hold_mps_) + " m/s until a decision made with the new settings";
+  }
   out.commanded_speed_mps = governor_.Update(out.target_speed_mps, now_s);
   return out;
+}
+
+void FailSafeSupervisor::HoldForSettingsChange() {
+  settings_hold_mps_ = settings_hold_ ? std::min(settings_hold_mps_, governor_.commanded_mps()) : governor_.commanded_mps();
+  settings_hold_ = true;
 }
 
 Status FailSafeSupervisor::SetTuning(const FailSafeOptions& options) {

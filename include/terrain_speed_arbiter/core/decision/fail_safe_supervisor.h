@@ -63,6 +63,13 @@ class FailSafeSupervisor {
   /// Invalid options are refused with the reason and change nothing.
   Status SetTuning(const FailSafeOptions& options);
 
+  /// Settings changed (live tuning): the target stays at most the limit commanded now until
+  /// ReleaseSettingsHold (the node calls it with the first decision made with the new settings). A second
+  /// hold before the release keeps the lower of the two.
+  void HoldForSettingsChange();
+  void ReleaseSettingsHold() { settings_hold_ = false; }
+  bool settings_hold() const { return settings_hold_; }
+
   /// One publishing cycle at now_s; `database` and `tf` are the current health of those inputs.
   SupervisorOutput Step(double now_s, const Status& database, const Status& tf);
 
@@ -80,6 +87,8 @@ class FailSafeSupervisor {
   bool decision_degraded_ = false;
   std::string decision_note_;
   double decision_time_s_ = std::numeric_limits<double>::quiet_NaN();
+  bool settings_hold_ = false;
+  double settings_hold_mps_ = 0.0;
 };
 
 }  // namespace tsa
