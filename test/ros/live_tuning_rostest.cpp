@@ -124,6 +124,11 @@ TEST(LiveTuning, TheActiveModePreviewAndVerificationChange) {
       &m))
       << "no decision in patrol, with a 20 m preview, verified";
   EXPECT_NEAR(m.commanded_speed, ModeLimit(m, "patrol"), 1e-9);
+  // A budget too small for any simulation: the decisions stand unverified, on the database with its margin.
+  ASSERT_TRUE(Reconfigure({{{"time_budget", 1e-6}}, {}, {}}, &read_back));
+  ASSERT_TRUE(Decided([](const SpeedLimits& x) { return !Limit(x, "patrol")->verified; }, &m)) << "verified within 1 us";
+  ASSERT_TRUE(Reconfigure({{{"time_budget", 5.0}}, {}, {}}, &read_back));
+  ASSERT_TRUE(Decided([](const SpeedLimits& x) { return Limit(x, "patrol")->verified; }, &m));
   ASSERT_TRUE(Reconfigure({{{"preview_length", 30.0}}, {{"verification", false}}, {{"active_mode", "driving"}}}, &read_back));
   ASSERT_TRUE(Decided([](const SpeedLimits& x) { return x.active_mode == "driving" && x.road.preview_length > 29.0; }, &m));
 }
@@ -172,6 +177,16 @@ TEST(LiveTuning, TheFallbackHoldAndRiseChange) {
   const double rise_s = ros::WallTime::now().toSec() - t0;
   std::cout << "from the 0.3 m/s fallback to 1 m/s in " << rise_s << " s at 0.5 m/s per s\n";
   EXPECT_GT(rise_s, (1.0 - 0.3) / 0.5 - 0.3);
+  // A hold time of 1 s: after the next fall the limit stays down at least that long.
+  ASSERT_TRUE(Reconfigure({{{"hold_time", 1.0}, {"rise_rate", 100.0}}, {}, {}}, &read_back));
+  feeder->publish_map = false;
+  ASSERT_TRUE(node->WaitFor([](const SpeedLimits& x) { return tsa_test::IsFailsafe(x); }, 10.0, &failsafe));
+  const double fell = ros::WallTime::now().toSec();
+  feeder->publish_map = true;
+  ASSERT_TRUE(Decided([](const SpeedLimits& x) { return x.commanded_speed > 1.0; }, &recovered));
+  const double held_s = ros::WallTime::now().toSec() - fell;
+  std::cout << "held " << held_s << " s after the fall with hold_time 1 s\n";
+  EXPECT_GT(held_s, 0.9);
   ASSERT_TRUE(Reconfigure({{{"fallback_speed", 0.5}, {"hold_time", 0.0}, {"rise_rate", 100.0}}, {}, {}}, &read_back));
 }
 
