@@ -13,6 +13,7 @@
   <arg name="database" default="$(find terrain_speed_arbiter)/config/accel_db_vehicle_666.yaml"/>
   <arg name="mode" default="driving"/>
   <arg name="rate" default="1.0" doc="bag playback rate"/>
+  <arg name="rviz" default="false" doc="open RViz on the demo (config/rviz/speed_arbiter.rviz)"/>
 
   <param name="use_sim_time" value="true"/>
 
@@ -23,6 +24,7 @@
     <arg name="mode" value="$(arg mode)"/>
     <arg name="database" value="$(arg database)"/>
     <arg name="output" value="log"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
 
   <node pkg="terrain_speed_arbiter" type="print_limits.py" name="print_limits" output="screen">

@@ -16,6 +16,7 @@
   <arg name="config" default="$(find terrain_speed_arbiter)/config/arbiter.yaml" doc="node parameters"/>
   <arg name="node_name" default="speed_arbiter"/>
   <arg name="output" default="screen"/>
+  <arg name="rviz" default="false" doc="open RViz with config/rviz/speed_arbiter.rviz (map, tracks coloured by speed, limit, path, vehicle)"/>
 
   <node pkg="terrain_speed_arbiter" type="speed_arbiter_node" name="$(arg node_name)" output="$(arg output)" required="false">
     <rosparam command="load" file="$(arg config)"/>
@@ -29,4 +30,5 @@
     <remap from="octomap_binary" to="$(arg map_topic)" if="$(eval map_type == 'octomap')"/>
     <remap from="plan" to="$(arg plan_topic)"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find terrain_speed_arbiter)/config/rviz/speed_arbiter.rviz"/>
 </launch>

@@ -22,6 +22,8 @@ packages=(
   libpcl-dev libpcl-conversions-dev liboctomap-dev libeigen3-dev libyaml-cpp-dev
   # tests, benchmarks, the independent dynamics engine and the sanitizer/fuzzer toolchain
   libgtest-dev libgmock-dev libbenchmark-dev libmujoco-dev clang libclang-rt-14-dev
+  # RViz headless (the shipped view, its screenshot and its test)
+  rviz xvfb imagemagick
   # scripts (plots, data generation, symbolic code generation)
   python3-numpy python3-matplotlib python3-yaml python3-sympy
 )

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -129,9 +130,12 @@ visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLi
   text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
   text.action = left_track.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
   if (!left_track.empty()) {
-    text.pose.position.x = 0.5 * (left_track.front().x() + right_track.front().x());
-    text.pose.position.y = 0.5 * (left_track.front().y() + right_track.front().y());
-    const double z = std::isfinite(left_track.front().z()) ? left_track.front().z() : 0.0;
+    // Above the vehicle: the first track point at or ahead of it (the tracks begin behind it).
+    std::size_t at = 0;
+    while (at + 1 < left_track.size() && at + 1 < right_track.size() && at < track_s_m.size() && track_s_m[at] < 0.0) ++at;
+    text.pose.position.x = 0.5 * (left_track[at].x() + right_track[at].x());
+    text.pose.position.y = 0.5 * (left_track[at].y() + right_track[at].y());
+    const double z = std::isfinite(left_track[at].z()) ? left_track[at].z() : 0.0;
     text.pose.position.z = z + 2.0;
   }
   text.pose.orientation.w = 1.0;
@@ -145,6 +149,51 @@ visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLi
   text.text = line;
   markers.markers.push_back(text);
   return markers;
+}
+
+visualization_msgs::Marker MakeTerrainMarker(const HeightGrid& grid, const ros::Time& stamp, std::size_t max_cells) {
+  visualization_msgs::Marker marker;
+  marker.header.frame_id = grid.frame_id();
+  marker.header.stamp = stamp;
+  marker.ns = "map";
+  marker.id = 3;
+  marker.type = visualization_msgs::Marker::CUBE_LIST;
+  marker.pose.orientation.w = 1.0;
+  if (grid.empty() || max_cells == 0) {
+    marker.action = visualization_msgs::Marker::DELETE;
+    return marker;
+  }
+  marker.action = visualization_msgs::Marker::ADD;
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(grid.cell_count()) / max_cells))));
+  marker.scale.x = marker.scale.y = stride * grid.resolution_m();
+  marker.scale.z = 0.02;
+  float low = std::numeric_limits<float>::infinity(), high = -low;
+  for (const float z : grid.heights_m()) {
+    if (std::isfinite(z)) {
+      low = std::min(low, z);
+      high = std::max(high, z);
+    }
+  }
+  const float span = high > low ? high - low : 1.0f;
+  for (int iy = 0; iy < grid.size_y(); iy += stride) {
+    for (int ix = 0; ix < grid.size_x(); ix += stride) {
+      const float z = grid.height(ix, iy);
+      if (!std::isfinite(z)) continue;
+      geometry_msgs::Point point;
+      point.x = grid.CellCenterX(ix);
+      point.y = grid.CellCenterY(iy);
+      point.z = z - marker.scale.z;  // just below the ground: the tracks show on top
+      marker.points.push_back(point);
+      const float u = (z - low) / span;
+      std_msgs::ColorRGBA colour;
+      colour.r = u;
+      colour.g = 0.3f;
+      colour.b = 1.0f - u;
+      colour.a = 1.0f;
+      marker.colors.push_back(colour);
+    }
+  }
+  return marker;
 }
 
 }  // namespace tsa

@@ -506,6 +506,10 @@ bool SpeedArbiterNode::DecideOnce() {
   }
   latest_decisions_ = std::move(decisions);
   has_decisions_ = true;
+  if (new_map && markers_publisher_.getNumSubscribers() > 0) {
+    latest_terrain_marker_ = MakeTerrainMarker(grid_, map_stamp);
+    terrain_marker_pending_ = true;
+  }
   decided_map_stamp_ = map_stamp;
   map_frame_ = grid_.frame_id();
   latest_left_track_.clear();
@@ -528,6 +532,8 @@ void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now
   std::vector<Eigen::Vector3d> left, right;
   std::vector<double> track_s;
   std::string map_frame;
+  visualization_msgs::Marker terrain;
+  bool terrain_pending = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     // The stamp of the map the published decision was made on (the fallback: now).
@@ -543,6 +549,9 @@ void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now
     }
     left = latest_left_track_;
     right = latest_right_track_;
+    terrain_pending = terrain_marker_pending_;
+    if (terrain_pending) terrain = latest_terrain_marker_;
+    terrain_marker_pending_ = false;
     track_s = latest_track_s_;
     map_frame = map_frame_;
   }
@@ -551,7 +560,9 @@ void SpeedArbiterNode::Publish(const SupervisorOutput& out, const ros::Time& now
   limits.reason = out.reason;
   speed_limits_publisher_.publish(limits);
   if (markers_publisher_.getNumSubscribers() > 0) {
-    markers_publisher_.publish(MakeMarkers(limits, left, right, track_s, map_frame, now));
+    visualization_msgs::MarkerArray markers = MakeMarkers(limits, left, right, track_s, map_frame, now);
+    if (terrain_pending) markers.markers.push_back(terrain);  // the map, once per map decided on
+    markers_publisher_.publish(markers);
   }
 }
 

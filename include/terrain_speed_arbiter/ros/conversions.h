@@ -8,6 +8,8 @@
 #include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "terrain_speed_arbiter/core/terrain/height_grid.h"
+
 #include "terrain_speed_arbiter/RoadAssessment.h"
 #include "terrain_speed_arbiter/SpeedLimits.h"
 #include "terrain_speed_arbiter/core/decision/operation_modes.h"
@@ -34,5 +36,10 @@ visualization_msgs::MarkerArray MakeMarkers(const terrain_speed_arbiter::SpeedLi
                                             const std::vector<Eigen::Vector3d>& right_track,
                                             const std::vector<double>& track_s_m, const std::string& frame_id,
                                             const ros::Time& stamp);
+
+/// The map the decision read, for RViz: one CUBE_LIST marker (namespace "map") of its known cells, coloured
+/// by height from blue (lowest) to red (highest), every `stride`-th cell along each axis so that at most
+/// `max_cells` are drawn (each drawn as large as the cells it stands for). DELETE for an empty grid.
+visualization_msgs::Marker MakeTerrainMarker(const HeightGrid& grid, const ros::Time& stamp, std::size_t max_cells = 20000);
 
 }  // namespace tsa

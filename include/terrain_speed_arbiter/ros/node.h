@@ -21,6 +21,7 @@
 #include <std_msgs/String.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/Marker.h>
 
 #include "terrain_speed_arbiter/SetMode.h"
 #include "terrain_speed_arbiter/SpeedArbiterConfig.h"
@@ -122,6 +123,8 @@ class SpeedArbiterNode {
   SpeedDecisions latest_decisions_;
   std::vector<Eigen::Vector3d> latest_left_track_, latest_right_track_;  // map frame, for the markers
   std::vector<double> latest_track_s_;  // each track point's arc length from the vehicle [m]
+  visualization_msgs::Marker latest_terrain_marker_;  // the map decided on, for ~markers (MakeTerrainMarker)
+  bool terrain_marker_pending_ = false;               // not published yet
   std::string map_frame_;
   bool has_decisions_ = false;
   ros::Time decided_map_stamp_;  // header stamp of the map latest_decisions_ were made on
