@@ -37,6 +37,7 @@
   <depend>libpcl-all-dev</depend>
 
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>rviz</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
