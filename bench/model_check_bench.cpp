@@ -38,7 +38,7 @@ void BM_ModelCheckStretchClose(benchmark::State& state) {
   long k = 0;
   double x = 10.0;
   check->AddPose(0.0, Eigen::Vector2d(x, 0.0));
-  check->AddPreview(Preview(road, x), x);
+  check->AddPreview(Preview(road, x), x, 0.0);
   long closed = 0;
   for (auto _ : state) {
     // Drive (untimed) up to the message that closes the stretch under way, then time that one.
@@ -51,7 +51,7 @@ void BM_ModelCheckStretchClose(benchmark::State& state) {
         return;
       }
       check->AddPose(k * dt_s, Eigen::Vector2d(x, 0.0));
-      if (k % 10 == 0) check->AddPreview(Preview(road, x), x);
+      if (k % 10 == 0) check->AddPreview(Preview(road, x), x, k * dt_s);
       if (check->odometer_m() < (closed + 1) * 10.0) {
         check->AddRide(k * dt_s, 1.0);
         continue;

@@ -1,7 +1,6 @@
 #include "terrain_speed_arbiter/core/live_settings.h"
 
 #include <cmath>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,12 +10,8 @@
 namespace tsa {
 namespace {
 
-std::string Number(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
-}
+// Numbers as the settings read back (DescribeValue's 10 digits).
+std::string Number(double value) { return DescribeValue(value); }
 
 bool FinitePositive(double value) { return std::isfinite(value) && value > 0.0; }
 

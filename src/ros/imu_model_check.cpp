@@ -169,7 +169,7 @@ void ImuModelCheck::AddPreview(const TrackProfiles& preview, double vehicle_s_m,
   std::lock_guard<std::mutex> lock(mutex_);
   map_frame_ = map_frame;
   check_.AddPose(stamp_s, vehicle_xy_m);
-  check_.AddPreview(preview, vehicle_s_m);
+  check_.AddPreview(preview, vehicle_s_m, stamp_s);
 }
 
 double ImuModelCheck::DecisionScale() const {

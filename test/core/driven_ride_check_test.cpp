@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
 #include <random>
 #include <string>
 
@@ -39,6 +40,7 @@ class DrivenRideCheckTest : public ::testing::Test {
     double s0_micro_m3 = 256.0;
     double unknown_from_m = -1.0, unknown_to_m = -1.0;  // the previews do not know this ground
     double ride_gap_from_s = -1.0, ride_gap_to_s = -1.0;  // no ride samples then
+    int preview_delay_steps = 0;  // a preview is handed over this many 1 ms steps after the pose it was made at
   };
 
   // Drives the road (speed 4 +- 1 m/s over 40 m) and returns every stretch the check closed.
@@ -53,6 +55,11 @@ class DrivenRideCheckTest : public ::testing::Test {
     std::mt19937_64 rng(7);
     std::normal_distribution<double> noise(0.0, drive.noise_mps2);
     std::vector<DrivenStretch> stretches;
+    struct Preview {
+      TrackProfiles profiles;
+      double vehicle_s_m, stamp_s;
+    };
+    std::deque<std::pair<long, Preview>> late;  // handed over at step .first
     const double dt = simulator_->options().newmark.time_step_s;
     long step = 0;
     double target = 4.0;
@@ -63,6 +70,10 @@ class DrivenRideCheckTest : public ::testing::Test {
       target = 4.0 + std::sin(2.0 * 3.14159265358979 * x / 40.0);
       if (step % 10 != 0) continue;  // a 100 Hz IMU and pose
       check->AddPose(t, Eigen::Vector2d(x, 0.3));
+      while (!late.empty() && late.front().first <= step) {  // previews whose decision has just finished
+        check->AddPreview(late.front().second.profiles, late.front().second.vehicle_s_m, late.front().second.stamp_s);
+        late.pop_front();
+      }
       if (step % 100 == 0) {  // a 10 Hz preview, 30 m ahead of the vehicle
         TrackProfiles preview;
         preview.ds_m = road.ds_m;
@@ -73,7 +84,7 @@ class DrivenRideCheckTest : public ::testing::Test {
           preview.z_left_m.push_back(unknown ? std::nan("") : road.z_left_m[i]);
           preview.z_right_m.push_back(unknown ? std::nan("") : road.z_right_m[i]);
         }
-        check->AddPreview(preview, x);
+        late.push_back({step + drive.preview_delay_steps, Preview{preview, x, t}});
       }
       if (t >= drive.ride_gap_from_s && t < drive.ride_gap_to_s) continue;
       const double ride = drive.scale * truth.vertical_accel_mps2() + drive.bias_mps2 + noise(rng);
@@ -99,6 +110,7 @@ TEST_F(DrivenRideCheckTest, TheEstimateFindsTheVehiclesScale) {
     Drive drive;
     drive.scale = scale;
     drive.bias_mps2 = 0.05;
+    drive.preview_delay_steps = 150;  // each decision takes 0.15 s: its preview lands where the vehicle was
     const std::vector<DrivenStretch> stretches = DriveRoad(drive, &check);
     int checked = 0, first_within = -1;
     for (const DrivenStretch& s : stretches) {
@@ -204,7 +216,7 @@ TEST_F(DrivenRideCheckTest, AStopOrAJumpIsNotCheckedAndBadInputIsIgnored) {
     const bool stopped = t >= 5.0 && t < 8.0;
     if (!stopped) x += 0.04;  // 4 m/s
     check.AddPose(t, Eigen::Vector2d(x, 0.0));
-    if (i % 10 == 0) check.AddPreview(flat, x);
+    if (i % 10 == 0) check.AddPreview(flat, x, t);
     for (DrivenStretch& s : check.AddRide(t, 0.0)) stretches.push_back(std::move(s));
     check.AddRide(t + 0.001, std::nan(""));
   }

@@ -159,6 +159,11 @@ TEST(ModelCheck, AVehicleAsModelledStaysAtOneAndBrokenMessagesAreIgnored) {
   }
   EXPECT_GE(checked, 15);
   EXPECT_EQ(power, checked);
+  std::cout << "nominal: ratio, estimate per stretch (a_max_mps2):";
+  for (const auto& c : nominal.checks) {
+    if (c.checked && c.criterion == "a_max_mps2") std::cout << " " << c.stretch_start << ": " << c.ratio << ", " << c.estimate << ";";
+  }
+  std::cout << "\n";
   std::cout << "nominal: final estimates " << last_peak << " (a_max_mps2), " << last_power << " (absorbed_power_w)\n";
   ASSERT_FALSE(nominal.diagnostics.empty());
   const auto& last = nominal.diagnostics.back();

@@ -29,7 +29,8 @@ class ImuModelCheck {
   ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options,
                 std::shared_ptr<const Arbiter> arbiter, const tf2_ros::Buffer& tf);
 
-  /// A decision's preview, with the vehicle at `vehicle_xy_m` in `map_frame` at arc length `vehicle_s_m`.
+  /// A decision's preview, with the vehicle at `vehicle_xy_m` in `map_frame` at arc length `vehicle_s_m`,
+  /// at `stamp_s` (the stamp of the transform that placed it).
   void AddPreview(const TrackProfiles& preview, double vehicle_s_m, const Eigen::Vector2d& vehicle_xy_m,
                   const std::string& map_frame, double stamp_s);
   /// The scale the decisions use: the estimate's with adapt_to_imu, else 1.

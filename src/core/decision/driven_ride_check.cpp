@@ -12,6 +12,7 @@ namespace tsa {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMetre = 1.0;  // the speed driven is read per metre of the stretch
+constexpr double kPoseHistoryS = 2.0;  // poses kept before the stretch under way: a preview this late still lands
 }  // namespace
 
 bool DrivenRideOptions::IsValid(std::string* why) const {
@@ -85,11 +86,27 @@ void DrivenRideCheck::AddPose(double stamp_s, const Eigen::Vector2d& xy_m) {
   }
 }
 
-void DrivenRideCheck::AddPreview(const TrackProfiles& preview, double vehicle_s_m) {
+double DrivenRideCheck::OdometerAt(double stamp_s) const {
+  if (poses_.empty() || !std::isfinite(stamp_s)) return kNaN;
+  if (stamp_s >= poses_.back().stamp_s) return poses_.back().odometer_m;
+  if (stamp_s < poses_.front().stamp_s) return kNaN;
+  for (std::size_t i = 0; i + 1 < poses_.size(); ++i) {
+    const Pose& p = poses_[i];
+    const Pose& q = poses_[i + 1];
+    if (stamp_s >= p.stamp_s && stamp_s <= q.stamp_s) {
+      return p.odometer_m + (stamp_s - p.stamp_s) / (q.stamp_s - p.stamp_s) * (q.odometer_m - p.odometer_m);
+    }
+  }
+  return kNaN;
+}
+
+void DrivenRideCheck::AddPreview(const TrackProfiles& preview, double vehicle_s_m, double stamp_s) {
   if (!has_pose_ || preview.size() < 2 || !preview.Inconsistency().empty() || !std::isfinite(vehicle_s_m)) return;
+  const double odometer_m = OdometerAt(stamp_s);
+  if (std::isnan(odometer_m)) return;
   const double ds = options_.ds_m;
-  const double offset_m = odometer_m_ - vehicle_s_m;  // odometer of preview arc length s: s + offset
-  const long k_from = static_cast<long>(std::ceil((odometer_m_ + front_reach_m_) / ds));
+  const double offset_m = odometer_m - vehicle_s_m;  // odometer of preview arc length s: s + offset
+  const long k_from = static_cast<long>(std::ceil((odometer_m + front_reach_m_) / ds));
   const long k_to = static_cast<long>(std::floor((preview.s_m(preview.size() - 1) + offset_m) / ds));
   if (k_to < k_from) return;
   if (z_left_m_.empty()) first_k_ = k_from;
@@ -141,9 +158,9 @@ std::vector<DrivenStretch> DrivenRideCheck::AddRide(double stamp_s, double verti
     if (std::isnan(t_b) || rides_.back().stamp_s < t_b) break;
     closed.push_back(Check(a, b, StampAt(a), t_b));
     stretch_start_m_ = b;
-    // What the next stretch needs: the poses from the last one before t_b, the rides from t_b and those
-    // that settle the meter before it.
-    while (poses_.size() > 1 && poses_[1].stamp_s <= t_b) poses_.pop_front();
+    // What the next stretch needs: the poses from the last one before t_b (and the history a late preview
+    // is laid with), the rides from t_b and those that settle the meter before it.
+    while (poses_.size() > 1 && poses_[1].stamp_s <= t_b - kPoseHistoryS) poses_.pop_front();
     while (!rides_.empty() && rides_.front().stamp_s < t_b - options_.meter_settle_s) rides_.pop_front();
   }
   // Without a stretch under way (no pose yet), keep only a short tail of rides.

@@ -86,8 +86,10 @@ class DrivenRideCheck {
   /// drops the stretch under way and starts afresh from here.
   void AddPose(double stamp_s, const Eigen::Vector2d& xy_m);
   /// A preview decided with the vehicle at `vehicle_s_m` along it (TrackProfiles::s_start_m +
-  /// behind_vehicle_m), the vehicle at the latest pose: its heights ahead of the front wheels are recorded.
-  void AddPreview(const TrackProfiles& preview, double vehicle_s_m);
+  /// behind_vehicle_m) at `stamp_s`: its heights ahead of the front wheels are recorded, laid on the
+  /// odometer as it read at `stamp_s` (between poses, interpolated; after the latest, the latest). Poses
+  /// added meanwhile (a decision takes time) do not shift it. A stamp older than the poses kept is ignored.
+  void AddPreview(const TrackProfiles& preview, double vehicle_s_m, double stamp_s);
   /// The ride at `stamp_s` [m/s^2] (ImuRide's). Closes, and returns, every stretch the vehicle has left
   /// whose ride is complete; usually none.
   std::vector<DrivenStretch> AddRide(double stamp_s, double vertical_accel_mps2);
@@ -112,6 +114,8 @@ class DrivenRideCheck {
   void Restart();
   // When the reference point passed odometer `o`, by the poses (NaN if they do not reach it).
   double StampAt(double odometer_m) const;
+  // The odometer at `stamp_s`, by the poses (the latest after them, NaN before them).
+  double OdometerAt(double stamp_s) const;
   DrivenStretch Check(double a_m, double b_m, double t_a, double t_b);
   // The ride predicted over [a, b) with `speeds_mps` the speed driven on each metre from a: false on failure
   // (why in `why`).
