@@ -494,6 +494,9 @@ bool SpeedArbiterNode::DecideOnce() {
     model_check_->AddPreview(tracks.profiles, tracks.profiles.s_start_m + tracks.profiles.behind_vehicle_m, vehicle_xy,
                              grid_.frame_id(), vehicle_stamp_s);
   }
+  // The map for RViz, built before the lock (up to 20000 cells).
+  const bool draw_map = new_map && markers_publisher_.getNumSubscribers() > 0;
+  visualization_msgs::Marker terrain_marker = draw_map ? MakeTerrainMarker(grid_, map_stamp) : visualization_msgs::Marker();
 
   std::lock_guard<std::mutex> lock(mutex_);
   last_solve_time_s_ = solve_s;
@@ -506,8 +509,8 @@ bool SpeedArbiterNode::DecideOnce() {
   }
   latest_decisions_ = std::move(decisions);
   has_decisions_ = true;
-  if (new_map && markers_publisher_.getNumSubscribers() > 0) {
-    latest_terrain_marker_ = MakeTerrainMarker(grid_, map_stamp);
+  if (draw_map) {
+    latest_terrain_marker_ = std::move(terrain_marker);
     terrain_marker_pending_ = true;
   }
   decided_map_stamp_ = map_stamp;
