@@ -32,15 +32,6 @@ DrivenRideOptions WithModeCriteria(DrivenRideOptions options, const Arbiter& arb
   return options;
 }
 
-// The kind of an ImuRide refusal, for the counts.
-std::string ReadingRefusalKind(const std::string& reason) {
-  if (reason.find("not finite") != std::string::npos) return "not finite";
-  if (reason.find("spike") != std::string::npos) return "spike";
-  if (reason.find("quaternion") != std::string::npos) return "bad orientation";
-  if (reason.find("not after") != std::string::npos) return "out of order";
-  return "other";
-}
-
 }  // namespace
 
 ImuModelCheck::ImuModelCheck(ros::NodeHandle nh, ros::NodeHandle private_nh, const NodeOptions& options,
@@ -107,7 +98,7 @@ void ImuModelCheck::OnImu(const sensor_msgs::Imu::ConstPtr& msg) {
   reading.q_WI = Eigen::Quaterniond(o.w, o.x, o.y, o.z);
   const ImuRideSample ride = found->second->Add(reading);
   if (!ride.status.ok) {
-    Refuse(ReadingRefusalKind(ride.status.reason), ride.status.reason);
+    Refuse(ride.refusal_kind, ride.status.reason);
     return;
   }
   ++accepted_;

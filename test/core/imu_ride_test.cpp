@@ -107,10 +107,12 @@ TEST(ImuRide, BadReadingsAreRefusedAndLeaveTheStreamAsItWas) {
                                 Reading(0.01, Eigen::Vector3d(0.0, 0.0, kG)), Reading(0.005, Eigen::Vector3d(0.0, 0.0, kG))};
   const char* reasons[] = {"linear acceleration not finite", "stamp not finite", "orientation not a unit quaternion",
                            "angular velocity not finite", "spike", "not after the previous", "not after the previous"};
+  const char* kinds[] = {"not finite", "not finite", "bad orientation", "not finite", "spike", "out of order", "out of order"};
   for (int i = 0; i < 7; ++i) {
     const ImuRideSample sample = ride.Add(refused[i]);
     EXPECT_FALSE(sample.status.ok) << i;
     EXPECT_NE(sample.status.reason.find(reasons[i]), std::string::npos) << sample.status.reason;
+    EXPECT_EQ(sample.refusal_kind, kinds[i]) << sample.status.reason;
   }
   EXPECT_EQ(ride.refused(), 7);
   // The stream goes on as if they had not come: the same as a twin fed only the good readings.

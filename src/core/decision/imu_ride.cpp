@@ -26,23 +26,30 @@ ImuRide::ImuRide(const ImuMount& mount, const ImuRideOptions& options) : mount_(
 ImuRideSample ImuRide::Add(const ImuReading& reading) {
   ImuRideSample out;
   out.stamp_s = reading.stamp_s;
-  std::string why;
+  std::string why, kind;
   if (!std::isfinite(reading.stamp_s)) {
     why = "stamp not finite";
+    kind = "not finite";
   } else if (!reading.specific_force_I_mps2.allFinite()) {
     why = "linear acceleration not finite";
+    kind = "not finite";
   } else if (reading.has_angular_velocity && !reading.angular_velocity_I_rps.allFinite()) {
     why = "angular velocity not finite";
+    kind = "not finite";
   } else if (reading.has_orientation && !(reading.q_WI.coeffs().allFinite() && std::abs(reading.q_WI.norm() - 1.0) < 1e-3)) {
     why = "orientation not a unit quaternion";
+    kind = "bad orientation";
   } else if (reading.specific_force_I_mps2.cwiseAbs().maxCoeff() > options_.max_abs_accel_mps2) {
     why = "linear acceleration beyond " + DescribeValue(options_.max_abs_accel_mps2) + " m/s^2 (a spike)";
+    kind = "spike";
   } else if (started_ && !(reading.stamp_s > last_stamp_s_)) {
     why = "stamp " + DescribeValue(reading.stamp_s) + " s not after the previous " + DescribeValue(last_stamp_s_) + " s";
+    kind = "out of order";
   }
   if (!why.empty()) {
     ++refused_;
     out.status = Status::Failure(why);
+    out.refusal_kind = kind;
     return out;
   }
   const double dt = started_ ? reading.stamp_s - last_stamp_s_ : 0.0;

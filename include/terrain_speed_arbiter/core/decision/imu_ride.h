@@ -46,6 +46,8 @@ struct ImuReading {
 /// The ride of one reading.
 struct ImuRideSample {
   Status status;                    ///< failure: the reading was refused, reason says why
+  /// When refused, its kind for counting: "not finite", "bad orientation", "spike" or "out of order".
+  std::string refusal_kind;
   double stamp_s = 0.0;             ///< [s]
   double vertical_accel_mps2 = 0.0;  ///< world-vertical acceleration of the ride point, gravity excluded
   bool gravity_by_orientation = false;  ///< true: by the orientation; false: by the high-pass
